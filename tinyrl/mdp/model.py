@@ -1,0 +1,366 @@
+"""Finite Markov decision processes in two forms: dense and sparse.
+
+An MDP of the lectures is a tuple (S, A, P, R, gamma): for each state ``s`` and action
+``a`` a distribution ``P(s' | s, a)`` over next states, a reward ``R(s, a, s')`` and a
+discount ``gamma``. tinyrl stores it in one of two forms that every solver accepts:
+
+- :class:`TabularMDP` (dense): ``transitions[s, a, s'] = P(s' | s, a)``, shape (S, A, S).
+  Simple to read and to build by hand; memory grows as S**2, so a few thousand states at most.
+- :class:`SparseMDP` (successor lists): for each (s, a) at most K successors,
+  ``successors[s, a, k]`` with probability ``probabilities[s, a, k]``, shape (S, A, K). A
+  grid world has K <= 4, so a million states fit in memory.
+
+Terminal states absorb, and the model enforces it: whatever rows are given for a terminal
+state (they may be left as zeros), the model stores ``P(s | s, a) = 1`` with reward 0 for
+every action, so its value is 0 under any discount, including ``gamma = 1``. The caller's
+arrays are never modified (the model keeps its own float64 copies).
+
+Both forms expose the same attributes (``n_states``, ``n_actions``, ``discount``,
+``terminal``, ``expected_rewards``) and the two operations that the solvers need:
+``q_values(V, gamma)`` (one Bellman backup per (s, a)) and ``policy_model(policy)``.
+"""
+
+import numpy as np
+
+__all__ = ["TabularMDP", "SparseMDP", "random_mdp"]
+
+ROW_TOLERANCE = 1e-9  # |sum_s' P(s'|s,a) - 1| allowed before a row is rejected
+
+
+def _first_bad(mask):
+    """Return the first (s, a) index where ``mask`` of shape (S, A) is True, as a tuple."""
+    s, a = np.argwhere(mask)[0]
+    return int(s), int(a)
+
+
+def _check_discount(discount):
+    discount = float(discount)
+    if not 0.0 <= discount <= 1.0:
+        raise ValueError(f"discount: expected a number in [0, 1], got {discount}")
+    return discount
+
+
+def _check_terminal(terminal, n_states):
+    if terminal is None:
+        return np.zeros(n_states, dtype=bool)
+    terminal = np.asarray(terminal)
+    if terminal.shape != (n_states,) or terminal.dtype != bool:
+        raise ValueError(f"terminal: expected a bool array of shape ({n_states},), "
+                         f"got {terminal.dtype} array of shape {terminal.shape}")
+    return terminal.copy()
+
+
+def _check_labels(labels, n, name):
+    if labels is None:
+        return None
+    labels = list(labels)
+    if len(labels) != n:
+        raise ValueError(f"{name}: expected {n} labels, got {len(labels)}")
+    return labels
+
+
+def _check_probabilities(probabilities, terminal, name):
+    """Check non-negative rows summing to 1 on non-terminal states; name the first bad (s, a)."""
+    if not np.all(np.isfinite(probabilities)):
+        s, a = _first_bad(~np.isfinite(probabilities).all(-1))
+        raise ValueError(f"{name}: non-finite probability at (s, a) = ({s}, {a})")
+    live = ~terminal[:, None]                                   # (S, 1)
+    negative = (probabilities < 0).any(-1) & live               # (S, A)
+    if negative.any():
+        s, a = _first_bad(negative)
+        raise ValueError(f"{name}: expected non-negative probabilities, got "
+                         f"min {probabilities[s, a].min():.3g} at (s, a) = ({s}, {a})")
+    sums = probabilities.sum(-1)                                # (S, A)
+    off = (np.abs(sums - 1.0) > ROW_TOLERANCE) & live
+    if off.any():
+        s, a = _first_bad(off)
+        raise ValueError(f"{name}: expected each row to sum to 1 (within {ROW_TOLERANCE:g}), "
+                         f"got {float(sums[s, a])!r} at (s, a) = ({s}, {a})")
+
+
+def _check_rewards(rewards, shapes, name="rewards"):
+    rewards = np.array(rewards, dtype=np.float64)
+    if rewards.shape not in shapes:
+        raise ValueError(f"{name}: expected shape {' or '.join(map(str, shapes))}, "
+                         f"got {rewards.shape}")
+    if not np.all(np.isfinite(rewards)):
+        raise ValueError(f"{name}: expected finite rewards, got {rewards[~np.isfinite(rewards)][0]}")
+    return rewards
+
+
+class TabularMDP:
+    """A finite MDP in dense form.
+
+    Parameters
+    ----------
+    transitions : array_like of shape (S, A, S)
+        ``transitions[s, a, s2] = P(s2 | s, a)``; each row over ``s2`` sums to 1.
+    rewards : array_like of shape (S, A) or (S, A, S)
+        ``R(s, a)`` or ``R(s, a, s2)``.
+    terminal : bool array of shape (S,), optional
+        Absorbing states; their rows are replaced by a self-loop with reward 0.
+    discount : float in [0, 1], default 1.0
+        The ``gamma`` solvers use when none is given.
+    state_labels, action_labels : sequence of length S / A, optional
+        Names for plots and printing (e.g. grid cells, ``"up"``).
+
+    Attributes
+    ----------
+    transitions : ndarray of shape (S, A, S)
+    rewards : ndarray of shape (S, A) or (S, A, S)
+    expected_rewards : ndarray of shape (S, A)
+        ``sum_s2 P(s2 | s, a) R(s, a, s2)``, the reward the Bellman equation uses.
+    terminal : ndarray of shape (S,), bool
+    n_states, n_actions : int
+
+    Examples
+    --------
+    >>> P = np.zeros((2, 1, 2)); P[0, 0, 1] = 1.0
+    >>> mdp = TabularMDP(P, [[1.0], [0.0]], terminal=[False, True])
+    >>> mdp.expected_rewards.ravel().tolist(), mdp.transitions[1, 0].tolist()
+    ([1.0, 0.0], [0.0, 1.0])
+    """
+
+    def __init__(self, transitions, rewards, *, terminal=None, discount=1.0,
+                 state_labels=None, action_labels=None):
+        P = np.array(transitions, dtype=np.float64)
+        if P.ndim != 3 or P.shape[0] != P.shape[2] or 0 in P.shape:
+            raise ValueError(f"transitions: expected shape (S, A, S) with S, A >= 1, got {P.shape}")
+        S, A, _ = P.shape
+        R = _check_rewards(rewards, [(S, A), (S, A, S)])
+        self.terminal = _check_terminal(terminal, S)
+        _check_probabilities(P, self.terminal, "transitions")
+        # Terminal states absorb with reward 0 (enforced, see the module docstring).
+        t = self.terminal.nonzero()[0]
+        P[t] = 0.0
+        P[t, :, t] = 1.0
+        R[self.terminal] = 0.0
+        self.transitions, self.rewards = P, R
+        self.discount = _check_discount(discount)
+        self.n_states, self.n_actions = S, A
+        self.state_labels = _check_labels(state_labels, S, "state_labels")
+        self.action_labels = _check_labels(action_labels, A, "action_labels")
+        self.expected_rewards = R if R.ndim == 2 else np.einsum("sat,sat->sa", P, R)  # (S, A)
+
+    def __repr__(self):
+        return (f"TabularMDP(n_states={self.n_states}, n_actions={self.n_actions}, "
+                f"terminal={int(self.terminal.sum())}, discount={self.discount})")
+
+    def q_values(self, V, gamma):
+        """One Bellman backup for every (s, a): ``Q(s,a) = R(s,a) + gamma sum_s2 P(s2|s,a) V(s2)``.
+
+        Parameters
+        ----------
+        V : ndarray of shape (S,)
+        gamma : float
+
+        Returns
+        -------
+        Q : ndarray of shape (S, A)
+        """
+        return self.expected_rewards + gamma * (self.transitions @ V)   # (S, A, S) @ (S,) -> (S, A)
+
+    def policy_model(self, policy):
+        """The Markov chain of a deterministic policy: ``P_pi`` (S, S) and ``r_pi`` (S,)."""
+        s = np.arange(self.n_states)
+        return self.transitions[s, policy], self.expected_rewards[s, policy]
+
+    def successor_support(self, policy=None):
+        """Successors with positive probability: bool (S, A, S), or (S, S) under ``policy``."""
+        P = self.transitions if policy is None else self.policy_model(policy)[0]
+        return P > 0
+
+    def to_sparse(self):
+        """The same MDP as a :class:`SparseMDP`, with K = the largest number of successors."""
+        P = self.transitions
+        nonzero = P > 0                                                    # (S, A, S)
+        K = max(int(nonzero.sum(-1).max()), 1)
+        order = np.argsort(~nonzero, axis=-1, kind="stable")[..., :K]      # (S, A, K) successors first
+        probabilities = np.take_along_axis(P, order, -1)
+        rewards = (self.rewards if self.rewards.ndim == 2
+                   else np.take_along_axis(self.rewards, order, -1))
+        return SparseMDP(order, probabilities, rewards, terminal=self.terminal,
+                         discount=self.discount, state_labels=self.state_labels,
+                         action_labels=self.action_labels)
+
+    def to_dense(self):
+        """Return ``self`` (already dense); lets code call ``to_dense()`` on either form."""
+        return self
+
+
+class SparseMDP:
+    """A finite MDP as successor lists: at most K successors per (s, a).
+
+    Parameters
+    ----------
+    successors : array_like of int, shape (S, A, K)
+        ``successors[s, a, k]`` is a next state, in ``[0, S)``. Duplicates are allowed; their
+        probabilities add up. Unused slots get probability 0 (any valid index).
+    probabilities : array_like of shape (S, A, K)
+        ``probabilities[s, a, k] = P(successors[s, a, k] | s, a)``; sums over k to 1.
+    rewards : array_like of shape (S, A) or (S, A, K)
+        ``R(s, a)`` or the reward of each listed successor.
+    terminal, discount, state_labels, action_labels
+        As for :class:`TabularMDP`.
+
+    Attributes
+    ----------
+    successors : ndarray of int64, shape (S, A, K)
+    probabilities : ndarray of shape (S, A, K)
+    rewards : ndarray of shape (S, A) or (S, A, K)
+    expected_rewards : ndarray of shape (S, A)
+        ``sum_k probabilities[s, a, k] * rewards[s, a, k]``.
+    terminal : ndarray of shape (S,), bool
+    n_states, n_actions, n_successors : int
+
+    Examples
+    --------
+    >>> mdp = SparseMDP([[[1, 1]], [[1, 0]]], [[[0.5, 0.5]], [[1.0, 0.0]]], [[2.0], [0.0]],
+    ...                 terminal=[False, True])
+    >>> mdp.to_dense().transitions[0, 0].tolist()
+    [0.0, 1.0]
+    """
+
+    def __init__(self, successors, probabilities, rewards, *, terminal=None, discount=1.0,
+                 state_labels=None, action_labels=None):
+        succ = np.asarray(successors)
+        if succ.ndim != 3 or 0 in succ.shape:
+            raise ValueError(f"successors: expected shape (S, A, K) with S, A, K >= 1, "
+                             f"got {succ.shape}")
+        if not np.issubdtype(succ.dtype, np.integer):
+            raise TypeError(f"successors: expected an integer array, got dtype {succ.dtype}")
+        S, A, K = succ.shape
+        p = np.array(probabilities, dtype=np.float64)
+        if p.shape != succ.shape:
+            raise ValueError(f"probabilities: expected shape {succ.shape} (as successors), "
+                             f"got {p.shape}")
+        R = _check_rewards(rewards, [(S, A), (S, A, K)])
+        self.terminal = _check_terminal(terminal, S)
+        outside = ((succ < 0) | (succ >= S)).any(-1) & ~self.terminal[:, None]
+        if outside.any():
+            s, a = _first_bad(outside)
+            raise ValueError(f"successors: expected states in [0, {S}), got "
+                             f"{succ[s, a].tolist()} at (s, a) = ({s}, {a})")
+        _check_probabilities(p, self.terminal, "probabilities")
+        succ = succ.astype(np.int64)           # a copy, so the caller's array stays as it was
+        # Terminal states absorb with reward 0 (enforced, see the module docstring).
+        t = self.terminal.nonzero()[0]
+        succ[t] = t[:, None, None]
+        p[t] = 0.0
+        p[t, :, 0] = 1.0
+        R[t] = 0.0
+        self.successors, self.probabilities, self.rewards = succ, p, R
+        self.discount = _check_discount(discount)
+        self.n_states, self.n_actions, self.n_successors = S, A, K
+        self.state_labels = _check_labels(state_labels, S, "state_labels")
+        self.action_labels = _check_labels(action_labels, A, "action_labels")
+        self.expected_rewards = R if R.ndim == 2 else (p * R).sum(-1)    # (S, A)
+
+    def __repr__(self):
+        return (f"SparseMDP(n_states={self.n_states}, n_actions={self.n_actions}, "
+                f"n_successors={self.n_successors}, terminal={int(self.terminal.sum())}, "
+                f"discount={self.discount})")
+
+    def q_values(self, V, gamma):
+        """One Bellman backup for every (s, a): ``Q(s,a) = R(s,a) + gamma sum_k p_k V(s'_k)``.
+
+        Parameters
+        ----------
+        V : ndarray of shape (S,)
+        gamma : float
+
+        Returns
+        -------
+        Q : ndarray of shape (S, A)
+        """
+        expected_next = np.einsum("sak,sak->sa", self.probabilities, V[self.successors])
+        return self.expected_rewards + gamma * expected_next
+
+    def policy_model(self, policy):
+        """The Markov chain of a deterministic policy: ``P_pi`` (S, S) dense and ``r_pi`` (S,).
+
+        Dense on purpose (exact policy evaluation solves with it); only for small S.
+        """
+        S = self.n_states
+        s = np.arange(S)
+        P_pi = np.zeros((S, S))
+        np.add.at(P_pi, (s[:, None], self.successors[s, policy]), self.probabilities[s, policy])
+        return P_pi, self.expected_rewards[s, policy]
+
+    def successor_support(self, policy=None):
+        """Successor lists with positive probability: ``(successors, mask)``, (S, A, K) each,
+        or (S, K) each under ``policy``."""
+        if policy is None:
+            return self.successors, self.probabilities > 0
+        s = np.arange(self.n_states)
+        return self.successors[s, policy], self.probabilities[s, policy] > 0
+
+    def to_dense(self):
+        """The same MDP as a :class:`TabularMDP` (memory S * A * S floats)."""
+        S, A, K = self.successors.shape
+        P = np.zeros((S, A, S))
+        index = (np.arange(S)[:, None, None], np.arange(A)[None, :, None], self.successors)
+        np.add.at(P, index, self.probabilities)                  # duplicates add up
+        if self.rewards.ndim == 2:
+            R = self.rewards
+        else:
+            # R(s,a,s2) = probability-weighted mean reward of the slots that lead to s2,
+            # which keeps the expected reward sum_s2 P R unchanged.
+            R = np.zeros((S, A, S))
+            np.add.at(R, index, self.probabilities * self.rewards)
+            R = np.divide(R, P, out=np.zeros_like(R), where=P > 0)
+        return TabularMDP(P, R, terminal=self.terminal, discount=self.discount,
+                          state_labels=self.state_labels, action_labels=self.action_labels)
+
+    def to_sparse(self):
+        """Return ``self`` (already sparse); lets code call ``to_sparse()`` on either form."""
+        return self
+
+
+def random_mdp(n_states, n_actions, *, seed, n_successors=None, n_terminal=0,
+               discount=0.9, reward_scale=1.0, sparse=False):
+    """A random MDP for tests and exercises.
+
+    Each (s, a) goes to ``n_successors`` distinct random states with Dirichlet(1) probabilities
+    and has a reward drawn uniformly from ``[-reward_scale, reward_scale]``.
+
+    Parameters
+    ----------
+    n_states, n_actions : int >= 1
+    seed : int or numpy.random.Generator
+    n_successors : int in [1, n_states], optional
+        Successors per (s, a); default all states (a fully dense MDP).
+    n_terminal : int in [0, n_states), default 0
+        The last ``n_terminal`` states are terminal.
+    discount : float in [0, 1], default 0.9
+    reward_scale : float >= 0, default 1.0
+    sparse : bool, default False
+        Return a :class:`SparseMDP` instead of a :class:`TabularMDP`.
+
+    Returns
+    -------
+    TabularMDP or SparseMDP
+
+    Examples
+    --------
+    >>> mdp = random_mdp(5, 2, seed=0)
+    >>> mdp.transitions.shape, np.allclose(mdp.transitions.sum(-1), 1)
+    ((5, 2, 5), True)
+    """
+    for name, value, low in [("n_states", n_states, 1), ("n_actions", n_actions, 1)]:
+        if int(value) != value or value < low:
+            raise ValueError(f"{name}: expected an integer >= {low}, got {value!r}")
+    K = n_states if n_successors is None else n_successors
+    if not 1 <= K <= n_states:
+        raise ValueError(f"n_successors: expected an integer in [1, {n_states}], got {K!r}")
+    if not 0 <= n_terminal < n_states:
+        raise ValueError(f"n_terminal: expected an integer in [0, {n_states}), got {n_terminal!r}")
+    rng = np.random.default_rng(seed)
+    S, A = n_states, n_actions
+    # K distinct successors per (s, a): the first K of a random permutation of the states.
+    successors = np.argsort(rng.random((S, A, S)), axis=-1)[..., :K]   # (S, A, K)
+    probabilities = rng.dirichlet(np.ones(K), size=(S, A))              # (S, A, K)
+    rewards = rng.uniform(-reward_scale, reward_scale, size=(S, A))
+    terminal = np.arange(S) >= S - n_terminal
+    mdp = SparseMDP(successors, probabilities, rewards, terminal=terminal, discount=discount)
+    return mdp if sparse else mdp.to_dense()
