@@ -1,0 +1,18 @@
+"""Agents that learn from interaction, and the training loop they share.
+
+- ``schedules``    constant, linear, exponential and the tutorial's log decay
+- ``exploration``  epsilon-greedy and Boltzmann (softmax) action selection
+- ``tabular``      Q-learning, SARSA and Expected SARSA on a Q-table
+- ``training``     ``train`` / ``evaluate`` and the agent protocol (see its docstring)
+"""
+from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy
+from tinyrl.agents.schedules import Constant, Exponential, Linear, LogDecay, Schedule
+from tinyrl.agents.tabular import ExpectedSarsa, QLearning, Sarsa, TabularAgent
+from tinyrl.agents.training import EpisodeEnd, Evaluation, History, evaluate, train
+
+__all__ = [
+    "Boltzmann", "EpsilonGreedy",
+    "Constant", "Exponential", "Linear", "LogDecay", "Schedule",
+    "ExpectedSarsa", "QLearning", "Sarsa", "TabularAgent",
+    "EpisodeEnd", "Evaluation", "History", "evaluate", "train",
+]

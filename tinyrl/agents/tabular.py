@@ -1,0 +1,213 @@
+"""Tabular TD control: Q-learning, SARSA and Expected SARSA on a table Q of shape (n_states, n_actions).
+
+All three move Q(s, a) towards a TD target by a step of size alpha (the lecture's update,
+"take the old estimate and add, based on the learning rate alpha from 0 to 1, ..."):
+
+    delta    = target - Q(s, a)                     (the TD error)
+    Q(s, a) <- Q(s, a) + alpha * delta              (= (1 - alpha) Q(s, a) + alpha * target)
+
+and differ only in the value of the next state s' inside the target r + gamma * value(s'):
+
+    Q-learning       value(s') = max_a' Q(s', a')                 (off-policy: the greedy policy)
+    SARSA            value(s') = Q(s', a'), a' the action the agent will take next (on-policy)
+    Expected SARSA   value(s') = sum_a' pi(a' | s') Q(s', a')     (on-policy, no sampling noise)
+
+If ``terminated``, s' is a terminal state of the MDP and has no future: target = r. If only
+``truncated`` (a time limit ran out), s' is an ordinary state and the target bootstraps from it.
+
+Observations and actions must come from Discrete spaces (anything with ``n`` and shape ``()``,
+tinyrl's or gymnasium's). For a continuous (Box) observation such as CartPole's, wrap the env
+in ``tinyrl.envs.DiscretizeObservation`` first.
+
+>>> from types import SimpleNamespace as Space
+>>> agent = QLearning(Space(n=2, shape=()), Space(n=2, shape=()), alpha=0.5, gamma=0.9, seed=0)
+>>> agent.observe(0, 1, 1.0, 1, terminated=True, truncated=False)   # target = r = 1
+{'td_error': 1.0}
+>>> float(agent.Q[0, 1])                                             # 0 + 0.5 * (1 - 0)
+0.5
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy, greedy_action
+from tinyrl.agents.schedules import as_schedule
+
+__all__ = ["TabularAgent", "QLearning", "Sarsa", "ExpectedSarsa"]
+
+
+def _discrete_size(space, name: str) -> tuple[int, int]:
+    """(n, start) of a Discrete space, duck-typed; a clear error for anything else."""
+    n = getattr(space, "n", None)
+    if n is not None and tuple(getattr(space, "shape", ()) or ()) == ():
+        return int(n), int(getattr(space, "start", 0))
+    if name == "observation_space" and hasattr(space, "low") and hasattr(space, "high"):
+        raise TypeError(f"a tabular agent needs a Discrete observation_space, got the continuous "
+                        f"{space!r}; wrap the env in tinyrl.envs.DiscretizeObservation, which "
+                        f"maps each observation to a bucket index, and pass its spaces")
+    raise TypeError(f"a tabular agent needs a Discrete {name} (with n and shape ()), got {space!r}")
+
+
+class TabularAgent:
+    """What Q-learning, SARSA and Expected SARSA share: the table, acting, the update.
+
+    Parameters
+    ----------
+    observation_space, action_space : Discrete spaces
+        Give n_states and n_actions.
+    alpha : float in [0, 1] or Schedule
+        The learning rate.
+    gamma : float in [0, 1]
+        The discount factor.
+    epsilon : float in [0, 1] or Schedule, default 0.1
+        Exploration rate of epsilon-greedy; not allowed together with ``exploration``.
+    exploration : EpsilonGreedy or Boltzmann, optional
+        The exploration strategy, if not epsilon-greedy with ``epsilon``.
+    decay_per : {"episode", "step"}
+        What the time t of the alpha and epsilon schedules counts. The CartPole tutorial
+        decays per episode.
+    initial_q : float
+        The initial value of every Q(s, a) (optimistic values encourage exploration).
+    seed : int or None
+        Seeds the agent's own ``numpy.random.Generator`` (exploration and tie breaking).
+
+    Attributes
+    ----------
+    Q : ndarray of shape (n_states, n_actions)
+    steps, episodes : int
+        Transitions observed and episodes finished so far.
+    """
+
+    def __init__(self, observation_space, action_space, *, alpha=0.1, gamma=0.99, epsilon=None,
+                 exploration=None, decay_per="episode", initial_q=0.0, seed=None):
+        self.n_states, self._s0 = _discrete_size(observation_space, "observation_space")
+        self.n_actions, self._a0 = _discrete_size(action_space, "action_space")
+        self.alpha = as_schedule(alpha, "alpha", low=0.0, high=1.0)
+        if isinstance(gamma, bool) or not isinstance(gamma, (int, float)) or not 0 <= gamma <= 1:
+            raise ValueError(f"gamma must be a number in [0, 1], got {gamma!r}")
+        self.gamma = float(gamma)
+        if exploration is None:
+            exploration = EpsilonGreedy(0.1 if epsilon is None else epsilon)
+        elif epsilon is not None:
+            raise ValueError(f"give epsilon or exploration, not both; got epsilon={epsilon!r} "
+                             f"and exploration={exploration!r}")
+        if not isinstance(exploration, (EpsilonGreedy, Boltzmann)):
+            raise TypeError(f"exploration must be EpsilonGreedy or Boltzmann, got {exploration!r}")
+        self.exploration = exploration
+        if decay_per not in ("episode", "step"):
+            raise ValueError(f"decay_per must be 'episode' or 'step', got {decay_per!r}")
+        self.decay_per = decay_per
+        self.Q = np.full((self.n_states, self.n_actions), float(initial_q))
+        self.rng = np.random.default_rng(seed)
+        self.steps = 0
+        self.episodes = 0
+        self._update_rates()
+
+    @property
+    def epsilon(self) -> float:
+        """The current exploration rate (the temperature k for Boltzmann exploration)."""
+        return self._rate
+
+    def _update_rates(self):
+        t = self.episodes if self.decay_per == "episode" else self.steps
+        self._alpha = self.alpha(t)
+        self._rate = self.exploration.rate(t)
+
+    def _state(self, obs) -> int:
+        s = int(obs) - self._s0
+        if not 0 <= s < self.n_states:
+            raise ValueError(f"obs must be a state index in [{self._s0}, "
+                             f"{self._s0 + self.n_states}), got {obs!r}")
+        return s
+
+    def _explore(self, s: int) -> int:
+        """An action index drawn by the exploration strategy in state s."""
+        return self.exploration.sample(self.Q[s], self.rng, self._rate)
+
+    def act(self, obs, explore: bool = True) -> int:
+        """An action for ``obs``: exploring, or greedy (ties broken at random) if not ``explore``."""
+        s = self._state(obs)
+        a = self._explore(s) if explore else greedy_action(self.Q[s], self.rng)
+        return a + self._a0
+
+    def _next_value(self, s_next: int, continues: bool) -> float:
+        """value(s') in the TD target (module docstring); ``continues``: the episode goes on."""
+        raise NotImplementedError
+
+    def observe(self, obs, action, reward, next_obs, terminated, truncated) -> dict:
+        """One TD update from the transition (s, a, r, s'); returns ``{"td_error": |delta|}``."""
+        s, s_next, a = self._state(obs), self._state(next_obs), int(action) - self._a0
+        if terminated:
+            target = float(reward)  # a terminal state has no future: do not bootstrap
+        else:  # includes truncated: s' is a real state whose value we estimate
+            target = reward + self.gamma * self._next_value(s_next, continues=not truncated)
+        delta = target - self.Q[s, a]
+        self.Q[s, a] += self._alpha * delta
+        self.steps += 1
+        if terminated or truncated:
+            self.episodes += 1
+            self._end_episode()
+        if self.decay_per == "step" or terminated or truncated:
+            self._update_rates()
+        return {"td_error": abs(float(delta))}
+
+    def _end_episode(self):
+        """Hook for subclasses that keep per-episode state."""
+
+    def greedy_policy(self) -> np.ndarray:
+        """argmax_a Q(s, a) for every state, ndarray of shape (n_states,) (first best on ties)."""
+        return self.Q.argmax(axis=1) + self._a0
+
+    def values(self) -> np.ndarray:
+        """max_a Q(s, a) for every state, ndarray of shape (n_states,)."""
+        return self.Q.max(axis=1)
+
+    def __repr__(self):
+        return (f"{type(self).__name__}(n_states={self.n_states}, n_actions={self.n_actions}, "
+                f"alpha={self.alpha!r}, gamma={self.gamma}, exploration={self.exploration!r}, "
+                f"decay_per={self.decay_per!r})")
+
+
+class QLearning(TabularAgent):
+    """Q-learning: target = r + gamma * max_a' Q(s', a'). See :class:`TabularAgent`."""
+
+    def _next_value(self, s_next, continues):
+        return self.Q[s_next].max()
+
+
+class Sarsa(TabularAgent):
+    """SARSA: target = r + gamma * Q(s', a'), with a' the action actually taken next.
+
+    ``observe`` draws a' with the exploration strategy (before updating Q(s, a), as in Sutton
+    and Barto's algorithm) and the next ``act(next_obs, explore=True)`` returns that same a',
+    so the update and the behaviour agree. See :class:`TabularAgent`.
+    """
+
+    def __init__(self, observation_space, action_space, **kwargs):
+        super().__init__(observation_space, action_space, **kwargs)
+        self._pending = None  # (s', a') chosen in observe, to be returned by the next act
+
+    def _next_value(self, s_next, continues):
+        a_next = self._explore(s_next)
+        if continues:
+            self._pending = (s_next, a_next)
+        return self.Q[s_next, a_next]
+
+    def act(self, obs, explore=True):
+        if explore and self._pending is not None:
+            (s_pending, a_pending), self._pending = self._pending, None
+            if self._state(obs) == s_pending:
+                return a_pending + self._a0
+        return super().act(obs, explore)
+
+    def _end_episode(self):
+        self._pending = None
+
+
+class ExpectedSarsa(TabularAgent):
+    """Expected SARSA: target = r + gamma * sum_a' pi(a' | s') Q(s', a'). See :class:`TabularAgent`."""
+
+    def _next_value(self, s_next, continues):
+        t = self.episodes if self.decay_per == "episode" else self.steps
+        pi = self.exploration.probabilities(self.Q[s_next], t)  # (n_actions,)
+        return float(pi @ self.Q[s_next])

@@ -1,0 +1,332 @@
+"""The training loop every tinyrl agent shares: ``train``, ``evaluate`` and their results.
+
+The agent-environment loop of the lectures, written once:
+
+    obs = env.reset()
+    repeat:  a = agent.act(obs);  obs', r, terminated, truncated = env.step(a)
+             agent.observe(obs, a, r, obs', terminated, truncated);  obs = obs'
+
+The agent protocol
+------------------
+``train`` knows nothing about the algorithm; any object with these members is an agent:
+
+``agent.act(obs, explore=True) -> int``
+    The action to take in ``obs``; ``explore=False`` asks for the greedy policy.
+``agent.observe(obs, action, reward, next_obs, terminated, truncated) -> dict``
+    One learning step from one transition. Returns the scalars to log (``{"td_error": ...}``,
+    ``{"loss": ...}``, or ``{}``); ``train`` averages each one over the episode.
+    ``terminated`` means the MDP reached a terminal state (no bootstrapping from
+    ``next_obs``); ``truncated`` means a time limit cut the episode (``next_obs`` still has a
+    value, so targets bootstrap from it). The agent counts episodes itself: an episode ends
+    when ``observe`` sees ``terminated or truncated``.
+``agent.epsilon``
+    The current exploration rate (a float), logged once per episode.
+
+Agents whose update needs the *next* action (SARSA) choose it inside ``observe`` and return
+that same action from the next ``act(next_obs, explore=True)``; ``train`` always calls
+``act`` on the ``next_obs`` it just passed to ``observe``, so it needs no special case.
+
+Seeding: ``train(..., seed=s)`` seeds ``env.action_space`` with ``s`` and calls
+``env.reset(seed=s)`` for the first episode and ``env.reset()`` after, so with a seeded agent
+the whole run is reproducible bit for bit. Evaluations start from ``eval_env.reset(seed=s + 1)``
+every time, so all evaluation points see the same start states.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any, Callable
+
+import numpy as np
+from tqdm.auto import tqdm
+
+__all__ = ["train", "evaluate", "History", "Evaluation", "EpisodeEnd"]
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """The result of :func:`evaluate`: one return and one length per episode."""
+
+    returns: np.ndarray  # (n_episodes,) undiscounted return of each episode
+    lengths: np.ndarray  # (n_episodes,) steps in each episode
+
+    @property
+    def mean(self) -> float:
+        """Mean return over the episodes."""
+        return float(self.returns.mean())
+
+    @property
+    def std(self) -> float:
+        """Standard deviation of the return over the episodes."""
+        return float(self.returns.std())
+
+
+class History:
+    """What :func:`train` records, one entry per finished episode.
+
+    Every attribute is a fresh ndarray, also while training runs (inside a callback).
+
+    Attributes
+    ----------
+    returns : ndarray of shape (episodes,)
+        Undiscounted return of each episode.
+    lengths : ndarray of shape (episodes,)
+        Number of steps of each episode.
+    epsilon : ndarray of shape (episodes,)
+        ``agent.epsilon`` at the start of each episode.
+    metrics : dict of str to ndarray of shape (episodes,)
+        Per-episode mean of every scalar ``agent.observe`` returned (``"td_error"``,
+        ``"loss"``, ...); NaN for an episode in which the agent did not report it.
+    eval_steps, eval_returns, eval_stds : ndarray of shape (evaluations,)
+        Total training steps at each periodic evaluation, and the mean and standard
+        deviation of the evaluation returns there.
+    total_steps : int
+        Environment steps taken, including those of an unfinished last episode.
+    wall_time : float
+        Seconds spent in ``train``.
+    """
+
+    def __init__(self):
+        self._episodes: dict[str, list] = {"returns": [], "lengths": [], "epsilon": []}
+        self._metrics: dict[str, list] = {}
+        self._evals: dict[str, list] = {"eval_steps": [], "eval_returns": [], "eval_stds": []}
+        self.total_steps = 0
+        self.wall_time = 0.0
+
+    returns = property(lambda self: np.array(self._episodes["returns"], dtype=np.float64))
+    lengths = property(lambda self: np.array(self._episodes["lengths"], dtype=np.int64))
+    epsilon = property(lambda self: np.array(self._episodes["epsilon"], dtype=np.float64))
+    eval_steps = property(lambda self: np.array(self._evals["eval_steps"], dtype=np.int64))
+    eval_returns = property(lambda self: np.array(self._evals["eval_returns"], dtype=np.float64))
+    eval_stds = property(lambda self: np.array(self._evals["eval_stds"], dtype=np.float64))
+
+    @property
+    def metrics(self) -> dict[str, np.ndarray]:
+        return {k: np.array(v, dtype=np.float64) for k, v in self._metrics.items()}
+
+    @property
+    def td_error(self) -> np.ndarray:
+        """Per-episode mean of the agent's ``"td_error"`` (all NaN if it reports none)."""
+        return self.metrics.get("td_error", np.full(self.episodes, np.nan))
+
+    @property
+    def episodes(self) -> int:
+        """Number of finished episodes."""
+        return len(self._episodes["returns"])
+
+    def recent_return(self, n: int = 100) -> float:
+        """Mean return of the last ``n`` finished episodes (NaN before the first)."""
+        last = self._episodes["returns"][-n:]
+        return float(np.mean(last)) if last else math.nan
+
+    def __repr__(self):
+        return (f"History(episodes={self.episodes}, total_steps={self.total_steps}, "
+                f"recent_return={self.recent_return():.4g}, metrics={sorted(self._metrics)}, "
+                f"evaluations={len(self._evals['eval_steps'])}, wall_time={self.wall_time:.3g}s)")
+
+    def _add_episode(self, ret: float, length: int, epsilon: float, means: dict[str, float]):
+        n = self.episodes
+        for key in means.keys() - self._metrics.keys():
+            self._metrics[key] = [math.nan] * n  # a scalar first reported in this episode
+        for key, values in self._metrics.items():
+            values.append(means.get(key, math.nan))
+        self._episodes["returns"].append(ret)
+        self._episodes["lengths"].append(length)
+        self._episodes["epsilon"].append(epsilon)
+
+    def _add_evaluation(self, step: int, result: Evaluation):
+        self._evals["eval_steps"].append(step)
+        self._evals["eval_returns"].append(result.mean)
+        self._evals["eval_stds"].append(result.std)
+
+
+@dataclass(frozen=True)
+class EpisodeEnd:
+    """What a callback of :func:`train` receives after each finished episode.
+
+    A callback is any ``callback(event: EpisodeEnd)``; if it returns ``True``, training
+    stops after this episode (e.g. once ``event.history.recent_return(100) >= 195``).
+    """
+
+    episode: int          # index of the episode that just ended, from 0
+    episode_return: float
+    length: int
+    total_steps: int      # environment steps so far
+    history: History      # everything recorded so far, this episode included
+    agent: Any
+    env: Any
+
+
+def _check_count(name: str, value, allow_none: bool = True):
+    if value is None and allow_none:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise ValueError(f"{name} must be a positive int{' or None' * allow_none}, got {value!r}")
+    return int(value)
+
+
+def _policy_fn(policy) -> Callable:
+    """obs -> action, from an agent (its greedy ``act``) or from a plain callable."""
+    if hasattr(policy, "act"):
+        return lambda obs: policy.act(obs, explore=False)
+    if callable(policy):
+        return policy
+    raise TypeError(f"policy must be an agent with act(obs, explore=False) or a callable "
+                    f"obs -> action, got {type(policy).__name__}")
+
+
+def evaluate(env, policy, n_episodes: int = 100, seed: int | None = 0,
+             max_steps: int | None = None) -> Evaluation:
+    """Run a greedy policy for ``n_episodes`` episodes and collect the returns. Nothing learns.
+
+    Parameters
+    ----------
+    env : Gymnasium-API environment (tinyrl's or gymnasium's)
+    policy : agent or callable
+        An agent is asked ``act(obs, explore=False)``; a callable is called as ``policy(obs)``.
+    n_episodes : int
+    seed : int or None
+        The first ``env.reset`` gets ``seed``, the following ones ``None``; the same seed gives
+        the same start states.
+    max_steps : int or None
+        Cut an episode after this many steps (for envs without a time limit, where a greedy
+        policy can walk into a wall forever). ``None``: rely on the env's own limit.
+
+    Returns
+    -------
+    Evaluation
+        ``returns`` and ``lengths`` of shape (n_episodes,), ``mean`` and ``std``.
+    """
+    n_episodes = _check_count("n_episodes", n_episodes, allow_none=False)
+    max_steps = _check_count("max_steps", max_steps)
+    act = _policy_fn(policy)
+    returns = np.zeros(n_episodes)
+    lengths = np.zeros(n_episodes, dtype=np.int64)
+    for i in range(n_episodes):
+        obs, _ = env.reset(seed=seed if i == 0 else None)
+        done = False
+        while not done:
+            obs, reward, terminated, truncated, _ = env.step(act(obs))
+            returns[i] += reward
+            lengths[i] += 1
+            done = terminated or truncated or (max_steps is not None and lengths[i] >= max_steps)
+    return Evaluation(returns=returns, lengths=lengths)
+
+
+def _check_agent(agent):
+    missing = [name for name in ("act", "observe") if not callable(getattr(agent, name, None))]
+    if missing or not hasattr(agent, "epsilon"):
+        raise TypeError(f"agent must have act(obs, explore), observe(obs, action, reward, "
+                        f"next_obs, terminated, truncated) and epsilon; "
+                        f"{type(agent).__name__} lacks {missing or ['epsilon']}")
+
+
+def _postfix(history: History, epsilon: float, means: dict[str, float]) -> dict[str, str]:
+    shown = {"return": f"{history.recent_return(100):.4g}", "eps": f"{epsilon:.3g}"}
+    shown.update({k: f"{v:.3g}" for k, v in means.items()})
+    return shown
+
+
+def train(env, agent, *, episodes: int | None = None, total_steps: int | None = None,
+          seed: int | None = None, callbacks=(), verbose: int = 1, eval_env=None,
+          eval_every: int | None = None, eval_episodes: int = 10) -> History:
+    """Let ``agent`` learn on ``env`` for a number of episodes or of environment steps.
+
+    Parameters
+    ----------
+    env : Gymnasium-API environment (tinyrl's or gymnasium's)
+    agent : object following the agent protocol (module docstring)
+    episodes : int, optional
+        Stop after this many finished episodes.
+    total_steps : int, optional
+        Stop after this many environment steps, even in the middle of an episode (an
+        unfinished episode is not recorded). Give ``episodes``, ``total_steps`` or both
+        (training stops at whichever comes first).
+    seed : int or None
+        Seeds the first ``env.reset`` and ``env.action_space`` (module docstring).
+    callbacks : callable or sequence of callables
+        Each is called as ``callback(EpisodeEnd(...))`` after every episode; returning
+        ``True`` stops training.
+    verbose : int
+        1 shows a ``tqdm.auto`` progress bar with the mean return of the last 100 episodes,
+        epsilon and the agent's scalars; 0 shows nothing (graded cells: tqdm writes to stderr).
+    eval_env : environment, optional
+        A separate environment for periodic greedy evaluation.
+    eval_every : int, optional
+        Evaluate every this many environment steps (needs ``eval_env``).
+    eval_episodes : int
+        Episodes per evaluation.
+
+    Returns
+    -------
+    History
+    """
+    _check_agent(agent)
+    episodes = _check_count("episodes", episodes)
+    total_steps = _check_count("total_steps", total_steps)
+    if episodes is None and total_steps is None:
+        raise ValueError("give episodes=... or total_steps=... (or both), got neither")
+    eval_every = _check_count("eval_every", eval_every)
+    eval_episodes = _check_count("eval_episodes", eval_episodes, allow_none=False)
+    if eval_every is not None and eval_env is None:
+        raise ValueError("eval_every needs eval_env: a separate environment to evaluate on "
+                         "(evaluating on env itself would reseed its episodes); got eval_env=None")
+    callbacks = (callbacks,) if callable(callbacks) else tuple(callbacks)
+    for cb in callbacks:
+        if not callable(cb):
+            raise TypeError(f"callbacks must be callables, got {cb!r}")
+    if verbose not in (0, 1, True, False):
+        raise ValueError(f"verbose must be 0 or 1, got {verbose!r}")
+    if seed is not None and hasattr(env.action_space, "seed"):
+        env.action_space.seed(seed)
+    eval_seed = None if seed is None else seed + 1
+
+    history = History()
+    start = last_shown = time.perf_counter()
+    bar = tqdm(total=episodes if episodes is not None else total_steps, disable=not verbose,
+               unit="episode" if episodes is not None else "step", dynamic_ncols=True)
+    steps, reset_seed, stop = 0, seed, False
+    while not stop:
+        obs, _ = env.reset(seed=reset_seed)
+        reset_seed = None
+        epsilon = float(agent.epsilon)
+        ep_return, length, sums, counts = 0.0, 0, {}, {}
+        done = False
+        while not done:
+            action = agent.act(obs, explore=True)
+            next_obs, reward, terminated, truncated, _ = env.step(action)
+            logs = agent.observe(obs, action, reward, next_obs, terminated, truncated)
+            for key, value in (logs or {}).items():
+                sums[key] = sums.get(key, 0.0) + float(value)
+                counts[key] = counts.get(key, 0) + 1
+            ep_return += float(reward)
+            length += 1
+            steps += 1
+            obs = next_obs
+            done = terminated or truncated
+            if eval_every is not None and steps % eval_every == 0:
+                history._add_evaluation(steps, evaluate(eval_env, agent, eval_episodes, eval_seed))
+            if total_steps is not None and steps >= total_steps:
+                stop = True
+                break
+        if total_steps is not None and episodes is None:
+            bar.update(length)
+        if not done:
+            break  # the step budget ran out mid-episode: nothing to record
+        means = {key: sums[key] / counts[key] for key in sums}
+        history._add_episode(ep_return, length, epsilon, means)
+        history.total_steps = steps
+        event = EpisodeEnd(history.episodes - 1, ep_return, length, steps, history, agent, env)
+        if any([bool(cb(event)) for cb in callbacks]):  # a list: every callback sees the episode
+            stop = True
+        if episodes is not None:
+            bar.update(1)
+            stop = stop or history.episodes >= episodes
+        if verbose and (time.perf_counter() - last_shown > 0.2 or stop):
+            bar.set_postfix(_postfix(history, float(agent.epsilon), means), refresh=False)
+            last_shown = time.perf_counter()
+    bar.close()
+    history.total_steps = steps
+    history.wall_time = time.perf_counter() - start
+    return history
