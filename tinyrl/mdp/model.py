@@ -16,8 +16,9 @@ every action, so its value is 0 under any discount, including ``gamma = 1``. The
 arrays are never modified (the model keeps its own float64 copies).
 
 Both forms expose the same attributes (``n_states``, ``n_actions``, ``discount``,
-``terminal``, ``expected_rewards``) and the two operations that the solvers need:
-``q_values(V, gamma)`` (one Bellman backup per (s, a)) and ``policy_model(policy)``.
+``terminal``, ``expected_rewards``) and the operations that the solvers need:
+``expected_next(V)``, ``q_values(V, gamma)`` (one Bellman backup per (s, a)),
+``policy_model(policy)`` and ``successors_within(mask)``.
 """
 
 import numpy as np
@@ -146,8 +147,24 @@ class TabularMDP:
         return (f"TabularMDP(n_states={self.n_states}, n_actions={self.n_actions}, "
                 f"terminal={int(self.terminal.sum())}, discount={self.discount})")
 
+    def expected_next(self, V, policy=None):
+        """``sum_s2 P(s2 | s, a) V(s2)`` for every (s, a), or for every (s, policy[s]).
+
+        Parameters
+        ----------
+        V : ndarray of shape (S,)
+        policy : int ndarray of shape (S,), optional
+
+        Returns
+        -------
+        ndarray of shape (S, A), or (S,) when ``policy`` is given
+        """
+        if policy is None:
+            return self.transitions @ V                                 # (S, A, S) @ (S,) -> (S, A)
+        return self.transitions[np.arange(self.n_states), policy] @ V   # (S, S) @ (S,) -> (S,)
+
     def q_values(self, V, gamma):
-        """One Bellman backup for every (s, a): ``Q(s,a) = R(s,a) + gamma sum_s2 P(s2|s,a) V(s2)``.
+        """One Bellman backup per (s, a): ``Q(s,a) = R(s,a) + gamma sum_s2 P(s2|s,a) V(s2)``.
 
         Parameters
         ----------
@@ -158,17 +175,27 @@ class TabularMDP:
         -------
         Q : ndarray of shape (S, A)
         """
-        return self.expected_rewards + gamma * (self.transitions @ V)   # (S, A, S) @ (S,) -> (S, A)
+        return self.expected_rewards + gamma * self.expected_next(V)
 
     def policy_model(self, policy):
         """The Markov chain of a deterministic policy: ``P_pi`` (S, S) and ``r_pi`` (S,)."""
         s = np.arange(self.n_states)
         return self.transitions[s, policy], self.expected_rewards[s, policy]
 
-    def successor_support(self, policy=None):
-        """Successors with positive probability: bool (S, A, S), or (S, S) under ``policy``."""
+    def successors_within(self, mask, policy=None):
+        """Whether every successor with positive probability lies in ``mask``.
+
+        Parameters
+        ----------
+        mask : bool ndarray of shape (S,)
+        policy : int ndarray of shape (S,), optional
+
+        Returns
+        -------
+        bool ndarray of shape (S, A), or (S,) when ``policy`` is given
+        """
         P = self.transitions if policy is None else self.policy_model(policy)[0]
-        return P > 0
+        return ~((P > 0) & ~mask).any(-1)
 
     def to_sparse(self):
         """The same MDP as a :class:`SparseMDP`, with K = the largest number of successors."""
@@ -261,39 +288,35 @@ class SparseMDP:
                 f"n_successors={self.n_successors}, terminal={int(self.terminal.sum())}, "
                 f"discount={self.discount})")
 
+    def expected_next(self, V, policy=None):
+        """``sum_k p_k V(s'_k)``, shape (S, A), or (S,) under ``policy``; see TabularMDP."""
+        if policy is None:
+            return np.einsum("sak,sak->sa", self.probabilities, V[self.successors])
+        s = np.arange(self.n_states)
+        successors, p = self.successors[s, policy], self.probabilities[s, policy]  # (S, K)
+        return np.einsum("sk,sk->s", p, V[successors])
+
     def q_values(self, V, gamma):
-        """One Bellman backup for every (s, a): ``Q(s,a) = R(s,a) + gamma sum_k p_k V(s'_k)``.
-
-        Parameters
-        ----------
-        V : ndarray of shape (S,)
-        gamma : float
-
-        Returns
-        -------
-        Q : ndarray of shape (S, A)
-        """
-        expected_next = np.einsum("sak,sak->sa", self.probabilities, V[self.successors])
-        return self.expected_rewards + gamma * expected_next
+        """``Q(s,a) = R(s,a) + gamma sum_k p_k V(s'_k)``, shape (S, A); see TabularMDP."""
+        return self.expected_rewards + gamma * self.expected_next(V)
 
     def policy_model(self, policy):
         """The Markov chain of a deterministic policy: ``P_pi`` (S, S) dense and ``r_pi`` (S,).
 
         Dense on purpose (exact policy evaluation solves with it); only for small S.
         """
-        S = self.n_states
-        s = np.arange(S)
-        P_pi = np.zeros((S, S))
+        s = np.arange(self.n_states)
+        P_pi = np.zeros((self.n_states, self.n_states))
         np.add.at(P_pi, (s[:, None], self.successors[s, policy]), self.probabilities[s, policy])
         return P_pi, self.expected_rewards[s, policy]
 
-    def successor_support(self, policy=None):
-        """Successor lists with positive probability: ``(successors, mask)``, (S, A, K) each,
-        or (S, K) each under ``policy``."""
-        if policy is None:
-            return self.successors, self.probabilities > 0
-        s = np.arange(self.n_states)
-        return self.successors[s, policy], self.probabilities[s, policy] > 0
+    def successors_within(self, mask, policy=None):
+        """Whether every successor with positive probability lies in ``mask``; see TabularMDP."""
+        succ, p = self.successors, self.probabilities
+        if policy is not None:
+            s = np.arange(self.n_states)
+            succ, p = succ[s, policy], p[s, policy]                      # (S, K)
+        return ~((p > 0) & ~mask[succ]).any(-1)
 
     def to_dense(self):
         """The same MDP as a :class:`TabularMDP` (memory S * A * S floats)."""
