@@ -1,0 +1,124 @@
+"""Q-learning, SARSA, Expected SARSA: the update by hand, terminated vs truncated, errors."""
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from tinyrl.agents import Boltzmann, EpsilonGreedy, ExpectedSarsa, LogDecay, QLearning, Sarsa
+
+DISCRETE_3 = gym.spaces.Discrete(3)
+DISCRETE_2 = gym.spaces.Discrete(2)
+
+
+def _agent(cls=QLearning, **kwargs):
+    kwargs = {"alpha": 0.5, "gamma": 0.9, "seed": 0, **kwargs}
+    agent = cls(DISCRETE_3, DISCRETE_2, **kwargs)
+    agent.Q[:] = [[0.0, 1.0], [2.0, 4.0], [-1.0, 3.0]]
+    return agent
+
+
+@pytest.mark.parametrize("cls", [QLearning, Sarsa, ExpectedSarsa])
+def test_terminated_does_not_bootstrap(cls):
+    agent = _agent(cls)
+    logs = agent.observe(0, 1, 2.0, 1, terminated=True, truncated=False)
+    assert agent.Q[0, 1] == 1.0 + 0.5 * (2.0 - 1.0)  # target = r
+    assert logs == {"td_error": 1.0}
+
+
+def test_q_learning_bootstraps_on_max_also_when_truncated():
+    for truncated in (False, True):
+        agent = _agent()
+        agent.observe(0, 0, 1.0, 1, terminated=False, truncated=truncated)
+        target = 1.0 + 0.9 * 4.0  # r + gamma * max_a' Q(s', a')
+        assert agent.Q[0, 0] == pytest.approx(0.5 * target)
+
+
+def test_sarsa_bootstraps_on_the_action_it_then_takes():
+    agent = _agent(Sarsa, epsilon=0.5)
+    for _ in range(30):
+        q_before = agent.Q.copy()
+        agent.observe(0, 1, 0.0, 2, terminated=False, truncated=False)
+        a_next = agent.act(2)
+        target = 0.9 * q_before[2, a_next]
+        assert agent.Q[0, 1] == pytest.approx(q_before[0, 1] + 0.5 * (target - q_before[0, 1]))
+        agent.Q[:] = q_before
+
+
+def test_sarsa_truncated_bootstraps_but_does_not_carry_the_action_over():
+    agent = _agent(Sarsa, epsilon=0.0)
+    agent.observe(0, 0, 0.0, 1, terminated=False, truncated=True)
+    assert agent.Q[0, 0] == pytest.approx(0.5 * 0.9 * 4.0)  # greedy a' = 1 in state 1
+    assert agent._pending is None and agent.episodes == 1
+
+
+def test_expected_sarsa_uses_the_policy_expectation():
+    agent = _agent(ExpectedSarsa, epsilon=0.2)
+    agent.observe(0, 0, 0.0, 2, terminated=False, truncated=False)
+    value = 0.1 * -1.0 + 0.9 * 3.0  # pi = (0.1, 0.9) in state 2
+    assert agent.Q[0, 0] == pytest.approx(0.5 * 0.9 * value)
+
+
+def test_alpha_and_epsilon_schedules_decay_per_episode_or_step():
+    schedule = LogDecay(min_value=0.1, decay=2)
+    per_episode = _agent(alpha=schedule, epsilon=schedule)
+    per_step = _agent(alpha=schedule, epsilon=schedule, decay_per="step")
+    for agent in (per_episode, per_step):
+        for _ in range(3):
+            agent.observe(0, 0, 0.0, 1, terminated=False, truncated=False)
+        agent.observe(0, 0, 0.0, 1, terminated=True, truncated=False)
+    assert per_episode.episodes == 1 and per_episode.epsilon == schedule(1)
+    assert per_step.steps == 4 and per_step.epsilon == schedule(4)
+    assert per_step._alpha == schedule(4)
+
+
+def test_greedy_act_breaks_ties_at_random_but_reproducibly():
+    agents = [QLearning(DISCRETE_3, DISCRETE_2, seed=1) for _ in range(2)]
+    runs = [[a.act(0, explore=False) for _ in range(40)] for a in agents]
+    assert runs[0] == runs[1] and set(runs[0]) == {0, 1}
+
+
+def test_boltzmann_agent_reports_its_temperature():
+    agent = _agent(exploration=Boltzmann(0.7))
+    assert agent.epsilon == 0.7
+    assert agent.act(1) in (0, 1)
+
+
+def test_greedy_policy_values_and_start_offsets():
+    agent = QLearning(gym.spaces.Discrete(3, start=10), gym.spaces.Discrete(2, start=-1), seed=0)
+    agent.Q[:] = [[0.0, 1.0], [2.0, 4.0], [5.0, 3.0]]
+    assert agent.greedy_policy().tolist() == [0, 0, -1]
+    assert agent.values().tolist() == [1.0, 4.0, 5.0]
+    assert agent.act(12, explore=False) == -1
+    agent.observe(12, -1, 1.0, 10, terminated=True, truncated=False)
+    assert agent.Q[2, 0] == pytest.approx(5.0 + 0.1 * (1.0 - 5.0))
+
+
+def test_box_observations_say_to_discretize():
+    box = gym.make("CartPole-v1").observation_space
+    with pytest.raises(TypeError, match="wrap the env in tinyrl.envs.DiscretizeObservation"):
+        QLearning(box, DISCRETE_2)
+    with pytest.raises(TypeError, match="needs a Discrete action_space"):
+        Sarsa(DISCRETE_3, gym.spaces.Box(-1, 1, (1,)))
+    with pytest.raises(TypeError, match="needs a Discrete observation_space"):
+        QLearning(gym.spaces.MultiDiscrete([2, 3]), DISCRETE_2)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"alpha": 1.5}, r"alpha must stay in \[0.0, 1.0\]"),
+    ({"alpha": -0.1}, r"alpha must stay in \[0.0, 1.0\]"),
+    ({"epsilon": 1.01}, r"epsilon must stay in \[0.0, 1.0\]"),
+    ({"gamma": 1.2}, r"gamma must be a number in \[0, 1\]"),
+    ({"decay_per": "epoch"}, "decay_per must be 'episode' or 'step'"),
+    ({"epsilon": 0.1, "exploration": Boltzmann(1.0)}, "give epsilon or exploration, not both"),
+])
+def test_bad_hyper_parameters(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        QLearning(DISCRETE_3, DISCRETE_2, **kwargs)
+
+
+def test_bad_inputs_at_run_time():
+    agent = _agent()
+    with pytest.raises(ValueError, match=r"obs must be a state index in \[0, 3\), got 3"):
+        agent.act(3)
+    with pytest.raises(TypeError, match="exploration must be EpsilonGreedy or Boltzmann"):
+        QLearning(DISCRETE_3, DISCRETE_2, exploration="greedy")
+    assert isinstance(QLearning(DISCRETE_3, DISCRETE_2).exploration, EpsilonGreedy)
