@@ -1,0 +1,27 @@
+"""Environments with Gymnasium's API: GridWorld (the lecture's 4x3 room), CartPole, wrappers.
+
+>>> from tinyrl.envs import make
+>>> env = make("GridWorld-v0", layout="4x3")
+>>> obs, info = env.reset(seed=0)
+>>> obs, reward, terminated, truncated, info = env.step(0)    # 0 = up
+
+Registered ids: ``GridWorld-v0`` (kwargs of :class:`GridWorld`), ``CartPole-v1`` (500-step
+limit, solved at 475) and ``CartPole-v0`` (200 steps, solved at 195, as in the tutorial).
+With gymnasium installed, ``import tinyrl`` also registers them as ``tinyrl/<id>`` in
+gymnasium (:mod:`tinyrl.envs.interop`).
+"""
+from . import spaces
+from .cartpole import CartPole
+from .core import Env, ResetNeeded, Wrapper
+from .gridworld import GridWorld
+from .registry import EnvSpec, make, register, registry, spec
+from .spaces import Box, Discrete, MultiDiscrete
+from .wrappers import ClipReward, RecordEpisodeStatistics, TimeLimit
+
+register("GridWorld-v0", "tinyrl.envs.gridworld:GridWorld", kwargs={"layout": "4x3"})
+register("CartPole-v1", "tinyrl.envs.cartpole:CartPole", max_episode_steps=500, reward_threshold=475.0)
+register("CartPole-v0", "tinyrl.envs.cartpole:CartPole", max_episode_steps=200, reward_threshold=195.0)
+
+__all__ = ["make", "register", "registry", "spec", "EnvSpec", "Env", "Wrapper", "ResetNeeded",
+           "spaces", "Discrete", "Box", "MultiDiscrete", "GridWorld", "CartPole",
+           "TimeLimit", "RecordEpisodeStatistics", "ClipReward"]

@@ -1,0 +1,130 @@
+"""The environment registry: ``register`` an id once, ``make`` it anywhere.
+
+>>> from tinyrl.envs import make
+>>> env = make("CartPole-v1")
+>>> env                                   # TimeLimit comes from max_episode_steps
+<TimeLimit<CartPole<CartPole-v1>>>
+>>> env.spec.max_episode_steps, env.spec.reward_threshold
+(500, 475.0)
+>>> make("GridWorld-v0", layout="4x3").unwrapped.shape
+(3, 4)
+
+Ids follow Gymnasium's ``Name-vN`` convention. With gymnasium installed, ``import tinyrl``
+also registers every id here as ``tinyrl/Name-vN`` in gymnasium's registry (see
+:mod:`tinyrl.envs.interop`).
+"""
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass, field
+from typing import Callable
+
+__all__ = ["EnvSpec", "register", "make", "registry", "spec"]
+
+
+@dataclass
+class EnvSpec:
+    """How to build one registered environment.
+
+    Attributes
+    ----------
+    id : str
+        ``"Name-vN"``.
+    entry_point : str or callable
+        ``"module:ClassName"`` (imported on first ``make``) or a callable returning an env.
+    max_episode_steps : int or None
+        If set, ``make`` wraps the env in ``TimeLimit(env, max_episode_steps)``.
+    reward_threshold : float or None
+        The return at which the task counts as solved (e.g. 475 for CartPole-v1).
+    kwargs : dict
+        Default constructor arguments; ``make(id, **kwargs)`` overrides them.
+    """
+
+    id: str
+    entry_point: str | Callable
+    max_episode_steps: int | None = None
+    reward_threshold: float | None = None
+    kwargs: dict = field(default_factory=dict)
+
+    def load(self) -> Callable:
+        """The constructor named by ``entry_point``."""
+        if callable(self.entry_point):
+            return self.entry_point
+        module, _, name = self.entry_point.partition(":")
+        return getattr(importlib.import_module(module), name)
+
+
+registry: dict[str, EnvSpec] = {}
+
+
+def register(id: str, entry_point, *, max_episode_steps=None, reward_threshold=None,
+             kwargs=None) -> EnvSpec:
+    """Add an environment to the registry (replacing an earlier one with the same id).
+
+    Parameters
+    ----------
+    id : str
+        ``"Name-vN"``, e.g. ``"GridWorld-v0"``.
+    entry_point : str or callable
+        ``"module:ClassName"`` or a callable taking the keyword arguments of ``make``.
+    max_episode_steps : int, optional
+        Episode length after which ``TimeLimit`` truncates.
+    reward_threshold : float, optional
+        The return that counts as solved.
+    kwargs : dict, optional
+        Default keyword arguments for the constructor.
+    """
+    if not isinstance(id, str) or "-v" not in id:
+        raise ValueError(f"register: id must be a string 'Name-vN', got id={id!r}")
+    if not (callable(entry_point) or (isinstance(entry_point, str) and ":" in entry_point)):
+        raise ValueError("register: entry_point must be a callable or 'module:Name', "
+                         f"got entry_point={entry_point!r}")
+    if max_episode_steps is not None and (not isinstance(max_episode_steps, int) or max_episode_steps < 1):
+        raise ValueError("register: max_episode_steps must be a positive int or None, "
+                         f"got max_episode_steps={max_episode_steps!r}")
+    registry[id] = EnvSpec(id, entry_point, max_episode_steps, reward_threshold, dict(kwargs or {}))
+    return registry[id]
+
+
+def spec(id: str) -> EnvSpec:
+    """The :class:`EnvSpec` registered under ``id`` (``"tinyrl/"`` prefix allowed)."""
+    key = id.removeprefix("tinyrl/") if isinstance(id, str) else id
+    if key not in registry:
+        hint = (" (Gymnasium's own environments are made with gymnasium.make)"
+                if isinstance(id, str) and "/" in id and not id.startswith("tinyrl/") else "")
+        raise ValueError(f"make: no environment registered with id={id!r}; "
+                         f"known ids: {sorted(registry)}{hint}")
+    return registry[key]
+
+
+def make(id: str, *, max_episode_steps=None, render_mode=None, **kwargs):
+    """Build a registered environment.
+
+    Parameters
+    ----------
+    id : str
+        A registered id, e.g. ``"CartPole-v1"`` or ``"GridWorld-v0"``.
+    max_episode_steps : int, optional
+        Overrides the registered time limit (``TimeLimit`` wrapper).
+    render_mode : {None, "ansi", "rgb_array"}, optional
+        Passed to the constructor.
+    **kwargs
+        Constructor arguments, e.g. ``layout="4x3"`` for GridWorld.
+
+    Returns
+    -------
+    Env
+        The environment, wrapped in ``TimeLimit`` if a limit applies.
+    """
+    from .wrappers import TimeLimit        # wrappers import core only; no cycle at load time
+
+    env_spec = spec(id)
+    arguments = {**env_spec.kwargs, **kwargs}
+    if render_mode is not None:
+        arguments["render_mode"] = render_mode
+    env = env_spec.load()(**arguments)
+    env.unwrapped.spec = EnvSpec(env_spec.id, env_spec.entry_point,
+                                 max_episode_steps or env_spec.max_episode_steps,
+                                 env_spec.reward_threshold, arguments)
+    limit = max_episode_steps or env_spec.max_episode_steps
+    return TimeLimit(env, limit) if limit is not None else env
