@@ -1,0 +1,145 @@
+"""Gradient-descent optimisers and gradient clipping.
+
+``optimizer.step(params, grads)`` updates every array of ``params`` **in place** from the
+array of the same name in ``grads`` (both dicts name -> ndarray, as returned by
+``net.parameters()`` and ``net.gradients()``). State (velocities, running averages) is
+kept per name, so one optimiser serves one network.
+
+>>> w = {"w": np.array([1.0])}
+>>> SGD(lr=0.1).step(w, {"w": np.array([2.0])})
+>>> w["w"]
+array([0.8])
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def _positive(name, value):
+    if not value > 0:
+        raise ValueError(f"{name} must be > 0; got {value!r}")
+    return float(value)
+
+
+def _fraction(name, value):
+    if not 0.0 <= value < 1.0:
+        raise ValueError(f"{name} must be in [0, 1); got {value!r}")
+    return float(value)
+
+
+class Optimizer:
+    """Base class: ``step`` loops over the parameter arrays and calls ``_update``."""
+
+    def __init__(self, lr):
+        self.lr = _positive("lr", lr)
+        self.state = {}                 # per-parameter arrays, by name
+        self.t = 0                      # number of steps taken
+
+    def step(self, params: dict, grads: dict) -> None:
+        """One update of every array in ``params`` (in place) from ``grads``."""
+        self.t += 1
+        for name, p in params.items():
+            self._update(name, p, grads[name])
+
+    def _buffer(self, name, key, like):
+        """A zero-initialised state array for parameter ``name``, created on first use."""
+        slot = self.state.setdefault(name, {})
+        if key not in slot:
+            slot[key] = np.zeros_like(like)
+        return slot[key]
+
+    def __repr__(self):
+        args = ", ".join(f"{k}={v!r}" for k, v in vars(self).items() if k not in ("state", "t"))
+        return f"{type(self).__name__}({args})"
+
+
+class SGD(Optimizer):
+    """Stochastic gradient descent, optionally with (Nesterov) momentum.
+
+    Plain: ``w <- w - lr * dC/dw`` (the lecture's rule). Momentum ``mu``:
+    ``v <- mu v - lr g;  w <- w + v``. Nesterov (Sutskever et al., 2013, in the form
+    PyTorch uses): ``v <- mu v - lr g;  w <- w + mu v - lr g``.
+    """
+
+    def __init__(self, lr=0.1, *, momentum=0.0, nesterov=False):
+        super().__init__(lr)
+        self.momentum = _fraction("momentum", momentum)
+        if nesterov and not momentum:
+            raise ValueError("nesterov=True needs momentum > 0; got momentum=0")
+        self.nesterov = bool(nesterov)
+
+    def _update(self, name, p, g):
+        if not self.momentum:
+            p -= self.lr * g
+            return
+        v = self._buffer(name, "velocity", p)
+        v *= self.momentum
+        v -= self.lr * g
+        if self.nesterov:
+            p += self.momentum * v - self.lr * g
+        else:
+            p += v
+
+
+class RMSprop(Optimizer):
+    """RMSprop (Hinton's lecture 6e; Karpathy's Pong uses it):
+    ``s <- rho s + (1 - rho) g^2;  w <- w - lr g / (sqrt(s) + eps)``.
+    """
+
+    def __init__(self, lr=1e-3, *, rho=0.99, eps=1e-8):
+        super().__init__(lr)
+        self.rho = _fraction("rho", rho)
+        self.eps = _positive("eps", eps)
+
+    def _update(self, name, p, g):
+        s = self._buffer(name, "square_avg", p)
+        s *= self.rho
+        s += (1.0 - self.rho) * np.square(g)
+        p -= self.lr * g / (np.sqrt(s) + self.eps)
+
+
+class Adam(Optimizer):
+    """Adam (Kingma and Ba, 2015), with bias correction:
+    ``m <- b1 m + (1 - b1) g;  v <- b2 v + (1 - b2) g^2;``
+    ``w <- w - lr m_hat / (sqrt(v_hat) + eps)`` where ``m_hat = m / (1 - b1^t)``,
+    ``v_hat = v / (1 - b2^t)``.
+    """
+
+    def __init__(self, lr=1e-3, *, beta1=0.9, beta2=0.999, eps=1e-8):
+        super().__init__(lr)
+        self.beta1 = _fraction("beta1", beta1)
+        self.beta2 = _fraction("beta2", beta2)
+        self.eps = _positive("eps", eps)
+
+    def _update(self, name, p, g):
+        m = self._buffer(name, "m", p)
+        v = self._buffer(name, "v", p)
+        m *= self.beta1
+        m += (1.0 - self.beta1) * g
+        v *= self.beta2
+        v += (1.0 - self.beta2) * np.square(g)
+        m_hat_scale = 1.0 / (1.0 - self.beta1 ** self.t)
+        v_hat = v / (1.0 - self.beta2 ** self.t)
+        p -= self.lr * m_hat_scale * m / (np.sqrt(v_hat) + self.eps)
+
+
+def clip_grad_norm(grads: dict, max_norm: float) -> float:
+    """Scale all gradients in place so that their global L2 norm is at most ``max_norm``.
+
+    Parameters
+    ----------
+    grads : dict of name -> ndarray
+    max_norm : float
+
+    Returns
+    -------
+    float
+        The global norm ``sqrt(sum_i ||g_i||^2)`` before clipping.
+    """
+    max_norm = _positive("max_norm", max_norm)
+    norm = float(np.sqrt(sum(float(np.vdot(g, g)) for g in grads.values())))
+    if norm > max_norm:
+        scale = max_norm / (norm + 1e-12)
+        for g in grads.values():
+            g *= scale
+    return norm
