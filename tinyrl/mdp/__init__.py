@@ -1,6 +1,29 @@
-"""Tabular MDPs and their exact solvers (the Bellman equation, value and policy iteration).
+"""Tabular MDPs and their exact solvers: the Bellman equation, value and policy iteration.
+
+- ``model``            :class:`TabularMDP` (dense), :class:`SparseMDP` (successor lists), random MDPs
+- ``bellman``          one Bellman backup, greedy policy extraction, the :class:`Solution` object
+- ``value_iteration``  value iteration and Q-value iteration (with a divergence proof for gamma = 1)
+- ``policy_iteration`` exact and iterative policy evaluation, policy iteration
+- ``regimes``          how the optimal policy changes with a parameter (the phase diagram)
+
+Every solver accepts either form of model and returns a :class:`Solution`.
+
+>>> from tinyrl.mdp import random_mdp, value_iteration
+>>> value_iteration(random_mdp(5, 2, seed=0), gamma=0.9).converged
+True
 """
 
+from .bellman import Solution, bellman_backup, greedy_policy
 from .model import SparseMDP, TabularMDP, random_mdp
+from .policy_iteration import policy_evaluation, policy_iteration
+from .value_iteration import q_value_iteration, unbounded_states, value_iteration
 
-__all__ = ["TabularMDP", "SparseMDP", "random_mdp"]
+__all__ = [
+    "TabularMDP", "SparseMDP", "random_mdp",
+    "Solution", "bellman_backup", "greedy_policy",
+    "value_iteration", "q_value_iteration", "unbounded_states",
+    "policy_evaluation", "policy_iteration",
+]
+from .regimes import Regime, policy_regimes, solve_exactly  # noqa: E402
+
+__all__ += ["Regime", "policy_regimes", "solve_exactly"]
