@@ -11,3 +11,45 @@ Subpackages, each importable on its own (``from tinyrl.nn import MLP``):
 """
 
 __version__ = "0.1.0"
+
+
+def _register_with_gymnasium():
+    """Register tinyrl's envs in gymnasium as ``tinyrl/<id>`` (see :mod:`tinyrl.envs.interop`).
+
+    Gymnasium 1.x has no plugin entry points, so importing tinyrl does it. To keep
+    ``import tinyrl`` cheap, gymnasium is not imported here: if it is already imported the
+    envs are registered now, otherwise right after gymnasium's own import finishes (a
+    one-shot import hook). Without gymnasium installed, nothing happens.
+    """
+    import importlib.util
+    import sys
+
+    def register():
+        from tinyrl.envs.interop import register_gymnasium_envs
+        register_gymnasium_envs()
+
+    if "gymnasium" in sys.modules:
+        register()
+        return
+
+    class RegisterAfterImport:                      # a meta-path finder used once
+        @staticmethod
+        def find_spec(name, path=None, target=None):
+            if name != "gymnasium":
+                return None
+            sys.meta_path.remove(RegisterAfterImport)
+            spec = importlib.util.find_spec(name)   # found by the normal finders
+            if spec is not None and spec.loader is not None:
+                exec_module = spec.loader.exec_module
+
+                def exec_then_register(module):
+                    exec_module(module)
+                    register()
+                spec.loader.exec_module = exec_then_register
+            return spec
+
+    if importlib.util.find_spec("gymnasium") is not None:
+        sys.meta_path.insert(0, RegisterAfterImport)
+
+
+_register_with_gymnasium()

@@ -16,6 +16,9 @@ from .core import Env, ResetNeeded, Wrapper
 from .gridworld import GridWorld
 from .registry import EnvSpec, make, register, registry, spec
 from .spaces import Box, Discrete, MultiDiscrete
+from .observation_wrappers import DiscretizeObservation, FrameDifference, FrameStack, TransformObservation
+from .vector import AutoresetMode, SyncVectorEnv, VectorEnv
+from .vector_cartpole import VectorCartPole
 from .wrappers import ClipReward, RecordEpisodeStatistics, TimeLimit
 
 register("GridWorld-v0", "tinyrl.envs.gridworld:GridWorld", kwargs={"layout": "4x3"})
@@ -24,4 +27,6 @@ register("CartPole-v0", "tinyrl.envs.cartpole:CartPole", max_episode_steps=200, 
 
 __all__ = ["make", "register", "registry", "spec", "EnvSpec", "Env", "Wrapper", "ResetNeeded",
            "spaces", "Discrete", "Box", "MultiDiscrete", "GridWorld", "CartPole",
-           "TimeLimit", "RecordEpisodeStatistics", "ClipReward"]
+           "TimeLimit", "RecordEpisodeStatistics", "ClipReward", "TransformObservation",
+           "DiscretizeObservation", "FrameStack", "FrameDifference",
+           "VectorEnv", "SyncVectorEnv", "VectorCartPole", "AutoresetMode"]

@@ -1,0 +1,218 @@
+"""Wrappers that change what the agent observes.
+
+- :class:`TransformObservation`: any function of the observation (e.g. crop and downsample).
+- :class:`DiscretizeObservation`: a continuous Box into one Discrete index, for tabular
+  Q-learning on CartPole (the tutorial's buckets).
+- :class:`FrameStack`: the last k observations stacked (DQN on Atari stacks 4 frames).
+- :class:`FrameDifference`: the difference of two consecutive frames (Pong from pixels:
+  the difference shows the ball's motion, which one frame cannot).
+"""
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+
+from .core import Wrapper
+from .spaces import Box, Discrete
+
+__all__ = ["TransformObservation", "DiscretizeObservation", "FrameStack", "FrameDifference"]
+
+
+class _ObservationWrapper(Wrapper):
+    """Apply ``self.observation(obs)`` to what ``reset`` and ``step`` return."""
+
+    def reset(self, *, seed=None, options=None):
+        obs, info = self.env.reset(seed=seed, options=options)
+        return self.observation(obs), info
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        return self.observation(obs), reward, terminated, truncated, info
+
+    def observation(self, obs):
+        raise NotImplementedError
+
+
+class TransformObservation(_ObservationWrapper):
+    """Observe ``func(obs)``.
+
+    Parameters
+    ----------
+    env : Env
+    func : callable
+        Maps an observation to the new observation (must return a fresh array).
+    observation_space : Space, optional
+        The space of ``func``'s outputs; default the env's (when ``func`` keeps it).
+
+    >>> from tinyrl.envs import CartPole
+    >>> env = TransformObservation(CartPole(), lambda obs: obs[[0, 2]],
+    ...                            Box(-5.0, 5.0, shape=(2,)))
+    >>> env.reset(seed=0)[0].shape
+    (2,)
+    """
+
+    def __init__(self, env, func, observation_space=None):
+        super().__init__(env)
+        if not callable(func):
+            raise TypeError(f"TransformObservation: func must be callable, got {type(func).__name__}")
+        self.func = func
+        if observation_space is not None:
+            self.observation_space = observation_space
+
+    def observation(self, obs):
+        return self.func(obs)
+
+
+class DiscretizeObservation(_ObservationWrapper):
+    """Cut each coordinate of a Box observation into equal buckets; observe one index.
+
+    Coordinate i is clipped to ``[low[i], high[i]]`` and falls into bucket
+    ``floor(buckets[i] * (x_i - low_i) / (high_i - low_i))`` (the top edge goes to the
+    last bucket); the observation is the flat index of the bucket tuple in C order,
+    ``Discrete(prod(buckets))`` (the same rule as Gymnasium's ``DiscretizeObservation``).
+    A coordinate with 1 bucket is ignored.
+
+    Parameters
+    ----------
+    env : Env
+        An env with a Box observation space of shape (d,).
+    buckets : int or sequence of d ints
+        Buckets per coordinate, each >= 1.
+    low, high : float or sequence of d floats, optional
+        Bounds; default the observation space's (they must then be finite where
+        ``buckets > 1``).
+
+    Examples
+    --------
+    The tutorial's setting for tabular Q-learning on CartPole: ignore the cart, 6 buckets
+    for the pole angle, 12 for its angular velocity, the velocities bounded by hand to
+    +-0.5 m/s and +-50 degrees/s (Q-table of shape (1, 1, 6, 12, 2) = 72 states x 2).
+
+    >>> import math
+    >>> from tinyrl.envs import make
+    >>> env = make("CartPole-v1")
+    >>> space = env.observation_space
+    >>> high = [space.high[0], 0.5, space.high[2], math.radians(50)]
+    >>> env = DiscretizeObservation(env, buckets=(1, 1, 6, 12), low=[-h for h in high], high=high)
+    >>> env.observation_space
+    Discrete(72)
+    >>> obs, info = env.reset(seed=0)
+    >>> obs, env.bucket_of(obs)     # (x, x_dot, theta, theta_dot) buckets: pole near upright
+    (29, (0, 0, 2, 5))
+    """
+
+    def __init__(self, env, buckets, low=None, high=None):
+        super().__init__(env)
+        space = env.observation_space
+        if not (hasattr(space, "low") and hasattr(space, "high")) or len(space.shape) != 1:
+            raise TypeError("DiscretizeObservation: env needs a Box observation space of shape "
+                            f"(d,), got {space}")
+        d = space.shape[0]
+        self.buckets = np.broadcast_to(np.asarray(buckets), (d,)).astype(np.int64)
+        if not np.all(np.equal(np.broadcast_to(buckets, (d,)), self.buckets)) or np.any(self.buckets < 1):
+            raise ValueError(f"DiscretizeObservation: buckets must be integers >= 1 (one per "
+                             f"coordinate, {d} here), got buckets={buckets!r}")
+        self.low = np.broadcast_to(np.asarray(space.low if low is None else low, dtype=np.float64), (d,)).copy()
+        self.high = np.broadcast_to(np.asarray(space.high if high is None else high, dtype=np.float64), (d,)).copy()
+        used = self.buckets > 1
+        if not np.all(np.isfinite(self.low[used]) & np.isfinite(self.high[used])):
+            raise ValueError("DiscretizeObservation: low and high must be finite for every "
+                             f"coordinate with more than one bucket; got low={self.low.tolist()}, "
+                             f"high={self.high.tolist()} (pass low=..., high=...)")
+        if np.any(self.low[used] >= self.high[used]):
+            raise ValueError(f"DiscretizeObservation: need low < high, got low={self.low.tolist()}, "
+                             f"high={self.high.tolist()}")
+        self.low[~used], self.high[~used] = 0.0, 1.0                  # any finite interval
+        self._width = (self.high - self.low) / self.buckets           # (d,) bucket widths
+        self.observation_space = Discrete(int(np.prod(self.buckets)))
+
+    def bucket_of(self, obs) -> tuple:
+        """The bucket tuple of a flat index (an observation of this wrapper)."""
+        return tuple(int(i) for i in np.unravel_index(int(obs), tuple(self.buckets)))
+
+    def observation(self, obs) -> int:
+        x = np.clip(np.asarray(obs, dtype=np.float64), self.low, self.high)   # (d,)
+        index = np.minimum(((x - self.low) / self._width).astype(np.int64), self.buckets - 1)
+        return int(np.ravel_multi_index(index, self.buckets))
+
+
+class FrameStack(_ObservationWrapper):
+    """Observe the last ``stack_size`` observations, oldest first: shape (stack_size, *obs_shape).
+
+    As Gymnasium's ``FrameStackObservation``: after ``reset`` the stack is padded with
+    copies of the first observation (``padding="reset"``) or with zeros (``"zero"``).
+
+    Parameters
+    ----------
+    env : Env
+        An env with a Box observation space.
+    stack_size : int
+        Number of observations stacked, >= 1.
+    padding : {"reset", "zero"}, default "reset"
+
+    >>> from tinyrl.envs import CartPole
+    >>> env = FrameStack(CartPole(), 4)
+    >>> env.reset(seed=0)[0].shape
+    (4, 4)
+    """
+
+    def __init__(self, env, stack_size: int, *, padding: str = "reset"):
+        super().__init__(env)
+        if isinstance(stack_size, bool) or not isinstance(stack_size, (int, np.integer)) or stack_size < 1:
+            raise ValueError(f"FrameStack: stack_size must be an int >= 1, got stack_size={stack_size!r}")
+        if padding not in ("reset", "zero"):
+            raise ValueError(f"FrameStack: padding must be 'reset' or 'zero', got padding={padding!r}")
+        space = env.observation_space
+        if not hasattr(space, "low"):
+            raise TypeError(f"FrameStack: env needs a Box observation space, got {space}")
+        self.stack_size, self.padding = int(stack_size), padding
+        low = np.repeat(space.low[None], self.stack_size, axis=0)    # (k, *obs_shape)
+        high = np.repeat(space.high[None], self.stack_size, axis=0)
+        self.observation_space = Box(low, high, dtype=space.dtype)
+        self._frames = deque(maxlen=self.stack_size)
+
+    def reset(self, *, seed=None, options=None):
+        obs, info = self.env.reset(seed=seed, options=options)
+        pad = obs if self.padding == "reset" else np.zeros_like(obs)
+        self._frames.extend([pad] * (self.stack_size - 1))
+        return self.observation(obs), info
+
+    def observation(self, obs):
+        self._frames.append(obs)
+        return np.stack(self._frames)                                 # fresh (k, *obs_shape)
+
+
+class FrameDifference(_ObservationWrapper):
+    """Observe ``frame_t - frame_{t-1}`` (zeros on the first step), as float32.
+
+    The input of the lecture's Pong agent: one frame shows where the ball is, the
+    difference of two shows where it goes.
+
+    Parameters
+    ----------
+    env : Env
+        An env with a bounded Box observation space (e.g. frames of shape (H, W)).
+    dtype : numpy dtype, default float32
+        Signed dtype of the differences (uint8 frames cannot hold negative values).
+    """
+
+    def __init__(self, env, *, dtype=np.float32):
+        super().__init__(env)
+        space = env.observation_space
+        if not hasattr(space, "low"):
+            raise TypeError(f"FrameDifference: env needs a Box observation space, got {space}")
+        span = space.high.astype(np.float64) - space.low.astype(np.float64)
+        self.dtype = np.dtype(dtype)
+        self.observation_space = Box(-span, span, dtype=self.dtype)
+        self._previous = None
+
+    def reset(self, *, seed=None, options=None):
+        obs, info = self.env.reset(seed=seed, options=options)
+        self._previous = np.asarray(obs, dtype=self.dtype)
+        return np.zeros_like(self._previous), info
+
+    def observation(self, obs):
+        current = np.asarray(obs, dtype=self.dtype)
+        difference, self._previous = current - self._previous, current
+        return difference

@@ -1,0 +1,127 @@
+"""VectorCartPole: N CartPoles stepped by one set of NumPy operations on arrays of shape (N,).
+
+Same physics as :class:`tinyrl.envs.CartPole` (its constants are read from that class) and
+the same behaviour, random draws included, as Gymnasium's ``CartPoleVectorEnv``
+(``gymnasium.make_vec("CartPole-v1", num_envs=N, vectorization_mode="vector_entry_point")``):
+for the same seed and actions both return identical arrays. Autoreset mode NEXT_STEP
+(see :mod:`tinyrl.envs.vector`); each copy is truncated after ``max_episode_steps``.
+
+>>> envs = VectorCartPole(8)
+>>> obs, info = envs.reset(seed=0)
+>>> obs.shape, obs.dtype
+((8, 4), dtype('float32'))
+>>> obs, reward, terminated, truncated, info = envs.step(np.ones(8, dtype=np.int64))
+>>> reward.shape, terminated.dtype
+((8,), dtype('bool'))
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .cartpole import CartPole, _reset_bounds
+from .rendering import cartpole_frame
+from .spaces import Box, Discrete
+from .vector import AutoresetMode, VectorEnv, batch_space
+
+__all__ = ["VectorCartPole"]
+
+C = CartPole                                     # the physical constants
+
+
+class VectorCartPole(VectorEnv):
+    """``num_envs`` CartPoles in one array each for x, x_dot, theta, theta_dot.
+
+    Parameters
+    ----------
+    num_envs : int
+        Number of copies, >= 1.
+    max_episode_steps : int, default 500
+        Truncation limit of each copy (CartPole-v1's).
+    sutton_barto_reward : bool, default False
+        0 per step and -1 at termination instead of +1 per step.
+    render_mode : {None, "rgb_array"}
+        ``render()`` then returns a tuple of (400, 600, 3) frames.
+
+    Attributes
+    ----------
+    state : ndarray of shape (4, num_envs), float64
+        Rows x, x_dot, theta, theta_dot (Gymnasium's layout).
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 50,
+                "autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    def __init__(self, num_envs: int = 1, *, max_episode_steps: int = 500,
+                 sutton_barto_reward: bool = False, render_mode=None):
+        for name, value in (("num_envs", num_envs), ("max_episode_steps", max_episode_steps)):
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+                raise ValueError(f"VectorCartPole: {name} must be an int >= 1, got {name}={value!r}")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"VectorCartPole: render_mode must be None or 'rgb_array', got {render_mode!r}")
+        self.num_envs, self.max_episode_steps = int(num_envs), int(max_episode_steps)
+        self.sutton_barto_reward, self.render_mode = bool(sutton_barto_reward), render_mode
+        single = CartPole()
+        self.single_observation_space, self.single_action_space = single.observation_space, Discrete(2)
+        self.observation_space = batch_space(single.observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._force = np.array([-C.force_mag, C.force_mag])          # indexed by the action
+        self.state = None
+        self.low, self.high = -0.05, 0.05
+
+    def reset(self, *, seed=None, options=None):
+        self._seed(seed)
+        self.low, self.high = _reset_bounds(options, -0.05, 0.05)
+        self.state = self.np_random.uniform(self.low, self.high, size=(4, self.num_envs))  # (4, N)
+        self.steps = np.zeros(self.num_envs, dtype=np.int32)
+        self.prev_done = np.zeros(self.num_envs, dtype=bool)
+        return self.state.T.astype(np.float32), {}
+
+    def step(self, actions):
+        if self.state is None:
+            raise ValueError("VectorCartPole.step: call reset() before step()")
+        actions = np.asarray(actions)
+        if actions.shape != (self.num_envs,) or actions.dtype.kind not in "iub" \
+                or actions.min() < 0 or actions.max() > 1:
+            raise ValueError(f"VectorCartPole.step: actions must be integers in {{0, 1}} of shape "
+                             f"({self.num_envs},), got {actions.dtype} array of shape {actions.shape}"
+                             f"{'' if actions.size == 0 else f' with values {np.unique(actions)[:5]}'}")
+        x, x_dot, theta, theta_dot = self.state                      # (N,) each
+        force = self._force[actions]                                 # (N,)
+        costheta, sintheta = np.cos(theta), np.sin(theta)
+        # The equations of CartPole.step, in Gymnasium's operation order (bit-identical).
+        temp = (force + C.polemass_length * np.square(theta_dot) * sintheta) / C.total_mass
+        thetaacc = (C.gravity * sintheta - costheta * temp) / (
+            C.length * (4.0 / 3.0 - C.masspole * np.square(costheta) / C.total_mass))
+        xacc = temp - C.polemass_length * thetaacc * costheta / C.total_mass
+        state = np.empty_like(self.state)                            # (4, N), explicit Euler
+        np.add(x, C.tau * x_dot, out=state[0])
+        np.add(x_dot, C.tau * xacc, out=state[1])
+        np.add(theta, C.tau * theta_dot, out=state[2])
+        np.add(theta_dot, C.tau * thetaacc, out=state[3])
+        self.state = state
+        x, theta = state[0], state[2]
+        terminated = (np.abs(x) > C.x_threshold) | (np.abs(theta) > C.theta_threshold_radians)
+        self.steps += 1
+        truncated = self.steps >= self.max_episode_steps
+        if self.sutton_barto_reward:
+            reward = -terminated.astype(np.float32)
+        else:
+            reward = np.ones(self.num_envs, dtype=np.float32)
+        done = self.prev_done
+        if done.any():                       # NEXT_STEP autoreset of the copies done last step
+            state[:, done] = self.np_random.uniform(self.low, self.high, size=(4, int(done.sum())))
+            self.steps[done] = 0
+            reward[done] = 0.0
+            terminated[done] = False
+            truncated[done] = False
+        self.prev_done = terminated | truncated
+        return state.T.astype(np.float32), reward, terminated, truncated, {}
+
+    def render(self):
+        """A tuple of (400, 600, 3) uint8 frames, one per copy (None without render_mode)."""
+        if self.render_mode is None:
+            return None
+        if self.state is None:
+            raise ValueError("VectorCartPole.render: call reset() before render()")
+        return tuple(cartpole_frame(x, theta, x_threshold=C.x_threshold, pole_half_length=C.length)
+                     for x, theta in zip(self.state[0], self.state[2]))
