@@ -1,0 +1,225 @@
+"""The student's process: load the submission, call the graded functions, send back outputs.
+
+Run by :mod:`tinyrl.grading.sandbox` as ``python -I _child.py JOBDIR RESPONSE_FD``; it imports
+nothing of tinyrl (so no reference is loaded unless the student imports it). In order:
+
+1. read ``JOBDIR/request.json`` (the source, the calls, the limits) while files may be read;
+2. set the memory, CPU-time and file-size limits (hard limits, so they cannot be raised);
+3. move into an empty working directory and add an audit hook that refuses files outside it
+   (reads are also allowed from Python's own directories), new processes, signals, sockets,
+   and tracing hooks other than the grader's;
+4. run the submission as a module; then for each call, report ``start``, run it with a
+   profiler that notes any frame from tinyrl's reference modules, report the output.
+
+Messages are JSON lines on RESPONSE_FD; arrays travel as base64 ``.npy`` which the grader
+reads with ``allow_pickle=False``, so nothing the student sends can run code in the grader.
+This is best effort isolation for coursework, not a security boundary against native code.
+"""
+import base64
+import io
+import json
+import os
+import sys
+import traceback
+
+import numpy as np
+
+SUBMISSION = "<submission>"
+
+
+# -- codec, shared with the grader (which imports this module for it) ----------------------
+def encode(obj, _depth=0):
+    """A JSON-able form of ``obj``: arrays as base64 .npy, tuples and dicts tagged."""
+    if _depth > 20:
+        raise TypeError("nested more than 20 levels deep")
+    if isinstance(obj, np.ndarray):
+        if obj.dtype.hasobject:
+            raise TypeError(f"an array of Python objects (dtype {obj.dtype}), not numbers")
+        buffer = io.BytesIO()
+        np.save(buffer, obj, allow_pickle=False)
+        return {"__array__": base64.b64encode(buffer.getvalue()).decode("ascii")}
+    if isinstance(obj, np.generic):
+        return encode(obj.item() if obj.dtype.kind in "biuf" else np.asarray(obj), _depth + 1)
+    if obj is None or isinstance(obj, (bool, int, float, str)):
+        return obj
+    if isinstance(obj, (list, tuple)):
+        items = [encode(x, _depth + 1) for x in obj]
+        return {"__tuple__": items} if isinstance(obj, tuple) else items
+    if isinstance(obj, dict) and all(isinstance(k, str) for k in obj):
+        return {"__dict__": {k: encode(v, _depth + 1) for k, v in obj.items()}}
+    raise TypeError(f"a {type(obj).__name__}; the grader accepts arrays, numbers, "
+                    f"tuples, lists and dicts of those")
+
+
+def decode(obj):
+    """Inverse of :func:`encode`; never unpickles."""
+    if isinstance(obj, list):
+        return [decode(x) for x in obj]
+    if isinstance(obj, dict):
+        if set(obj) == {"__array__"}:
+            data = base64.b64decode(obj["__array__"], validate=True)
+            return np.load(io.BytesIO(data), allow_pickle=False)
+        if set(obj) == {"__tuple__"}:
+            return tuple(decode(x) for x in obj["__tuple__"])
+        if set(obj) == {"__dict__"}:
+            return {str(k): decode(v) for k, v in obj["__dict__"].items()}
+        raise ValueError(f"unknown tagged value with keys {sorted(obj)[:5]}")
+    if obj is None or isinstance(obj, (bool, int, float, str)):
+        return obj
+    raise ValueError(f"unexpected JSON value of type {type(obj).__name__}")
+
+
+# -- the sandbox -------------------------------------------------------------------------
+_REFUSED = {"os.system", "os.exec", "os.posix_spawn", "os.spawn", "os.fork", "os.forkpty",
+            "subprocess.Popen", "pty.spawn", "os.kill", "os.killpg", "signal.pthread_kill",
+            "socket.__new__", "socket.connect", "socket.bind", "sys.settrace",
+            "sys.setprofile", "os.putenv", "os.unsetenv", "winreg.OpenKey"}
+_PATH_EVENTS = {"os.remove", "os.rename", "os.rmdir", "os.mkdir", "os.symlink", "os.link",
+                "os.chmod", "os.chown", "os.truncate", "os.utime", "shutil.rmtree",
+                "shutil.copyfile", "shutil.copymode", "shutil.copystat", "shutil.move"}
+_LIST_EVENTS = {"os.listdir", "os.scandir", "glob.glob"}
+_WRITE_FLAGS = os.O_WRONLY | os.O_RDWR | os.O_CREAT | os.O_APPEND | os.O_TRUNC
+
+
+def _inside(path, roots):
+    if isinstance(path, int):
+        return True                                  # an already open file descriptor
+    if isinstance(path, bytes):
+        path = os.fsdecode(path)
+    real = os.path.realpath(os.fspath(path))
+    return any(real == r or real.startswith(r + os.sep) for r in roots)
+
+
+def install_audit_hook(workdir, readable):
+    """Refuse, from now on, what a submission has no business doing (PermissionError)."""
+    writable = (os.path.realpath(workdir), "/dev/null")
+    readable = tuple(os.path.realpath(p) for p in readable) + writable
+
+    def hook(event, args):
+        if event in _REFUSED or event.startswith("os.exec") or event.startswith("os.spawn"):
+            raise PermissionError(f"the grader does not allow {event} in a submission")
+        if event == "open" and args and args[0] is not None:
+            path, mode, flags = (list(args) + [None, None])[:3]
+            write = any(c in (mode or "") for c in "wax+") or bool((flags or 0) & _WRITE_FLAGS)
+            if not _inside(path, writable if write else readable):
+                what = "write" if write else "read"
+                raise PermissionError(f"the grader does not allow a submission to {what} "
+                                      f"{path!r}: use files in its working directory only")
+        elif event in _PATH_EVENTS or event in _LIST_EVENTS:
+            roots = readable if event in _LIST_EVENTS else writable
+            for path in args:
+                if isinstance(path, (str, bytes, os.PathLike)) and not _inside(path, roots):
+                    raise PermissionError(f"the grader does not allow {event} on {path!r}")
+
+    sys.addaudithook(hook)
+
+
+def set_limits(limits):
+    import resource
+    for name, value in limits.items():
+        which = getattr(resource, name)
+        resource.setrlimit(which, (value, value))
+
+
+class Watch:
+    """A profiler noting calls into tinyrl's reference modules while a graded call runs."""
+
+    def __init__(self, roots):
+        self.roots = tuple(os.path.realpath(r) for r in roots)
+        self.active = False
+        self.seen = []
+        self._cache = {}
+
+    def __call__(self, frame, event, arg):
+        if not self.active or event != "call":
+            return
+        filename = frame.f_code.co_filename
+        hit = self._cache.get(filename)
+        if hit is None:
+            hit = self._cache[filename] = bool(self.roots) and _inside(filename, self.roots)
+        if hit and len(self.seen) < 5:
+            self.seen.append(f"{os.path.basename(filename)}:{frame.f_code.co_name}")
+
+
+def _error_info(exc):
+    """Type, message and the submission's line where the exception was raised."""
+    line = getattr(exc, "lineno", None) if isinstance(exc, SyntaxError) else None
+    for frame in traceback.extract_tb(exc.__traceback__):
+        if frame.filename == SUBMISSION:
+            line = frame.lineno
+    if isinstance(exc, SyntaxError) and exc.filename != SUBMISSION:
+        line = None
+    message = str(exc) if not isinstance(exc, SyntaxError) else exc.msg
+    return {"type": type(exc).__name__, "message": message[:500], "lineno": line}
+
+
+def _restore(saved):
+    for mod, names in saved.items():
+        current = vars(mod)
+        for extra in set(current) - set(names):
+            del current[extra]
+        current.update(names)
+
+
+def main(jobdir, fd):
+    out = os.fdopen(fd, "w", buffering=1)
+
+    def send(**message):
+        out.write(json.dumps(message) + "\n")
+
+    with open(os.path.join(jobdir, "request.json")) as f:
+        request = json.load(f)
+    calls = [dict(c, args=decode(c["args"])) for c in request["calls"]]
+    drivers = {}
+    for c in calls:
+        if c["driver"] and c["driver"] not in drivers:
+            namespace = {"np": np}
+            exec(compile(c["driver"], "<driver>", "exec"), namespace)
+            drivers[c["driver"]] = namespace[c["driver_name"]]
+    watch = Watch(request["references"])
+
+    set_limits(request["limits"])
+    os.chdir(request["workdir"])
+    sys.path[:0] = [request["workdir"]]
+    sys.setprofile(watch)
+    install_audit_hook(request["workdir"], request["readable"])
+
+    module = {"__name__": "submission", "__file__": os.path.join(request["workdir"], "sub.py")}
+    try:
+        exec(compile(request["source"], SUBMISSION, "exec"), module)
+    except BaseException as exc:                       # SystemExit too: report, do not die
+        send(event="import_error", **_error_info(exc))
+        return
+    send(event="imported")
+    for c in calls:
+        send(event="start", k=c["k"])
+        f = module.get(c["function"])
+        if f is None:
+            send(event="result", k=c["k"], ok=False, type="Missing", lineno=None,
+                 message=f"your code defines no {c['function']!r}")
+            continue
+        saved = {m: dict(vars(m)) for m in (np, np.linalg, np.random)}
+        watch.seen, watch.active = [], True
+        try:
+            driver = drivers.get(c["driver"])
+            output = driver(f, *c["args"]) if driver else f(*c["args"])
+        except BaseException as exc:
+            watch.active = False
+            _restore(saved)
+            send(event="result", k=c["k"], ok=False, flagged=watch.seen, **_error_info(exc))
+            continue
+        watch.active = False
+        _restore(saved)                                # a patch of numpy lasts one call only
+        try:
+            payload = encode(output)
+        except (TypeError, ValueError) as exc:
+            send(event="result", k=c["k"], ok=False, type="TypeError", lineno=None,
+                 flagged=watch.seen, message=f"{c['function']} returned {exc}")
+            continue
+        send(event="result", k=c["k"], ok=True, output=payload, flagged=watch.seen)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], int(sys.argv[2]))
+    sys.stdout.flush()
+    os._exit(0)                                        # skip atexit hooks the student added

@@ -1,0 +1,210 @@
+"""Grade one submission: draw inputs, run the student's code in a child, compare, explain.
+
+For every check the grader, in this process, draws ``cases`` input sets from a generator
+seeded by the exercise id and the student id, computes the reference answer with tinyrl's
+own code and, on a failing case, what each known mistake would have returned. The child
+process only ever receives the inputs. The score of a check is
+``points * passed_cases / cases``; a check whose call ran tinyrl's reference scores 0.
+"""
+from __future__ import annotations
+
+import copy
+import hashlib
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from tinyrl.grading import sandbox, source
+from tinyrl.grading.exercises import get as get_exercise, infer as infer_exercise
+from tinyrl.grading.spec import Exercise
+
+
+def derive_seed(exercise_id: str, student_id: str) -> int:
+    """A 32-bit seed from the exercise and the student: same student, same inputs."""
+    digest = hashlib.sha256(f"tinyrl:{exercise_id}:{student_id}".encode()).digest()
+    return int.from_bytes(digest[:4], "little")
+
+
+def student_id_of(name: str) -> str:
+    """The default student id: the file name without its extension."""
+    return os.path.splitext(os.path.basename(name))[0]
+
+
+@dataclass
+class CheckResult:
+    """How one check went. ``status`` is one of ``pass``, ``partial``, ``fail``,
+    ``unimplemented``, ``error``, ``timeout``, ``crash``, ``flagged``."""
+
+    name: str
+    function: str
+    description: str
+    points: float
+    score: float
+    passed: int
+    cases: int
+    status: str
+    feedback: str = ""
+    mistake: str | None = None
+
+
+@dataclass(repr=False)
+class Report:
+    """A graded submission; see :mod:`tinyrl.grading.report` for its table and JSON forms."""
+
+    exercise: str
+    title: str
+    submission: str
+    student_id: str
+    seed: int
+    checks: list = field(default_factory=list)
+    import_error: str | None = None
+
+    @property
+    def score(self) -> float:
+        return round(sum(c.score for c in self.checks), 6)
+
+    @property
+    def max_score(self) -> float:
+        return round(sum(c.points for c in self.checks), 6)
+
+    def __repr__(self):
+        return f"<Report exercise {self.exercise} {self.submission}: {self.score:g}/{self.max_score:g}>"
+
+    def table(self) -> str:
+        from tinyrl.grading.report import table
+        return table(self)
+
+
+def _short(value, limit=300) -> str:
+    """A compact, truncated repr of an input or output for feedback."""
+    with np.printoptions(precision=4, threshold=12, edgeitems=2, linewidth=90):
+        if isinstance(value, tuple):
+            text = "(" + ", ".join(_short(v, limit) for v in value) + ")"
+        else:
+            text = repr(value)
+    text = " ".join(text.split())
+    return text if len(text) <= limit else text[:limit] + " ..."
+
+
+def _case_failure(check, outcome, args, expected, submission):
+    """(reason, mistake) for a failing case, or None when it passes."""
+    if outcome.status == "ok":
+        reason = check.compare(outcome.output, expected)
+        if reason is None:
+            return None
+        mistake = None
+        for m in check.mistakes:
+            try:
+                if check.compare(outcome.output, check.run(m.impl, copy.deepcopy(args))) is None:
+                    mistake = m
+                    break
+            except Exception:                          # a mistake may not apply to every input
+                continue
+        text = f"{reason}. Input: {_short(args)}. Your output: {_short(outcome.output)}."
+        if not check.hidden:
+            text += f" Expected: {_short(expected)}."
+        if mistake:
+            text += f" It looks like {mistake.message}."
+        return text, mistake
+    if outcome.status == "error":
+        if outcome.type == "NotImplementedError":
+            return f"{check.function} is not implemented yet (it raises NotImplementedError)", None
+        if outcome.type == "Missing":
+            return f"{outcome.message} (a function or class of that name)", None
+        where = submission.where(outcome.lineno)
+        if outcome.type == "MemoryError":
+            outcome.message = "over the grader's memory limit"
+        return (f"{check.function} raised {outcome.type}: {outcome.message}"
+                + (f" ({where})" if where else "") + f". Input: {_short(args)}.", None)
+    where = submission.where(outcome.lineno)
+    return outcome.message + (f" (last at {where})" if where else ""), None
+
+
+def _score(check, outcomes, cases, expected, submission):
+    passed, first, mistake, statuses = 0, None, None, set()
+    flagged = [o.flagged[0] for o in outcomes if o.flagged]     # the outermost tinyrl call
+    for outcome, args, exp in zip(outcomes, cases, expected):
+        failure = _case_failure(check, outcome, args, exp, submission)
+        if failure is None:
+            passed += 1
+            continue
+        statuses.add(outcome.status)
+        if first is None:
+            first, mistake = failure
+    n = check.cases
+    if flagged:
+        return CheckResult(check.name, check.function, check.description, check.points, 0.0,
+                           0, n, "flagged",
+                           f"{check.function} runs tinyrl's own implementation "
+                           f"({flagged[0]}); write it yourself. "
+                           f"This check scores 0.")
+    if passed == n:
+        status = "pass"
+    elif first.endswith("(it raises NotImplementedError)"):
+        status = "unimplemented"
+    elif passed:
+        status = "partial"
+    else:
+        status = next((s for s in ("timeout", "crash", "error") if s in statuses), "fail")
+    feedback = "" if passed == n else f"{n - passed} of {n} cases fail; first: {first}"
+    return CheckResult(check.name, check.function, check.description, check.points,
+                       round(check.points * passed / n, 6), passed, n, status, feedback,
+                       mistake.id if mistake else None)
+
+
+def grade_submission(sub: source.Submission, exercise: Exercise, *, student_id=None,
+                     timeout=None) -> Report:
+    """Grade a loaded :class:`~tinyrl.grading.source.Submission` against ``exercise``."""
+    student_id = student_id or student_id_of(sub.name)
+    seed = derive_seed(exercise.id, student_id)
+    timeout = exercise.timeout if timeout is None else float(timeout)
+    calls, plan = [], []
+    for i, check in enumerate(exercise.checks):
+        rng = np.random.default_rng([seed, i])        # per check: adding one shifts no other
+        cases = [tuple(check.inputs(rng)) for _ in range(check.cases)]
+        expected = [check.run(check.reference, copy.deepcopy(args)) for args in cases]
+        ks = list(range(len(calls), len(calls) + len(cases)))
+        driver = check.driver_source()
+        calls += [sandbox.Call(k, i, check.function, args, driver,
+                               check.call.__name__ if check.call else None)
+                  for k, args in zip(ks, cases)]
+        plan.append((check, ks, cases, expected))
+    result = sandbox.run(sub.source, calls, timeout=timeout, memory_mb=exercise.memory_mb,
+                         references=sandbox.reference_roots(exercise.references))
+    report = Report(exercise.id, exercise.title, sub.name, student_id, seed)
+    if result.import_failure is not None:
+        f = result.import_failure
+        where = sub.where(f.lineno)
+        report.import_error = (f"{f.type + ': ' if f.type else ''}{f.message}"
+                               + (f" ({where})" if where else ""))
+    for check, ks, cases, expected in plan:
+        if result.import_failure is not None:
+            report.checks.append(CheckResult(
+                check.name, check.function, check.description, check.points, 0.0, 0,
+                check.cases, "error", f"your code did not run: {report.import_error}"))
+            continue
+        outcomes = [result.outcomes[k] for k in ks]
+        report.checks.append(_score(check, outcomes, cases, expected, sub))
+    return report
+
+
+def grade(path, *, exercise=None, student_id=None, timeout=None) -> Report:
+    """Grade the notebook or ``.py`` file at ``path``.
+
+    Parameters
+    ----------
+    path : str
+        A ``.ipynb`` or ``.py`` submission.
+    exercise : str, optional
+        Exercise id (``"01"``); by default the notebook's metadata, else the exercise whose
+        function names the submission defines.
+    student_id : str, optional
+        Seeds the inputs; by default the file name without extension.
+    timeout : float, optional
+        Seconds per case; by default the exercise's.
+    """
+    sub = source.load(path)
+    exercise_id = exercise or sub.exercise or infer_exercise(sub.source)
+    return grade_submission(sub, get_exercise(exercise_id), student_id=student_id,
+                            timeout=timeout)

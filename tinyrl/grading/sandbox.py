@@ -1,0 +1,260 @@
+"""Run a submission's functions in a child process with limits, and collect what they return.
+
+The grader sends a list of calls (function name, optional driver, arguments); the child
+(:mod:`tinyrl.grading._child`) runs the submission once, then the calls in order, and
+answers each with a JSON line. A call that runs longer than ``timeout`` seconds, or kills
+its process (``os._exit``, a segfault, the memory limit), costs only its own check: the
+grader kills the process group and starts a fresh child at the next check.
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+import select
+import shutil
+import signal
+import site
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+from tinyrl.grading._child import decode, encode
+
+CHILD = os.path.join(os.path.dirname(os.path.abspath(__file__)), "_child.py")
+MAX_LINE = 64 * 2**20                                  # bytes of one message from the child
+
+
+@dataclass(frozen=True)
+class Call:
+    """One call of a student function: ``k`` orders them, ``group`` is the check's index."""
+
+    k: int
+    group: int
+    function: str
+    args: tuple
+    driver: str | None = None
+    driver_name: str | None = None
+
+
+@dataclass
+class Outcome:
+    """What one call (or the import) gave.
+
+    ``status`` is ``"ok"`` (``output`` holds the value), ``"error"`` (an exception:
+    ``type``, ``message``, ``lineno``), ``"timeout"``, ``"crash"`` or ``"skipped"`` (an
+    earlier case of the same check timed out or crashed).
+    """
+
+    status: str
+    output: Any = None
+    type: str = ""
+    message: str = ""
+    lineno: int | None = None
+    flagged: list = field(default_factory=list)
+
+
+@dataclass
+class RunResult:
+    """``import_failure`` is None when the submission ran, else how it failed."""
+
+    import_failure: Outcome | None
+    outcomes: dict
+
+
+def readable_roots() -> list[str]:
+    """Directories a submission may read: Python's, its packages', tinyrl's, system data."""
+    import tinyrl
+    roots = {sys.prefix, sys.base_prefix, sys.exec_prefix, *site.getsitepackages(),
+             os.path.dirname(os.path.abspath(tinyrl.__file__)), "/usr/lib", "/usr/share",
+             "/usr/local/lib", "/proc/self", "/dev/urandom", "/sys/devices/system/cpu"}
+    return sorted(roots)
+
+
+def reference_roots(modules) -> list[str]:
+    """The files or package folders of ``modules`` (e.g. ``"tinyrl.nn"``)."""
+    import importlib.util
+    roots = []
+    for name in modules:
+        spec = importlib.util.find_spec(name)
+        if spec is None or spec.origin is None:
+            raise ValueError(f"references: no module named {name!r}")
+        roots.append(os.path.dirname(spec.origin) if spec.submodule_search_locations
+                     else spec.origin)
+    return roots
+
+
+class _Child:
+    """One child process and a line reader with deadlines on its message pipe."""
+
+    def __init__(self, jobdir, workdir, log):
+        read_fd, write_fd = os.pipe()
+        env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "HOME": workdir,
+               "TINYRL_FAST": "1", "MPLBACKEND": "Agg",
+               "MPLCONFIGDIR": os.path.join(workdir, ".matplotlib"),
+               "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+        self.proc = subprocess.Popen(
+            [sys.executable, "-I", "-B", "-X", "faulthandler", CHILD, jobdir, str(write_fd)],
+            stdin=subprocess.DEVNULL, stdout=log, stderr=log, env=env, cwd=workdir,
+            pass_fds=(write_fd,), start_new_session=True)
+        os.close(write_fd)
+        self.fd, self.buffer = read_fd, b""
+
+    def message(self, deadline):
+        """The next message, or ``"timeout"`` / ``"eof"`` / ``"too_long"``."""
+        while b"\n" not in self.buffer:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                return "timeout"
+            ready, _, _ = select.select([self.fd], [], [], left)
+            if not ready:
+                return "timeout"
+            chunk = os.read(self.fd, 1 << 20)
+            if not chunk:
+                return "eof"
+            self.buffer += chunk
+            if len(self.buffer) > MAX_LINE:
+                return "too_long"
+        line, self.buffer = self.buffer.split(b"\n", 1)
+        try:
+            message = json.loads(line)
+            return message if isinstance(message, dict) else "garbled"
+        except (ValueError, RecursionError):
+            return "garbled"
+
+    def kill(self):
+        """Kill the child's whole process group (it is its session leader); idempotent."""
+        try:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError):
+            pass
+        self.proc.wait()
+        if self.fd is not None:
+            os.close(self.fd)
+            self.fd = None
+
+
+def _death(child, log_path, what):
+    """An Outcome saying how the child died, with the submission's line if faulthandler saw it."""
+    child.kill()
+    code = child.proc.returncode
+    if code is not None and code < 0:
+        try:
+            how = f"was killed by {signal.Signals(-code).name}"
+        except ValueError:
+            how = f"was killed by signal {-code}"
+        if -code == signal.SIGXCPU:
+            how += " (CPU-time limit)"
+    else:
+        how = f"exited with code {code} (os._exit or a fatal error)"
+    with open(log_path, "rb") as f:
+        f.seek(max(0, os.path.getsize(log_path) - 20000))
+        tail = f.read().decode("utf-8", "replace")
+    lines = re.findall(r'File "<submission>", line (\d+)', tail)
+    message = f"the process {how} while {what}"
+    if "MemoryError" in tail or "Cannot allocate memory" in tail:
+        message += " (out of memory)"
+    return Outcome("crash", message=message, lineno=int(lines[0]) if lines else None)
+
+
+def run(source, calls, *, references=(), timeout=10.0, import_timeout=60.0, memory_mb=2048):
+    """Import ``source`` in a child process and run ``calls``; one Outcome per call.
+
+    Parameters
+    ----------
+    source : str
+        The submission as one Python module (notebook cells already joined).
+    calls : list of Call
+        In the order to run them.
+    references : list of str
+        Files or folders of tinyrl code that a call must not run (flagged in the Outcome).
+    timeout, import_timeout : float
+        Wall-clock seconds per call and for running the module.
+    memory_mb : int
+        Address-space limit of the child.
+    """
+    jobdir = tempfile.mkdtemp(prefix="tinyrl-job-")
+    workdir = tempfile.mkdtemp(prefix="tinyrl-work-")
+    log_path = os.path.join(jobdir, "child.log")
+    outcomes, pending = {}, list(calls)
+    try:
+        while pending:
+            cpu = int(import_timeout + timeout * len(pending) + 10)
+            request = {"source": source, "workdir": workdir, "references": list(references),
+                       "readable": readable_roots(),
+                       "limits": {"RLIMIT_AS": memory_mb * 2**20, "RLIMIT_CPU": cpu,
+                                  "RLIMIT_FSIZE": 16 * 2**20, "RLIMIT_CORE": 0},
+                       "calls": [{"k": c.k, "function": c.function, "args": encode(c.args),
+                                  "driver": c.driver, "driver_name": c.driver_name}
+                                 for c in pending]}
+            with open(os.path.join(jobdir, "request.json"), "w") as f:
+                json.dump(request, f)
+            with open(log_path, "wb") as log:
+                child = _Child(jobdir, workdir, log)
+            failure = _import(child, log_path, import_timeout)
+            if failure is not None:
+                return RunResult(failure, outcomes)
+            pending = _serve(child, pending, outcomes, log_path, timeout)
+            if not pending:
+                child.kill()
+    finally:
+        shutil.rmtree(jobdir, ignore_errors=True)
+        shutil.rmtree(workdir, ignore_errors=True)
+    return RunResult(None, outcomes)
+
+
+def _import(child, log_path, import_timeout):
+    message = child.message(time.monotonic() + import_timeout)
+    if isinstance(message, dict) and message.get("event") == "imported":
+        return None
+    if isinstance(message, dict) and message.get("event") == "import_error":
+        child.kill()
+        return Outcome("error", type=str(message.get("type")), lineno=message.get("lineno"),
+                       message=str(message.get("message")))
+    if message == "timeout":
+        child.kill()
+        return Outcome("timeout", message=f"running your code took longer than "
+                                          f"{import_timeout:g} s (an endless loop at top level?)")
+    return _death(child, log_path, "running your code")
+
+
+def _serve(child, pending, outcomes, log_path, timeout):
+    """Collect results in order; on a timeout or a death return the calls still to run."""
+    for i, call in enumerate(pending):
+        message = child.message(time.monotonic() + timeout)
+        if message == {"event": "start", "k": call.k}:
+            message = child.message(time.monotonic() + timeout)
+        if isinstance(message, dict) and message.get("event") == "result" \
+                and message.get("k") == call.k:
+            outcomes[call.k] = _outcome(message)
+            continue
+        if message == "timeout":
+            child.kill()
+            outcomes[call.k] = Outcome("timeout", message=f"{call.function} ran longer than "
+                                                          f"{timeout:g} s")
+        else:
+            outcomes[call.k] = _death(child, log_path, f"running {call.function}")
+        rest = pending[i + 1:]
+        for c in rest:
+            if c.group == call.group:
+                outcomes[c.k] = Outcome("skipped", message="an earlier case of this check "
+                                                            "did not finish")
+        return [c for c in rest if c.group != call.group]
+    return []
+
+
+def _outcome(message):
+    flagged = [str(x) for x in message.get("flagged") or []][:5]
+    if not message.get("ok"):
+        return Outcome("error", type=str(message.get("type")), message=str(message.get("message")),
+                       lineno=message.get("lineno") if isinstance(message.get("lineno"), int)
+                       else None, flagged=flagged)
+    try:
+        output = decode(message.get("output"))
+    except Exception as exc:                           # anything malformed is the student's
+        return Outcome("error", type="TypeError", message=f"the output could not be read: {exc}",
+                       flagged=flagged)
+    return Outcome("ok", output=output, flagged=flagged)
