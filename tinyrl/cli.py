@@ -52,6 +52,60 @@ def _run_digits(args) -> int:
 _SUBCOMMANDS.append(_add_digits)
 
 
+def _add_grade(subparsers) -> None:
+    """``tinyrl grade PATH``: grade a notebook, a .py file or a folder of submissions."""
+    p = subparsers.add_parser("grade", help="grade exercise submissions (isolated, with feedback)",
+                              description="Run each submission's functions in a separate "
+                              "process with time and memory limits, on inputs seeded per "
+                              "student, and compare them with tinyrl's own implementation.")
+    p.add_argument("path", help="a .ipynb or .py submission, or a folder of them")
+    p.add_argument("--exercise", help="exercise id, e.g. 01 (default: from the notebook)")
+    p.add_argument("--timeout", type=float, help="seconds per case (default: the exercise's)")
+    p.add_argument("--gradescope", metavar="JSON", help="write Gradescope's results.json here "
+                   "(for a folder: a directory of one JSON per submission)")
+    p.add_argument("--csv", metavar="CSV", help="write a CSV summary, one row per submission")
+    p.add_argument("--jobs", type=int, default=1, help="submissions graded at once (default 1)")
+    p.add_argument("--student-id", help="seeds the inputs (default: the file name)")
+    p.set_defaults(func=_run_grade)
+
+
+def _run_grade(args) -> int:
+    from tinyrl.grading.commands import grade_command
+
+    if args.jobs < 1:
+        raise SystemExit(f"tinyrl grade: --jobs must be >= 1; got {args.jobs}")
+    return grade_command(args.path, exercise=args.exercise, timeout=args.timeout,
+                         gradescope_path=args.gradescope, csv_path=args.csv, jobs=args.jobs,
+                         student_id=args.student_id)
+
+
+def _add_exercises(subparsers) -> None:
+    """``tinyrl exercises build|check|export``: the student notebooks from the solutions."""
+    p = subparsers.add_parser("exercises", help="generate exercises/ from solutions/",
+                              description="build: write exercises/NN_*.ipynb from "
+                              "solutions/ (solution regions become stubs); check: exit 1 if "
+                              "exercises/ is not what build writes; export: the solutions "
+                              "with nbgrader's or otter-grader's metadata.")
+    p.add_argument("action", choices=["build", "check", "export"])
+    p.add_argument("--solutions", default="solutions", help="folder (default solutions)")
+    p.add_argument("--exercises", default="exercises", help="folder (default exercises)")
+    p.add_argument("--tool", choices=["nbgrader", "otter"], help="for export")
+    p.add_argument("--out", help="output folder, for export")
+    p.set_defaults(func=_run_exercises)
+
+
+def _run_exercises(args) -> int:
+    from tinyrl.grading.commands import exercises_command
+
+    if args.action == "export" and not (args.tool and args.out):
+        raise SystemExit("tinyrl exercises export: needs --tool nbgrader|otter and --out DIR")
+    return exercises_command(args.action, solutions=args.solutions, exercises=args.exercises,
+                             tool=args.tool, out=args.out)
+
+
+_SUBCOMMANDS += [_add_grade, _add_exercises]
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the process exit code."""
     parser = build_parser()
