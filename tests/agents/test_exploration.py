@@ -4,7 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from tinyrl.agents import Boltzmann, Constant, EpsilonGreedy, Exponential, Linear, LogDecay
+from tinyrl.agents import (Boltzmann, Constant, EpsilonGreedy, Exponential, Linear, LogDecay,
+                           Polynomial)
 from tinyrl.agents.exploration import greedy_action
 from tinyrl.agents.schedules import as_schedule
 
@@ -18,12 +19,13 @@ def test_log_decay_is_the_tutorials_formula():
 
 
 @pytest.mark.parametrize("schedule", [Constant(0.3), Linear(1.0, 0.1, 50),
-                                      Exponential(1.0, 0.05, 0.9), LogDecay(0.01, 10)])
+                                      Exponential(1.0, 0.05, 0.9), LogDecay(0.01, 10),
+                                      Polynomial(0.5, 0.8)])
 def test_array_of_times_equals_scalar_calls(schedule):
     t = np.arange(200)
     values = schedule(t)
     assert values.shape == (200,)
-    assert np.array_equal(values, [schedule(int(i)) for i in t])
+    assert np.allclose(values, [schedule(int(i)) for i in t], rtol=1e-14, atol=0)
     assert isinstance(schedule(3), float)
     lo, hi = schedule.bounds()
     assert np.all((values >= lo - 1e-12) & (values <= hi + 1e-12))
@@ -35,6 +37,7 @@ def test_linear_and_exponential_endpoints():
     assert Linear(1.0, 0.1, 10)(1000) == pytest.approx(0.1)
     assert Exponential(1.0, 0.1, 0.5)(1) == pytest.approx(0.55)
     assert Exponential(1.0, 0.1, 0.5)(200) == pytest.approx(0.1)
+    assert Polynomial(1.0, 1.0)(3) == 0.25 and Polynomial(2.0, 0.5)(0) == 2.0
 
 
 @pytest.mark.parametrize("make, match", [

@@ -3,7 +3,8 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from tinyrl.agents import Boltzmann, EpsilonGreedy, ExpectedSarsa, LogDecay, QLearning, Sarsa
+from tinyrl.agents import (Boltzmann, EpsilonGreedy, ExpectedSarsa, LogDecay, Polynomial, QLearning,
+                           Sarsa)
 
 DISCRETE_3 = gym.spaces.Discrete(3)
 DISCRETE_2 = gym.spaces.Discrete(2)
@@ -70,6 +71,18 @@ def test_alpha_and_epsilon_schedules_decay_per_episode_or_step():
     assert per_step._alpha == schedule(4)
 
 
+def test_per_visit_step_size_counts_updates_of_each_pair():
+    agent = _agent(alpha=Polynomial(power=1.0), decay_per="visit")
+    agent.Q[:] = 0.0
+    targets = [1.0, 2.0, 6.0]
+    for r in targets:  # alpha = 1/n: Q(s, a) is the running mean of its targets
+        agent.observe(0, 1, r, 1, terminated=True, truncated=False)
+    assert agent.Q[0, 1] == pytest.approx(np.mean(targets))
+    assert agent.visits[0, 1] == 3 and agent.visits.sum() == 3
+    agent.observe(2, 0, 5.0, 1, terminated=True, truncated=False)
+    assert agent.Q[2, 0] == 5.0  # first update of this pair: alpha = 1
+
+
 def test_greedy_act_breaks_ties_at_random_but_reproducibly():
     agents = [QLearning(DISCRETE_3, DISCRETE_2, seed=1) for _ in range(2)]
     runs = [[a.act(0, explore=False) for _ in range(40)] for a in agents]
@@ -107,7 +120,7 @@ def test_box_observations_say_to_discretize():
     ({"alpha": -0.1}, r"alpha must stay in \[0.0, 1.0\]"),
     ({"epsilon": 1.01}, r"epsilon must stay in \[0.0, 1.0\]"),
     ({"gamma": 1.2}, r"gamma must be a number in \[0, 1\]"),
-    ({"decay_per": "epoch"}, "decay_per must be 'episode' or 'step'"),
+    ({"decay_per": "epoch"}, "decay_per must be 'episode', 'step' or 'visit'"),
     ({"epsilon": 0.1, "exploration": Boltzmann(1.0)}, "give epsilon or exploration, not both"),
 ])
 def test_bad_hyper_parameters(kwargs, match):

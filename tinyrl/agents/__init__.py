@@ -6,13 +6,13 @@
 - ``training``     ``train`` / ``evaluate`` and the agent protocol (see its docstring)
 """
 from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy
-from tinyrl.agents.schedules import Constant, Exponential, Linear, LogDecay, Schedule
+from tinyrl.agents.schedules import Constant, Exponential, Linear, LogDecay, Polynomial, Schedule
 from tinyrl.agents.tabular import ExpectedSarsa, QLearning, Sarsa, TabularAgent
 from tinyrl.agents.training import EpisodeEnd, Evaluation, History, evaluate, train
 
 __all__ = [
     "Boltzmann", "EpsilonGreedy",
-    "Constant", "Exponential", "Linear", "LogDecay", "Schedule",
+    "Constant", "Exponential", "Linear", "LogDecay", "Polynomial", "Schedule",
     "ExpectedSarsa", "QLearning", "Sarsa", "TabularAgent",
     "EpisodeEnd", "Evaluation", "History", "evaluate", "train",
 ]

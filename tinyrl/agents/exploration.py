@@ -57,14 +57,14 @@ def _greedy_mask(q: np.ndarray) -> np.ndarray:
 class _Exploration:
     """What both strategies share: a rate schedule, checked ``select`` and ``probabilities``.
 
-    A subclass sets ``self._schedule`` and implements ``sample(q, rng, rate)`` (one action,
+    A subclass sets ``self.schedule`` and implements ``sample(q, rng, rate)`` (one action,
     no checks: the hot loop of an agent that already knows the rate) and
     ``_probabilities(q, rate)`` (pi(. | s) for every row of q).
     """
 
     def rate(self, t: int = 0) -> float:
         """The exploration rate (epsilon, or the temperature k) at time t."""
-        return self._schedule(t)
+        return self.schedule(t)
 
     def select(self, q_values, rng: np.random.Generator, t: int = 0) -> int:
         """One action for one state.
@@ -109,7 +109,7 @@ class EpsilonGreedy(_Exploration):
     """
 
     def __init__(self, epsilon=0.1):
-        self.epsilon = self._schedule = as_schedule(epsilon, "epsilon", low=0.0, high=1.0)
+        self.epsilon = self.schedule = as_schedule(epsilon, "epsilon", low=0.0, high=1.0)
 
     def __repr__(self):
         return f"EpsilonGreedy(epsilon={self.epsilon!r})"
@@ -137,7 +137,7 @@ class Boltzmann(_Exploration):
     """
 
     def __init__(self, temperature=1.0):
-        self.temperature = self._schedule = as_schedule(temperature, "temperature",
+        self.temperature = self.schedule = as_schedule(temperature, "temperature",
                                                         low=np.finfo(float).tiny)
 
     def __repr__(self):

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Schedule", "Constant", "Linear", "Exponential", "LogDecay", "as_schedule"]
+__all__ = ["Schedule", "Constant", "Linear", "Exponential", "Polynomial", "LogDecay", "as_schedule"]
 
 
 def _check_finite(name: str, value) -> float:
@@ -121,6 +121,32 @@ class Exponential(Schedule):
 
     def bounds(self):
         return min(self.start, self.end), max(self.start, self.end)
+
+
+@dataclass(frozen=True)
+class Polynomial(Schedule):
+    """Decay as a power of time: value(t) = start / (t + 1)**power.
+
+    With ``power = 1`` and ``t`` counting the earlier updates of one Q(s, a), alpha = 1/n makes
+    Q(s, a) the plain average of its TD targets; a power in (0.5, 1] meets the conditions
+    under which Q-learning converges (sum of alpha infinite, sum of alpha**2 finite).
+    """
+
+    start: float = 1.0
+    power: float = 1.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "start", _check_finite("start", self.start))
+        power = _check_finite("power", self.power)
+        if power < 0:
+            raise ValueError(f"power must be >= 0, got {power!r}")
+        object.__setattr__(self, "power", power)
+
+    def _value(self, t):
+        return self.start * (t + 1.0) ** -self.power
+
+    def bounds(self):
+        return min(0.0, self.start), max(0.0, self.start)
 
 
 @dataclass(frozen=True)

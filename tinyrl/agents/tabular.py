@@ -48,6 +48,23 @@ def _discrete_size(space, name: str) -> tuple[int, int]:
     raise TypeError(f"a tabular agent needs a Discrete {name} (with n and shape ()), got {space!r}")
 
 
+class _Lookup:
+    """schedule(t) for whole t >= 0 read from a precomputed table (grown by doubling).
+
+    An agent evaluates its schedules at every step; an array lookup is ~20x cheaper than
+    calling the schedule on a scalar (the values agree to the last bit or two).
+    """
+
+    def __init__(self, schedule):
+        self.schedule = schedule
+        self.table = schedule(np.arange(1024.0))  # (size,)
+
+    def __call__(self, t: int) -> float:
+        if t >= self.table.size:
+            self.table = self.schedule(np.arange(2.0 * t + 2.0))
+        return float(self.table[t])
+
+
 class TabularAgent:
     """What Q-learning, SARSA and Expected SARSA share: the table, acting, the update.
 
@@ -63,9 +80,11 @@ class TabularAgent:
         Exploration rate of epsilon-greedy; not allowed together with ``exploration``.
     exploration : EpsilonGreedy or Boltzmann, optional
         The exploration strategy, if not epsilon-greedy with ``epsilon``.
-    decay_per : {"episode", "step"}
-        What the time t of the alpha and epsilon schedules counts. The CartPole tutorial
-        decays per episode.
+    decay_per : {"episode", "step", "visit"}
+        What the time t of the alpha and epsilon schedules counts: finished episodes (as the
+        CartPole tutorial does), transitions, or visits: t = earlier updates of this (s, a)
+        for alpha and earlier visits of s for epsilon, so that each pair gets its own
+        decaying step size (e.g. ``alpha=Polynomial(power=0.8)``).
     initial_q : float
         The initial value of every Q(s, a) (optimistic values encourage exploration).
     seed : int or None
@@ -74,6 +93,8 @@ class TabularAgent:
     Attributes
     ----------
     Q : ndarray of shape (n_states, n_actions)
+    visits : int ndarray of shape (n_states, n_actions)
+        How often each Q(s, a) was updated.
     steps, episodes : int
         Transitions observed and episodes finished so far.
     """
@@ -94,10 +115,12 @@ class TabularAgent:
         if not isinstance(exploration, (EpsilonGreedy, Boltzmann)):
             raise TypeError(f"exploration must be EpsilonGreedy or Boltzmann, got {exploration!r}")
         self.exploration = exploration
-        if decay_per not in ("episode", "step"):
-            raise ValueError(f"decay_per must be 'episode' or 'step', got {decay_per!r}")
+        if decay_per not in ("episode", "step", "visit"):
+            raise ValueError(f"decay_per must be 'episode', 'step' or 'visit', got {decay_per!r}")
         self.decay_per = decay_per
         self.Q = np.full((self.n_states, self.n_actions), float(initial_q))
+        self.visits = np.zeros((self.n_states, self.n_actions), dtype=np.int64)
+        self._alpha_at, self._rate_at = _Lookup(self.alpha), _Lookup(self.exploration.schedule)
         self.rng = np.random.default_rng(seed)
         self.steps = 0
         self.episodes = 0
@@ -108,10 +131,18 @@ class TabularAgent:
         """The current exploration rate (the temperature k for Boltzmann exploration)."""
         return self._rate
 
+    def _time(self, s: int) -> int:
+        """The t at which the schedules are evaluated for state s (see ``decay_per``)."""
+        if self.decay_per == "episode":
+            return self.episodes
+        if self.decay_per == "step":
+            return self.steps
+        return int(self.visits[s].sum())
+
     def _update_rates(self):
-        t = self.episodes if self.decay_per == "episode" else self.steps
-        self._alpha = self.alpha(t)
-        self._rate = self.exploration.rate(t)
+        """Look alpha and epsilon up for the next step (per visit: at each use instead)."""
+        t = self._time(0)
+        self._alpha, self._rate = self._alpha_at(t), self._rate_at(t)
 
     def _state(self, obs) -> int:
         s = int(obs) - self._s0
@@ -122,6 +153,8 @@ class TabularAgent:
 
     def _explore(self, s: int) -> int:
         """An action index drawn by the exploration strategy in state s."""
+        if self.decay_per == "visit":
+            self._rate = self._rate_at(self._time(s))
         return self.exploration.sample(self.Q[s], self.rng, self._rate)
 
     def act(self, obs, explore: bool = True) -> int:
@@ -141,13 +174,16 @@ class TabularAgent:
             target = float(reward)  # a terminal state has no future: do not bootstrap
         else:  # includes truncated: s' is a real state whose value we estimate
             target = reward + self.gamma * self._next_value(s_next, continues=not truncated)
+        if self.decay_per == "visit":
+            self._alpha = self._alpha_at(int(self.visits[s, a]))
         delta = target - self.Q[s, a]
         self.Q[s, a] += self._alpha * delta
+        self.visits[s, a] += 1
         self.steps += 1
         if terminated or truncated:
             self.episodes += 1
             self._end_episode()
-        if self.decay_per == "step" or terminated or truncated:
+        if self.decay_per == "step" or (self.decay_per == "episode" and (terminated or truncated)):
             self._update_rates()
         return {"td_error": abs(float(delta))}
 
@@ -208,6 +244,5 @@ class ExpectedSarsa(TabularAgent):
     """Expected SARSA: target = r + gamma * sum_a' pi(a' | s') Q(s', a'). See :class:`TabularAgent`."""
 
     def _next_value(self, s_next, continues):
-        t = self.episodes if self.decay_per == "episode" else self.steps
-        pi = self.exploration.probabilities(self.Q[s_next], t)  # (n_actions,)
+        pi = self.exploration.probabilities(self.Q[s_next], self._time(s_next))  # (n_actions,)
         return float(pi @ self.Q[s_next])
