@@ -25,8 +25,15 @@ def _register_with_gymnasium():
     import sys
 
     def register():
-        from tinyrl.envs.interop import register_gymnasium_envs
-        register_gymnasium_envs()
+        interop = sys.modules.get("tinyrl.envs.interop")
+        if interop is not None and not hasattr(interop, "register_gymnasium_envs"):
+            return                   # interop itself is importing gymnasium; it registers at its end
+        try:
+            from tinyrl.envs.interop import register_gymnasium_envs
+            register_gymnasium_envs()
+        except Exception as error:   # never break `import gymnasium` because of tinyrl
+            import warnings
+            warnings.warn(f"tinyrl: could not register its envs with gymnasium: {error!r}")
 
     if "gymnasium" in sys.modules:
         register()

@@ -12,6 +12,7 @@ gymnasium (:mod:`tinyrl.envs.interop`).
 """
 from . import spaces
 from .cartpole import CartPole
+from .checker import EnvCheckError, check_env
 from .core import Env, ResetNeeded, Wrapper
 from .gridworld import GridWorld
 from .registry import EnvSpec, make, register, registry, spec
@@ -29,4 +30,5 @@ __all__ = ["make", "register", "registry", "spec", "EnvSpec", "Env", "Wrapper", 
            "spaces", "Discrete", "Box", "MultiDiscrete", "GridWorld", "CartPole",
            "TimeLimit", "RecordEpisodeStatistics", "ClipReward", "TransformObservation",
            "DiscretizeObservation", "FrameStack", "FrameDifference",
-           "VectorEnv", "SyncVectorEnv", "VectorCartPole", "AutoresetMode"]
+           "VectorEnv", "SyncVectorEnv", "VectorCartPole", "AutoresetMode",
+           "check_env", "EnvCheckError"]

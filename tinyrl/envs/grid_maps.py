@@ -116,7 +116,7 @@ def parse_map(layout, exit_rewards=None) -> GridMap:
         | np.isin(codes, terminal_codes)
     if not known.all():
         i, j = np.argwhere(~known)[0]
-        raise ValueError(f"GridWorld: unknown character {chars[i, j]!r} at row {i}, column "
+        raise ValueError(f"GridWorld: unknown character {str(chars[i, j])!r} at row {i}, column "
                          f"{j}; expected one of {BASIC_CELLS + ''.join(rewards)!r}")
     starts = np.argwhere(codes == ord("S"))
     if len(starts) != 1:

@@ -117,3 +117,6 @@ def register_gymnasium_envs() -> list:
                            kwargs={"tinyrl_id": env_id})
         added.append(PREFIX + env_id)
     return added
+
+
+register_gymnasium_envs()           # idempotent; covers the case where this module imports gymnasium first
