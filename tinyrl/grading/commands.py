@@ -52,8 +52,12 @@ def exercises_command(action, *, solutions="solutions", exercises="exercises", t
     """``build`` writes exercises/, ``check`` reports stale files (exit 1), ``export`` writes
     the solution notebooks with nbgrader's or otter-grader's metadata into ``out``."""
     if action == "build":
-        for written in pipeline.build(solutions, exercises):
-            print(f"wrote {written}")
+        try:
+            for written in pipeline.build(solutions, exercises):
+                print(f"wrote {written}")
+        except ValueError as exc:
+            print(f"tinyrl exercises build: {exc}", file=sys.stderr)
+            return 1
         return 0
     if action == "check":
         problems = pipeline.stale(solutions, exercises)

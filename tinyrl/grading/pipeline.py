@@ -48,7 +48,9 @@ def exercise_notebook(solution: dict) -> dict:
                 raise ValueError(f"cell {index}: {exc}") from None
             cell["outputs"], cell["execution_count"] = [], None
         elif BEGIN in cell_source(cell):
-            raise ValueError(f"cell {index}: solution markers belong in code cells only")
+            raise ValueError(f"cell {index} ({cell.get('cell_type')}) contains {BEGIN!r}; "
+                             f"nbgrader and otter would take it for a solution region: "
+                             f"markers belong in code cells only")
     return notebook
 
 
@@ -59,14 +61,24 @@ def pairs(solutions_dir, exercises_dir):
 
 
 def build(solutions_dir="solutions", exercises_dir="exercises") -> list[str]:
-    """Write ``exercises_dir/NN_*.ipynb`` for every solution notebook; the paths written."""
+    """Write ``exercises_dir/NN_*.ipynb`` for every solution notebook; the paths written.
+
+    A solution notebook that cannot be converted does not stop the others; the errors are
+    raised together at the end, each naming its file and cell.
+    """
     os.makedirs(exercises_dir, exist_ok=True)
-    written = []
+    written, errors = [], []
     for solution, exercise in pairs(solutions_dir, exercises_dir):
-        text = dumps(exercise_notebook(read_notebook(solution)))
+        try:
+            text = dumps(exercise_notebook(read_notebook(solution)))
+        except ValueError as exc:
+            errors.append(f"{solution}: {exc}")
+            continue
         with open(exercise, "w", encoding="utf-8") as f:
             f.write(text)
         written.append(exercise)
+    if errors:
+        raise ValueError("\n".join(errors))
     return written
 
 
@@ -78,8 +90,13 @@ def stale(solutions_dir="solutions", exercises_dir="exercises") -> list[str]:
         if not os.path.exists(exercise):
             problems.append(f"{exercise}: missing")
             continue
+        try:
+            wanted = dumps(exercise_notebook(read_notebook(solution)))
+        except ValueError as exc:
+            problems.append(f"{solution}: {exc}")
+            continue
         with open(exercise, encoding="utf-8") as f:
-            if f.read() != dumps(exercise_notebook(read_notebook(solution))):
+            if f.read() != wanted:
                 problems.append(f"{exercise}: differs from what {solution} gives")
     for path in sorted(glob.glob(os.path.join(exercises_dir, "*.ipynb"))):
         if os.path.basename(path) not in expected:

@@ -10,9 +10,13 @@ How to add exercise NN (say 03, regularisation)
    ``{"tinyrl": {"exercise": "03", "points": <total>}}``; short text; one cell per student
    function, tagged ``solution``, with a numpydoc docstring (shapes) and the body between
    ``# BEGIN SOLUTION`` and ``# END SOLUTION`` (a single ``#``); after it a check cell tagged
-   ``check``: ``def check_<name>():`` with ``assert ..., "message"`` and its call, printing
-   nothing to stderr (``verbose=0``); a last cell ``from tinyrl.grading import check; check()``.
-   Graded cells must not import the function under test from tinyrl.
+   ``check``: ``def check_<function>():`` (named after the function it checks: the nbgrader
+   and otter exports give it that function's points) with ``assert ..., "message"`` and its
+   call, printing nothing to stderr (``verbose=0``); a last cell
+   ``from tinyrl.grading import check`` / ``check()``. Markdown cells must not spell the
+   marker text (nbgrader would open a solution region there; ``tinyrl exercises build``
+   refuses it): say "between the marked lines". Graded functions must not call the tinyrl
+   code they are compared with (the grader flags that and scores it 0).
 2. **Grader module** ``tinyrl/grading/exercises/ex03_regularisation.py``::
 
        from tinyrl.grading.spec import Check, Exercise, Mistake, allclose
