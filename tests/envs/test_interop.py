@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import tinyrl  # noqa: F401  (registers tinyrl/<id> in gymnasium)
-from tinyrl.envs import DiscretizeObservation, RecordEpisodeStatistics, make
+from tinyrl.envs import DiscretizeObservation, EnvCheckError, RecordEpisodeStatistics, check_env, make
 
 gymnasium = pytest.importorskip("gymnasium")
 
@@ -60,3 +60,12 @@ def test_gymnasium_env_in_tinyrl_wrappers():
     while not ref.step(1)[2]:
         length += 1
     assert info["episode"]["l"] == length
+
+
+@pytest.mark.filterwarnings("ignore::UserWarning")
+def test_tinyrl_check_env_on_gymnasium_envs():
+    check_env(gymnasium.make("CartPole-v1"), strict=False)
+    with pytest.raises(EnvCheckError, match="episode ended .* must raise ValueError"):
+        check_env(gymnasium.make("CartPole-v1"))          # gymnasium only warns after termination
+    with pytest.raises(EnvCheckError, match=r"step\(2\) .* must raise ValueError, got AssertionError"):
+        check_env(gymnasium.make("CartPole-v1"), n_steps=3)   # gymnasium asserts on a bad action

@@ -21,6 +21,17 @@ def _require(condition, message):
         raise EnvCheckError(message)
 
 
+def _require_value_error(step, action, what):
+    """``step(action)`` must raise ValueError; ``what`` describes the situation."""
+    try:
+        step(action)
+    except ValueError:
+        return
+    except Exception as error:
+        raise EnvCheckError(f"{what} must raise ValueError, got {type(error).__name__}: {error}") from error
+    raise EnvCheckError(f"{what} must raise ValueError, but the step went through")
+
+
 def _rollout(env, seed, actions):
     """Observations and rewards of ``reset(seed)`` then ``actions`` (stops at the episode end)."""
     obs, info = env.reset(seed=seed)
@@ -96,13 +107,7 @@ def check_env(env, *, seed: int = 0, n_steps: int = 50, strict: bool = True) -> 
         previous = obs
         if terminated or truncated:
             if strict:
-                try:
-                    env.step(action)
-                except ValueError:
-                    pass
-                else:
-                    raise EnvCheckError("a step after the episode ended must raise ValueError "
-                                        "(tinyrl's ResetNeeded)")
+                _require_value_error(env.step, action, "a step after the episode ended (ResetNeeded)")
             break
 
     _require(_same(_rollout(env, seed, actions), _rollout(env, seed, actions)),
@@ -116,12 +121,7 @@ def check_env(env, *, seed: int = 0, n_steps: int = 50, strict: bool = True) -> 
     if strict and hasattr(env.action_space, "n"):
         env.reset(seed=seed)
         bad = env.action_space.n + getattr(env.action_space, "start", 0)
-        try:
-            env.step(bad)
-        except ValueError:
-            pass
-        else:
-            raise EnvCheckError(f"step({bad}) with action_space {env.action_space} must raise ValueError")
+        _require_value_error(env.step, bad, f"step({bad}) with action_space {env.action_space}")
 
     mode = env.render_mode
     if mode is not None:

@@ -85,21 +85,37 @@ class VectorCartPole(VectorEnv):
             raise ValueError(f"VectorCartPole.step: actions must be integers in {{0, 1}} of shape "
                              f"({self.num_envs},), got {actions.dtype} array of shape {actions.shape}"
                              f"{'' if actions.size == 0 else f' with values {np.unique(actions)[:5]}'}")
-        x, x_dot, theta, theta_dot = self.state                      # (N,) each
+        state = self.state                                           # (4, N), updated in place
+        x, x_dot, theta, theta_dot = state                           # views, (N,) each
         force = self._force[actions]                                 # (N,)
         costheta, sintheta = np.cos(theta), np.sin(theta)
-        # The equations of CartPole.step, in Gymnasium's operation order (bit-identical).
-        temp = (force + C.polemass_length * np.square(theta_dot) * sintheta) / C.total_mass
-        thetaacc = (C.gravity * sintheta - costheta * temp) / (
-            C.length * (4.0 / 3.0 - C.masspole * np.square(costheta) / C.total_mass))
-        xacc = temp - C.polemass_length * thetaacc * costheta / C.total_mass
-        state = np.empty_like(self.state)                            # (4, N), explicit Euler
-        np.add(x, C.tau * x_dot, out=state[0])
-        np.add(x_dot, C.tau * xacc, out=state[1])
-        np.add(theta, C.tau * theta_dot, out=state[2])
-        np.add(theta_dot, C.tau * thetaacc, out=state[3])
-        self.state = state
-        x, theta = state[0], state[2]
+        # The equations of CartPole.step, computed in place to save temporaries, with each
+        # product and sum in Gymnasium's order so that the floats agree bit for bit:
+        # temp = (F + m_p l theta_dot^2 sin) / (m_c + m_p)
+        temp = np.square(theta_dot)
+        temp *= C.polemass_length
+        temp *= sintheta
+        temp += force
+        temp /= C.total_mass
+        # thetaacc = (g sin - cos temp) / (l (4/3 - m_p cos^2 / (m_c + m_p)))
+        thetaacc = sintheta * C.gravity
+        thetaacc -= costheta * temp
+        denominator = np.square(costheta)
+        denominator *= C.masspole
+        denominator /= C.total_mass
+        np.subtract(4.0 / 3.0, denominator, out=denominator)
+        denominator *= C.length
+        thetaacc /= denominator
+        # xacc = temp - m_p l thetaacc cos / (m_c + m_p)
+        xacc = thetaacc * C.polemass_length
+        xacc *= costheta
+        xacc /= C.total_mass
+        np.subtract(temp, xacc, out=xacc)
+        # Explicit Euler: x and theta move with the old velocities (updated after them).
+        x += C.tau * x_dot
+        x_dot += C.tau * xacc
+        theta += C.tau * theta_dot
+        theta_dot += C.tau * thetaacc
         terminated = (np.abs(x) > C.x_threshold) | (np.abs(theta) > C.theta_threshold_radians)
         self.steps += 1
         truncated = self.steps >= self.max_episode_steps
