@@ -169,7 +169,7 @@ def test_errors_on_bad_actions_cells_and_finished_episodes():
     with pytest.raises(ResetNeeded, match="episode has ended"):
         env.step(1)
     with pytest.raises(ValueError, match="sparse=True"):
-        GridWorld.open_grid(80).mdp()
+        GridWorld.open_grid(45).mdp()
 
 
 def test_open_grid_sparse_model_is_the_dense_one():

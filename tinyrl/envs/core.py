@@ -114,7 +114,10 @@ class Env:
 
     def __str__(self) -> str:
         name = type(self).__name__
-        return f"<{name}<{self.spec.id}>>" if self.spec is not None else f"<{name}instance>"
+        return f"<{name}<{self.spec.id}>>" if self.spec is not None else f"<{name} instance>"
+
+    def __repr__(self) -> str:
+        return str(self)
 
     def __enter__(self):
         return self

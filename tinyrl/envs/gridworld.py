@@ -27,7 +27,7 @@ __all__ = ["GridWorld"]
 # two perpendicular directions of action a are (a + 1) % 4 and (a + 3) % 4)
 MOVES = np.array([[-1, 0], [0, 1], [1, 0], [0, -1]])
 LABEL_LIMIT = 100_000          # states; above it the models carry no state_labels (memory)
-DENSE_LIMIT = 5000             # states; the dense (S, A, S) model needs 2 * 4 * S**2 * 8 bytes
+DENSE_LIMIT = 2000             # states; one (S, A, S) float64 array is 128 MB at 2000 states
 
 # rgb_array colours
 FREE, WALL, CLIFF, START = (245, 245, 245), (90, 90, 90), (120, 40, 40), (205, 220, 250)
@@ -199,13 +199,12 @@ class GridWorld(Env):
         if S > DENSE_LIMIT:
             raise ValueError(f"GridWorld.mdp: {S} states is too many for the dense (S, A, S) "
                              f"model (limit {DENSE_LIMIT}); use mdp(sparse=True)")
-        s, a = np.indices(successors.shape[:2])                       # (S, A) each
-        s, a = np.broadcast_to(s[..., None], successors.shape), np.broadcast_to(a[..., None], successors.shape)
-        P = np.zeros((S, 4, S))
-        np.add.at(P, (s, a, successors), probabilities)               # duplicates add up
-        weighted = np.zeros((S, 4, S))
-        np.add.at(weighted, (s, a, successors), probabilities * rewards)
-        R = np.divide(weighted, P, out=np.zeros_like(P), where=P > 0)  # E[r | s, a, s']
+        # Flat index of (s, a, s') for every outcome; bincount adds duplicates up.
+        s, a = np.indices((S, 4))                                     # (S, A) each
+        flat = ((s * 4 + a)[..., None] * S + successors).ravel()      # (S * A * K,)
+        P = np.bincount(flat, weights=probabilities.ravel(), minlength=S * 4 * S).reshape(S, 4, S)
+        R = np.bincount(flat, weights=(probabilities * rewards).ravel(), minlength=S * 4 * S).reshape(S, 4, S)
+        np.divide(R, P, out=R, where=P > 0)                           # sum p r / sum p = E[r | s, a, s']
         return TabularMDP(P, R, **labels)
 
     def _state_labels(self):
