@@ -87,58 +87,63 @@ def _short(value, limit=300) -> str:
     return text if len(text) <= limit else text[:limit] + " ..."
 
 
+def _matches(check, mistake, output, args) -> bool:
+    """Whether ``output`` is what ``mistake`` returns on ``args``."""
+    try:
+        return check.compare(output, check.run(mistake.impl, copy.deepcopy(args))) is None
+    except Exception:                                  # a mistake may not apply to every input
+        return False
+
+
 def _case_failure(check, outcome, args, expected, submission):
-    """(reason, mistake) for a failing case, or None when it passes."""
+    """The reason a case fails (without the expected answer of a hidden check), or None."""
     if outcome.status == "ok":
         reason = check.compare(outcome.output, expected)
         if reason is None:
             return None
-        mistake = None
-        for m in check.mistakes:
-            try:
-                if check.compare(outcome.output, check.run(m.impl, copy.deepcopy(args))) is None:
-                    mistake = m
-                    break
-            except Exception:                          # a mistake may not apply to every input
-                continue
         text = f"{reason}. Input: {_short(args)}. Your output: {_short(outcome.output)}."
-        if not check.hidden:
-            text += f" Expected: {_short(expected)}."
-        if mistake:
-            text += f" It looks like {mistake.message}."
-        return text, mistake
+        return text + (f" Expected: {_short(expected)}." if not check.hidden else "")
     if outcome.status == "error":
         if outcome.type == "NotImplementedError":
-            return f"{check.function} is not implemented yet (it raises NotImplementedError)", None
+            return f"{check.function} is not implemented yet (it raises NotImplementedError)"
         if outcome.type == "Missing":
-            return f"{outcome.message} (a function or class of that name)", None
+            return f"{outcome.message} (a function or class of that name)"
         where = submission.where(outcome.lineno)
         if outcome.type == "MemoryError":
             outcome.message = "over the grader's memory limit"
         return (f"{check.function} raised {outcome.type}: {outcome.message}"
-                + (f" ({where})" if where else "") + f". Input: {_short(args)}.", None)
+                + (f" ({where})" if where else "") + f". Input: {_short(args)}.")
     where = submission.where(outcome.lineno)
-    return outcome.message + (f" (last at {where})" if where else ""), None
+    return outcome.message + (f" (last at {where})" if where else "")
+
+
+def _mistake(check, failing):
+    """The known mistake that reproduces the most failing outputs, or None."""
+    counts = [sum(_matches(check, m, o.output, a) for o, a in failing) for m in check.mistakes]
+    if not counts or max(counts) == 0:
+        return None
+    return check.mistakes[counts.index(max(counts))]
 
 
 def _score(check, outcomes, cases, expected, submission):
-    passed, first, mistake, statuses = 0, None, None, set()
+    passed, first, failing, statuses = 0, None, [], set()
     flagged = [o.flagged[0] for o in outcomes if o.flagged]     # the outermost tinyrl call
     for outcome, args, exp in zip(outcomes, cases, expected):
-        failure = _case_failure(check, outcome, args, exp, submission)
-        if failure is None:
+        reason = _case_failure(check, outcome, args, exp, submission)
+        if reason is None:
             passed += 1
             continue
         statuses.add(outcome.status)
-        if first is None:
-            first, mistake = failure
+        first = first or reason
+        if outcome.status == "ok":
+            failing.append((outcome, args))
     n = check.cases
     if flagged:
         return CheckResult(check.name, check.function, check.description, check.points, 0.0,
                            0, n, "flagged",
                            f"{check.function} runs tinyrl's own implementation "
-                           f"({flagged[0]}); write it yourself. "
-                           f"This check scores 0.")
+                           f"({flagged[0]}); write it yourself. This check scores 0.")
+    mistake = _mistake(check, failing)
     if passed == n:
         status = "pass"
     elif first.endswith("(it raises NotImplementedError)"):
@@ -148,6 +153,8 @@ def _score(check, outcomes, cases, expected, submission):
     else:
         status = next((s for s in ("timeout", "crash", "error") if s in statuses), "fail")
     feedback = "" if passed == n else f"{n - passed} of {n} cases fail; first: {first}"
+    if mistake:
+        feedback += f" It looks like {mistake.message}."
     return CheckResult(check.name, check.function, check.description, check.points,
                        round(check.points * passed / n, 6), passed, n, status, feedback,
                        mistake.id if mistake else None)

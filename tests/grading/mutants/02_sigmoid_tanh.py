@@ -1,0 +1,3 @@
+# expect: fails=sigmoid,sigmoid_prime,backprop mistake=tanh
+def sigmoid(Z):
+    return np.tanh(Z)
