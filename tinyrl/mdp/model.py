@@ -79,11 +79,19 @@ def _check_probabilities(probabilities, terminal, name):
                          f"got {float(sums[s, a])!r} at (s, a) = ({s}, {a})")
 
 
-def _check_rewards(rewards, shapes, name="rewards"):
-    rewards = np.array(rewards, dtype=np.float64)
+def _slot_major(x, dtype):
+    """A C-ordered copy of ``x`` (S, A, K) laid out as (K, A, S), returned as an (S, A, K) view."""
+    return np.array(np.asarray(x).T, dtype=dtype, order="C").T
+
+
+def _check_rewards(rewards, shapes, slot_major=False, name="rewards"):
+    """A float64 copy of ``rewards`` (slot-major if asked and 3-D), checked for shape and finiteness."""
+    rewards = np.asarray(rewards)
     if rewards.shape not in shapes:
         raise ValueError(f"{name}: expected shape {' or '.join(map(str, shapes))}, "
                          f"got {rewards.shape}")
+    rewards = (_slot_major(rewards, np.float64) if slot_major and rewards.ndim == 3
+               else np.array(rewards, dtype=np.float64))
     if not np.all(np.isfinite(rewards)):
         raise ValueError(f"{name}: expected finite rewards, got {rewards[~np.isfinite(rewards)][0]}")
     return rewards
@@ -257,19 +265,22 @@ class SparseMDP:
         if not np.issubdtype(succ.dtype, np.integer):
             raise TypeError(f"successors: expected an integer array, got dtype {succ.dtype}")
         S, A, K = succ.shape
-        p = np.array(probabilities, dtype=np.float64)
+        p = np.asarray(probabilities)
         if p.shape != succ.shape:
             raise ValueError(f"probabilities: expected shape {succ.shape} (as successors), "
                              f"got {p.shape}")
-        R = _check_rewards(rewards, [(S, A), (S, A, K)])
         self.terminal = _check_terminal(terminal, S)
         outside = ((succ < 0) | (succ >= S)).any(-1) & ~self.terminal[:, None]
         if outside.any():
             s, a = _first_bad(outside)
             raise ValueError(f"successors: expected states in [0, {S}), got "
                              f"{succ[s, a].tolist()} at (s, a) = ({s}, {a})")
+        # Own copies, stored slot-major (K, A, S): a sweep is then K gathers and multiply-adds
+        # over whole contiguous arrays, and the max over actions runs along contiguous rows.
+        # The public (S, A, K) attributes are transposed views of these copies.
+        succ, p = _slot_major(succ, np.int64), _slot_major(p, np.float64)
         _check_probabilities(p, self.terminal, "probabilities")
-        succ = succ.astype(np.int64)           # a copy, so the caller's array stays as it was
+        R = _check_rewards(rewards, [(S, A), (S, A, K)], slot_major=True)
         # Terminal states absorb with reward 0 (enforced, see the module docstring).
         t = self.terminal.nonzero()[0]
         succ[t] = t[:, None, None]
@@ -281,7 +292,8 @@ class SparseMDP:
         self.n_states, self.n_actions, self.n_successors = S, A, K
         self.state_labels = _check_labels(state_labels, S, "state_labels")
         self.action_labels = _check_labels(action_labels, A, "action_labels")
-        self.expected_rewards = R if R.ndim == 2 else (p * R).sum(-1)    # (S, A)
+        expected = R if R.ndim == 2 else (p * R).sum(-1)                 # (S, A)
+        self.expected_rewards = np.ascontiguousarray(expected.T).T        # (S, A), (A, S) in memory
 
     def __repr__(self):
         return (f"SparseMDP(n_states={self.n_states}, n_actions={self.n_actions}, "
@@ -290,15 +302,26 @@ class SparseMDP:
 
     def expected_next(self, V, policy=None):
         """``sum_k p_k V(s'_k)``, shape (S, A), or (S,) under ``policy``; see TabularMDP."""
-        if policy is None:
-            return np.einsum("sak,sak->sa", self.probabilities, V[self.successors])
-        s = np.arange(self.n_states)
-        successors, p = self.successors[s, policy], self.probabilities[s, policy]  # (S, K)
-        return np.einsum("sk,sk->s", p, V[successors])
+        if policy is not None:
+            s = np.arange(self.n_states)
+            successors, p = self.successors[s, policy], self.probabilities[s, policy]  # (S, K)
+            return np.einsum("sk,sk->s", p, V[successors])
+        succ, p = self.successors.T, self.probabilities.T                  # (K, A, S) views
+        total = np.take(V, succ[0])                                        # (A, S)
+        total *= p[0]
+        scratch = np.empty_like(total)
+        for k in range(1, self.n_successors):     # a few slots, each a whole-array step
+            np.take(V, succ[k], out=scratch)
+            scratch *= p[k]
+            total += scratch
+        return total.T                                                     # (S, A)
 
     def q_values(self, V, gamma):
         """``Q(s,a) = R(s,a) + gamma sum_k p_k V(s'_k)``, shape (S, A); see TabularMDP."""
-        return self.expected_rewards + gamma * self.expected_next(V)
+        Q = self.expected_next(V)
+        Q *= gamma
+        Q += self.expected_rewards
+        return Q
 
     def policy_model(self, policy):
         """The Markov chain of a deterministic policy: ``P_pi`` (S, S) dense and ``r_pi`` (S,).
