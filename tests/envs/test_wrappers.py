@@ -70,6 +70,9 @@ def test_discretize_observation_buckets():
         DiscretizeObservation(CartPole(), buckets=4)
     with pytest.raises(TypeError, match="Box observation space"):
         DiscretizeObservation(GridWorld(), buckets=2)
+    for bad in ((1, 6, 12), 2.5, (1, 1, 0, 3)):
+        with pytest.raises(ValueError, match=r"buckets must be an int or 4 ints"):
+            DiscretizeObservation(base, buckets=bad, low=-1.0, high=1.0)
 
 
 def test_discretize_agrees_with_gymnasiums_rule():

@@ -177,13 +177,12 @@ class GridWorld(Env):
 
         Notes
         -----
-        ``state_labels`` are the ``(row, col)`` cells (None above ``LABEL_LIMIT``
-        states: a million tuples cost more than the model). Terminal states absorb with
-        reward 0; ``discount=1.0`` (the lecture's room is
-        undiscounted). When two outcomes of (s, a) reach the same s' with different rewards
-        (falling off the cliff or bumping back onto the start cell), the dense
-        ``rewards[s, a, s']`` is their probability-weighted mean, so the expected reward of
-        every (s, a) is exact.
+        Terminal states absorb with reward 0; ``discount=1.0`` (the lecture's room is
+        undiscounted). ``state_labels`` are the ``(row, col)`` cells (None above
+        ``LABEL_LIMIT`` states: a million tuples cost more than the model). When two
+        outcomes of (s, a) reach the same s' with different rewards (falling off the cliff
+        and bumping back onto the start cell), the dense ``rewards[s, a, s']`` is their
+        probability-weighted mean, so the expected reward of every (s, a) is exact.
         """
         from tinyrl.mdp import SparseMDP, TabularMDP
 

@@ -109,10 +109,11 @@ class DiscretizeObservation(_ObservationWrapper):
             raise TypeError("DiscretizeObservation: env needs a Box observation space of shape "
                             f"(d,), got {space}")
         d = space.shape[0]
-        self.buckets = np.broadcast_to(np.asarray(buckets), (d,)).astype(np.int64)
-        if not np.all(np.equal(np.broadcast_to(buckets, (d,)), self.buckets)) or np.any(self.buckets < 1):
-            raise ValueError(f"DiscretizeObservation: buckets must be integers >= 1 (one per "
-                             f"coordinate, {d} here), got buckets={buckets!r}")
+        given = np.asarray(buckets)
+        if given.shape not in ((), (d,)) or given.dtype.kind not in "iu" or np.any(given < 1):
+            raise ValueError(f"DiscretizeObservation: buckets must be an int or {d} ints (one per "
+                             f"coordinate), each >= 1, got buckets={buckets!r}")
+        self.buckets = np.broadcast_to(given, (d,)).astype(np.int64)
         self.low = np.broadcast_to(np.asarray(space.low if low is None else low, dtype=np.float64), (d,)).copy()
         self.high = np.broadcast_to(np.asarray(space.high if high is None else high, dtype=np.float64), (d,)).copy()
         used = self.buckets > 1
