@@ -17,6 +17,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import animation as mpl_animation
 
+from tinyrl.agents.training import _policy_fn as policy_function  # agent or callable -> obs -> action
+
 __all__ = ["Episode", "record_episode", "animate", "show_animation", "frame_strip"]
 
 
@@ -51,16 +53,6 @@ class Episode:
                 f"terminated={self.terminated}, truncated={self.truncated})")
 
 
-def _as_policy(policy):
-    """An agent (anything with ``act(obs, explore=False)``) or a callable obs -> action."""
-    if hasattr(policy, "act"):
-        return lambda obs: policy.act(obs, explore=False)
-    if callable(policy):
-        return policy
-    raise TypeError(f"policy must be an agent with .act(obs, explore=False) or a callable "
-                    f"obs -> action, got {type(policy).__name__}")
-
-
 def record_episode(env, policy, *, seed=0, max_steps=1000):
     """Run one episode of `policy` in `env` and keep every rendered frame.
 
@@ -83,7 +75,7 @@ def record_episode(env, policy, *, seed=0, max_steps=1000):
     if mode != "rgb_array":
         raise ValueError(f"env must be made with render_mode='rgb_array' to record frames, "
                          f"got render_mode={mode!r}")
-    act = _as_policy(policy)
+    act = policy_function(policy)
     obs, _ = env.reset(seed=seed)
     frames, rewards = [env.render()], []
     terminated = truncated = False

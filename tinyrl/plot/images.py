@@ -76,7 +76,7 @@ def _axes(ax, figsize):
 
 
 def weight_images(weights, *, image_shape=None, n_cols=None, scale="tile", cmap="RdBu_r",
-                  ax=None, title="First-layer weights, one tile per hidden unit"):
+                  ax=None, title="First-layer weights: a tile per hidden unit"):
     """Show first-layer weights as images: tile j is column j of `weights` reshaped.
 
     Red pixels raise unit j's input z_j = sum_k w_kj x_k + b_j when they are bright, blue
@@ -115,13 +115,13 @@ def weight_images(weights, *, image_shape=None, n_cols=None, scale="tile", cmap=
     tiles = tiles / np.where(largest > 0, largest, 1.0)             # in [-1, 1]
     n_cols = n_cols or math.ceil(math.sqrt(n_units))
     mosaic = tile_mosaic(tiles, n_cols=n_cols)
-    ax = _axes(ax, figsize=(0.6 * n_cols + 1, 0.6 * math.ceil(n_units / n_cols) + 1))
+    ax = _axes(ax, figsize=(max(4.5, 0.9 * n_cols + 1.5), 0.9 * math.ceil(n_units / n_cols) + 0.8))
     colours = plt.get_cmap(cmap).with_extremes(bad="0.6")          # grey gaps: white means w=0
     image = ax.imshow(mosaic, cmap=colours, vmin=-1, vmax=1, interpolation="nearest")
     ax.figure.colorbar(image, ax=ax, fraction=0.04,
                        label="w / max|w|" + (" per tile" if scale == "tile" else ""))
     if title:
-        ax.set_title(title)
+        ax.set_title(title, fontsize=10)
     return ax
 
 
