@@ -23,13 +23,22 @@ TOL = 1e-6                  # values agree to this; the solvers converge far bel
 
 # -- inputs --------------------------------------------------------------------------------
 def _random_model(rng):
-    """(T, R, gamma, terminal) of a random MDP whose terminal rows are noise."""
-    S, A = int(rng.integers(5, 10)), int(rng.integers(2, 5))
-    T = random_mdp(S, A, seed=int(rng.integers(2**31))).transitions      # (S, A, S), no terminals
-    R = rng.uniform(-1.0, 1.0, size=(S, A, S))                           # R(s, a, s')
+    """(T, R, gamma, terminal) of a random MDP whose terminal rows are noise.
+
+    Two successors per (s, a) and a large reward for entering one terminal state (a large
+    penalty for the other) make the optimal policy depend on the values of the next states,
+    and a discount well below 1 makes it depend on gamma: a backup that forgets either picks
+    other actions, not only other values.
+    """
+    S, A = int(rng.integers(12, 20)), int(rng.integers(3, 5))
+    T = random_mdp(S, A, seed=int(rng.integers(2**31)), n_successors=2).transitions  # (S, A, S)
+    R = rng.uniform(-0.3, 0.3, size=(S, A, S))                           # R(s, a, s')
     terminal = np.zeros(S, dtype=bool)
-    terminal[rng.choice(S, size=int(rng.integers(1, 3)), replace=False)] = True
-    return T, R, float(rng.uniform(0.5, 0.95)), terminal
+    goal, pit = rng.choice(S, size=2, replace=False)
+    terminal[[goal, pit]] = True
+    R[:, :, goal] += rng.uniform(1.0, 3.0)
+    R[:, :, pit] -= rng.uniform(1.0, 3.0)
+    return T, R, float(rng.uniform(0.3, 0.7)), terminal
 
 
 def _room_model(rng):
@@ -49,12 +58,16 @@ def evaluation_inputs(rng):
     return T, R, rng.integers(0, T.shape[1], size=T.shape[0]), gamma, terminal
 
 
-def solver_inputs(rng):
-    return _random_model(rng)
+def value_iteration_inputs(rng):
+    return (*_random_model(rng), 1e-10, 2000)         # tol, max_iterations: stop divergence
 
 
 def room_inputs(rng):
-    return _room_model(rng)
+    return (*_room_model(rng), 1e-10, 2000)
+
+
+def policy_iteration_inputs(rng):
+    return _random_model(rng)
 
 
 # -- references: tinyrl.mdp ----------------------------------------------------------------
@@ -71,7 +84,7 @@ def ref_backup(T, R, V, gamma, terminal):
     return bellman_backup(_model(T, R, gamma, terminal), V, gamma)
 
 
-def ref_value_iteration(T, R, gamma, terminal):
+def ref_value_iteration(T, R, gamma, terminal, tol=1e-10, max_iterations=2000):
     return _policy_out(value_iteration(_model(T, R, gamma, terminal), gamma, tol=1e-12), terminal)
 
 
@@ -141,15 +154,18 @@ def _mistaken(kind):
 def _mistaken_solvers(kind):
     q, backup = _mistaken(kind)
 
-    def value_iteration_(T, R, gamma, terminal):
+    def value_iteration_(T, R, gamma, terminal, tol=1e-10, max_iterations=2000):
         V = np.zeros(T.shape[0])
         with np.errstate(all="ignore"):
-            for _ in range(2000):
+            for _ in range(max_iterations):
                 V_new = backup(T, R, V, gamma, terminal)
                 if not np.all(np.isfinite(V_new)) or np.max(np.abs(V_new - V)) < 1e-12:
                     break
                 V = V_new
         return V_new, np.where(terminal, -1, q(T, R, V_new, gamma, terminal).argmax(1))
+
+    def policy_iteration_(T, R, gamma, terminal):
+        return value_iteration_(T, R, gamma, terminal)
 
     def policy_evaluation_(T, R, policy, gamma, terminal):
         S = T.shape[0]
@@ -163,7 +179,7 @@ def _mistaken_solvers(kind):
                     break
                 V = V_new
         return V_new
-    return value_iteration_, policy_evaluation_
+    return value_iteration_, policy_evaluation_, policy_iteration_
 
 
 MESSAGES = {
@@ -179,7 +195,8 @@ KINDS = tuple(MESSAGES)
 
 
 def _mistakes(which):
-    """Mistake objects for the backup (which=0), value iteration (1), policy evaluation (2)."""
+    """Mistake objects for the backup (which=0), value iteration (1), policy evaluation (2)
+    and policy iteration (3)."""
     found = []
     for kind in KINDS:
         if which == 0:
@@ -199,7 +216,7 @@ EXERCISE = Exercise(
         Check("bellman_backup", "bellman_backup", 2, backup_inputs, ref_backup,
               description="one sweep of V(s) = max_a sum_s' T [R + gamma V(s')] on random MDPs",
               compare=values, mistakes=_mistakes(0)),
-        Check("value_iteration", "value_iteration", 2, solver_inputs, ref_value_iteration,
+        Check("value_iteration", "value_iteration", 2, value_iteration_inputs, ref_value_iteration,
               description="V* and a greedy policy of random MDPs (gamma < 1)",
               compare=values_and_policy, mistakes=_mistakes(1)),
         Check("value_iteration_room", "value_iteration", 2, room_inputs, ref_value_iteration,
@@ -208,8 +225,9 @@ EXERCISE = Exercise(
         Check("policy_evaluation", "policy_evaluation", 2, evaluation_inputs,
               ref_policy_evaluation, description="V of a fixed policy on random MDPs",
               compare=values, mistakes=_mistakes(2)),
-        Check("policy_iteration", "policy_iteration", 2, solver_inputs, ref_policy_iteration,
+        Check("policy_iteration", "policy_iteration", 2, policy_iteration_inputs,
+              ref_policy_iteration, cases=4,
               description="V* and a greedy policy of random MDPs by policy iteration",
-              compare=values_and_policy, mistakes=_mistakes(1)),
+              compare=values_and_policy, mistakes=_mistakes(3)),
     ),
 )

@@ -1,0 +1,7 @@
+# expect: fails=bellman_backup,value_iteration mistake=bootstrap_terminal
+# Action values that ignore the terminal mask: terminal states get a value from their rows.
+import numpy as np
+
+
+def q_values(T, R, V, gamma, terminal):
+    return np.einsum("sat,sat->sa", T, R + gamma * V)
