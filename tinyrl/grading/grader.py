@@ -161,7 +161,7 @@ def _score(check, outcomes, cases, expected, submission):
 
 
 def grade_submission(sub: source.Submission, exercise: Exercise, *, student_id=None,
-                     timeout=None) -> Report:
+                     timeout=None, import_timeout=30.0) -> Report:
     """Grade a loaded :class:`~tinyrl.grading.source.Submission` against ``exercise``."""
     student_id = student_id or student_id_of(sub.name)
     seed = derive_seed(exercise.id, student_id)
@@ -177,7 +177,8 @@ def grade_submission(sub: source.Submission, exercise: Exercise, *, student_id=N
                                check.call.__name__ if check.call else None)
                   for k, args in zip(ks, cases)]
         plan.append((check, ks, cases, expected))
-    result = sandbox.run(sub.source, calls, timeout=timeout, memory_mb=exercise.memory_mb,
+    result = sandbox.run(sub.source, calls, timeout=timeout, import_timeout=import_timeout,
+                         memory_mb=exercise.memory_mb,
                          references=sandbox.reference_roots(exercise.references))
     report = Report(exercise.id, exercise.title, sub.name, student_id, seed)
     if result.import_failure is not None:
@@ -196,7 +197,7 @@ def grade_submission(sub: source.Submission, exercise: Exercise, *, student_id=N
     return report
 
 
-def grade(path, *, exercise=None, student_id=None, timeout=None) -> Report:
+def grade(path, *, exercise=None, student_id=None, timeout=None, import_timeout=30.0) -> Report:
     """Grade the notebook or ``.py`` file at ``path``.
 
     Parameters
@@ -210,8 +211,10 @@ def grade(path, *, exercise=None, student_id=None, timeout=None) -> Report:
         Seeds the inputs; by default the file name without extension.
     timeout : float, optional
         Seconds per case; by default the exercise's.
+    import_timeout : float
+        Seconds for running the submission's top-level code (cells), once per child.
     """
     sub = source.load(path)
     exercise_id = exercise or sub.exercise or infer_exercise(sub.source)
     return grade_submission(sub, get_exercise(exercise_id), student_id=student_id,
-                            timeout=timeout)
+                            timeout=timeout, import_timeout=import_timeout)
