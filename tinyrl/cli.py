@@ -106,6 +106,47 @@ def _run_exercises(args) -> int:
 _SUBCOMMANDS += [_add_grade, _add_exercises]
 
 
+def _add_train(subparsers) -> None:
+    """``tinyrl train dqn CartPole-v1``: train an agent, save it and its learning curve."""
+    p = subparsers.add_parser("train", help="train a DQN on an environment, save model and curve",
+                              description="Train a DQN (tinyrl.agents.DQN, default "
+                              "hyper-parameters) with a progress bar, stop once an evaluation "
+                              "reaches the environment's reward threshold, evaluate 100 greedy "
+                              "episodes, and write DIR/model.npz and DIR/learning_curve.png.")
+    p.add_argument("algorithm", choices=["dqn"], help="the agent (dqn)")
+    p.add_argument("env_id", metavar="ENV", help="a tinyrl env id, e.g. CartPole-v1")
+    p.add_argument("--steps", type=int, default=50_000, help="environment steps (default 50000)")
+    p.add_argument("--seed", type=int, default=0, help="seed of agent and env (default 0)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default runs/dqn-ENV-seedS)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_run_train)
+
+
+def _run_train(args) -> int:
+    import os
+
+    # A network this small runs fastest on one BLAS thread; more threads only contend for
+    # the cores (a 10x slow-down was measured on a busy 2-core machine). Set before numpy loads.
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    from tinyrl.agents.run import train_dqn
+    from tinyrl.plot.curves import plot_learning_curves
+
+    if args.steps < 1:
+        raise SystemExit(f"tinyrl train: --steps must be >= 1; got {args.steps}")
+    out = args.out or os.path.join("runs", f"{args.algorithm}-{args.env_id}-seed{args.seed}")
+    run = train_dqn(args.env_id, steps=args.steps, seed=args.seed, out=out,
+                    verbose=0 if args.quiet else 1)
+    ax = plot_learning_curves(run.history, window=20, title=f"DQN on {args.env_id}")
+    curve = os.path.join(out, "learning_curve.png")
+    ax.figure.savefig(curve, dpi=100, bbox_inches="tight")
+    print(run.summary(args.env_id))
+    print(f"saved {run.model_path} and {curve}")
+    return 0
+
+
+_SUBCOMMANDS.append(_add_train)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the process exit code."""
     parser = build_parser()

@@ -4,15 +4,22 @@
 - ``exploration``  epsilon-greedy and Boltzmann (softmax) action selection
 - ``tabular``      Q-learning, SARSA and Expected SARSA on a Q-table
 - ``training``     ``train`` / ``evaluate`` and the agent protocol (see its docstring)
+- ``replay``       the replay memory of DQN: a ring buffer with seeded uniform sampling
+- ``dqn``          deep Q-learning on a tinyrl.nn MLP, with a target network
+- ``run``          ``train_dqn``: the job of ``tinyrl train dqn CartPole-v1``
 """
 from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy
 from tinyrl.agents.schedules import Constant, Exponential, Linear, LogDecay, Polynomial, Schedule
 from tinyrl.agents.tabular import ExpectedSarsa, QLearning, Sarsa, TabularAgent
 from tinyrl.agents.training import EpisodeEnd, Evaluation, History, evaluate, train
+from tinyrl.agents.replay import Batch, ReplayBuffer
+from tinyrl.agents.dqn import DQN, DQNConfig
+from tinyrl.agents.run import DQNRun, train_dqn
 
 __all__ = [
     "Boltzmann", "EpsilonGreedy",
     "Constant", "Exponential", "Linear", "LogDecay", "Polynomial", "Schedule",
     "ExpectedSarsa", "QLearning", "Sarsa", "TabularAgent",
     "EpisodeEnd", "Evaluation", "History", "evaluate", "train",
+    "Batch", "ReplayBuffer", "DQN", "DQNConfig", "DQNRun", "train_dqn",
 ]

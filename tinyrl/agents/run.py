@@ -1,0 +1,120 @@
+"""A complete DQN job, as ``tinyrl train dqn CartPole-v1`` runs it: train, evaluate, save.
+
+:func:`train_dqn` makes the environment, trains a :class:`~tinyrl.agents.dqn.DQN` with the
+shared :func:`~tinyrl.agents.training.train` loop (progress bar, an evaluation every
+``eval_every`` steps), stops early once an evaluation reaches the environment's
+``reward_threshold`` (475 for CartPole-v1), runs a final evaluation of 100 greedy episodes
+and saves the model. The command line only parses its arguments and draws the curve.
+"""
+from __future__ import annotations
+
+import pathlib
+import time
+from dataclasses import dataclass
+
+from tinyrl.agents.dqn import DQN
+from tinyrl.agents.training import Evaluation, History, evaluate, train
+
+__all__ = ["DQNRun", "train_dqn", "DEFAULT_STEPS"]
+
+DEFAULT_STEPS = 50_000  # environment steps; the benchmark's budget for CartPole-v1
+
+
+@dataclass
+class DQNRun:
+    """What :func:`train_dqn` returns.
+
+    Attributes
+    ----------
+    agent : DQN
+    history : History
+        Per-episode returns, losses and the periodic evaluations.
+    evaluation : Evaluation
+        The final greedy evaluation (``evaluation.mean`` over ``len(evaluation.returns)``).
+    threshold : float or None
+        The environment's ``reward_threshold`` (solved when the final mean reaches it).
+    train_time : float
+        Seconds of training (periodic evaluations included).
+    model_path : pathlib.Path or None
+    """
+
+    agent: DQN
+    history: History
+    evaluation: Evaluation
+    threshold: float | None
+    train_time: float
+    model_path: pathlib.Path | None
+
+    @property
+    def solved(self) -> bool:
+        return self.threshold is not None and self.evaluation.mean >= self.threshold
+
+    def summary(self, env_id: str) -> str:
+        """The one-line result the command prints."""
+        e = self.evaluation
+        verdict = ("" if self.threshold is None else
+                   f" -> {'SOLVED' if self.solved else 'not solved'} (threshold {self.threshold:g})")
+        return (f"{env_id}: mean return {e.mean:.1f} +- {e.std:.1f} over {len(e.returns)} greedy "
+                f"episodes after {self.history.total_steps:,} steps "
+                f"({self.agent.updates:,} gradient steps, {self.train_time:.0f} s){verdict}")
+
+
+def _make(env_id, env_kwargs):
+    from tinyrl.envs import make
+
+    return make(env_id, **(env_kwargs or {}))
+
+
+def train_dqn(env_id: str = "CartPole-v1", *, steps: int = DEFAULT_STEPS, seed: int = 0,
+              out=None, verbose: int = 1, eval_every: int = 5_000, eval_episodes: int = 10,
+              final_episodes: int = 100, stop_at_threshold: bool = True, env_kwargs=None,
+              **hyperparameters) -> DQNRun:
+    """Train a DQN on a registered tinyrl environment, evaluate it and save it.
+
+    Parameters
+    ----------
+    env_id : str
+        A ``tinyrl.envs.make`` id with Box observations and Discrete actions.
+    steps : int
+        Budget of environment steps.
+    seed : int
+        Seeds the agent, the training episodes and (with ``seed + 1``) the evaluations.
+    out : str or path, optional
+        Directory to write ``model.npz`` into (created if needed); ``None`` saves nothing.
+    verbose : int
+        1: a progress bar with the recent return, epsilon and the loss; 0: silent.
+    eval_every, eval_episodes : int
+        A greedy evaluation of ``eval_episodes`` episodes every ``eval_every`` steps.
+    final_episodes : int
+        Episodes of the final evaluation (seeded with ``seed + 1000``, unseen starts).
+    stop_at_threshold : bool
+        Stop after the episode in which a periodic evaluation reached ``reward_threshold``.
+    env_kwargs : dict, optional
+        Passed to ``make``.
+    **hyperparameters
+        Fields of :class:`~tinyrl.agents.dqn.DQNConfig`.
+
+    Returns
+    -------
+    DQNRun
+    """
+    env, eval_env = _make(env_id, env_kwargs), _make(env_id, env_kwargs)
+    threshold = getattr(getattr(env, "spec", None), "reward_threshold", None)
+    agent = DQN(env.observation_space, env.action_space, seed=seed, **hyperparameters)
+
+    def solved(event) -> bool:
+        evals = event.history.eval_returns
+        return bool(stop_at_threshold and threshold is not None and len(evals)
+                    and evals[-1] >= threshold)
+
+    start = time.perf_counter()
+    history = train(env, agent, total_steps=steps, seed=seed, verbose=verbose, callbacks=solved,
+                    eval_env=eval_env, eval_every=eval_every, eval_episodes=eval_episodes)
+    train_time = time.perf_counter() - start
+    evaluation = evaluate(eval_env, agent, n_episodes=final_episodes, seed=seed + 1000)
+    model_path = None
+    if out is not None:
+        model_path = pathlib.Path(out) / "model.npz"
+        model_path.parent.mkdir(parents=True, exist_ok=True)
+        agent.save(model_path)
+    return DQNRun(agent, history, evaluation, threshold, train_time, model_path)
