@@ -1,6 +1,8 @@
 """Tabular MDPs and their exact solvers: the Bellman equation, value and policy iteration.
 
-- ``model``            :class:`TabularMDP` (dense), :class:`SparseMDP` (successor lists), random MDPs
+- ``model``            :class:`TabularMDP` (dense) and :class:`SparseMDP` (successor lists)
+- ``validation``       the checks a model runs on its arrays
+- ``generators``       :func:`random_mdp` for tests and exercises
 - ``bellman``          one Bellman backup, greedy policy extraction, the :class:`Solution` object
 - ``value_iteration``  value iteration and Q-value iteration (with a divergence proof for gamma = 1)
 - ``policy_iteration`` exact and iterative policy evaluation, policy iteration
@@ -14,8 +16,10 @@ True
 """
 
 from .bellman import Solution, bellman_backup, greedy_policy
-from .model import SparseMDP, TabularMDP, random_mdp
+from .generators import random_mdp
+from .model import SparseMDP, TabularMDP
 from .policy_iteration import policy_evaluation, policy_iteration
+from .regimes import Regime, policy_regimes, solve_exactly
 from .value_iteration import q_value_iteration, unbounded_states, value_iteration
 
 __all__ = [
@@ -23,7 +27,5 @@ __all__ = [
     "Solution", "bellman_backup", "greedy_policy",
     "value_iteration", "q_value_iteration", "unbounded_states",
     "policy_evaluation", "policy_iteration",
+    "Regime", "policy_regimes", "solve_exactly",
 ]
-from .regimes import Regime, policy_regimes, solve_exactly  # noqa: E402
-
-__all__ += ["Regime", "policy_regimes", "solve_exactly"]

@@ -23,78 +23,10 @@ Both forms expose the same attributes (``n_states``, ``n_actions``, ``discount``
 
 import numpy as np
 
-__all__ = ["TabularMDP", "SparseMDP", "random_mdp"]
+from .validation import (check_discount, check_labels, check_probabilities, check_rewards,
+                         check_terminal, first_bad, slot_major)
 
-ROW_TOLERANCE = 1e-9  # |sum_s' P(s'|s,a) - 1| allowed before a row is rejected
-
-
-def _first_bad(mask):
-    """Return the first (s, a) index where ``mask`` of shape (S, A) is True, as a tuple."""
-    s, a = np.argwhere(mask)[0]
-    return int(s), int(a)
-
-
-def _check_discount(discount):
-    discount = float(discount)
-    if not 0.0 <= discount <= 1.0:
-        raise ValueError(f"discount: expected a number in [0, 1], got {discount}")
-    return discount
-
-
-def _check_terminal(terminal, n_states):
-    if terminal is None:
-        return np.zeros(n_states, dtype=bool)
-    terminal = np.asarray(terminal)
-    if terminal.shape != (n_states,) or terminal.dtype != bool:
-        raise ValueError(f"terminal: expected a bool array of shape ({n_states},), "
-                         f"got {terminal.dtype} array of shape {terminal.shape}")
-    return terminal.copy()
-
-
-def _check_labels(labels, n, name):
-    if labels is None:
-        return None
-    labels = list(labels)
-    if len(labels) != n:
-        raise ValueError(f"{name}: expected {n} labels, got {len(labels)}")
-    return labels
-
-
-def _check_probabilities(probabilities, terminal, name):
-    """Check non-negative rows summing to 1 on non-terminal states; name the first bad (s, a)."""
-    if not np.all(np.isfinite(probabilities)):
-        s, a = _first_bad(~np.isfinite(probabilities).all(-1))
-        raise ValueError(f"{name}: non-finite probability at (s, a) = ({s}, {a})")
-    live = ~terminal[:, None]                                   # (S, 1)
-    negative = (probabilities < 0).any(-1) & live               # (S, A)
-    if negative.any():
-        s, a = _first_bad(negative)
-        raise ValueError(f"{name}: expected non-negative probabilities, got "
-                         f"min {probabilities[s, a].min():.3g} at (s, a) = ({s}, {a})")
-    sums = probabilities.sum(-1)                                # (S, A)
-    off = (np.abs(sums - 1.0) > ROW_TOLERANCE) & live
-    if off.any():
-        s, a = _first_bad(off)
-        raise ValueError(f"{name}: expected each row to sum to 1 (within {ROW_TOLERANCE:g}), "
-                         f"got {float(sums[s, a])!r} at (s, a) = ({s}, {a})")
-
-
-def _slot_major(x, dtype):
-    """A C-ordered copy of ``x`` (S, A, K) laid out as (K, A, S), returned as an (S, A, K) view."""
-    return np.array(np.asarray(x).T, dtype=dtype, order="C").T
-
-
-def _check_rewards(rewards, shapes, slot_major=False, name="rewards"):
-    """A float64 copy of ``rewards`` (slot-major if asked and 3-D), checked for shape and finiteness."""
-    rewards = np.asarray(rewards)
-    if rewards.shape not in shapes:
-        raise ValueError(f"{name}: expected shape {' or '.join(map(str, shapes))}, "
-                         f"got {rewards.shape}")
-    rewards = (_slot_major(rewards, np.float64) if slot_major and rewards.ndim == 3
-               else np.array(rewards, dtype=np.float64))
-    if not np.all(np.isfinite(rewards)):
-        raise ValueError(f"{name}: expected finite rewards, got {rewards[~np.isfinite(rewards)][0]}")
-    return rewards
+__all__ = ["TabularMDP", "SparseMDP"]
 
 
 class TabularMDP:
@@ -136,19 +68,19 @@ class TabularMDP:
         if P.ndim != 3 or P.shape[0] != P.shape[2] or 0 in P.shape:
             raise ValueError(f"transitions: expected shape (S, A, S) with S, A >= 1, got {P.shape}")
         S, A, _ = P.shape
-        R = _check_rewards(rewards, [(S, A), (S, A, S)])
-        self.terminal = _check_terminal(terminal, S)
-        _check_probabilities(P, self.terminal, "transitions")
+        R = check_rewards(rewards, [(S, A), (S, A, S)])
+        self.terminal = check_terminal(terminal, S)
+        check_probabilities(P, self.terminal, "transitions")
         # Terminal states absorb with reward 0 (enforced, see the module docstring).
         t = self.terminal.nonzero()[0]
         P[t] = 0.0
         P[t, :, t] = 1.0
         R[self.terminal] = 0.0
         self.transitions, self.rewards = P, R
-        self.discount = _check_discount(discount)
+        self.discount = check_discount(discount)
         self.n_states, self.n_actions = S, A
-        self.state_labels = _check_labels(state_labels, S, "state_labels")
-        self.action_labels = _check_labels(action_labels, A, "action_labels")
+        self.state_labels = check_labels(state_labels, S, "state_labels")
+        self.action_labels = check_labels(action_labels, A, "action_labels")
         self.expected_rewards = R if R.ndim == 2 else np.einsum("sat,sat->sa", P, R)  # (S, A)
 
     def __repr__(self):
@@ -269,18 +201,18 @@ class SparseMDP:
         if p.shape != succ.shape:
             raise ValueError(f"probabilities: expected shape {succ.shape} (as successors), "
                              f"got {p.shape}")
-        self.terminal = _check_terminal(terminal, S)
+        self.terminal = check_terminal(terminal, S)
         outside = ((succ < 0) | (succ >= S)).any(-1) & ~self.terminal[:, None]
         if outside.any():
-            s, a = _first_bad(outside)
+            s, a = first_bad(outside)
             raise ValueError(f"successors: expected states in [0, {S}), got "
                              f"{succ[s, a].tolist()} at (s, a) = ({s}, {a})")
         # Own copies, stored slot-major (K, A, S): a sweep is then K gathers and multiply-adds
         # over whole contiguous arrays, and the max over actions runs along contiguous rows.
         # The public (S, A, K) attributes are transposed views of these copies.
-        succ, p = _slot_major(succ, np.int64), _slot_major(p, np.float64)
-        _check_probabilities(p, self.terminal, "probabilities")
-        R = _check_rewards(rewards, [(S, A), (S, A, K)], slot_major=True)
+        succ, p = slot_major(succ, np.int64), slot_major(p, np.float64)
+        check_probabilities(p, self.terminal, "probabilities")
+        R = check_rewards(rewards, [(S, A), (S, A, K)], as_slots=True)
         # Terminal states absorb with reward 0 (enforced, see the module docstring).
         t = self.terminal.nonzero()[0]
         succ[t] = t[:, None, None]
@@ -288,10 +220,10 @@ class SparseMDP:
         p[t, :, 0] = 1.0
         R[t] = 0.0
         self.successors, self.probabilities, self.rewards = succ, p, R
-        self.discount = _check_discount(discount)
+        self.discount = check_discount(discount)
         self.n_states, self.n_actions, self.n_successors = S, A, K
-        self.state_labels = _check_labels(state_labels, S, "state_labels")
-        self.action_labels = _check_labels(action_labels, A, "action_labels")
+        self.state_labels = check_labels(state_labels, S, "state_labels")
+        self.action_labels = check_labels(action_labels, A, "action_labels")
         expected = R if R.ndim == 2 else (p * R).sum(-1)                 # (S, A)
         self.expected_rewards = np.ascontiguousarray(expected.T).T        # (S, A), (A, S) in memory
 
@@ -361,52 +293,3 @@ class SparseMDP:
     def to_sparse(self):
         """Return ``self`` (already sparse); lets code call ``to_sparse()`` on either form."""
         return self
-
-
-def random_mdp(n_states, n_actions, *, seed, n_successors=None, n_terminal=0,
-               discount=0.9, reward_scale=1.0, sparse=False):
-    """A random MDP for tests and exercises.
-
-    Each (s, a) goes to ``n_successors`` distinct random states with Dirichlet(1) probabilities
-    and has a reward drawn uniformly from ``[-reward_scale, reward_scale]``.
-
-    Parameters
-    ----------
-    n_states, n_actions : int >= 1
-    seed : int or numpy.random.Generator
-    n_successors : int in [1, n_states], optional
-        Successors per (s, a); default all states (a fully dense MDP).
-    n_terminal : int in [0, n_states), default 0
-        The last ``n_terminal`` states are terminal.
-    discount : float in [0, 1], default 0.9
-    reward_scale : float >= 0, default 1.0
-    sparse : bool, default False
-        Return a :class:`SparseMDP` instead of a :class:`TabularMDP`.
-
-    Returns
-    -------
-    TabularMDP or SparseMDP
-
-    Examples
-    --------
-    >>> mdp = random_mdp(5, 2, seed=0)
-    >>> mdp.transitions.shape, np.allclose(mdp.transitions.sum(-1), 1)
-    ((5, 2, 5), True)
-    """
-    for name, value, low in [("n_states", n_states, 1), ("n_actions", n_actions, 1)]:
-        if int(value) != value or value < low:
-            raise ValueError(f"{name}: expected an integer >= {low}, got {value!r}")
-    K = n_states if n_successors is None else n_successors
-    if not 1 <= K <= n_states:
-        raise ValueError(f"n_successors: expected an integer in [1, {n_states}], got {K!r}")
-    if not 0 <= n_terminal < n_states:
-        raise ValueError(f"n_terminal: expected an integer in [0, {n_states}), got {n_terminal!r}")
-    rng = np.random.default_rng(seed)
-    S, A = n_states, n_actions
-    # K distinct successors per (s, a): the first K of a random permutation of the states.
-    successors = np.argsort(rng.random((S, A, S)), axis=-1)[..., :K]   # (S, A, K)
-    probabilities = rng.dirichlet(np.ones(K), size=(S, A))              # (S, A, K)
-    rewards = rng.uniform(-reward_scale, reward_scale, size=(S, A))
-    terminal = np.arange(S) >= S - n_terminal
-    mdp = SparseMDP(successors, probabilities, rewards, terminal=terminal, discount=discount)
-    return mdp if sparse else mdp.to_dense()
