@@ -130,3 +130,13 @@ def test_span_rule_matches_pymdptoolbox_value_iteration():
         assert ours.iterations == ref.iter
         assert np.allclose(ours.V, ref.V, atol=1e-12)
         assert ours.policy.tolist() == list(ref.policy)
+
+
+def test_terminal_values_are_zero_whatever_the_input_holds_there():
+    mdp = random_mdp(6, 2, seed=9, n_terminal=2, discount=1.0)
+    V = np.full(6, 5.0)
+    out = bellman_backup(mdp, V)
+    assert (out[mdp.terminal] == 0).all()
+    assert np.allclose(out, bellman_backup(mdp, np.where(mdp.terminal, 0.0, V)))
+    sol = value_iteration(mdp, V0=np.full(6, 100.0), tol=1e-12)
+    assert np.allclose(sol.V, value_iteration(mdp, tol=1e-12).V, atol=1e-9)

@@ -94,7 +94,8 @@ def bellman_backup(mdp, V, gamma=None, policy=None):
 
     Without a policy, the optimality backup ``(T V)(s) = max_a [R(s,a) + gamma sum_s'
     P(s'|s,a) V(s')]``; with one, the policy's backup ``(T_pi V)(s) = R(s,pi(s)) + gamma
-    sum_s' P(s'|s,pi(s)) V(s')``. Terminal states keep the value 0.
+    sum_s' P(s'|s,pi(s)) V(s')``. A terminal state's value is 0 by definition: whatever
+    ``V`` holds there is ignored, and the result is 0 there.
 
     Parameters
     ----------
@@ -116,7 +117,7 @@ def bellman_backup(mdp, V, gamma=None, policy=None):
     True
     """
     gamma = check_mdp(mdp, gamma)
-    V = check_values(V, mdp)
+    V = np.where(mdp.terminal, 0.0, check_values(V, mdp))              # V(terminal) = 0
     if policy is None:
         return mdp.q_values(V, gamma).max(axis=1)
     policy = check_policy(policy, mdp)

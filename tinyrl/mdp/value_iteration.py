@@ -144,7 +144,7 @@ def value_iteration(mdp, gamma=None, *, tol=1e-8, max_iterations=100_000, in_pla
         often fewer sweeps, but a Python loop over states, so slow on large MDPs.
     criterion : {"sup", "span"}, default "sup"
     V0 : array_like of shape (S,), optional
-        Starting values; default 0.
+        Starting values; default 0. Terminal states start (and stay) at 0 regardless.
 
     Returns
     -------
@@ -162,6 +162,7 @@ def value_iteration(mdp, gamma=None, *, tol=1e-8, max_iterations=100_000, in_pla
     gamma = check_mdp(mdp, gamma)
     _check_options(tol, max_iterations, criterion)
     V = np.zeros(mdp.n_states) if V0 is None else check_values(V0, mdp, "V0").copy()
+    V[mdp.terminal] = 0.0                       # terminal values are 0 and stay 0 (they absorb)
     residuals = []
     for k in range(1, int(max_iterations) + 1):
         V_old = V.copy() if in_place else V
