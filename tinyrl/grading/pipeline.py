@@ -139,20 +139,22 @@ def to_nbgrader(solution: dict) -> dict:
     return notebook
 
 
-def _raw(text):
-    return {"cell_type": "raw", "metadata": {}, "source": _lines(text)}
+def _raw(text, cell_id):
+    """A raw cell (otter-grader's delimiters) with a stable id."""
+    return {"cell_type": "raw", "id": cell_id, "metadata": {}, "source": _lines(text)}
 
 
 def to_otter(solution: dict) -> dict:
     """The solution notebook in otter-grader's assign format (raw delimiter cells added).
 
     Each solution cell and the check cells after it form one question named after the
-    checked function, worth that function's points; the check cells are its tests.
+    checked function, worth that function's points: the solution cell sits in a
+    ``# BEGIN SOLUTION`` block, the check cells in its ``# BEGIN TESTS`` block.
     """
     notebook = copy.deepcopy(solution)
     config = ("# ASSIGNMENT CONFIG\ninit_cell: false\ncheck_all_cell: false\n"
               "export_cell: false\ngenerate: false\nrun_tests: false\n")
-    source, cells, i = notebook["cells"], [_raw(config)], 0
+    source, cells, i = notebook["cells"], [_raw(config, "otter-config")], 0
     while i < len(source):
         j = i + 1
         while j < len(source) and _role(source[j]) == "check":
@@ -160,9 +162,12 @@ def to_otter(solution: dict) -> dict:
         if _role(source[i]) == "solution" and j > i + 1:
             name = _CHECK_NAME.search(cell_source(source[i + 1])).group(1)
             points = _check_points(notebook, source[i + 1])
-            cells += [_raw(f"# BEGIN QUESTION\nname: {name}\npoints: {points:g}"), source[i],
-                      _raw("# BEGIN TESTS"), *source[i + 1:j], _raw("# END TESTS"),
-                      _raw("# END QUESTION")]
+            key = f"otter-{name}"
+            cells += [_raw(f"# BEGIN QUESTION\nname: {name}\npoints: {points:g}", key + "-q"),
+                      _raw("# BEGIN SOLUTION", key + "-s"), source[i],
+                      _raw("# END SOLUTION", key + "-s-end"), _raw("# BEGIN TESTS", key + "-t"),
+                      *source[i + 1:j], _raw("# END TESTS", key + "-t-end"),
+                      _raw("# END QUESTION", key + "-q-end")]
             i = j
         else:
             cells.append(source[i])
