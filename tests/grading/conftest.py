@@ -7,6 +7,9 @@ import pytest
 
 from tinyrl.grading import source
 
+# mutants are submissions, not tests (a name like 03_..._at_test.py would be collected)
+collect_ignore_glob = ["mutants/*"]
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
