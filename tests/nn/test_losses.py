@@ -32,33 +32,35 @@ def test_cross_entropy_is_stable_for_huge_logits():
     assert np.isfinite(losses.binary_cross_entropy(z, np.ones((2, 2))))
 
 
-torch = pytest.importorskip("torch")
-F = torch.nn.functional
-
-
-def _torch_value_and_grad(fn, z, y):
+def _torch_reference(name, z, y):
+    """Value and gradient from PyTorch, with tinyrl's reduction (sum over units, batch mean)."""
+    torch = pytest.importorskip("torch")
+    F = torch.nn.functional
+    n = len(z)
+    fn = {
+        "cross_entropy": lambda z, y: F.cross_entropy(z, y),
+        "binary_cross_entropy":
+            lambda z, y: F.binary_cross_entropy_with_logits(z, y, reduction="sum") / n,
+        "huber": lambda z, y: F.huber_loss(z, y, reduction="sum", delta=1.0) / n,
+        "huber2.5": lambda z, y: F.huber_loss(z, y, reduction="sum", delta=2.5) / n,
+        "quadratic": lambda z, y: F.mse_loss(z, y, reduction="sum") / (2 * n),
+    }[name]
     zt = torch.tensor(z, requires_grad=True)
     value = fn(zt, torch.tensor(y))
     value.backward()
     return value.item(), zt.grad.numpy()
 
 
-@pytest.mark.parametrize("ours, theirs, target", [
-    (losses.cross_entropy, lambda z, y: F.cross_entropy(z, y), LABELS),
-    (losses.binary_cross_entropy,
-     lambda z, y: F.binary_cross_entropy_with_logits(z, y, reduction="sum") / len(z),
-     rng.random((8, 5))),
-    (losses.huber, lambda z, y: F.huber_loss(z, y, reduction="sum", delta=1.0) / len(z),
-     rng.normal(size=(8, 5))),
-    (losses.Huber(delta=2.5),
-     lambda z, y: F.huber_loss(z, y, reduction="sum", delta=2.5) / len(z),
-     rng.normal(size=(8, 5))),
-    (losses.quadratic, lambda z, y: F.mse_loss(z, y, reduction="sum") / (2 * len(z)),
-     rng.normal(size=(8, 5))),
+@pytest.mark.parametrize("name, ours, target", [
+    ("cross_entropy", losses.cross_entropy, LABELS),
+    ("binary_cross_entropy", losses.binary_cross_entropy, rng.random((8, 5))),
+    ("huber", losses.huber, rng.normal(size=(8, 5))),
+    ("huber2.5", losses.Huber(delta=2.5), rng.normal(size=(8, 5))),
+    ("quadratic", losses.quadratic, rng.normal(size=(8, 5))),
 ])
-def test_losses_match_pytorch(ours, theirs, target):
+def test_losses_match_pytorch(name, ours, target):
     value, grad = ours.value_and_gradient(Z, target)
-    ref_value, ref_grad = _torch_value_and_grad(theirs, Z, target)
+    ref_value, ref_grad = _torch_reference(name, Z, target)
     assert value == pytest.approx(ref_value, rel=1e-12)
     np.testing.assert_allclose(grad, ref_grad, rtol=1e-10, atol=1e-14)
     assert ours.value(Z, target) == value and np.array_equal(ours.gradient(Z, target), grad)

@@ -4,24 +4,45 @@ import pytest
 
 from tinyrl.nn import MLP, optim
 
-torch = pytest.importorskip("torch")
+
+def test_closed_form_first_steps_without_torch():
+    g = np.array([2.0, -0.5])
+
+    def run(opt, steps):
+        p = {"w": np.zeros(2)}
+        for _ in range(steps):
+            opt.step(p, {"w": g})
+        return p["w"]
+
+    # Momentum with a constant gradient: v1 = -lr g, v2 = -(1 + mu) lr g, w2 = -(2 + mu) lr g.
+    np.testing.assert_allclose(run(optim.SGD(lr=0.1, momentum=0.5), 2), -(2.5 * 0.1) * g)
+    # Nesterov's first step looks ahead: w1 = mu v1 - lr g = -(1 + mu) lr g.
+    np.testing.assert_allclose(run(optim.SGD(lr=0.1, momentum=0.5, nesterov=True), 1),
+                               -1.5 * 0.1 * g)
+    # Adam's bias-corrected first step is lr * sign(g), whatever the gradient's size.
+    np.testing.assert_allclose(run(optim.Adam(lr=0.01, eps=1e-12), 1), -0.01 * np.sign(g))
+    # RMSprop's first step: s = (1 - rho) g^2, so the step is lr / sqrt(1 - rho) * sign(g).
+    np.testing.assert_allclose(run(optim.RMSprop(lr=0.01, rho=0.9, eps=1e-12), 1),
+                               -0.01 / np.sqrt(0.1) * np.sign(g))
 
 
 @pytest.mark.parametrize("ours, theirs", [
-    (lambda: optim.SGD(lr=0.1), lambda p: torch.optim.SGD(p, lr=0.1)),
-    (lambda: optim.SGD(lr=0.1, momentum=0.9), lambda p: torch.optim.SGD(p, lr=0.1, momentum=0.9)),
+    (lambda: optim.SGD(lr=0.1), lambda torch, p: torch.optim.SGD(p, lr=0.1)),
+    (lambda: optim.SGD(lr=0.1, momentum=0.9),
+     lambda torch, p: torch.optim.SGD(p, lr=0.1, momentum=0.9)),
     (lambda: optim.SGD(lr=0.1, momentum=0.8, nesterov=True),
-     lambda p: torch.optim.SGD(p, lr=0.1, momentum=0.8, nesterov=True)),
+     lambda torch, p: torch.optim.SGD(p, lr=0.1, momentum=0.8, nesterov=True)),
     (lambda: optim.RMSprop(lr=0.01, rho=0.9, eps=1e-8),
-     lambda p: torch.optim.RMSprop(p, lr=0.01, alpha=0.9, eps=1e-8)),
-    (lambda: optim.Adam(lr=0.01), lambda p: torch.optim.Adam(p, lr=0.01)),
+     lambda torch, p: torch.optim.RMSprop(p, lr=0.01, alpha=0.9, eps=1e-8)),
+    (lambda: optim.Adam(lr=0.01), lambda torch, p: torch.optim.Adam(p, lr=0.01)),
 ])
 def test_matches_torch_over_several_steps(ours, theirs):
+    torch = pytest.importorskip("torch")
     rng = np.random.default_rng(0)
     start = {"w": rng.normal(size=(3, 4)), "b": rng.normal(size=4)}
     params = {k: v.copy() for k, v in start.items()}
     tensors = {k: torch.tensor(v.copy(), requires_grad=True) for k, v in start.items()}
-    opt, ref = ours(), theirs(list(tensors.values()))
+    opt, ref = ours(), theirs(torch, list(tensors.values()))
     for _ in range(6):
         grads = {k: rng.normal(size=v.shape) for k, v in start.items()}
         opt.step(params, grads)
