@@ -220,6 +220,7 @@ class SparseMDP:
         p[t, :, 0] = 1.0
         R[t] = 0.0
         self.successors, self.probabilities, self.rewards = succ, p, R
+        self._scratch = None          # (A, S) work array of expected_next, made on first use
         self.discount = check_discount(discount)
         self.n_states, self.n_actions, self.n_successors = S, A, K
         self.state_labels = check_labels(state_labels, S, "state_labels")
@@ -239,11 +240,15 @@ class SparseMDP:
             successors, p = self.successors[s, policy], self.probabilities[s, policy]  # (S, K)
             return np.einsum("sk,sk->s", p, V[successors])
         succ, p = self.successors.T, self.probabilities.T                  # (K, A, S) views
-        total = np.take(V, succ[0])                                        # (A, S)
+        # mode="clip": the indices were checked at construction, and np.take buffers `out`
+        # (several times slower) under its default mode="raise"
+        total = np.take(V, succ[0], mode="clip")                           # (A, S)
         total *= p[0]
-        scratch = np.empty_like(total)
+        if self._scratch is None:     # reused across calls (fresh pages cost ~20% of a sweep)
+            self._scratch = np.empty_like(total)
+        scratch = self._scratch                                            # never returned
         for k in range(1, self.n_successors):     # a few slots, each a whole-array step
-            np.take(V, succ[k], out=scratch)
+            np.take(V, succ[k], out=scratch, mode="clip")
             scratch *= p[k]
             total += scratch
         return total.T                                                     # (S, A)

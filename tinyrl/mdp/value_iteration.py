@@ -86,15 +86,17 @@ def _divergence_message(mdp, up, down):
             f"that makes leaving worthwhile)")
 
 
-def _check_stop(mdp, V, residual, k, tol, gamma):
-    """After sweep k: ("converged" | "diverged" | None to go on, message)."""
+def _check_stop(mdp, V, residual, k, tol, gamma, last):
+    """After sweep k: ("converged" | "diverged" | "budget" | None to go on, message)."""
     if residual < tol:
         return "converged", f"converged: residual {residual:.3g} < tol {tol:g}"
-    if gamma == 1.0 and _is_check_time(k):
+    if gamma == 1.0 and (_is_check_time(k) or last):
         up, down = unbounded_states(mdp, V, threshold=tol)
         if up.any() or down.any():
             return "diverged", _divergence_message(mdp, up, down)
-    return None, f"not converged: residual {residual:.3g} >= tol {tol:g} after {k} sweeps"
+    if last:
+        return "budget", f"not converged: residual {residual:.3g} >= tol {tol:g} after {k} sweeps"
+    return None, ""
 
 
 def _gauss_seidel_sweep(mdp, V, gamma):
@@ -168,7 +170,7 @@ def value_iteration(mdp, gamma=None, *, tol=1e-8, max_iterations=100_000, in_pla
         V_old = V.copy() if in_place else V
         V = _gauss_seidel_sweep(mdp, V, gamma) if in_place else mdp.q_values(V, gamma).max(axis=1)
         residuals.append(_residual(V - V_old, criterion))
-        status, message = _check_stop(mdp, V, residuals[-1], k, tol, gamma)
+        status, message = _check_stop(mdp, V, residuals[-1], k, tol, gamma, k == max_iterations)
         if status:
             break
     Q = mdp.q_values(V, gamma)
@@ -208,7 +210,8 @@ def q_value_iteration(mdp, gamma=None, *, tol=1e-8, max_iterations=100_000):
         Q_new = mdp.q_values(Q.max(axis=1), gamma)          # (S, A): backup of V = max_a' Q
         residuals.append(float(np.abs(Q_new - Q).max()))
         Q = Q_new
-        status, message = _check_stop(mdp, Q.max(axis=1), residuals[-1], k, tol, gamma)
+        status, message = _check_stop(mdp, Q.max(axis=1), residuals[-1], k, tol, gamma,
+                                      k == max_iterations)
         if status:
             break
     return Solution(V=Q.max(axis=1), Q=Q, policy=greedy_policy(Q), iterations=k,
