@@ -81,24 +81,36 @@ def ref_update(Q, state, action, reward, next_state, terminated, alpha, gamma):
     return agent.Q.copy()
 
 
-def _update_with(target):
-    def update(Q, s, a, r, s_next, terminated, alpha, gamma):
-        Q = Q.copy()
-        Q[s, a] = target(Q, s, a, r, s_next, terminated, alpha, gamma)
-        return Q
-    return update
+def _target(Q, reward, next_state, terminated, gamma):
+    return reward if terminated else reward + gamma * Q[next_state].max()
+
+
+def _bootstrap_terminated(Q, s, a, r, s_next, terminated, alpha, gamma):
+    Q = Q.copy()
+    Q[s, a] += alpha * (_target(Q, r, s_next, False, gamma) - Q[s, a])
+    return Q
+
+
+def _td_error_sign(Q, s, a, r, s_next, terminated, alpha, gamma):
+    Q = Q.copy()
+    Q[s, a] -= alpha * (_target(Q, r, s_next, terminated, gamma) - Q[s, a])
+    return Q
+
+
+def _no_learning_rate(Q, s, a, r, s_next, terminated, alpha, gamma):
+    Q = Q.copy()
+    Q[s, a] = _target(Q, r, s_next, terminated, gamma)
+    return Q
 
 
 _UPDATE_MISTAKES = (
     Mistake("bootstrap_terminated", "your update bootstraps from a terminated state: when "
             "terminated is True the target is r alone, since s' has no future",
-            _update_with(lambda Q, s, a, r, s2, t, al, g: Q[s, a] + al * (r + g * Q[s2].max() - Q[s, a]))),
+            _bootstrap_terminated),
     Mistake("td_error_sign", "your update moves Q(s, a) away from the target: the TD error "
-            "is target - Q(s, a), and Q(s, a) += alpha * TD error",
-            _update_with(lambda Q, s, a, r, s2, t, al, g: Q[s, a] - al * (r + (0 if t else g * Q[s2].max()) - Q[s, a]))),
+            "is target - Q(s, a), and Q(s, a) += alpha * TD error", _td_error_sign),
     Mistake("no_learning_rate", "your update replaces Q(s, a) by the target: it should move "
-            "it only a step alpha towards it",
-            _update_with(lambda Q, s, a, r, s2, t, al, g: r + (0 if t else g * Q[s2].max()))),
+            "it only a step alpha towards it", _no_learning_rate),
 )
 
 
@@ -124,13 +136,15 @@ def _scaled(obs, low, high):
 _DISCRETIZE_MISTAKES = (
     Mistake("buckets_off_by_one", "your buckets are off by one: with b buckets of equal "
             "width, x falls into floor(b * (x - low) / (high - low)), clipped to b - 1",
-            lambda obs, low, high, b: np.minimum((_scaled(obs, low, high) * (b - 1)).astype(int), b - 1)),
+            lambda obs, low, high, b: np.minimum((_scaled(obs, low, high) * (b - 1)).astype(int),
+                                                 b - 1)),
     Mistake("top_edge", "an observation at (or beyond) high gets bucket b, one past the "
             "last: clip the index to b - 1",
             lambda obs, low, high, b: (_scaled(obs, low, high) * b).astype(int)),
     Mistake("no_clipping", "observations outside [low, high] get buckets outside "
             "0 .. b-1: clip them to the bounds first",
-            lambda obs, low, high, b: np.minimum(((obs - low) / (high - low) * b).astype(int), b - 1)),
+            lambda obs, low, high, b: np.minimum(((obs - low) / (high - low) * b).astype(int),
+                                                 b - 1)),
     Mistake("tutorial_rounding", "you used the tutorial's round((b - 1) * scaling); this "
             "exercise uses equal-width buckets, floor(b * scaling) clipped to b - 1 "
             "(tinyrl.envs.DiscretizeObservation, as in Gymnasium)",
@@ -242,7 +256,7 @@ EXERCISE = Exercise(
                         Mistake("ties_to_first", "ties always go to the first best action "
                                 "(np.argmax); break them at random", _eg_first_of_ties))),
         Check("q_learning_update", "q_learning_update", 3, update_inputs, ref_update,
-              description="Q(s,a) += alpha [r + gamma max_a' Q(s',a') - Q(s,a)], r alone if terminated",
+              description="Q(s,a) += alpha [r + gamma max Q(s',.) - Q(s,a)]; r alone if terminated",
               call=apply_updates, mistakes=_UPDATE_MISTAKES),
         Check("discretize", "discretize", 2, discretize_inputs, ref_discretize,
               description="equal-width buckets, clipped to the bounds",

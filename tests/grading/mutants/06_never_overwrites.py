@@ -1,0 +1,9 @@
+# expect: fails=buffer_ring mistake=never_overwrites
+# Once full, new transitions are dropped: the buffer keeps the oldest ones.
+_ReplayBuffer = ReplayBuffer  # noqa: F821 (the solution's class, defined above)
+
+
+class ReplayBuffer(_ReplayBuffer):
+    def add(self, obs, action, reward, next_obs, terminated):
+        if self.size < self.capacity:
+            super().add(obs, action, reward, next_obs, terminated)
