@@ -1,0 +1,80 @@
+"""Learning curves (moving average, band over seeds) and the Q-learning vs value-iteration figure."""
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from tinyrl.agents import QLearning, train  # noqa: E402
+from tinyrl.envs import make  # noqa: E402
+from tinyrl.mdp import value_iteration  # noqa: E402
+from tinyrl.plot import moving_average, plot_learning_curves, plot_q_vs_value_iteration, stack_runs  # noqa: E402
+
+
+def test_moving_average_matches_a_loop():
+    x = np.random.default_rng(0).normal(size=(3, 50))
+    for window in (1, 4, 50, 80):
+        loop = np.array([[row[max(0, i - window + 1): i + 1].mean() for i in range(50)] for row in x])
+        assert np.allclose(moving_average(x, window), loop)
+    assert np.allclose(moving_average(x[0], 7), moving_average(x, 7)[0])
+
+
+def test_moving_average_errors():
+    with pytest.raises(ValueError, match="window must be a positive int, got 0"):
+        moving_average(np.ones(5), 0)
+    with pytest.raises(ValueError, match=r"x must have shape \(n,\) or \(runs, n\)"):
+        moving_average(np.ones((2, 2, 2)), 2)
+
+
+@pytest.fixture(scope="module")
+def histories():
+    env = make("GridWorld-v0", layout="4x3")
+    runs = []
+    for seed in range(3):
+        agent = QLearning(env.observation_space, env.action_space, epsilon=0.2, seed=seed)
+        runs.append(train(env, agent, episodes=40 + 10 * seed, seed=seed, verbose=0))
+    return runs
+
+
+def test_stack_runs_cuts_to_the_shortest(histories):
+    stacked = stack_runs(histories)
+    assert stacked.shape == (3, 40)
+    assert np.array_equal(stacked[1], histories[1].returns[:40])
+    assert stack_runs(histories, "td_error").shape == (3, 40)
+    assert stack_runs(np.ones(5)).shape == (1, 5)
+    with pytest.raises(ValueError, match="at least one episode"):
+        stack_runs([np.ones(0)])
+
+
+def test_band_over_seeds_is_mean_plus_minus_std(histories):
+    ax = plot_learning_curves({"Q-learning": histories, "one seed": histories[0]}, window=5)
+    smooth = moving_average(stack_runs(histories), 5)
+    line = ax.get_lines()[0]
+    assert np.allclose(line.get_ydata(), smooth.mean(axis=0))
+    band = ax.collections[0].get_paths()[0].vertices[:, 1]
+    assert np.isclose(band.max(), (smooth.mean(0) + smooth.std(0)).max())
+    assert np.isclose(band.min(), (smooth.mean(0) - smooth.std(0)).min())
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels == ["Q-learning (3 seeds)", "one seed"]
+    assert len(ax.get_lines()) == 3  # mean, single run smoothed, single run raw
+    plt.close(ax.figure)
+    with pytest.raises(ValueError, match="band must be 'std', 'minmax' or None"):
+        plot_learning_curves(histories, band="iqr")
+
+
+def test_q_vs_value_iteration_marks_the_differences():
+    env = make("GridWorld-v0", layout="4x3")
+    solution = value_iteration(env.unwrapped.mdp(), gamma=1.0)
+    fig = plot_q_vs_value_iteration(env, solution.Q, solution)
+    assert fig.mismatches.size == 0 and len(fig.axes) == 2
+    plt.close(fig)
+    Q = solution.Q.copy()
+    Q[0] = Q[0, ::-1]  # state 0: now argmax differs
+    fig = plot_q_vs_value_iteration(env, Q)
+    assert fig.mismatches.tolist() == [0]
+    assert "1 cell(s)" in fig.axes[0].get_xlabel()
+    plt.close(fig)
+    with pytest.raises(ValueError, match=r"Q: expected shape \(11, n_actions\)"):
+        plot_q_vs_value_iteration(env, np.zeros((5, 4)))

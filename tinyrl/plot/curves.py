@@ -1,0 +1,137 @@
+"""Learning curves: the return per episode, smoothed, with a band over seeds.
+
+A single run of RL is noisy, so the course plots (1) a trailing moving average of the last
+``window`` episodes and (2) when several seeds were run, their mean with a band: one standard
+deviation either side (``band="std"``) or the range from the worst to the best seed
+(``band="minmax"``).
+
+>>> moving_average(np.array([0.0, 2.0, 4.0, 6.0]), window=2)   # the first point averages itself
+array([0., 1., 3., 5.])
+"""
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+__all__ = ["moving_average", "stack_runs", "plot_learning_curves"]
+
+
+def moving_average(x, window: int) -> np.ndarray:
+    """Trailing mean of the last ``window`` values; the first ``window - 1`` average fewer.
+
+    m[i] = mean(x[max(0, i - window + 1) : i + 1])
+
+    Parameters
+    ----------
+    x : ndarray of shape (n,) or (runs, n)
+        Averaged along the last axis.
+    window : int >= 1
+
+    Returns
+    -------
+    ndarray of the same shape as ``x``
+    """
+    if isinstance(window, bool) or not isinstance(window, (int, np.integer)) or window < 1:
+        raise ValueError(f"window must be a positive int, got {window!r}")
+    x = np.asarray(x, dtype=np.float64)
+    if x.ndim not in (1, 2):
+        raise ValueError(f"x must have shape (n,) or (runs, n), got shape {x.shape}")
+    csum = np.cumsum(x, axis=-1)  # (..., n)
+    shifted = np.zeros_like(csum)
+    shifted[..., window:] = csum[..., :-window]  # sum of everything before the window
+    counts = np.minimum(np.arange(1, x.shape[-1] + 1), window)  # (n,)
+    return (csum - shifted) / counts
+
+
+def _series(run, metric: str) -> np.ndarray:
+    """One run's per-episode values: a History's ``metric`` or a 1-D array."""
+    if hasattr(run, "returns"):
+        values = run.metrics[metric] if metric in getattr(run, "metrics", {}) else getattr(run, metric)
+    else:
+        values = run
+    values = np.asarray(values, dtype=np.float64)
+    if values.ndim != 1:
+        raise ValueError(f"each run must be a History or an array of shape (episodes,), got "
+                         f"shape {values.shape}")
+    return values
+
+
+def stack_runs(runs, metric: str = "returns") -> np.ndarray:
+    """Per-episode values of several runs as one array, cut to the shortest run.
+
+    Parameters
+    ----------
+    runs : History, ndarray of shape (episodes,) or (runs, episodes), or a list of those
+    metric : str
+        Which History field: ``"returns"``, ``"lengths"``, ``"epsilon"``, or an agent's
+        scalar such as ``"td_error"`` or ``"loss"``.
+
+    Returns
+    -------
+    ndarray of shape (runs, episodes)
+    """
+    if isinstance(runs, np.ndarray) and runs.ndim == 2:
+        return runs.astype(np.float64)
+    if hasattr(runs, "returns") or (isinstance(runs, np.ndarray) and runs.ndim == 1):
+        runs = [runs]
+    series = [_series(run, metric) for run in runs]
+    if not series or min(len(s) for s in series) == 0:
+        raise ValueError(f"runs must hold at least one episode of {metric!r}, got "
+                         f"{[len(s) for s in series]} episodes per run")
+    n = min(len(s) for s in series)
+    return np.stack([s[:n] for s in series])  # (runs, n)
+
+
+def plot_learning_curves(runs, *, window: int = 100, metric: str = "returns", band: str = "std",
+                         ax=None, title: str | None = None, show_raw: bool = True):
+    """Smoothed learning curves, one line per algorithm, each with a band over its seeds.
+
+    Parameters
+    ----------
+    runs : dict of label to runs, or runs
+        Runs of one algorithm (see :func:`stack_runs`: a History, a list of Histories from
+        different seeds, or arrays). A dict draws one curve per label.
+    window : int
+        Episodes in the moving average.
+    metric : str
+        What to plot (:func:`stack_runs`).
+    band : {"std", "minmax", None}
+        Mean +- one standard deviation over seeds, the min-max range, or no band.
+    ax : matplotlib Axes, optional
+    title : str, optional
+    show_raw : bool
+        With a single run, also draw the unsmoothed values faintly.
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    if band not in ("std", "minmax", None):
+        raise ValueError(f"band must be 'std', 'minmax' or None, got {band!r}")
+    groups = runs if isinstance(runs, dict) else {None: runs}
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 4))
+    for label, group in groups.items():
+        values = stack_runs(group, metric)  # (seeds, episodes)
+        smooth = moving_average(values, window)
+        episodes = np.arange(1, values.shape[1] + 1)
+        mean = smooth.mean(axis=0)
+        seeds = values.shape[0]
+        text = label if seeds == 1 or label is None else f"{label} ({seeds} seeds)"
+        line, = ax.plot(episodes, mean, label=text)
+        if seeds == 1 and show_raw:
+            ax.plot(episodes, values[0], color=line.get_color(), alpha=0.2, linewidth=0.8)
+        if seeds > 1 and band is not None:
+            if band == "std":
+                low, high = mean - smooth.std(axis=0), mean + smooth.std(axis=0)
+            else:
+                low, high = smooth.min(axis=0), smooth.max(axis=0)
+            ax.fill_between(episodes, low, high, color=line.get_color(), alpha=0.25, linewidth=0)
+    ax.set_xlabel("episode")
+    ax.set_ylabel(f"{metric.replace('_', ' ')} (moving average of {window})")
+    if title:
+        ax.set_title(title)
+    if any(label is not None for label in groups):
+        ax.legend()
+    ax.grid(alpha=0.3)
+    return ax
