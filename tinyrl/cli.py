@@ -32,10 +32,19 @@ def _add_digits(subparsers) -> None:
                               description="Train the lecture's sigmoid MLP (squared error, "
                               "SGD, lr 3.0, minibatches of 10) on the shipped 8x8 digits "
                               "and print its accuracy on the 397 test images.")
-    p.add_argument("--epochs", type=int, default=30, help="passes over the data (default 30)")
+    p.add_argument("--epochs", type=_positive_int, default=30,
+                   help="passes over the data (default 30)")
     p.add_argument("--seed", type=int, default=0, help="seed of split, weights, order (0)")
-    p.add_argument("--hidden", type=int, default=30, help="hidden units (default 30)")
+    p.add_argument("--hidden", type=_positive_int, default=30, help="hidden units (default 30)")
     p.set_defaults(func=_run_digits)
+
+
+def _positive_int(text: str) -> int:
+    """argparse type: an integer >= 1."""
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer; got {value}")
+    return value
 
 
 def _run_digits(args) -> int:

@@ -2,15 +2,15 @@
 import numpy as np
 import pytest
 
-from tinyrl.nn import (MLP, Dense, Dropout, Identity, ReLU, Sequential, Sigmoid, Softmax, Tanh,
-                       gradcheck, losses)
+from tinyrl.nn import (MLP, Dense, Dropout, Identity, ReLU, Sequential, Sigmoid, Softmax, Step,
+                       Tanh, gradcheck, losses)
 
 rng = np.random.default_rng(0)
 X = rng.normal(size=(7, 4))
 Y = rng.normal(size=(7, 3))
 
 
-@pytest.mark.parametrize("activation", [Identity, Sigmoid, Tanh, ReLU, Softmax])
+@pytest.mark.parametrize("activation", [Identity, Step, Sigmoid, Tanh, ReLU, Softmax])
 def test_each_activation_between_dense_layers(activation):
     net = Sequential([Dense(4, 5, seed=1), activation(), Dense(5, 3, seed=2)])
     errors = gradcheck(net, X, Y, "quadratic")
