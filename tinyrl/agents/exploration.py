@@ -44,7 +44,7 @@ def greedy_action(q_values: np.ndarray, rng: np.random.Generator) -> int:
     rng : numpy.random.Generator
         Used only when there is a tie.
     """
-    best = np.flatnonzero(q_values == q_values.max())  # (n_best,)
+    best = (q_values == q_values.max()).nonzero()[0]  # (n_best,) indices of the best actions
     return int(best[0]) if best.size == 1 else int(best[rng.integers(best.size)])
 
 

@@ -287,6 +287,7 @@ def train(env, agent, *, episodes: int | None = None, total_steps: int | None = 
     bar = tqdm(total=episodes if episodes is not None else total_steps, disable=not verbose,
                unit="episode" if episodes is not None else "step", dynamic_ncols=True)
     steps, reset_seed, stop = 0, seed, False
+    act, observe, step = agent.act, agent.observe, env.step  # bound once: the loop is hot
     while not stop:
         obs, _ = env.reset(seed=reset_seed)
         reset_seed = None
@@ -294,9 +295,9 @@ def train(env, agent, *, episodes: int | None = None, total_steps: int | None = 
         ep_return, length, sums, counts = 0.0, 0, {}, {}
         done = False
         while not done:
-            action = agent.act(obs, explore=True)
-            next_obs, reward, terminated, truncated, _ = env.step(action)
-            logs = agent.observe(obs, action, reward, next_obs, terminated, truncated)
+            action = act(obs, explore=True)
+            next_obs, reward, terminated, truncated, _ = step(action)
+            logs = observe(obs, action, reward, next_obs, terminated, truncated)
             for key, value in (logs or {}).items():
                 sums[key] = sums.get(key, 0.0) + float(value)
                 counts[key] = counts.get(key, 0) + 1
