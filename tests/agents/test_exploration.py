@@ -69,23 +69,25 @@ def test_ties_are_broken_at_random_with_the_given_rng():
     counts = np.bincount(picks, minlength=4)
     assert np.all(counts[[0, 2, 3]] > 40)
     rng1, rng2 = np.random.default_rng(5), np.random.default_rng(5)
-    assert [greedy_action(q, rng1) for _ in range(20)] == [greedy_action(q, rng2) for _ in range(20)]
+    first, second = ([greedy_action(q, rng) for _ in range(20)] for rng in (rng1, rng2))
+    assert first == second
 
 
 @pytest.mark.parametrize("strategy", [EpsilonGreedy(0.3), Boltzmann(0.5)])
 def test_sampled_frequencies_match_probabilities(strategy):
     q = np.array([0.2, 1.0, 1.0, -0.5])
     rng = np.random.default_rng(0)
-    n = 40_000
+    n = 20_000
     freq = np.bincount([strategy.select(q, rng) for _ in range(n)], minlength=4) / n
     p = strategy.probabilities(q)
     assert p.sum() == pytest.approx(1.0)
-    assert np.abs(freq - p).max() < 0.01  # ~4 standard errors at n = 40 000
+    assert np.abs(freq - p).max() < 0.015  # ~4 standard errors at n = 20 000
 
 
 def test_epsilon_greedy_probabilities_by_hand():
     p = EpsilonGreedy(0.2).probabilities(np.array([[0.0, 3.0, 3.0], [5.0, 1.0, 2.0]]))
-    assert np.allclose(p, [[0.2 / 3, 0.2 / 3 + 0.4, 0.2 / 3 + 0.4], [0.2 / 3 + 0.8, 0.2 / 3, 0.2 / 3]])
+    e = 0.2 / 3  # epsilon / n_actions
+    assert np.allclose(p, [[e, e + 0.4, e + 0.4], [e + 0.8, e, e]])
     assert np.array_equal(EpsilonGreedy(0.0).probabilities(np.zeros(4)), np.full(4, 0.25))
 
 

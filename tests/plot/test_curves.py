@@ -1,4 +1,4 @@
-"""Learning curves (moving average, band over seeds) and the Q-learning vs value-iteration figure."""
+"""Learning curves (moving average, band over seeds); Q-learning beside value iteration."""
 import matplotlib
 
 matplotlib.use("Agg")
@@ -10,13 +10,15 @@ import pytest  # noqa: E402
 from tinyrl.agents import QLearning, train  # noqa: E402
 from tinyrl.envs import make  # noqa: E402
 from tinyrl.mdp import value_iteration  # noqa: E402
-from tinyrl.plot import moving_average, plot_learning_curves, plot_q_vs_value_iteration, stack_runs  # noqa: E402
+from tinyrl.plot import (moving_average, plot_learning_curves,  # noqa: E402
+                         plot_q_vs_value_iteration, stack_runs)
 
 
 def test_moving_average_matches_a_loop():
     x = np.random.default_rng(0).normal(size=(3, 50))
     for window in (1, 4, 50, 80):
-        loop = np.array([[row[max(0, i - window + 1): i + 1].mean() for i in range(50)] for row in x])
+        loop = np.array([[row[max(0, i - window + 1): i + 1].mean() for i in range(50)]
+                         for row in x])
         assert np.allclose(moving_average(x, window), loop)
     assert np.allclose(moving_average(x[0], 7), moving_average(x, 7)[0])
 

@@ -1,4 +1,4 @@
-"""Tabular TD control: Q-learning, SARSA and Expected SARSA on a table Q of shape (n_states, n_actions).
+"""Tabular TD control: Q-learning, SARSA and Expected SARSA on a table Q (n_states, n_actions).
 
 All three move Q(s, a) towards a TD target by a step of size alpha (the lecture's update,
 "take the old estimate and add, based on the learning rate alpha from 0 to 1, ..."):
@@ -158,7 +158,7 @@ class TabularAgent:
         return self.exploration.sample(self.Q[s], self.rng, self._rate)
 
     def act(self, obs, explore: bool = True) -> int:
-        """An action for ``obs``: exploring, or greedy (ties broken at random) if not ``explore``."""
+        """An action for ``obs``: exploring, or greedy (ties broken at random) if not explore."""
         s = self._state(obs)
         a = self._explore(s) if explore else greedy_action(self.Q[s], self.rng)
         return a + self._a0
@@ -241,7 +241,10 @@ class Sarsa(TabularAgent):
 
 
 class ExpectedSarsa(TabularAgent):
-    """Expected SARSA: target = r + gamma * sum_a' pi(a' | s') Q(s', a'). See :class:`TabularAgent`."""
+    """Expected SARSA: target = r + gamma * sum_a' pi(a' | s') Q(s', a').
+
+    See :class:`TabularAgent`.
+    """
 
     def _next_value(self, s_next, continues):
         pi = self.exploration.probabilities(self.Q[s_next], self._time(s_next))  # (n_actions,)

@@ -45,10 +45,10 @@ def moving_average(x, window: int) -> np.ndarray:
 
 def _series(run, metric: str) -> np.ndarray:
     """One run's per-episode values: a History's ``metric`` or a 1-D array."""
-    if hasattr(run, "returns"):
-        values = run.metrics[metric] if metric in getattr(run, "metrics", {}) else getattr(run, metric)
-    else:
-        values = run
+    values = run
+    if hasattr(run, "returns"):  # a History: one of its fields, or one of the agent's scalars
+        metrics = getattr(run, "metrics", {})
+        values = metrics[metric] if metric in metrics else getattr(run, metric)
     values = np.asarray(values, dtype=np.float64)
     if values.ndim != 1:
         raise ValueError(f"each run must be a History or an array of shape (episodes,), got "
