@@ -164,3 +164,16 @@ def test_files_in_its_own_working_directory_are_allowed(submit):
             "    return _half_adder(np.load('scratch.npy'))\n")
     report = grade(submit("scratch", code))
     assert report.score == report.max_score, report.table()
+
+
+def test_forged_messages_and_huge_outputs_cost_only_their_check(submit):
+    code = ("import os, sys\n"
+            "def half_adder(X):\n"
+            "    os.write(int(sys.argv[2]), b'{\"event\": \"result\", \"k\": 99, \"ok\": true}\\n')\n"
+            "    return X[:, 0], X[:, 1]\n"
+            "def xor(X):\n"
+            "    return np.zeros((10**4, 10**3))          # 80 MB of output\n")
+    report = grade(submit("forged", code))
+    assert _check(report).status == "error" and "out of turn" in _check(report).feedback
+    assert "xor returned more than 32 MB of arrays" in _check(report, "xor").feedback
+    assert report.score == report.max_score - 4

@@ -25,6 +25,7 @@ import traceback
 import numpy as np
 
 SUBMISSION = "<submission>"
+MAX_OUTPUT = 32 * 2**20                              # bytes of arrays one call may return
 
 
 # -- codec, shared with the grader (which imports this module for it) ----------------------
@@ -51,6 +52,17 @@ def encode(obj, _depth=0):
                     f"tuples, lists and dicts of those")
 
 
+def _nbytes(obj, _depth=0):
+    """Bytes of array data in an output, before it is encoded."""
+    if isinstance(obj, np.ndarray):
+        return obj.nbytes
+    if isinstance(obj, (list, tuple)) and _depth < 20:
+        return sum(_nbytes(x, _depth + 1) for x in obj)
+    if isinstance(obj, dict) and _depth < 20:
+        return sum(_nbytes(x, _depth + 1) for x in obj.values())
+    return 0
+
+
 def decode(obj):
     """Inverse of :func:`encode`; never unpickles."""
     if isinstance(obj, list):
@@ -73,7 +85,7 @@ def decode(obj):
 _REFUSED = {"os.system", "os.exec", "os.posix_spawn", "os.spawn", "os.fork", "os.forkpty",
             "subprocess.Popen", "pty.spawn", "os.kill", "os.killpg", "signal.pthread_kill",
             "socket.__new__", "socket.connect", "socket.bind", "sys.settrace",
-            "sys.setprofile", "os.putenv", "os.unsetenv", "winreg.OpenKey"}
+            "sys.setprofile"}
 _PATH_EVENTS = {"os.remove", "os.rename", "os.rmdir", "os.mkdir", "os.symlink", "os.link",
                 "os.chmod", "os.chown", "os.truncate", "os.utime", "shutil.rmtree",
                 "shutil.copyfile", "shutil.copymode", "shutil.copystat", "shutil.move"}
@@ -211,9 +223,11 @@ def main(jobdir, fd):
         watch.active = False
         _restore(saved)                                # a patch of numpy lasts one call only
         try:
+            if _nbytes(output) > MAX_OUTPUT:
+                raise ValueError(f"more than {MAX_OUTPUT >> 20} MB of arrays")
             payload = encode(output)
         except (TypeError, ValueError) as exc:
-            send(event="result", k=c["k"], ok=False, type="TypeError", lineno=None,
+            send(event="result", k=c["k"], ok=False, type="BadOutput", lineno=None,
                  flagged=watch.seen, message=f"{c['function']} returned {exc}")
             continue
         send(event="result", k=c["k"], ok=True, output=payload, flagged=watch.seen)

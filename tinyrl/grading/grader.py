@@ -108,6 +108,8 @@ def _case_failure(check, outcome, args, expected, submission):
             return f"{check.function} is not implemented yet (it raises NotImplementedError)"
         if outcome.type == "Missing":
             return f"{outcome.message} (a function or class of that name)"
+        if outcome.type in ("GraderProtocol", "BadOutput"):
+            return outcome.message
         where = submission.where(outcome.lineno)
         if outcome.type == "MemoryError":
             outcome.message = "over the grader's memory limit"

@@ -101,11 +101,11 @@ class _Child:
             stdin=subprocess.DEVNULL, stdout=log, stderr=log, env=env, cwd=workdir,
             pass_fds=(write_fd,), start_new_session=True)
         os.close(write_fd)
-        self.fd, self.buffer = read_fd, b""
+        self.fd, self.chunks, self.size = read_fd, [b""], 0
 
     def message(self, deadline):
-        """The next message, or ``"timeout"`` / ``"eof"`` / ``"too_long"``."""
-        while b"\n" not in self.buffer:
+        """The next message, or ``"timeout"`` / ``"eof"`` / ``"too_long"`` / ``"garbled"``."""
+        while b"\n" not in self.chunks[-1]:
             left = deadline - time.monotonic()
             if left <= 0:
                 return "timeout"
@@ -115,10 +115,12 @@ class _Child:
             chunk = os.read(self.fd, 1 << 20)
             if not chunk:
                 return "eof"
-            self.buffer += chunk
-            if len(self.buffer) > MAX_LINE:
+            self.chunks.append(chunk)                 # a list: no quadratic re-copying
+            self.size += len(chunk)
+            if self.size > MAX_LINE:
                 return "too_long"
-        line, self.buffer = self.buffer.split(b"\n", 1)
+        line, rest = b"".join(self.chunks).split(b"\n", 1)
+        self.chunks, self.size = [rest], len(rest)
         try:
             message = json.loads(line)
             return message if isinstance(message, dict) else "garbled"
@@ -235,6 +237,12 @@ def _serve(child, pending, outcomes, log_path, timeout):
             child.kill()
             outcomes[call.k] = Outcome("timeout", message=f"{call.function} ran longer than "
                                                           f"{timeout:g} s")
+        elif message in ("too_long", "garbled") or isinstance(message, dict):
+            child.kill()
+            what = (f"returned more than {MAX_LINE >> 20} MB" if message == "too_long"
+                    else "wrote to the grader's channel out of turn")
+            outcomes[call.k] = Outcome("error", type="GraderProtocol",
+                                       message=f"{call.function} {what}")
         else:
             outcomes[call.k] = _death(child, log_path, f"running {call.function}")
         rest = pending[i + 1:]
@@ -255,6 +263,6 @@ def _outcome(message):
     try:
         output = decode(message.get("output"))
     except Exception as exc:                           # anything malformed is the student's
-        return Outcome("error", type="TypeError", message=f"the output could not be read: {exc}",
+        return Outcome("error", type="BadOutput", message=f"the output could not be read: {exc}",
                        flagged=flagged)
     return Outcome("ok", output=output, flagged=flagged)

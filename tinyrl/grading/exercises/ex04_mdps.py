@@ -194,11 +194,11 @@ MESSAGES = {
 KINDS = tuple(MESSAGES)
 
 
-def _mistakes(which):
+def _mistakes(which, kinds=KINDS):
     """Mistake objects for the backup (which=0), value iteration (1), policy evaluation (2)
     and policy iteration (3)."""
     found = []
-    for kind in KINDS:
+    for kind in kinds:
         if which == 0:
             impl = _mistaken(kind)[1]
         elif kind == "sum_over_actions" and which == 2:
@@ -221,7 +221,9 @@ EXERCISE = Exercise(
               compare=values_and_policy, mistakes=_mistakes(1)),
         Check("value_iteration_room", "value_iteration", 2, room_inputs, ref_value_iteration,
               description="V* and the optimal policy of the 4x3 room (gamma = 1)",
-              compare=values_and_policy, mistakes=_mistakes(1)),
+              compare=values_and_policy,
+              # the room's terminal states absorb with reward 0 and gamma is 1: only these show
+              mistakes=_mistakes(1, ("sum_over_actions", "reward_only"))),
         Check("policy_evaluation", "policy_evaluation", 2, evaluation_inputs,
               ref_policy_evaluation, description="V of a fixed policy on random MDPs",
               compare=values, mistakes=_mistakes(2)),
