@@ -1,4 +1,5 @@
 """Schedules and exploration strategies: formulas, vectorised-vs-scalar, tie breaking, errors."""
+import doctest
 import math
 
 import numpy as np
@@ -6,6 +7,8 @@ import pytest
 
 from tinyrl.agents import (Boltzmann, Constant, EpsilonGreedy, Exponential, Linear, LogDecay,
                            Polynomial)
+from tinyrl.agents import exploration as exploration_module
+from tinyrl.agents import schedules as schedules_module
 from tinyrl.agents.exploration import greedy_action
 from tinyrl.agents.schedules import as_schedule
 
@@ -113,3 +116,9 @@ def test_bad_q_values():
         EpsilonGreedy(0.1).probabilities(np.zeros((2, 2, 2)))
     with pytest.raises(ValueError, match="select takes the q_values of one state"):
         Boltzmann(1.0).select(np.zeros((3, 2)), np.random.default_rng(0))
+
+
+@pytest.mark.parametrize("module", [schedules_module, exploration_module])
+def test_docstring_examples(module):
+    result = doctest.testmod(module)
+    assert result.attempted > 0 and result.failed == 0

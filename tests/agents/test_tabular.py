@@ -1,10 +1,13 @@
 """Q-learning, SARSA, Expected SARSA: the update by hand, terminated vs truncated, errors."""
+import doctest
+
 import gymnasium as gym
 import numpy as np
 import pytest
 
 from tinyrl.agents import (Boltzmann, EpsilonGreedy, ExpectedSarsa, LogDecay, Polynomial, QLearning,
                            Sarsa)
+from tinyrl.agents import tabular as tabular_module
 
 DISCRETE_3 = gym.spaces.Discrete(3)
 DISCRETE_2 = gym.spaces.Discrete(2)
@@ -135,3 +138,8 @@ def test_bad_inputs_at_run_time():
     with pytest.raises(TypeError, match="exploration must be EpsilonGreedy or Boltzmann"):
         QLearning(DISCRETE_3, DISCRETE_2, exploration="greedy")
     assert isinstance(QLearning(DISCRETE_3, DISCRETE_2).exploration, EpsilonGreedy)
+
+
+def test_docstring_examples():
+    result = doctest.testmod(tabular_module)
+    assert result.attempted > 0 and result.failed == 0

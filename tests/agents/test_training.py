@@ -1,8 +1,11 @@
 """train / evaluate: the shared loop, its History, seeding, callbacks, evaluation, errors."""
+import doctest
+
 import gymnasium as gym
 import numpy as np
 import pytest
 
+from tinyrl.agents import training as training_module
 from tinyrl.agents import EpisodeEnd, Evaluation, History, QLearning, Sarsa, evaluate, train
 
 
@@ -214,3 +217,8 @@ def test_not_an_agent():
         train(Chain(), Scripted(), episodes=1, callbacks=[1])
     with pytest.raises(TypeError, match="policy must be an agent"):
         evaluate(Chain(), 3)
+
+
+def test_docstring_examples():
+    result = doctest.testmod(training_module)
+    assert result.attempted > 0 and result.failed == 0

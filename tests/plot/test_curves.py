@@ -1,4 +1,6 @@
 """Learning curves (moving average, band over seeds); Q-learning beside value iteration."""
+import doctest
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -10,6 +12,7 @@ import pytest  # noqa: E402
 from tinyrl.agents import QLearning, train  # noqa: E402
 from tinyrl.envs import make  # noqa: E402
 from tinyrl.mdp import value_iteration  # noqa: E402
+from tinyrl.plot import curves as curves_module  # noqa: E402
 from tinyrl.plot import (moving_average, plot_learning_curves,  # noqa: E402
                          plot_q_vs_value_iteration, stack_runs)
 
@@ -80,3 +83,8 @@ def test_q_vs_value_iteration_marks_the_differences():
     plt.close(fig)
     with pytest.raises(ValueError, match=r"Q: expected shape \(11, n_actions\)"):
         plot_q_vs_value_iteration(env, np.zeros((5, 4)))
+
+
+def test_docstring_examples():
+    result = doctest.testmod(curves_module)
+    assert result.attempted > 0 and result.failed == 0

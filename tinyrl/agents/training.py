@@ -30,6 +30,16 @@ Seeding: ``train(..., seed=s)`` seeds ``env.action_space`` with ``s`` and calls
 ``env.reset(seed=s)`` for the first episode and ``env.reset()`` after, so with a seeded agent
 the whole run is reproducible bit for bit. Evaluations start from ``eval_env.reset(seed=s + 1)``
 every time, so all evaluation points see the same start states.
+
+>>> from tinyrl.agents import QLearning
+>>> from tinyrl.envs import make
+>>> env = make("GridWorld-v0", layout="4x3")
+>>> agent = QLearning(env.observation_space, env.action_space, epsilon=0.2, seed=0)
+>>> history = train(env, agent, episodes=50, seed=0, verbose=0)
+>>> history.returns.shape, history.lengths.sum() == history.total_steps
+((50,), np.True_)
+>>> evaluate(env, agent, n_episodes=5, seed=0, max_steps=100).returns.shape
+(5,)
 """
 from __future__ import annotations
 
