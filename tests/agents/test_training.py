@@ -222,3 +222,9 @@ def test_not_an_agent():
 def test_docstring_examples():
     result = doctest.testmod(training_module)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_evaluate_stops_a_policy_that_never_ends_the_episode():
+    env = Chain(max_steps=10**9)
+    result = evaluate(env, lambda obs: 0, n_episodes=2, seed=0)
+    assert np.all(result.lengths == 10_000) and np.all(result.returns == 0.0)

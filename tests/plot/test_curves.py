@@ -88,3 +88,23 @@ def test_q_vs_value_iteration_marks_the_differences():
 def test_docstring_examples():
     result = doctest.testmod(curves_module)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_steps_axis_interpolates_seeds_onto_one_grid(histories):
+    ax = plot_learning_curves(histories, window=5, x="steps")
+    mean = ax.get_lines()[0]
+    grid = mean.get_xdata()
+    assert grid[0] == max(h.lengths[0] for h in histories)
+    assert grid[-1] == min(h.lengths.sum() for h in histories)
+    curves = [np.interp(grid, np.cumsum(h.lengths), moving_average(h.returns, 5))
+              for h in histories]
+    assert np.allclose(mean.get_ydata(), np.mean(curves, axis=0))
+    assert ax.get_xlabel() == "environment steps"
+    plt.close(ax.figure)
+    single = plot_learning_curves(histories[0], window=5, x="steps")
+    assert np.array_equal(single.get_lines()[0].get_xdata(), np.cumsum(histories[0].lengths))
+    plt.close(single.figure)
+    with pytest.raises(ValueError, match="x='steps' needs Histories"):
+        plot_learning_curves(np.ones(5), x="steps")
+    with pytest.raises(ValueError, match="x must be 'episode' or 'steps'"):
+        plot_learning_curves(histories, x="time")

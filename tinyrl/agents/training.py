@@ -187,7 +187,7 @@ def _policy_fn(policy) -> Callable:
 
 
 def evaluate(env, policy, n_episodes: int = 100, seed: int | None = 0,
-             max_steps: int | None = None) -> Evaluation:
+             max_steps: int | None = 10_000) -> Evaluation:
     """Run a greedy policy for ``n_episodes`` episodes and collect the returns. Nothing learns.
 
     Parameters
@@ -199,9 +199,10 @@ def evaluate(env, policy, n_episodes: int = 100, seed: int | None = 0,
     seed : int or None
         The first ``env.reset`` gets ``seed``, the following ones ``None``; the same seed gives
         the same start states.
-    max_steps : int or None
-        Cut an episode after this many steps (for envs without a time limit, where a greedy
-        policy can walk into a wall forever). ``None``: rely on the env's own limit.
+    max_steps : int or None, default 10 000
+        Cut an episode after this many steps: a greedy policy that walks into a wall of an
+        env without a time limit (GridWorld) would otherwise never stop. ``None``: rely on
+        the env's own limit.
 
     Returns
     -------

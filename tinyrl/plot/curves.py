@@ -82,8 +82,27 @@ def stack_runs(runs, metric: str = "returns") -> np.ndarray:
     return np.stack([s[:n] for s in series])  # (runs, n)
 
 
+def _smoothed(group, metric: str, window: int, x: str):
+    """(x values (n,), smoothed curves (runs, n), raw values (runs, n)) of one algorithm."""
+    if x == "episode":
+        values = stack_runs(group, metric)  # (runs, episodes)
+        return np.arange(1, values.shape[1] + 1), moving_average(values, window), values
+    runs = [group] if hasattr(group, "lengths") else list(group)
+    if not runs or not all(hasattr(run, "lengths") for run in runs):
+        raise ValueError("x='steps' needs Histories (their lengths give the step of each "
+                         f"episode), got {type(group).__name__}")
+    steps = [np.cumsum(run.lengths) for run in runs]  # environment step at each episode's end
+    curves = [moving_average(_series(run, metric), window) for run in runs]
+    if len(runs) == 1:
+        return steps[0], curves[0][None], _series(runs[0], metric)[None]
+    # seeds end their episodes at different steps: compare them on one grid of steps
+    grid = np.linspace(max(s[0] for s in steps), min(s[-1] for s in steps), 200)  # (200,)
+    return grid, np.stack([np.interp(grid, s, c) for s, c in zip(steps, curves)]), None
+
+
 def plot_learning_curves(runs, *, window: int = 100, metric: str = "returns", band: str = "std",
-                         ax=None, title: str | None = None, show_raw: bool = True):
+                         x: str = "episode", ax=None, title: str | None = None,
+                         show_raw: bool = True):
     """Smoothed learning curves, one line per algorithm, each with a band over its seeds.
 
     Parameters
@@ -97,6 +116,9 @@ def plot_learning_curves(runs, *, window: int = 100, metric: str = "returns", ba
         What to plot (:func:`stack_runs`).
     band : {"std", "minmax", None}
         Mean +- one standard deviation over seeds, the min-max range, or no band.
+    x : {"episode", "steps"}
+        The horizontal axis: episode number, or environment steps so far (Histories only;
+        several seeds are interpolated onto a common grid of steps).
     ax : matplotlib Axes, optional
     title : str, optional
     show_raw : bool
@@ -108,27 +130,27 @@ def plot_learning_curves(runs, *, window: int = 100, metric: str = "returns", ba
     """
     if band not in ("std", "minmax", None):
         raise ValueError(f"band must be 'std', 'minmax' or None, got {band!r}")
+    if x not in ("episode", "steps"):
+        raise ValueError(f"x must be 'episode' or 'steps', got {x!r}")
     groups = runs if isinstance(runs, dict) else {None: runs}
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 4))
     for label, group in groups.items():
-        values = stack_runs(group, metric)  # (seeds, episodes)
-        smooth = moving_average(values, window)
-        episodes = np.arange(1, values.shape[1] + 1)
+        xs, smooth, raw = _smoothed(group, metric, window, x)
         mean = smooth.mean(axis=0)
-        seeds = values.shape[0]
+        seeds = smooth.shape[0]
         text = label if seeds == 1 or label is None else f"{label} ({seeds} seeds)"
-        line, = ax.plot(episodes, mean, label=text)
+        line, = ax.plot(xs, mean, label=text)
         if seeds == 1 and show_raw:
-            ax.plot(episodes, values[0], color=line.get_color(), alpha=0.2, linewidth=0.8)
+            ax.plot(xs, raw[0], color=line.get_color(), alpha=0.2, linewidth=0.8)
         if seeds > 1 and band is not None:
             if band == "std":
                 low, high = mean - smooth.std(axis=0), mean + smooth.std(axis=0)
             else:
                 low, high = smooth.min(axis=0), smooth.max(axis=0)
-            ax.fill_between(episodes, low, high, color=line.get_color(), alpha=0.25, linewidth=0)
-    ax.set_xlabel("episode")
-    ax.set_ylabel(f"{metric.replace('_', ' ')} (moving average of {window})")
+            ax.fill_between(xs, low, high, color=line.get_color(), alpha=0.25, linewidth=0)
+    ax.set_xlabel("episode" if x == "episode" else "environment steps")
+    ax.set_ylabel(f"{metric.replace('_', ' ')} (moving average of {window} episodes)")
     if title:
         ax.set_title(title)
     if any(label is not None for label in groups):
