@@ -157,3 +157,16 @@ def test_every_mistake_differs_from_its_reference(exercise_id):
                 differs.append(c.compare(mistaken, expected) is not None)
             assert any(differs), f"{c.name}: mistake {m.id} raises or gives the reference's " \
                                  f"answer on every case"
+
+
+def test_partial_credit_per_case(submit):
+    code = ("_update, _calls = perceptron_update, []\n"
+            "def perceptron_update(w, b, x, y, lr):\n"
+            "    _calls.append(1)\n"
+            "    w_new, b_new = _update(w, b, x, y, lr)\n"
+            "    return (w_new, b_new) if len(_calls) <= 2 else (w, b)   # right twice\n")
+    report = grade(submit("partial", code))
+    update = next(c for c in report.checks if c.name == "perceptron_update")
+    assert (update.passed, update.cases, update.score, update.status) == (2, 4, 1.0, "partial")
+    assert update.feedback.startswith("2 of 4 cases fail; first: ")
+    assert "PARTIAL" in report.table()
