@@ -5,6 +5,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
+from tinyrl.agents import history as history_module
 from tinyrl.agents import training as training_module
 from tinyrl.agents import EpisodeEnd, Evaluation, History, QLearning, Sarsa, evaluate, train
 
@@ -228,3 +229,4 @@ def test_evaluate_stops_a_policy_that_never_ends_the_episode():
     env = Chain(max_steps=10**9)
     result = evaluate(env, lambda obs: 0, n_episodes=2, seed=0)
     assert np.all(result.lengths == 10_000) and np.all(result.returns == 0.0)
+    assert doctest.testmod(history_module).failed == 0

@@ -4,6 +4,7 @@
 - ``exploration``  epsilon-greedy and Boltzmann (softmax) action selection
 - ``tabular``      Q-learning, SARSA and Expected SARSA on a Q-table
 - ``training``     ``train`` / ``evaluate`` and the agent protocol (see its docstring)
+- ``history``      what they return: ``History``, ``Evaluation``, ``EpisodeEnd`` (callbacks)
 - ``replay``       the replay memory of DQN: a ring buffer with seeded uniform sampling
 - ``dqn``          deep Q-learning on a tinyrl.nn MLP, with a target network
 - ``run``          ``train_dqn``: the job of ``tinyrl train dqn CartPole-v1``

@@ -36,8 +36,8 @@ every time, so all evaluation points see the same start states.
 >>> env = make("GridWorld-v0", layout="4x3")
 >>> agent = QLearning(env.observation_space, env.action_space, epsilon=0.2, seed=0)
 >>> history = train(env, agent, episodes=50, seed=0, verbose=0)
->>> history.returns.shape, history.lengths.sum() == history.total_steps
-((50,), np.True_)
+>>> history.returns.shape, int(history.lengths.sum()) == history.total_steps
+((50,), True)
 >>> evaluate(env, agent, n_episodes=5, seed=0, max_steps=100).returns.shape
 (5,)
 """
@@ -45,127 +45,14 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Callable
 
 import numpy as np
 from tqdm.auto import tqdm
 
+from tinyrl.agents.history import EpisodeEnd, Evaluation, History
+
 __all__ = ["train", "evaluate", "History", "Evaluation", "EpisodeEnd"]
-
-
-@dataclass(frozen=True)
-class Evaluation:
-    """The result of :func:`evaluate`: one return and one length per episode."""
-
-    returns: np.ndarray  # (n_episodes,) undiscounted return of each episode
-    lengths: np.ndarray  # (n_episodes,) steps in each episode
-
-    @property
-    def mean(self) -> float:
-        """Mean return over the episodes."""
-        return float(self.returns.mean())
-
-    @property
-    def std(self) -> float:
-        """Standard deviation of the return over the episodes."""
-        return float(self.returns.std())
-
-
-class History:
-    """What :func:`train` records, one entry per finished episode.
-
-    Every attribute is a fresh ndarray, also while training runs (inside a callback).
-
-    Attributes
-    ----------
-    returns : ndarray of shape (episodes,)
-        Undiscounted return of each episode.
-    lengths : ndarray of shape (episodes,)
-        Number of steps of each episode.
-    epsilon : ndarray of shape (episodes,)
-        ``agent.epsilon`` at the start of each episode.
-    metrics : dict of str to ndarray of shape (episodes,)
-        Per-episode mean of every scalar ``agent.observe`` returned (``"td_error"``,
-        ``"loss"``, ...); NaN for an episode in which the agent did not report it.
-    eval_steps, eval_returns, eval_stds : ndarray of shape (evaluations,)
-        Total training steps at each periodic evaluation, and the mean and standard
-        deviation of the evaluation returns there.
-    total_steps : int
-        Environment steps taken, including those of an unfinished last episode.
-    wall_time : float
-        Seconds spent in ``train``.
-    """
-
-    def __init__(self):
-        self._episodes: dict[str, list] = {"returns": [], "lengths": [], "epsilon": []}
-        self._metrics: dict[str, list] = {}
-        self._evals: dict[str, list] = {"eval_steps": [], "eval_returns": [], "eval_stds": []}
-        self.total_steps = 0
-        self.wall_time = 0.0
-
-    returns = property(lambda self: np.array(self._episodes["returns"], dtype=np.float64))
-    lengths = property(lambda self: np.array(self._episodes["lengths"], dtype=np.int64))
-    epsilon = property(lambda self: np.array(self._episodes["epsilon"], dtype=np.float64))
-    eval_steps = property(lambda self: np.array(self._evals["eval_steps"], dtype=np.int64))
-    eval_returns = property(lambda self: np.array(self._evals["eval_returns"], dtype=np.float64))
-    eval_stds = property(lambda self: np.array(self._evals["eval_stds"], dtype=np.float64))
-
-    @property
-    def metrics(self) -> dict[str, np.ndarray]:
-        return {k: np.array(v, dtype=np.float64) for k, v in self._metrics.items()}
-
-    @property
-    def td_error(self) -> np.ndarray:
-        """Per-episode mean of the agent's ``"td_error"`` (all NaN if it reports none)."""
-        return self.metrics.get("td_error", np.full(self.episodes, np.nan))
-
-    @property
-    def episodes(self) -> int:
-        """Number of finished episodes."""
-        return len(self._episodes["returns"])
-
-    def recent_return(self, n: int = 100) -> float:
-        """Mean return of the last ``n`` finished episodes (NaN before the first)."""
-        last = self._episodes["returns"][-n:]
-        return float(np.mean(last)) if last else math.nan
-
-    def __repr__(self):
-        return (f"History(episodes={self.episodes}, total_steps={self.total_steps}, "
-                f"recent_return={self.recent_return():.4g}, metrics={sorted(self._metrics)}, "
-                f"evaluations={len(self._evals['eval_steps'])}, wall_time={self.wall_time:.3g}s)")
-
-    def _add_episode(self, ret: float, length: int, epsilon: float, means: dict[str, float]):
-        n = self.episodes
-        for key in means.keys() - self._metrics.keys():
-            self._metrics[key] = [math.nan] * n  # a scalar first reported in this episode
-        for key, values in self._metrics.items():
-            values.append(means.get(key, math.nan))
-        self._episodes["returns"].append(ret)
-        self._episodes["lengths"].append(length)
-        self._episodes["epsilon"].append(epsilon)
-
-    def _add_evaluation(self, step: int, result: Evaluation):
-        self._evals["eval_steps"].append(step)
-        self._evals["eval_returns"].append(result.mean)
-        self._evals["eval_stds"].append(result.std)
-
-
-@dataclass(frozen=True)
-class EpisodeEnd:
-    """What a callback of :func:`train` receives after each finished episode.
-
-    A callback is any ``callback(event: EpisodeEnd)``; if it returns ``True``, training
-    stops after this episode (e.g. once ``event.history.recent_return(100) >= 195``).
-    """
-
-    episode: int          # index of the episode that just ended, from 0
-    episode_return: float
-    length: int
-    total_steps: int      # environment steps so far
-    history: History      # everything recorded so far, this episode included
-    agent: Any
-    env: Any
 
 
 def _check_count(name: str, value, allow_none: bool = True):
@@ -294,51 +181,65 @@ def train(env, agent, *, episodes: int | None = None, total_steps: int | None = 
     eval_seed = None if seed is None else seed + 1
 
     history = History()
+
+    def maybe_evaluate(step: int):  # called after every environment step
+        if eval_every is not None and step % eval_every == 0:
+            history._add_evaluation(step, evaluate(eval_env, agent, eval_episodes, eval_seed))
+
     start = last_shown = time.perf_counter()
     bar = tqdm(total=episodes if episodes is not None else total_steps, disable=not verbose,
                unit="episode" if episodes is not None else "step", dynamic_ncols=True)
     steps, reset_seed, stop = 0, seed, False
-    act, observe, step = agent.act, agent.observe, env.step  # bound once: the loop is hot
-    while not stop:
-        obs, _ = env.reset(seed=reset_seed)
-        reset_seed = None
-        epsilon = float(agent.epsilon)
-        ep_return, length, sums, counts = 0.0, 0, {}, {}
-        done = False
-        while not done:
-            action = act(obs, explore=True)
-            next_obs, reward, terminated, truncated, _ = step(action)
-            logs = observe(obs, action, reward, next_obs, terminated, truncated)
-            for key, value in (logs or {}).items():
-                sums[key] = sums.get(key, 0.0) + float(value)
-                counts[key] = counts.get(key, 0) + 1
-            ep_return += float(reward)
-            length += 1
-            steps += 1
-            obs = next_obs
-            done = terminated or truncated
-            if eval_every is not None and steps % eval_every == 0:
-                history._add_evaluation(steps, evaluate(eval_env, agent, eval_episodes, eval_seed))
-            if total_steps is not None and steps >= total_steps:
-                stop = True
-                break
-        if total_steps is not None and episodes is None:
-            bar.update(length)
-        if not done:
-            break  # the step budget ran out mid-episode: nothing to record
-        means = {key: sums[key] / counts[key] for key in sums}
-        history._add_episode(ep_return, length, epsilon, means)
+    try:  # a KeyboardInterrupt in a notebook still closes the bar
+        while not stop:
+            obs, _ = env.reset(seed=reset_seed)
+            reset_seed = None
+            epsilon = float(agent.epsilon)
+            budget = math.inf if total_steps is None else total_steps - steps
+            ep_return, length, means, finished = _play_episode(env, agent, obs, steps, budget,
+                                                               maybe_evaluate)
+            steps += length
+            if episodes is None:
+                bar.update(length)
+            if not finished:
+                break  # the step budget ran out mid-episode: nothing to record
+            history._add_episode(ep_return, length, epsilon, means)
+            history.total_steps = steps
+            event = EpisodeEnd(history.episodes - 1, ep_return, length, steps, history, agent, env)
+            stop = any([bool(cb(event)) for cb in callbacks])  # a list: every callback runs
+            if episodes is not None:
+                bar.update(1)
+                stop = stop or history.episodes >= episodes
+            stop = stop or (total_steps is not None and steps >= total_steps)
+            if verbose and (time.perf_counter() - last_shown > 0.2 or stop):
+                bar.set_postfix(_postfix(history, float(agent.epsilon), means), refresh=False)
+                last_shown = time.perf_counter()
+    finally:
+        bar.close()
         history.total_steps = steps
-        event = EpisodeEnd(history.episodes - 1, ep_return, length, steps, history, agent, env)
-        if any([bool(cb(event)) for cb in callbacks]):  # a list: every callback sees the episode
-            stop = True
-        if episodes is not None:
-            bar.update(1)
-            stop = stop or history.episodes >= episodes
-        if verbose and (time.perf_counter() - last_shown > 0.2 or stop):
-            bar.set_postfix(_postfix(history, float(agent.epsilon), means), refresh=False)
-            last_shown = time.perf_counter()
-    bar.close()
-    history.total_steps = steps
-    history.wall_time = time.perf_counter() - start
+        history.wall_time = time.perf_counter() - start
     return history
+
+
+def _play_episode(env, agent, obs, steps: int, budget: float, after_step: Callable):
+    """One episode from ``obs``, learning at every step; at most ``budget`` steps.
+
+    Returns (return, length, per-episode means of the agent's scalars, finished), where
+    ``finished`` is False when the budget ran out before the episode ended.
+    """
+    act, observe, step = agent.act, agent.observe, env.step  # bound once: the loop is hot
+    ep_return, length, sums, counts = 0.0, 0, {}, {}
+    done = False
+    while not done and length < budget:
+        action = act(obs, explore=True)
+        next_obs, reward, terminated, truncated, _ = step(action)
+        logs = observe(obs, action, reward, next_obs, terminated, truncated)
+        for key, value in (logs or {}).items():
+            sums[key] = sums.get(key, 0.0) + float(value)
+            counts[key] = counts.get(key, 0) + 1
+        ep_return += float(reward)
+        length += 1
+        obs = next_obs
+        done = terminated or truncated
+        after_step(steps + length)
+    return ep_return, length, {key: sums[key] / counts[key] for key in sums}, done
