@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from tinyrl.agents import LogDecay, Polynomial, QLearning, Sarsa, evaluate, train
+from tinyrl.agents import ExpectedSarsa, LogDecay, Polynomial, QLearning, Sarsa, evaluate, train
 from tinyrl.envs import make
 from tinyrl.envs.observation_wrappers import DiscretizeObservation
 from tinyrl.mdp import value_iteration
@@ -82,6 +82,15 @@ def test_sarsa_keeps_away_from_the_cliff(cliff_runs, seed):
     assert path[0] == (3, 0) and path[-1] == (3, 11)
     assert len(path) - 1 >= 15  # the safe path goes at least one row further up
     assert _cells_on_the_edge(path) <= 1
+
+
+def test_expected_sarsa_also_keeps_away_from_the_cliff():
+    env = make("GridWorld-v0", layout="cliff")
+    agent = ExpectedSarsa(env.observation_space, env.action_space, alpha=0.5, epsilon=0.1,
+                          gamma=1.0, seed=0)
+    train(env, agent, episodes=300, seed=0, verbose=0)
+    path = _greedy_path(env, agent)
+    assert path[-1] == (3, 11) and _cells_on_the_edge(path) <= 1
 
 
 def test_sarsa_earns_more_online_than_q_learning(cliff_runs):
