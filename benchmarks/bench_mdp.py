@@ -19,7 +19,8 @@ Forms, each run in its own process so that peak memory is its own:
   above 10 000 states, where its constructor's loop over states (``_boundIter``, one sparse
   column per state and action) would take hours.
 
-Reported per form and N: set-up and solve time (wall clock; CPU time in brackets), sweeps,
+Reported per form and N: set-up and solve time (wall clock; CPU time in brackets; the best
+of up to ``--repeat`` runs when a run takes under a second), sweeps,
 and peak memory: the rise of the process's peak resident set over the set-up and solve
 (Linux: the peak is reset through /proc/self/clear_refs after the world is built, so the
 world itself is not counted), and the process's total peak. Then the ratios of
@@ -85,34 +86,48 @@ def toolbox_inputs(model, dense):
     return P, np.ascontiguousarray(model.expected_rewards)
 
 
-def run_one(form, n):
-    """Set up and solve one form on the N x N grid; return its measurements as a dict."""
-    from tinyrl.envs import GridWorld
+def set_up_and_solve(form, env):
+    """One timed set-up and solve: (setup Clock, solve Clock, V, policy, sweeps)."""
+    import mdptoolbox.mdp
     from tinyrl.mdp import value_iteration
 
-    if form.startswith("mdptoolbox"):
-        import mdptoolbox.mdp                       # imported before the memory baseline
-        import scipy.sparse  # noqa: F401
-    env = GridWorld.open_grid(n)                    # the world itself: common to every form
-    reset_peak()
-    base = resident_mb("VmRSS")
     setup, solve = Clock(), Clock()
     if form.startswith("tinyrl"):
         with setup:
             model = env.mdp(sparse=form == "tinyrl-sparse")
         with solve:
             sol = value_iteration(model, GAMMA, tol=THRESHOLD, criterion="span")
-        V, policy, iterations = sol.V, sol.policy, sol.iterations
-    else:
-        with setup:
-            P, R = toolbox_inputs(env.mdp(sparse=True), dense=form == "mdptoolbox-dense")
-            vi = mdptoolbox.mdp.ValueIteration(P, R, GAMMA, epsilon=EPSILON)
-        with solve:
-            vi.run()
-        V, policy, iterations = np.array(vi.V), np.array(vi.policy), vi.iter
-    return dict(form=form, n=n, states=env.n_states, setup=setup.wall, setup_cpu=setup.cpu,
-                solve=solve.wall, solve_cpu=solve.cpu, iterations=int(iterations),
-                peak_mb=resident_mb("VmHWM") - base,
+        return setup, solve, sol.V, sol.policy, sol.iterations
+    with setup:
+        P, R = toolbox_inputs(env.mdp(sparse=True), dense=form == "mdptoolbox-dense")
+        vi = mdptoolbox.mdp.ValueIteration(P, R, GAMMA, epsilon=EPSILON)
+    with solve:
+        vi.run()
+    return setup, solve, np.array(vi.V), np.array(vi.policy), vi.iter
+
+
+def run_one(form, n, repeat):
+    """Set up and solve one form on the N x N grid; return its measurements as a dict.
+
+    Runs shorter than a second are repeated (up to ``repeat`` times) and the fastest set-up
+    and solve are kept; memory is that of the first run.
+    """
+    import mdptoolbox.mdp  # noqa: F401     imported before the memory baseline
+    import scipy.sparse  # noqa: F401
+    from tinyrl.envs import GridWorld
+
+    env = GridWorld.open_grid(n)                    # the world itself: common to every form
+    reset_peak()
+    base = resident_mb("VmRSS")
+    setup, solve, V, policy, iterations = set_up_and_solve(form, env)
+    peak = resident_mb("VmHWM") - base
+    runs = [(setup, solve)]
+    while len(runs) < repeat and sum(c.wall for c in runs[0]) < 1.0:
+        runs.append(set_up_and_solve(form, env)[:2])
+    return dict(form=form, n=n, states=env.n_states, runs=len(runs),
+                setup=min(r[0].wall for r in runs), setup_cpu=min(r[0].cpu for r in runs),
+                solve=min(r[1].wall for r in runs), solve_cpu=min(r[1].cpu for r in runs),
+                iterations=int(iterations), peak_mb=peak,
                 rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
                 V=V.tolist() if V.size <= 1_000_000 else None,
                 policy=policy.tolist() if policy.size <= 1_000_000 else None)
@@ -131,9 +146,9 @@ def skip_reason(form, n):
     return None
 
 
-def in_subprocess(form, n):
+def in_subprocess(form, n, repeat):
     """Run one form in a fresh Python process (its own peak memory); None if it failed."""
-    out = subprocess.run([sys.executable, __file__, "--one", form, str(n)],
+    out = subprocess.run([sys.executable, __file__, "--one", form, str(n), "--repeat", str(repeat)],
                          capture_output=True, text=True)
     if out.returncode != 0:
         print(f"  {form} N={n} failed: {out.stderr.strip().splitlines()[-1:]}")
@@ -142,11 +157,12 @@ def in_subprocess(form, n):
 
 
 def report(results):
-    print(f"\n{'form':<18} {'N':>5} {'states':>8} {'set-up s':>16} {'solve s':>16} "
+    print(f"\n{'form':<18} {'N':>5} {'states':>8} {'set-up ms (CPU)':>21} {'solve ms (CPU)':>21} "
           f"{'sweeps':>6} {'peak +MB':>9} {'RSS MB':>7}")
     for r in results:
+        ms = {key: 1000 * r[key] for key in ("setup", "setup_cpu", "solve", "solve_cpu")}
         print(f"{r['form']:<18} {r['n']:>5} {r['states']:>8} "
-              f"{r['setup']:>7.3f} ({r['setup_cpu']:>6.3f}) {r['solve']:>7.3f} ({r['solve_cpu']:>6.3f}) "
+              f"{ms['setup']:>10.2f} ({ms['setup_cpu']:>8.2f}) {ms['solve']:>10.2f} ({ms['solve_cpu']:>8.2f}) "
               f"{r['iterations']:>6} {r['peak_mb']:>9.1f} {r['rss_mb']:>7.0f}")
     print("\nratios, pymdptoolbox's best form / tinyrl-sparse (set-up + solve; wall, CPU in brackets)")
     for n in sorted({r["n"] for r in results}):
@@ -173,10 +189,12 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[10, 30, 100, 1000])
     parser.add_argument("--forms", nargs="+", default=list(FORMS), choices=FORMS)
+    parser.add_argument("--repeat", type=int, default=7,
+                        help="best of this many runs for runs under a second (default 7)")
     parser.add_argument("--one", nargs=2, metavar=("FORM", "N"), help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.one:
-        print(json.dumps(run_one(args.one[0], int(args.one[1]))))
+        print(json.dumps(run_one(args.one[0], int(args.one[1]), args.repeat)))
         return
     print(f"slip grids N x N, gamma = {GAMMA}, pymdptoolbox's rule: span < {THRESHOLD:.3g} "
           f"(epsilon {EPSILON}); {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f}")
@@ -188,7 +206,7 @@ def main(argv=None):
                 print(f"  skip {form} N={n}: {reason}")
                 continue
             print(f"  run  {form} N={n} ...", flush=True)
-            result = in_subprocess(form, n)
+            result = in_subprocess(form, n, args.repeat)
             if result:
                 results.append(result)
     report(results)

@@ -240,15 +240,15 @@ class SparseMDP:
             successors, p = self.successors[s, policy], self.probabilities[s, policy]  # (S, K)
             return np.einsum("sk,sk->s", p, V[successors])
         succ, p = self.successors.T, self.probabilities.T                  # (K, A, S) views
-        # mode="clip": the indices were checked at construction, and np.take buffers `out`
+        # mode="clip": the indices were checked at construction, and take() buffers `out`
         # (several times slower) under its default mode="raise"
-        total = np.take(V, succ[0], mode="clip")                           # (A, S)
+        total = V.take(succ[0], mode="clip")                               # (A, S)
         total *= p[0]
         if self._scratch is None:     # reused across calls (fresh pages cost ~20% of a sweep)
             self._scratch = np.empty_like(total)
         scratch = self._scratch                                            # never returned
         for k in range(1, self.n_successors):     # a few slots, each a whole-array step
-            np.take(V, succ[k], out=scratch, mode="clip")
+            V.take(succ[k], out=scratch, mode="clip")
             scratch *= p[k]
             total += scratch
         return total.T                                                     # (S, A)
