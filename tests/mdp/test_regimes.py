@@ -98,3 +98,10 @@ def test_regimes_on_a_parameter_of_a_random_mdp_and_errors():
         policy_regimes(mdp_for, 1.0, 1.0)
     with pytest.raises(ValueError, match="n_grid: expected an integer >= 2, got 1"):
         policy_regimes(mdp_for, 0.0, 1.0, n_grid=1)
+
+
+def test_a_solver_that_does_not_settle_is_an_error_not_a_regime():
+    def budget_solver(mdp):
+        return value_iteration(mdp, max_iterations=2)
+    with pytest.raises(RuntimeError, match="policy_regimes: no solution at parameter .*not converged"):
+        policy_regimes(lambda x: random_mdp(4, 2, seed=0, discount=0.9), 0.0, 1.0, solve=budget_solver)

@@ -79,6 +79,11 @@ def policy_regimes(mdp_for, low, high, *, n_grid=33, xtol=1e-6, solve=solve_exac
     list of Regime
         In increasing order of the parameter, covering [low, high]; neighbours differ.
 
+    Raises
+    ------
+    RuntimeError
+        If ``solve`` neither converges nor proves divergence at some parameter value.
+
     Examples
     --------
     >>> from tinyrl.mdp import random_mdp, TabularMDP
@@ -99,7 +104,10 @@ def policy_regimes(mdp_for, low, high, *, n_grid=33, xtol=1e-6, solve=solve_exac
 
     def at(x):
         if x not in solved:
-            solved[x] = solve(mdp_for(float(x)))
+            sol = solve(mdp_for(float(x)))
+            if not (sol.converged or sol.diverged):     # an unsettled policy is no regime
+                raise RuntimeError(f"policy_regimes: no solution at parameter {x!r}: {sol.message}")
+            solved[x] = sol
         return solved[x]
 
     def changes(a, b):
