@@ -44,8 +44,12 @@ def greedy_action(q_values: np.ndarray, rng: np.random.Generator) -> int:
     rng : numpy.random.Generator
         Used only when there is a tie.
     """
-    best = (q_values == q_values.max()).nonzero()[0]  # (n_best,) indices of the best actions
-    return int(best[0]) if best.size == 1 else int(best[rng.integers(best.size)])
+    a = q_values.argmax()
+    is_best = q_values == q_values[a]  # (n_actions,)
+    if np.count_nonzero(is_best) == 1:  # the usual case once Q is learned: no tie, no draw
+        return int(a)
+    best = is_best.nonzero()[0]  # (n_best,)
+    return int(best[rng.integers(best.size)])
 
 
 def _greedy_mask(q: np.ndarray) -> np.ndarray:
