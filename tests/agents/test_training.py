@@ -230,3 +230,16 @@ def test_evaluate_stops_a_policy_that_never_ends_the_episode():
     result = evaluate(env, lambda obs: 0, n_episodes=2, seed=0)
     assert np.all(result.lengths == 10_000) and np.all(result.returns == 0.0)
     assert doctest.testmod(history_module).failed == 0
+
+
+def test_same_run_through_gymnasiums_make_of_a_tinyrl_env():
+    import tinyrl.envs  # noqa: F401  registers tinyrl/<Name>-vN with gymnasium
+    from tinyrl.envs import make
+
+    returns = []
+    envs = make("GridWorld-v0", layout="cliff"), gym.make("tinyrl/GridWorld-v0", layout="cliff")
+    for env in envs:
+        agent = Sarsa(env.observation_space, env.action_space, alpha=0.5, epsilon=0.1, gamma=1.0,
+                      seed=0)
+        returns.append(train(env, agent, episodes=30, seed=0, verbose=0).returns)
+    assert np.array_equal(returns[0], returns[1])
