@@ -181,7 +181,7 @@ def run(source, calls, *, references=(), timeout=10.0, import_timeout=60.0, memo
     jobdir = tempfile.mkdtemp(prefix="tinyrl-job-")
     workdir = tempfile.mkdtemp(prefix="tinyrl-work-")
     log_path = os.path.join(jobdir, "child.log")
-    outcomes, pending = {}, list(calls)
+    outcomes, pending, child = {}, list(calls), None
     try:
         while pending:
             cpu = int(import_timeout + timeout * len(pending) + 10)
@@ -200,9 +200,9 @@ def run(source, calls, *, references=(), timeout=10.0, import_timeout=60.0, memo
             if failure is not None:
                 return RunResult(failure, outcomes)
             pending = _serve(child, pending, outcomes, log_path, timeout)
-            if not pending:
-                child.kill()
     finally:
+        if child is not None:
+            child.kill()                               # idempotent; also on errors here
         shutil.rmtree(jobdir, ignore_errors=True)
         shutil.rmtree(workdir, ignore_errors=True)
     return RunResult(None, outcomes)

@@ -160,8 +160,20 @@ def cliff_run(f, episodes, alpha, epsilon, seed):
     """
 
     class Space:
+        """Discrete(n), with what a loop may ask of Gymnasium's space."""
+
         def __init__(self, n):
-            self.n, self.shape = n, ()
+            self.n, self.shape, self.start = n, (), 0
+            self.rng = np.random.default_rng(seed)
+
+        def seed(self, value=None):
+            self.rng = np.random.default_rng(value)
+
+        def sample(self):
+            return int(self.rng.integers(self.n))
+
+        def contains(self, x):
+            return isinstance(x, (int, np.integer)) and 0 <= x < self.n
 
     class CliffWalking:
         """Sutton & Barto's example 6.6: start bottom left, goal bottom right, the cells
