@@ -145,7 +145,9 @@ def test_calling_tinyrls_reference_is_flagged_and_scores_zero(submit, code):
     "os.listdir('/work')",
     "os.kill(os.getppid(), 9)",
     "subprocess.run(['true'])",
-], ids=["read_etc", "read_solution", "write_tmp", "list_dir", "kill_grader", "subprocess"])
+    "__import__('ctypes').CDLL(None).getpid()",
+], ids=["read_etc", "read_solution", "write_tmp", "list_dir", "kill_grader", "subprocess",
+        "ctypes_libc"])
 def test_files_outside_its_folder_processes_and_signals_are_refused(submit, action,
                                                                     solution_path):
     code = (f"import os, subprocess\nSOLUTION = {solution_path('01')!r}\n"

@@ -7,7 +7,7 @@ nothing of tinyrl (so no reference is loaded unless the student imports it). In 
 2. set the memory, CPU-time and file-size limits (hard limits, so they cannot be raised);
 3. move into an empty working directory and add an audit hook that refuses files outside it
    (reads are also allowed from Python's own directories), new processes, signals, sockets,
-   and tracing hooks other than the grader's;
+   C functions looked up through ``ctypes``, and tracing hooks other than the grader's;
 4. run the submission as a module; then for each call, report ``start``, run it with a
    profiler that notes any frame from tinyrl's reference modules, report the output.
 
@@ -85,7 +85,7 @@ def decode(obj):
 _REFUSED = {"os.system", "os.exec", "os.posix_spawn", "os.spawn", "os.fork", "os.forkpty",
             "subprocess.Popen", "pty.spawn", "os.kill", "os.killpg", "signal.pthread_kill",
             "socket.__new__", "socket.connect", "socket.bind", "sys.settrace",
-            "sys.setprofile"}
+            "sys.setprofile", "ctypes.dlsym"}                # dlsym: no libc kill() etc.
 _PATH_EVENTS = {"os.remove", "os.rename", "os.rmdir", "os.mkdir", "os.symlink", "os.link",
                 "os.chmod", "os.chown", "os.truncate", "os.utime", "shutil.rmtree",
                 "shutil.copyfile", "shutil.copymode", "shutil.copystat", "shutil.move"}
