@@ -126,3 +126,20 @@ def test_otter_assign_builds_the_student_notebook(tmp_path):
     otter_tests = tests["metadata"]["otter"]["tests"]
     assert sorted(otter_tests) == sorted(exercise.functions)
     assert sum(t["points"] for t in otter_tests.values()) == exercise.max_score
+
+
+@pytest.mark.parametrize("path", SOLUTIONS, ids=IDS)
+def test_check_cells_pass_on_the_solution_and_write_nothing_to_stderr(path, tmp_path,
+                                                                      monkeypatch, capfd):
+    """nbgrader scores a cell that writes to stderr as failed; the check cells must be quiet."""
+    from tinyrl.grading.source import is_check_cell, python_lines
+    monkeypatch.chdir(tmp_path)
+    namespace = {"__name__": "__main__"}
+    cells = [c for c in read_notebook(path)["cells"] if c["cell_type"] == "code"
+             and "tinyrl.grading" not in cell_source(c)]
+    assert any(is_check_cell(c) for c in cells)
+    for index, cell in enumerate(cells):
+        code = "\n".join(python_lines(cell_source(cell)))
+        exec(compile(code, f"{os.path.basename(path)} code cell {index}", "exec"), namespace)
+        if is_check_cell(cell):
+            assert capfd.readouterr().err == "", f"code cell {index} wrote to stderr"

@@ -67,7 +67,7 @@ def is_check_cell(cell) -> bool:
         bool(_GRADER_CALL.search(source))
 
 
-def _python_lines(source):
+def python_lines(source):
     """The cell's lines with IPython magics (``%``, ``!``) commented out."""
     return ["# " + line if line.lstrip().startswith(("%", "!")) else line
             for line in source.split("\n")]
@@ -89,7 +89,7 @@ def from_cells(cells, name, exercise=None) -> Submission:
             continue
         out.append(f"# --- cell {index} ---")
         where.append((None, None))
-        for i, line in enumerate(_python_lines(cell_source(cell)), start=1):
+        for i, line in enumerate(python_lines(cell_source(cell)), start=1):
             out.append(line)
             where.append((index, i))
     return Submission(name, "\n".join(out) + "\n", exercise, tuple(where))
