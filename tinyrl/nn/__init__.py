@@ -24,7 +24,7 @@ from tinyrl.nn.activations import Identity, ReLU, Sigmoid, Softmax, Step, Tanh
 from tinyrl.nn.data import (Standardiser, load_digits, load_mnist, minibatches, one_hot,
                             read_idx, train_val_test_split)
 from tinyrl.nn.dropout import Dropout
-from tinyrl.nn.gradient_check import gradcheck
+from tinyrl.nn.gradient_check import gradcheck, numerical_gradient
 from tinyrl.nn.layers import Dense, Layer
 from tinyrl.nn.network import MLP, Sequential
 from tinyrl.nn.perceptron import (GATES, Perceptron, half_adder, nand_perceptron,
@@ -34,7 +34,7 @@ from tinyrl.nn.training import History
 __all__ = [
     "Perceptron", "nand_perceptron", "GATES", "truth_table", "xor_circuit", "half_adder",
     "Layer", "Dense", "Identity", "Step", "Sigmoid", "Tanh", "ReLU", "Softmax", "Dropout",
-    "Sequential", "MLP", "History", "losses", "optim", "gradcheck",
+    "Sequential", "MLP", "History", "losses", "optim", "gradcheck", "numerical_gradient",
     "load_digits", "load_mnist", "read_idx", "one_hot", "train_val_test_split",
     "minibatches", "Standardiser",
 ]

@@ -18,9 +18,27 @@ def _relative_error(analytic, numeric) -> float:
     return 0.0 if denominator == 0 else float(np.linalg.norm(analytic - numeric) / denominator)
 
 
-def _numeric_gradient(cost, array, eps):
-    """Central differences of ``cost()`` with respect to every entry of ``array`` (in place,
-    restored afterwards). A loop over entries: this is a test tool, not a hot path."""
+def numerical_gradient(cost, array, eps=1e-6):
+    """Central differences of ``cost()`` with respect to every entry of ``array``.
+
+    Parameters
+    ----------
+    cost : callable () -> float
+        Reads ``array`` (e.g. a network parameter or an input batch).
+    array : ndarray of float64
+        Perturbed in place one entry at a time and restored afterwards.
+    eps : float
+
+    Returns
+    -------
+    ndarray of the shape of ``array``
+
+    A loop over entries: this is a test tool, not a hot path.
+
+    >>> x = np.array([1.0, 2.0])
+    >>> np.round(numerical_gradient(lambda: float(np.sum(x ** 2)), x), 6)
+    array([2., 4.])
+    """
     grad = np.zeros_like(array)
     for index in np.ndindex(array.shape):
         saved = array[index]
@@ -31,6 +49,9 @@ def _numeric_gradient(cost, array, eps):
         array[index] = saved
         grad[index] = (plus - minus) / (2.0 * eps)
     return grad
+
+
+_numeric_gradient = numerical_gradient      # the name tests/agents imported first
 
 
 def gradcheck(net, X, y, loss="quadratic", *, eps=1e-6):
@@ -75,7 +96,7 @@ def gradcheck(net, X, y, loss="quadratic", *, eps=1e-6):
 
     grad_input = net.backward(loss.gradient(net.forward(X), y))
     analytic = {name: g.copy() for name, g in net.gradients().items()}
-    errors = {name: _relative_error(analytic[name], _numeric_gradient(cost, p, eps))
+    errors = {name: _relative_error(analytic[name], numerical_gradient(cost, p, eps))
               for name, p in net.parameters().items()}
-    errors["input"] = _relative_error(grad_input, _numeric_gradient(cost, X, eps))
+    errors["input"] = _relative_error(grad_input, numerical_gradient(cost, X, eps))
     return errors
