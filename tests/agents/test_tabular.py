@@ -143,3 +143,13 @@ def test_bad_inputs_at_run_time():
 def test_docstring_examples():
     result = doctest.testmod(tabular_module)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_schedule_lookup_agrees_with_the_schedule_for_long_runs():
+    from tinyrl.agents.tabular import _Lookup
+
+    schedule = LogDecay(min_value=0.01, decay=30)
+    lookup = _Lookup(schedule)
+    for t in [0, 5, 1023, 1024, 9000, 3, 50_000, 2**20 - 1, 2**20, 2**20 + 7, 3 * 2**20, 7]:
+        assert lookup(t) == pytest.approx(schedule(t), rel=1e-14)
+    assert lookup.table.size == _Lookup.MAX_TABLE and lookup.window.size == _Lookup.WINDOW

@@ -49,20 +49,31 @@ def _discrete_size(space, name: str) -> tuple[int, int]:
 
 
 class _Lookup:
-    """schedule(t) for whole t >= 0 read from a precomputed table (grown by doubling).
+    """schedule(t) for whole t >= 0, read from precomputed values.
 
     An agent evaluates its schedules at every step; an array lookup is ~20x cheaper than
-    calling the schedule on a scalar (the values agree to the last bit or two).
+    calling the schedule on a scalar (the values agree to the last bit or two). The table
+    doubles as t grows, up to ``MAX_TABLE`` values (8 MB); beyond that a window of values
+    moves forward with t, so memory stays bounded however long the run.
     """
+
+    MAX_TABLE, WINDOW = 2**20, 4096
 
     def __init__(self, schedule):
         self.schedule = schedule
-        self.table = schedule(np.arange(1024.0))  # (size,)
+        self.table = schedule(np.arange(1024.0))  # (size,) values at t = 0, 1, ...
+        self.window_start, self.window = 0, self.table[:0]
 
     def __call__(self, t: int) -> float:
-        if t >= self.table.size:
-            self.table = self.schedule(np.arange(2.0 * t + 2.0))
-        return float(self.table[t])
+        if t < self.table.size:
+            return float(self.table[t])
+        if t < self.MAX_TABLE:
+            self.table = self.schedule(np.arange(float(min(2 * t + 2, self.MAX_TABLE))))
+            return float(self.table[t])
+        if not self.window_start <= t < self.window_start + self.window.size:
+            self.window_start = t
+            self.window = self.schedule(np.arange(t, t + float(self.WINDOW)))
+        return float(self.window[t - self.window_start])
 
 
 class TabularAgent:
