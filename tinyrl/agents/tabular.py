@@ -43,8 +43,9 @@ def _discrete_size(space, name: str) -> tuple[int, int]:
         return int(n), int(getattr(space, "start", 0))
     if name == "observation_space" and hasattr(space, "low") and hasattr(space, "high"):
         raise TypeError(f"a tabular agent needs a Discrete observation_space, got the continuous "
-                        f"{space!r}; wrap the env in tinyrl.envs.DiscretizeObservation, which "
-                        f"maps each observation to a bucket index, and pass its spaces")
+                        f"{space!r}; wrap the env in tinyrl.envs.DiscretizeObservation (e.g. "
+                        f"DiscretizeObservation(env, buckets=(1, 1, 6, 12), low=..., high=...) "
+                        f"for CartPole), which observes one bucket index, and pass its spaces")
     raise TypeError(f"a tabular agent needs a Discrete {name} (with n and shape ()), got {space!r}")
 
 
@@ -115,7 +116,8 @@ class TabularAgent:
         self.n_states, self._s0 = _discrete_size(observation_space, "observation_space")
         self.n_actions, self._a0 = _discrete_size(action_space, "action_space")
         self.alpha = as_schedule(alpha, "alpha", low=0.0, high=1.0)
-        if isinstance(gamma, bool) or not isinstance(gamma, (int, float)) or not 0 <= gamma <= 1:
+        number = (int, float, np.integer, np.floating)
+        if isinstance(gamma, bool) or not isinstance(gamma, number) or not 0 <= gamma <= 1:
             raise ValueError(f"gamma must be a number in [0, 1], got {gamma!r}")
         self.gamma = float(gamma)
         if exploration is None:
