@@ -2,7 +2,9 @@
 
 A sigmoid network ``64 - hidden - 10`` (the lecture's 784-15-10, on the shipped 8x8 digits)
 with the lecture's squared error, trained by plain SGD as in Nielsen's ``network.py``:
-minibatches of 10, learning rate 3.0, 30 epochs; 1400 training and 397 test images.
+minibatches of 10, learning rate 3.0, 30 epochs; 1400 training and 397 test images. As in
+Nielsen's book the test images are also measured after every epoch, for the progress bar and
+the history only: nothing is chosen on them.
 """
 from __future__ import annotations
 
