@@ -149,6 +149,7 @@ L2_GRADIENT_FACTOR = Mistake("l2_gradient_factor", impl=lambda W, lam: 2 * lam *
 EXERCISE = Exercise(
     id="03",
     title="Regularisation: inverted dropout, L1 and L2",
+    references=("tinyrl.nn",),
     checks=(
         Check("dropout_forward", "InvertedDropout", 2, _dropout_inputs, ReferenceDropout,
               description="training-mode forward: seeded mask, survivors scaled by 1/(1-p)",

@@ -85,15 +85,18 @@ def ref_backup(T, R, V, gamma, terminal):
 
 
 def ref_value_iteration(T, R, gamma, terminal, tol=1e-10, max_iterations=2000):
-    return _policy_out(value_iteration(_model(T, R, gamma, terminal), gamma, tol=1e-12), terminal)
+    solution = value_iteration(_model(T, R, gamma, terminal), gamma, tol=1e-12, criterion="sup",
+                               in_place=False)
+    return _policy_out(solution, terminal)
 
 
 def ref_policy_evaluation(T, R, policy, gamma, terminal):
-    return policy_evaluation(_model(T, R, gamma, terminal), policy, gamma).V
+    return policy_evaluation(_model(T, R, gamma, terminal), policy, gamma, method="exact").V
 
 
 def ref_policy_iteration(T, R, gamma, terminal):
-    return _policy_out(policy_iteration(_model(T, R, gamma, terminal), gamma), terminal)
+    return _policy_out(policy_iteration(_model(T, R, gamma, terminal), gamma, evaluation="exact"),
+                       terminal)
 
 
 def values_and_policy(output, expected):
@@ -212,6 +215,7 @@ def _mistakes(which, kinds=KINDS):
 EXERCISE = Exercise(
     id="04",
     title="MDPs: Bellman backup, value iteration, policy evaluation, policy iteration",
+    references=("tinyrl.mdp",),
     checks=(
         Check("bellman_backup", "bellman_backup", 2, backup_inputs, ref_backup,
               description="one sweep of V(s) = max_a sum_s' T [R + gamma V(s')] on random MDPs",

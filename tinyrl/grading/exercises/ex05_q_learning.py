@@ -75,7 +75,7 @@ def update_inputs(rng):
 def ref_update(Q, state, action, reward, next_state, terminated, alpha, gamma):
     space = SimpleNamespace(n=Q.shape[0], shape=())
     agent = QLearning(space, SimpleNamespace(n=Q.shape[1], shape=()), alpha=alpha,
-                      gamma=gamma, epsilon=0.0, seed=0)
+                      gamma=gamma, epsilon=0.0, initial_q=0.0, seed=0)
     agent.Q[...] = Q
     agent.observe(state, action, reward, next_state, terminated, False)
     return agent.Q.copy()
@@ -218,7 +218,7 @@ def loop_inputs(rng):
 
 def ref_q_learning(env, *, episodes, alpha, gamma, epsilon, seed):
     agent = QLearning(env.observation_space, env.action_space, alpha=alpha, gamma=gamma,
-                      epsilon=epsilon, seed=seed)
+                      epsilon=epsilon, initial_q=0.0, seed=seed)
     train(env, agent, episodes=episodes, seed=seed, verbose=0)
     return agent.Q
 
@@ -226,7 +226,7 @@ def ref_q_learning(env, *, episodes, alpha, gamma, epsilon, seed):
 def _sarsa_loop(env, *, episodes, alpha, gamma, epsilon, seed):
     from tinyrl.agents import Sarsa
     agent = Sarsa(env.observation_space, env.action_space, alpha=alpha, gamma=gamma,
-                  epsilon=epsilon, seed=seed)
+                  epsilon=epsilon, initial_q=0.0, seed=seed)
     train(env, agent, episodes=episodes, seed=seed, verbose=0)
     return agent.Q
 
@@ -258,6 +258,8 @@ def learned_like(output, expected):
 EXERCISE = Exercise(
     id="05",
     title="Q-learning: epsilon-greedy, the update, the discretiser, the training loop",
+    # a student's code may use tinyrl.envs, but not its discretiser or tinyrl's agents
+    references=("tinyrl.agents", "tinyrl.envs.observation_wrappers"),
     checks=(
         Check("epsilon_greedy", "epsilon_greedy", 2, epsilon_greedy_inputs, ref_epsilon_greedy,
               description="action frequencies: random with prob. epsilon, ties broken at random",

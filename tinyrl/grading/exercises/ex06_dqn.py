@@ -132,9 +132,13 @@ class _FixedNetwork:
 
 
 def _agent(n_features, n_actions, gamma, batch_size=1):
+    """A DQN whose target and loss are the exercise's: plain (not double) DQN, squared error,
+    no reward or gradient clipping, float64. Every such setting is spelled out, so that a
+    change of DQN's defaults cannot change the exercise."""
     return DQN(Box(-np.inf, np.inf, shape=(n_features,)), Discrete(n_actions), hidden=(2,),
                buffer_size=batch_size, batch_size=batch_size, learning_starts=1, loss="mse",
-               max_grad_norm=None, gamma=gamma, dtype="float64", seed=0)
+               double=False, reward_clip=None, max_grad_norm=None, gamma=gamma,
+               dtype="float64", seed=0)
 
 
 def ref_td_target(rewards, next_q, terminated, gamma):
