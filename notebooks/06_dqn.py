@@ -1,0 +1,274 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 6. Deep Q-networks
+#
+# A Q-table has one entry per state and action. That works for 72 CartPole buckets, not for
+# the world as pixels. **Deep Q-learning** replaces the table by a neural network
+# $Q_\theta(s, a)$ and trains it on the TD error, with the tricks that make it work: experience
+# replay, a fixed target network and reward clipping (MIT 6.S094, lecture 1, 38:03-57:00;
+# "Reinforcement learning from zero to deep", Deep Q-learning).
+#
+# Code: `tinyrl/agents/dqn.py` (the whole algorithm, read it top to bottom),
+# `tinyrl/agents/replay.py` (the replay memory), `tinyrl/nn/network.py` (the Q-network),
+# `tinyrl/agents/training.py` (the loop).
+
+# %%
+import os
+import time
+
+FAST = os.environ.get("TINYRL_FAST") == "1"   # set by the test suite: smaller budgets
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from tinyrl.agents import DQN, LogDecay, QLearning, ReplayBuffer, evaluate, train
+from tinyrl.envs import DiscretizeObservation, make
+from tinyrl.plot import frame_strip, record_episode, show_animation
+
+# %% [markdown]
+# ## Representation matters: why a table fails
+#
+# "If you just take in a pixel, this game is a collection of 84 by 84 pixels ... you look
+# at four images ... grayscale with 256 gray levels." One state is then one of
+# $256^{84 \cdot 84 \cdot 4}$ screens:
+
+# %%
+digits = 84 * 84 * 4 * np.log10(256)
+print(f"256^(84*84*4) = 10^{digits:,.0f} states: a number with {int(digits) + 1:,} digits "
+      f"(about 10^80 atoms in the universe)")
+
+# %% [markdown]
+# A table must visit every one of its states, and learns nothing about a state from its
+# neighbours. Even on CartPole, finer buckets make tabular Q-learning learn *slower*: more
+# states, each visited less often. (Same agent as notebook 5, log-decayed rates, bounds
+# $\pm 2.4$ m, $\pm 0.5$ m/s, $\pm 0.21$ rad, $\pm 0.87$ rad/s.)
+
+# %%
+bounds = np.array([2.4, 0.5, 0.21, 0.87])
+table_episodes = 30 if FAST else 600
+tables = {}
+for buckets in ((1, 1, 6, 12), (3, 3, 12, 24), (6, 6, 24, 48)):
+    env = DiscretizeObservation(make("CartPole-v1"), buckets=buckets, low=-bounds, high=bounds)
+    rate = LogDecay(min_value=0.1, decay=25)
+    agent = QLearning(env.observation_space, env.action_space, alpha=rate, epsilon=rate, gamma=1.0, seed=0)
+    history = train(env, agent, episodes=table_episodes, seed=0, verbose=0)
+    tables[buckets] = history
+    print(f"buckets {buckets}: {env.observation_space.n:6d} states, "
+          f"{np.mean(agent.visits.sum(axis=1) > 0):5.1%} of them ever visited, "
+          f"mean return of the last 100 episodes {history.returns[-100:].mean():6.1f}")
+
+window = 25
+fig, ax = plt.subplots(figsize=(7, 3.5))
+for buckets, history in tables.items():
+    smooth = np.convolve(history.returns, np.ones(window) / window, mode="valid")
+    ax.plot(np.arange(window, len(history.returns) + 1), smooth,
+            label=f"{np.prod(buckets):,} states {buckets}")
+ax.set(xlabel="episode", ylabel=f"return (moving average of {window})",
+       title="Tabular Q-learning on CartPole: finer tables learn slower")
+ax.legend()
+plt.show()
+
+# %% [markdown]
+# **What you should see:** the 72-state table of notebook 5 climbs first; the finer tables
+# (2,592 and 41,472 states) climb more slowly, and most of the largest table is never even
+# visited. A network does better because nearby states get nearby Q values for free: it
+# *generalises*.
+
+# %% [markdown]
+# ## The Q-network
+#
+# A network maps the 4 numbers of a CartPole state to one Q value per action, so one
+# forward pass scores every action: $s \mapsto (Q_\theta(s, \text{left}), Q_\theta(s, \text{right}))$.
+# tinyrl's DQN uses an MLP with ReLU hidden layers and a linear output (Q values are not
+# bounded), the `tinyrl.nn.MLP` of notebooks 2 and 3.
+
+# %%
+env = make("CartPole-v1")
+agent = DQN(env.observation_space, env.action_space, seed=0)
+print(agent.q_network)
+obs, info = env.reset(seed=0)
+print("state", obs.round(3), "-> Q values", agent.q_values(obs).round(4), "(random weights)")
+print(agent.config)
+
+# %% [markdown]
+# ## The loss: TD error with the target held fixed
+#
+# For a transition $(s, a, r, s')$ the network's guess $Q_\theta(s, a)$ is pulled towards
+# the **TD target**
+#
+# $$y = r + \gamma \max_{a'} Q_{\theta^-}(s', a') \qquad (y = r \text{ if } s' \text{ is terminal})$$
+#
+# with the loss $L(\theta) = \mathbb{E}\left[\tfrac12 (y - Q_\theta(s, a))^2\right]$ (tinyrl's default
+# is the Huber loss: the same near 0, its gradient clipped to $[-1, 1]$ for large errors).
+# $y$ plays the part of a label in supervised learning: it is computed with the weights
+# $\theta^-$ of the **target network** and is *not differentiated*, so the gradient is
+# $-(y - Q_\theta(s, a)) \nabla_\theta Q_\theta(s, a)$ and reaches only the output of the action
+# taken. *Terminated* (the pole fell) means no bootstrap; *truncated* (the 500-step limit)
+# still bootstraps, since the state has a future.
+
+# %%
+buffer = ReplayBuffer(100, env.observation_space.shape, seed=0)
+obs, _ = env.reset(seed=0)
+for t in range(40):                                   # 40 random transitions
+    action = env.action_space.sample()
+    next_obs, reward, terminated, truncated, _ = env.step(action)
+    buffer.add(obs, action, reward, next_obs, terminated, truncated)
+    obs = next_obs if not (terminated or truncated) else env.reset()[0]
+batch = buffer.sample(5)
+y = agent.td_targets(batch.rewards, batch.next_obs, batch.terminated)
+loss, grad_q, info = agent.loss_gradient(batch)
+print("actions taken     ", batch.actions)
+print("terminated        ", batch.terminated)
+print("TD targets y      ", y.round(3), " (= r = 1 where terminated)")
+print("dL/dQ(s, .) per transition (only the taken action's column is non-zero):\n", grad_q.round(4))
+
+# %% [markdown]
+# ## Experience replay
+#
+# Consecutive states of one episode are almost the same state: training on them in order
+# is like studying one page of a book a hundred times. The **replay memory** keeps the last
+# `buffer_size` transitions and each gradient step trains on a random mini-batch of them,
+# so a batch mixes many moments and old experiences are used again ("the good old times").
+
+# %%
+buffer = ReplayBuffer(5_000, env.observation_space.shape, seed=0)
+obs, _ = env.reset(seed=0)
+for t in range(5_000):
+    action = env.action_space.sample()
+    next_obs, reward, terminated, truncated, _ = env.step(action)
+    buffer.add(obs, action, reward, next_obs, terminated, truncated)
+    obs = next_obs if not (terminated or truncated) else env.reset()[0]
+print(buffer)
+in_order = buffer.obs[:64, 2]                          # pole angles of 64 consecutive steps
+sampled = buffer.sample(64).obs[:, 2]                  # pole angles of a replayed mini-batch
+print(f"correlation of the pole angle with the next one: in order "
+      f"{np.corrcoef(in_order[:-1], in_order[1:])[0, 1]:.2f}, replayed batch "
+      f"{np.corrcoef(sampled[:-1], sampled[1:])[0, 1]:.2f}")
+
+# %% [markdown]
+# ## The target network and reward clipping
+#
+# If $y$ were computed with the network being trained, every step would move the label it
+# is trained towards ("a state of change in the morning"). DQN keeps a copy $\theta^-$
+# fixed and sets $\theta^- \leftarrow \theta$ every `target_update_interval` steps
+# (`DQN.sync_target`). **Reward clipping** (`reward_clip=1`) makes every reward -1, 0 or +1 so
+# that one learning rate fits every Atari game; CartPole's rewards are already +1, so it
+# changes nothing here.
+
+# %% [markdown]
+# ## Solving CartPole
+#
+# The whole algorithm, run by the same `train` loop as the tabular agents, with a greedy
+# evaluation of 10 episodes every 2,500 steps. CartPole-v1 counts as solved at an average
+# return of 475 (of at most 500). Three seeds, `DQN`'s default hyper-parameters.
+
+# %%
+dqn_steps = 1_500 if FAST else 50_000
+seeds = (0,) if FAST else (0, 1, 2)
+eval_every = 500 if FAST else 2_500
+
+
+def run(seed, **hyperparameters):
+    """Train a DQN on CartPole-v1 with periodic greedy evaluations; returns (agent, history)."""
+    env, eval_env = make("CartPole-v1"), make("CartPole-v1")
+    agent = DQN(env.observation_space, env.action_space, seed=seed, **hyperparameters)
+    history = train(env, agent, total_steps=dqn_steps, seed=seed, eval_env=eval_env,
+                    eval_every=eval_every, eval_episodes=10, verbose=1)
+    return agent, history
+
+
+start = time.perf_counter()
+dqn_runs = [run(seed) for seed in seeds]
+minutes = (time.perf_counter() - start) / 60
+for seed, (agent, history) in zip(seeds, dqn_runs):
+    final = evaluate(make("CartPole-v1"), agent, n_episodes=100, seed=1_000 + seed)
+    print(f"seed {seed}: best evaluation {history.eval_returns.max():.0f}, "
+          f"final greedy mean over 100 episodes {final.mean:.1f}")
+print(f"{len(seeds)} runs of {dqn_steps:,} steps in {minutes:.1f} min")
+
+
+# %%
+def plot_evaluations(runs_by_name, ax, title):
+    """Mean greedy evaluation return over seeds against training steps, with its min-max band."""
+    for name, runs in runs_by_name.items():
+        steps = runs[0][1].eval_steps                                     # (evaluations,)
+        returns = np.stack([history.eval_returns for _, history in runs])  # (seeds, evaluations)
+        seeds_text = f"{len(runs)} seed{'s' if len(runs) > 1 else ''}"
+        line, = ax.plot(steps, returns.mean(axis=0), marker="o", ms=3, label=f"{name} ({seeds_text})")
+        ax.fill_between(steps, returns.min(axis=0), returns.max(axis=0), color=line.get_color(), alpha=0.2)
+    ax.axhline(475, color="0.4", ls="--", label="solved (475)")
+    ax.set(xlabel="environment steps", ylabel="greedy return (10 episodes)", title=title, ylim=(0, 520))
+    ax.legend(loc="lower right")
+
+
+fig, axes = plt.subplots(1, 2, figsize=(13, 3.8))
+plot_evaluations({"DQN": dqn_runs}, axes[0], "DQN on CartPole-v1: greedy evaluations")
+for seed, (agent, history) in zip(seeds, dqn_runs):
+    axes[1].plot(np.cumsum(history.lengths), history.returns, lw=0.8, label=f"seed {seed}")
+axes[1].set(xlabel="environment steps", ylabel="return", title="Training episodes (epsilon-greedy)")
+axes[1].legend()
+plt.show()
+
+# %% [markdown]
+# **What you should see:** on the left, the greedy return stays low while $\epsilon$ is
+# large and the replay memory fills, then climbs to the 500-step limit within a few tens of
+# thousands of steps; the band is the range over seeds. On the right, the training
+# episodes lag behind (they still take random actions) and are noisy: even a solved agent
+# sometimes drops, one of the known instabilities of DQN.
+
+# %% [markdown]
+# ## Ablation: without replay, without a target network
+#
+# Two variants, each missing one trick: **no replay** (`buffer_size = batch_size = 64`: the
+# memory holds only the last 64 transitions, so every batch comes from the last moments of
+# one episode) and **no target network** (`target_update_interval=1`: $\theta^-$ is copied
+# from $\theta$ after every step, so the label moves with every gradient step).
+
+# %%
+ablation_seeds = seeds[:2] if not FAST else seeds
+variants = {"no replay": dict(buffer_size=64, batch_size=64),
+            "no target network": dict(target_update_interval=1)}
+ablation_runs = {name: [run(seed, **kw) for seed in ablation_seeds] for name, kw in variants.items()}
+
+fig, ax = plt.subplots(figsize=(8, 4))
+plot_evaluations({"DQN": dqn_runs, **ablation_runs}, ax, "Ablation on CartPole-v1")
+plt.show()
+
+# %% [markdown]
+# **What you should see:** without replay the agent learns little or collapses after a
+# brief success: it keeps fitting whatever the last episode looked like and forgets the
+# rest. Without a target network learning is less stable: evaluations rise and fall more.
+# CartPole is forgiving (the DQN paper's Atari games are not), so a variant can still do
+# well on some seed; compare the whole bands, not single points.
+
+# %% [markdown]
+# ## Watch the learned policy
+
+# %%
+best_agent = max(dqn_runs, key=lambda run: run[1].eval_returns[-1])[0]
+episode = record_episode(make("CartPole-v1", render_mode="rgb_array"), best_agent, seed=2_024,
+                         max_steps=50 if FAST else 500)
+print(episode)
+frame_strip(episode, n=6, title="DQN's greedy policy on CartPole-v1")
+plt.show()
+show_animation(episode, fps=50, max_frames=20 if FAST else 100, title="DQN")
+
+# %% [markdown]
+# **What you should see:** unlike the table of notebook 5, which ignored the cart's
+# position, the network sees all four numbers: the pole stays upright and the cart stays
+# near the middle for the whole 500 steps (truncated, not terminated).
+#
+# **Try it:** `DQN(..., hidden=(16,))`, `double=True`, `loss="mse"` or a larger `lr`: which of
+# them still solves CartPole, and how fast?
