@@ -170,3 +170,12 @@ def test_partial_credit_per_case(submit):
     assert (update.passed, update.cases, update.score, update.status) == (2, 4, 1.0, "partial")
     assert update.feedback.startswith("2 of 4 cases fail; first: ")
     assert "PARTIAL" in report.table()
+
+
+def test_feedback_points_to_a_failing_helper(submit):
+    report = grade(submit("bad_nand", "def nand(X):\n    return 1 - perceptron_output("
+                                      "X, np.array([-2.0, -2.0]), 3.0)\n"))
+    xor = next(c for c in report.checks if c.name == "xor")
+    assert xor.feedback.endswith("It calls your nand, which fails its own check: fix that first.")
+    nand = next(c for c in report.checks if c.name == "nand")
+    assert "calls your" not in nand.feedback

@@ -134,23 +134,36 @@ def set_limits(limits):
 
 
 class Watch:
-    """A profiler noting calls into tinyrl's reference modules while a graded call runs."""
+    """A profiler for the graded call: notes calls into tinyrl's reference modules
+    (``seen``) and which of the submission's own functions ran (``used``)."""
 
     def __init__(self, roots):
         self.roots = tuple(os.path.realpath(r) for r in roots)
         self.active = False
-        self.seen = []
+        self.seen, self.used = [], set()
         self._cache = {}
+
+    def start(self):
+        self.seen, self.used, self.active = [], set(), True
 
     def __call__(self, frame, event, arg):
         if not self.active or event != "call":
             return
         filename = frame.f_code.co_filename
+        if filename == SUBMISSION:
+            if len(self.used) < 50:
+                self.used.add(frame.f_code.co_name)
+            return
         hit = self._cache.get(filename)
         if hit is None:
             hit = self._cache[filename] = bool(self.roots) and _inside(filename, self.roots)
         if hit and len(self.seen) < 5:
             self.seen.append(f"{os.path.basename(filename)}:{frame.f_code.co_name}")
+
+    def report(self):
+        """What the grader wants to know about the call that just ended."""
+        self.active = False
+        return {"flagged": self.seen, "used": sorted(self.used)}
 
 
 def _error_info(exc):
@@ -211,16 +224,16 @@ def main(jobdir, fd):
                  message=f"your code defines no {c['function']!r}")
             continue
         saved = {m: dict(vars(m)) for m in (np, np.linalg, np.random)}
-        watch.seen, watch.active = [], True
+        watch.start()
         try:
             driver = drivers.get(c["driver"])
             output = driver(f, *c["args"]) if driver else f(*c["args"])
         except BaseException as exc:
-            watch.active = False
+            seen = watch.report()
             _restore(saved)
-            send(event="result", k=c["k"], ok=False, flagged=watch.seen, **_error_info(exc))
+            send(event="result", k=c["k"], ok=False, **seen, **_error_info(exc))
             continue
-        watch.active = False
+        seen = watch.report()
         _restore(saved)                                # a patch of numpy lasts one call only
         try:
             if _nbytes(output) > MAX_OUTPUT:
@@ -228,9 +241,9 @@ def main(jobdir, fd):
             payload = encode(output)
         except (TypeError, ValueError) as exc:
             send(event="result", k=c["k"], ok=False, type="BadOutput", lineno=None,
-                 flagged=watch.seen, message=f"{c['function']} returned {exc}")
+                 message=f"{c['function']} returned {exc}", **seen)
             continue
-        send(event="result", k=c["k"], ok=True, output=payload, flagged=watch.seen)
+        send(event="result", k=c["k"], ok=True, output=payload, **seen)
 
 
 if __name__ == "__main__":

@@ -78,7 +78,7 @@ class Report:
 
 def _short(value, limit=300) -> str:
     """A compact, truncated repr of an input or output for feedback."""
-    with np.printoptions(precision=4, threshold=12, edgeitems=2, linewidth=90):
+    with np.printoptions(precision=4, threshold=30, edgeitems=3, linewidth=90):
         if isinstance(value, tuple):
             text = "(" + ", ".join(_short(v, limit) for v in value) + ")"
         else:
@@ -188,6 +188,7 @@ def grade_submission(sub: source.Submission, exercise: Exercise, *, student_id=N
         where = sub.where(f.lineno)
         report.import_error = (f"{f.type + ': ' if f.type else ''}{f.message}"
                                + (f" ({where})" if where else ""))
+    used = {}
     for check, ks, cases, expected in plan:
         if result.import_failure is not None:
             report.checks.append(CheckResult(
@@ -195,8 +196,22 @@ def grade_submission(sub: source.Submission, exercise: Exercise, *, student_id=N
                 check.cases, "error", f"your code did not run: {report.import_error}"))
             continue
         outcomes = [result.outcomes[k] for k in ks]
+        used[check.name] = {f for o in outcomes for f in o.used}
         report.checks.append(_score(check, outcomes, cases, expected, sub))
+    _point_to_helpers(report.checks, used)
     return report
+
+
+def _point_to_helpers(results, used):
+    """Tell a failing check which of the student's functions it called fail their own
+    checks (``xor`` calls ``nand``): that is usually the mistake to fix first."""
+    failing = {r.function for r in results if r.score < r.points and r.status != "flagged"}
+    for r in results:
+        helpers = sorted((used.get(r.name, set()) & failing) - {r.function})
+        if r.score < r.points and helpers and r.status != "unimplemented":
+            names = ", ".join(helpers)
+            verb = "fails its own check" if len(helpers) == 1 else "fail their own checks"
+            r.feedback += f" It calls your {names}, which {verb}: fix that first."
 
 
 def grade(path, *, exercise=None, student_id=None, timeout=None, import_timeout=30.0) -> Report:

@@ -55,6 +55,7 @@ class Outcome:
     message: str = ""
     lineno: int | None = None
     flagged: list = field(default_factory=list)
+    used: list = field(default_factory=list)
 
 
 @dataclass
@@ -139,11 +140,26 @@ class _Child:
             self.fd = None
 
 
-def _death(child, log_path, what):
-    """An Outcome saying how the child died, with the submission's line if faulthandler saw it."""
+def _death(child, log_path, what, received="eof"):
+    """An Outcome saying how the child ended, with the submission's line if faulthandler saw it.
+
+    ``received`` is what the channel gave instead of the expected message: ``"eof"`` when
+    the process closed it (usually by dying), else ``"garbled"`` or ``"too_long"``.
+    """
+    if received == "eof":
+        try:
+            child.proc.wait(timeout=2.0)           # a dying process closes the pipe first
+        except subprocess.TimeoutExpired:
+            pass
+    alive = child.proc.poll() is None              # still running: we are the ones killing it
     child.kill()
     code = child.proc.returncode
-    if code is not None and code < 0:
+    if alive:
+        how = ("closed the grader's channel" if received == "eof"
+               else "wrote to the grader's channel" if received == "garbled"
+               else "sent more than 64 MB at once")
+        how += " and was stopped"
+    elif code < 0:
         try:
             how = f"was killed by {signal.Signals(-code).name}"
         except ValueError:
@@ -220,7 +236,8 @@ def _import(child, log_path, import_timeout):
         child.kill()
         return Outcome("timeout", message=f"running your code took longer than "
                                           f"{import_timeout:g} s (an endless loop at top level?)")
-    return _death(child, log_path, "running your code")
+    return _death(child, log_path, "running your code",
+                  message if isinstance(message, str) else "garbled")
 
 
 def _serve(child, pending, outcomes, log_path, timeout):
@@ -255,14 +272,14 @@ def _serve(child, pending, outcomes, log_path, timeout):
 
 
 def _outcome(message):
-    flagged = [str(x) for x in message.get("flagged") or []][:5]
+    seen = {key: [str(x) for x in (message.get(key) or [])][:50] for key in ("flagged", "used")}
     if not message.get("ok"):
+        lineno = message.get("lineno")
         return Outcome("error", type=str(message.get("type")), message=str(message.get("message")),
-                       lineno=message.get("lineno") if isinstance(message.get("lineno"), int)
-                       else None, flagged=flagged)
+                       lineno=lineno if isinstance(lineno, int) else None, **seen)
     try:
         output = decode(message.get("output"))
     except Exception as exc:                           # anything malformed is the student's
         return Outcome("error", type="BadOutput", message=f"the output could not be read: {exc}",
-                       flagged=flagged)
-    return Outcome("ok", output=output, flagged=flagged)
+                       **seen)
+    return Outcome("ok", output=output, **seen)

@@ -22,23 +22,24 @@ from tinyrl.agents import EpsilonGreedy, QLearning, train
 from tinyrl.envs import CartPole, DiscretizeObservation
 from tinyrl.grading.spec import Check, Exercise, Mistake, allclose
 
-FREQUENCY_TOL = 0.035   # 10 000 calls per case: two right answers differ by < 0.0071 (1 sd)
+FREQUENCY_TOL = 0.05    # 5000 calls per case: two right answers differ by < 0.01 (1 sd),
+#                         a known mistake by >= 0.1 (epsilon / n_actions, or (1 - epsilon) / 2)
 
 
 # -- epsilon-greedy ------------------------------------------------------------------------
 def action_frequencies(f, q_values, epsilon, seed):
-    """How often each action comes out of 10 000 calls sharing one seeded generator."""
+    """How often each action comes out of 5000 calls sharing one seeded generator."""
     rng = np.random.default_rng(seed)
     counts = np.zeros(len(q_values))
-    for _ in range(10_000):
+    for _ in range(5000):
         counts[int(f(q_values.copy(), epsilon, rng))] += 1
-    return counts / 10_000
+    return counts / 5000
 
 
 def epsilon_greedy_inputs(rng):
-    q = rng.normal(size=int(rng.integers(3, 6)))                     # (n_actions,)
+    q = rng.normal(size=int(rng.integers(3, 5)))                     # (n_actions,)
     q[rng.choice(np.flatnonzero(q < q.max()))] = q.max()             # a tie for the best
-    return q, float(rng.uniform(0.3, 0.6)), int(rng.integers(2**31))
+    return q, float(rng.uniform(0.4, 0.7)), int(rng.integers(2**31))
 
 
 def ref_epsilon_greedy(q_values, epsilon, rng):
