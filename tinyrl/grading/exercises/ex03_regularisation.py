@@ -83,8 +83,8 @@ SCALED_AT_TEST = Mistake("dropout_scaled_at_test", impl=ScaledAtTest,
                                  "inverted dropout rescales during training only, so at test "
                                  "time it must return X unchanged")
 FRESH_MASK = Mistake("dropout_fresh_mask", impl=FreshMask,
-                     message="backward drops different units than forward did: it looks like "
-                             "backward draws a fresh mask; reuse the mask of the forward pass")
+                     message="backward drops other units than forward did, as if it drew a "
+                             "fresh mask; reuse the mask of the forward pass")
 
 
 def _dropout_inputs(rng):
