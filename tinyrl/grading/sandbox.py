@@ -129,11 +129,15 @@ class _Child:
             return "garbled"
 
     def kill(self):
-        """Kill the child's whole process group (it is its session leader); idempotent."""
-        try:
-            os.killpg(self.proc.pid, signal.SIGKILL)
-        except (ProcessLookupError, PermissionError):
-            pass
+        """Kill the child's whole process group (it is its session leader); idempotent.
+
+        Only while the child is not reaped: after that its pid may belong to someone else.
+        """
+        if self.proc.returncode is None:
+            try:
+                os.killpg(self.proc.pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass
         self.proc.wait()
         if self.fd is not None:
             os.close(self.fd)
