@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from tinyrl.cli import main
-from tinyrl.grading import Check, Exercise, Mistake, allclose, check, grade
+from tinyrl.grading import Check, Exercise, allclose, check, grade
 from tinyrl.grading.exercises import discover, get, infer
 from tinyrl.grading.grader import derive_seed
 from tinyrl.grading.source import from_cells, is_check_cell

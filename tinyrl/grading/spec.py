@@ -66,8 +66,8 @@ def allclose(rtol: float = 1e-6, atol: float = 1e-8):
             return None if output is None else f"{where} should be None"
         out = np.asarray(output) if output is not None else None
         exp = np.asarray(expected)
-        if out is None or out.dtype == object or not np.issubdtype(out.dtype, np.number) \
-                and out.dtype != bool:
+        numeric = out is not None and (np.issubdtype(out.dtype, np.number) or out.dtype == bool)
+        if not numeric:
             return f"{where} should be numeric (got {type(output).__name__})"
         if out.shape != exp.shape:
             return f"{where} has shape {out.shape}; expected shape {exp.shape}"
