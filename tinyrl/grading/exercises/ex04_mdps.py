@@ -113,8 +113,10 @@ def values_and_policy(output, expected):
     if not np.allclose(V, V_exp, rtol=0, atol=TOL):
         return "V has the right shape but wrong values"
     live = policy_exp >= 0
-    if not np.issubdtype(policy.dtype, np.integer):
-        return f"policy should hold integer actions (got dtype {policy.dtype})"
+    whole = np.issubdtype(policy.dtype, np.number) and np.all(np.isfinite(policy)) \
+        and np.all(policy == np.round(policy))          # 2.0 is action 2 too
+    if not whole:
+        return f"policy should hold whole-number actions (got dtype {policy.dtype})"
     if np.any(policy[live] != policy_exp[live]):
         return (f"V is right but the policy is not greedy in it in "
                 f"{int(np.sum(policy[live] != policy_exp[live]))} non-terminal states")
