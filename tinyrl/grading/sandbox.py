@@ -170,6 +170,8 @@ def _death(child, log_path, what, received="eof"):
             how = f"was killed by signal {-code}"
         if -code == signal.SIGXCPU:
             how += " (CPU-time limit)"
+        elif -code == signal.SIGXFSZ:
+            how += " (file-size limit: printing or writing more than 16 MB)"
     else:
         how = f"exited with code {code} (os._exit or a fatal error)"
     with open(log_path, "rb") as f:

@@ -35,6 +35,12 @@ How to add exercise NN (say 03, regularisation)
                                    _no_rescale),)),
        ))
 
+   A ``Check`` runs ``cases`` input sets (default 3) and earns its points times the fraction
+   passed; ``compare`` defaults to ``allclose(rtol=1e-6, atol=1e-8)`` (shape first, then
+   values); ``hidden=False`` lets the feedback show the expected answer when it is public
+   (a truth table). Each ``Mistake`` must differ from the reference on the check's inputs
+   (a test checks it), and inputs should make it differ: e.g. put a row exactly on a
+   threshold so that ``>`` and ``>=`` disagree.
    ``references`` lists the tinyrl modules whose code a graded call may not run (flagged,
    0 points); leave out those a student legitimately calls (``tinyrl.envs`` for a training
    loop). For a function that updates in place or a class, give ``call=`` a top-level
