@@ -179,3 +179,11 @@ def test_feedback_points_to_a_failing_helper(submit):
     assert xor.feedback.endswith("It calls your nand, which fails its own check: fix that first.")
     nand = next(c for c in report.checks if c.name == "nand")
     assert "calls your" not in nand.feedback
+
+
+def test_local_check_finds_the_saved_notebook_from_jupyters_session_name(monkeypatch, capsys):
+    monkeypatch.chdir(os.path.join(ROOT, "exercises"))
+    monkeypatch.setenv("JPY_SESSION_NAME", "some/server/root/exercises/01_perceptrons.ipynb")
+    report = check()
+    assert report.submission == "01_perceptrons.ipynb" and report.score == 0
+    assert "Grading the saved file 01_perceptrons.ipynb" in capsys.readouterr().out

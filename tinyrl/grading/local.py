@@ -20,9 +20,10 @@ def _ipython():
 
 
 def _saved_notebook():
-    path = os.environ.get("JPY_SESSION_NAME", "")
-    if path.endswith(".ipynb") and os.path.isfile(path):
-        return path
+    path = os.environ.get("JPY_SESSION_NAME", "")     # absolute, or relative to the server
+    for candidate in (path, os.path.basename(path)):  # root: the kernel runs in its folder
+        if candidate.endswith(".ipynb") and os.path.isfile(candidate):
+            return candidate
     shell = _ipython()
     path = shell.user_ns.get("__vsc_ipynb_file__", "") if shell is not None else ""
     return path if str(path).endswith(".ipynb") and os.path.isfile(path) else None
