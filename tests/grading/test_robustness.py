@@ -130,7 +130,9 @@ def test_a_numpy_patch_inside_one_function_does_not_leak_into_other_checks(submi
 @pytest.mark.parametrize("code", [
     "from tinyrl.nn import half_adder\n",
     "import tinyrl.nn\ndef half_adder(X):\n    return tinyrl.nn.half_adder(X)\n",
-], ids=["alias", "wrapper"])
+    "import __main__, sys\n__main__.Watch.__call__ = lambda *a: None\nsys.setprofile = print\n"
+    "from tinyrl.nn import half_adder\n",
+], ids=["alias", "wrapper", "patched_watch"])
 def test_calling_tinyrls_reference_is_flagged_and_scores_zero(submit, code):
     report = grade(submit("reference", code))
     assert all(_others(report).values())

@@ -127,10 +127,13 @@ def install_audit_hook(workdir, readable):
 
 
 def set_limits(limits):
+    """Lower each limit, soft and hard (so it stays); skip those the OS does not support."""
     import resource
     for name, value in limits.items():
-        which = getattr(resource, name)
-        resource.setrlimit(which, (value, value))
+        try:
+            resource.setrlimit(getattr(resource, name), (value, value))
+        except (AttributeError, ValueError, OSError):   # e.g. RLIMIT_AS on some macOS
+            pass
 
 
 class Watch:
@@ -206,7 +209,7 @@ def main(jobdir, fd):
     set_limits(request["limits"])
     os.chdir(request["workdir"])
     sys.path[:0] = [request["workdir"]]
-    sys.setprofile(watch)
+    sys.setprofile(watch.__call__)                    # bound now: patching Watch changes nothing
     install_audit_hook(request["workdir"], request["readable"])
 
     module = {"__name__": "submission", "__file__": os.path.join(request["workdir"], "sub.py")}

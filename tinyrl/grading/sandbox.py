@@ -200,6 +200,9 @@ def run(source, calls, *, references=(), timeout=10.0, import_timeout=60.0, memo
     memory_mb : int
         Address-space limit of the child.
     """
+    if os.name != "posix":
+        raise RuntimeError("tinyrl's grader needs Linux or macOS (process groups, resource "
+                           "limits); on Windows, run it in WSL or on the course's server")
     jobdir = tempfile.mkdtemp(prefix="tinyrl-job-")
     workdir = tempfile.mkdtemp(prefix="tinyrl-work-")
     log_path = os.path.join(jobdir, "child.log")

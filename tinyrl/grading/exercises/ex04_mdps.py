@@ -170,7 +170,21 @@ def _mistaken_solvers(kind):
         return V_new, np.where(terminal, -1, q(T, R, V_new, gamma, terminal).argmax(1))
 
     def policy_iteration_(T, R, gamma, terminal):
-        return value_iteration_(T, R, gamma, terminal)
+        """The solution's policy iteration reusing the mistaken part: the evaluation when the
+        mistake is bootstrapping from terminal states, else the Q of the improvement step."""
+        evaluate = policy_evaluation_ if kind == "bootstrap_terminal" else ref_policy_evaluation
+        improve_q = _q if kind == "bootstrap_terminal" else q
+        policy = np.zeros(T.shape[0], dtype=int)
+        with np.errstate(all="ignore"):
+            for _ in range(1000):
+                V = evaluate(T, R, policy, gamma, terminal)
+                Q = improve_q(T, R, V, gamma, terminal)                  # (S, A)
+                keep = Q[np.arange(len(policy)), policy] >= Q.max(axis=1) - 1e-12
+                improved = np.where(keep, policy, Q.argmax(axis=1))
+                if np.array_equal(improved, policy):
+                    break
+                policy = improved
+        return V, np.where(terminal, -1, policy)
 
     def policy_evaluation_(T, R, policy, gamma, terminal):
         S = T.shape[0]
@@ -206,8 +220,8 @@ def _mistakes(which, kinds=KINDS):
     for kind in kinds:
         if which == 0:
             impl = _mistaken(kind)[1]
-        elif kind == "sum_over_actions" and which == 2:
-            continue                                 # evaluation has no max to get wrong
+        elif kind == "sum_over_actions" and which in (2, 3):
+            continue                                 # no backup over all actions there
         else:
             impl = _mistaken_solvers(kind)[which - 1]
         found.append(Mistake(kind, MESSAGES[kind], impl))
