@@ -45,9 +45,8 @@ from tinyrl.agents import (Boltzmann, Constant, EpsilonGreedy, Linear, LogDecay,
                            evaluate, train)
 from tinyrl.envs import DiscretizeObservation, make
 from tinyrl.mdp import value_iteration
-from tinyrl.plot import frame_strip, record_episode, show_animation
-from tinyrl.plot.curves import plot_learning_curves
-from tinyrl.plot.qtable import plot_q_vs_value_iteration
+from tinyrl.plot import (frame_strip, plot_learning_curves, plot_q_vs_value_iteration, record_episode,
+                         show_animation)
 
 # %% [markdown]
 # ## Q-learning in the robot's room

@@ -180,10 +180,10 @@ seeds = (0,) if FAST else (0, 1, 2)
 eval_every = 500 if FAST else 2_500
 
 
-def run(seed, **hyperparameters):
+def run(seed, agent_class=DQN, **hyperparameters):
     """Train a DQN on CartPole-v1 with periodic greedy evaluations; returns (agent, history)."""
     env, eval_env = make("CartPole-v1"), make("CartPole-v1")
-    agent = DQN(env.observation_space, env.action_space, seed=seed, **hyperparameters)
+    agent = agent_class(env.observation_space, env.action_space, seed=seed, **hyperparameters)
     history = train(env, agent, total_steps=dqn_steps, seed=seed, eval_env=eval_env,
                     eval_every=eval_every, eval_episodes=10, verbose=1)
     return agent, history
@@ -231,16 +231,27 @@ plt.show()
 # %% [markdown]
 # ## Ablation: without replay, without a target network
 #
-# Two variants, each missing one trick: **no replay** (`buffer_size = batch_size = 64`: the
-# memory holds only the last 64 transitions, so every batch comes from the last moments of
-# one episode) and **no target network** (`target_update_interval=1`: $\theta^-$ is copied
-# from $\theta$ after every step, so the label moves with every gradient step).
+# Two variants, each missing one trick:
+#
+# - **no replay**: `buffer_size = batch_size = 64`, the memory holds only the last 64
+#   transitions, so every gradient step trains on the last moments of one episode;
+# - **no target network**: $\theta^- \leftarrow \theta$ after *every* gradient step, so the
+#   label $y$ moves with each step. (`target_update_interval` counts environment steps, and
+#   the default trains in bursts of `gradient_steps` between them, so this takes a two-line
+#   subclass that syncs inside `update`.)
 
 # %%
-ablation_seeds = seeds[:2] if not FAST else seeds
-variants = {"no replay": dict(buffer_size=64, batch_size=64),
-            "no target network": dict(target_update_interval=1)}
-ablation_runs = {name: [run(seed, **kw) for seed in ablation_seeds] for name, kw in variants.items()}
+class NoTargetDQN(DQN):
+    """DQN whose target network is the online network at every gradient step."""
+
+    def update(self):
+        self.sync_target()                                   # theta^- <- theta, then the step
+        return super().update()
+
+
+ablation_seeds = seeds[:2]
+ablation_runs = {"no replay": [run(seed, buffer_size=64, batch_size=64) for seed in ablation_seeds],
+                 "no target network": [run(seed, agent_class=NoTargetDQN) for seed in ablation_seeds]}
 
 fig, ax = plt.subplots(figsize=(8, 4))
 plot_evaluations({"DQN": dqn_runs, **ablation_runs}, ax, "Ablation on CartPole-v1")
