@@ -181,3 +181,19 @@ def test_forged_messages_and_huge_outputs_cost_only_their_check(submit):
     assert _check(report).status == "error" and "out of turn" in _check(report).feedback
     assert "xor returned more than 32 MB of arrays" in _check(report, "xor").feedback
     assert report.score == report.max_score - 4
+
+
+def test_references_covering_all_of_tinyrl_do_not_flag_the_graders_own_frames():
+    """The child's own code lives under tinyrl/ too; with ``references=("tinyrl",)`` (the
+    Exercise default) a correct solution must still score full marks."""
+    import dataclasses
+    from pathlib import Path
+
+    from tinyrl.grading import source
+    from tinyrl.grading.exercises import get
+    from tinyrl.grading.grader import grade_submission
+
+    solution = Path(__file__).parents[2] / "solutions" / "01_perceptrons.ipynb"
+    exercise = dataclasses.replace(get("01"), references=("tinyrl",))
+    report = grade_submission(source.load(solution), exercise)
+    assert report.score == report.max_score, [c.feedback for c in report.checks if c.score < c.points]

@@ -159,7 +159,10 @@ class Watch:
             return
         hit = self._cache.get(filename)
         if hit is None:
-            hit = self._cache[filename] = bool(self.roots) and _inside(filename, self.roots)
+            # This file lies under tinyrl/ too: its own frames (report, the driver loop) are
+            # the grader's, not a reference call, even when `references` is all of tinyrl.
+            hit = self._cache[filename] = (bool(self.roots) and filename != __file__
+                                           and _inside(filename, self.roots))
         if hit and len(self.seen) < 5:
             self.seen.append(f"{os.path.basename(filename)}:{frame.f_code.co_name}")
 

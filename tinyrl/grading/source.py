@@ -96,7 +96,8 @@ def from_cells(cells, name, exercise=None) -> Submission:
 
 
 def load(path) -> Submission:
-    """Read a ``.ipynb`` or ``.py`` submission."""
+    """Read a ``.ipynb`` or ``.py`` submission (``path``: str or ``pathlib.Path``)."""
+    path = os.fspath(path)
     name = os.path.basename(path)
     if path.endswith(".ipynb"):
         notebook = read_notebook(path)
