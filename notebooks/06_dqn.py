@@ -35,7 +35,7 @@ import numpy as np
 
 from tinyrl.agents import DQN, LogDecay, QLearning, ReplayBuffer, evaluate, train
 from tinyrl.envs import DiscretizeObservation, make
-from tinyrl.plot import frame_strip, record_episode, show_animation
+from tinyrl.plot import frame_strip, moving_average, plot_learning_curves, record_episode, show_animation
 
 # %% [markdown]
 # ## Representation matters: why a table fails
@@ -69,15 +69,8 @@ for buckets in ((1, 1, 6, 12), (3, 3, 12, 24), (6, 6, 24, 48)):
           f"{np.mean(agent.visits.sum(axis=1) > 0):5.1%} of them ever visited, "
           f"mean return of the last 100 episodes {history.returns[-100:].mean():6.1f}")
 
-window = 25
-fig, ax = plt.subplots(figsize=(7, 3.5))
-for buckets, history in tables.items():
-    smooth = np.convolve(history.returns, np.ones(window) / window, mode="valid")
-    ax.plot(np.arange(window, len(history.returns) + 1), smooth,
-            label=f"{np.prod(buckets):,} states {buckets}")
-ax.set(xlabel="episode", ylabel=f"return (moving average of {window})",
-       title="Tabular Q-learning on CartPole: finer tables learn slower")
-ax.legend()
+plot_learning_curves({f"{np.prod(buckets):,} states {buckets}": history for buckets, history in tables.items()},
+                     window=25, show_raw=False, title="Tabular Q-learning on CartPole: finer tables learn slower")
 plt.show()
 
 # %% [markdown]
@@ -216,8 +209,9 @@ def plot_evaluations(runs_by_name, ax, title):
 fig, axes = plt.subplots(1, 2, figsize=(13, 3.8))
 plot_evaluations({"DQN": dqn_runs}, axes[0], "DQN on CartPole-v1: greedy evaluations")
 for seed, (agent, history) in zip(seeds, dqn_runs):
-    axes[1].plot(np.cumsum(history.lengths), history.returns, lw=0.8, label=f"seed {seed}")
-axes[1].set(xlabel="environment steps", ylabel="return", title="Training episodes (epsilon-greedy)")
+    axes[1].plot(np.cumsum(history.lengths), moving_average(history.returns, 10), label=f"seed {seed}")
+axes[1].set(xlabel="environment steps", ylabel="return (moving average of 10)",
+            title="Training episodes (epsilon-greedy)", ylim=(0, 520))
 axes[1].legend()
 plt.show()
 
