@@ -53,26 +53,36 @@ _LOSSES = {"huber": losses.huber, "mse": losses.quadratic}
 
 @dataclass(frozen=True)
 class DQNConfig:
-    """The hyper-parameters of :class:`DQN`, one line each; validated on construction."""
+    """The hyper-parameters of :class:`DQN`, one line each; validated on construction.
+
+    The defaults reach a mean greedy return of 475 on CartPole-v1 within 50,000 steps on 4
+    of 5 seeds (``benchmarks/bench_dqn.py``; learning is not monotone: keep the best policy
+    or stop once solved). They are rl-baselines3-zoo's CartPole setting with a 128-128
+    network and double DQN: training in rounds of 128 gradient steps every 256 environment
+    steps, against a target network refreshed just before each round (``target_update_interval``
+    < ``train_freq``). The
+    lecture's one gradient step per environment step is ``train_freq=1, gradient_steps=1``
+    with, e.g., ``target_update_interval=500``.
+    """
 
     hidden: tuple = (128, 128)      # widths of the Q-network's hidden ReLU layers
-    lr: float = 1e-3                # learning rate of the optimiser
+    lr: float = 2.3e-3              # learning rate of the optimiser
     optimizer: str = "adam"         # "adam" or "rmsprop"
     gamma: float = 0.99             # discount factor of the TD target
-    buffer_size: int = 50_000       # capacity of the replay memory, in transitions
+    buffer_size: int = 100_000      # capacity of the replay memory, in transitions
     batch_size: int = 64            # transitions per gradient step
     learning_starts: int = 1_000    # environment steps before the first gradient step
-    train_freq: int = 1             # environment steps between two rounds of training
-    gradient_steps: int = 1         # gradient steps per round of training
-    target_update_interval: int = 500  # environment steps between target-network updates
+    train_freq: int = 256           # environment steps between two rounds of training
+    gradient_steps: int = 128       # gradient steps per round of training
+    target_update_interval: int = 10  # environment steps between target-network updates
     tau: float = 1.0                # 1: hard copy theta^- <- theta; < 1: soft (Polyak) update
     loss: str = "huber"             # "huber" (clipped TD-error gradient) or "mse"
-    double: bool = False            # double DQN: online net picks a', target net evaluates it
+    double: bool = True             # double DQN: online net picks a', target net evaluates it
     reward_clip: float | None = None  # clip rewards to [-c, c] in the target (c=1: the lecture's)
     max_grad_norm: float | None = 10.0  # clip the global gradient norm (None: no clipping)
     epsilon_start: float = 1.0      # exploration rate at step 0
-    epsilon_end: float = 0.05       # exploration rate after the decay
-    exploration_steps: int = 10_000  # environment steps of the linear decay of epsilon
+    epsilon_end: float = 0.04       # exploration rate after the decay
+    exploration_steps: int = 8_000  # environment steps of the linear decay of epsilon
     dtype: str = "float32"          # "float32" (fast) or "float64" (for gradient checks)
 
     def __post_init__(self):

@@ -3,8 +3,8 @@
 :func:`train_dqn` makes the environment, trains a :class:`~tinyrl.agents.dqn.DQN` with the
 shared :func:`~tinyrl.agents.training.train` loop (progress bar, an evaluation every
 ``eval_every`` steps), stops early once an evaluation reaches the environment's
-``reward_threshold`` (475 for CartPole-v1), runs a final evaluation of 100 greedy episodes
-and saves the model. The command line only parses its arguments and draws the curve.
+``reward_threshold`` (475 for CartPole-v1) and 100 greedy episodes confirm it, and saves
+the model. DQN's learning curve is not monotone, so stopping when solved matters. The command line only parses its arguments and draws the curve.
 """
 from __future__ import annotations
 
@@ -66,7 +66,7 @@ def _make(env_id, env_kwargs):
 
 
 def train_dqn(env_id: str = "CartPole-v1", *, steps: int = DEFAULT_STEPS, seed: int = 0,
-              out=None, verbose: int = 1, eval_every: int = 5_000, eval_episodes: int = 10,
+              out=None, verbose: int = 1, eval_every: int = 1_000, eval_episodes: int = 10,
               final_episodes: int = 100, stop_at_threshold: bool = True, env_kwargs=None,
               **hyperparameters) -> DQNRun:
     """Train a DQN on a registered tinyrl environment, evaluate it and save it.
@@ -88,7 +88,8 @@ def train_dqn(env_id: str = "CartPole-v1", *, steps: int = DEFAULT_STEPS, seed: 
     final_episodes : int
         Episodes of the final evaluation (seeded with ``seed + 1000``, unseen starts).
     stop_at_threshold : bool
-        Stop after the episode in which a periodic evaluation reached ``reward_threshold``.
+        When a periodic evaluation reaches ``reward_threshold``, run the final evaluation;
+        stop if it confirms the threshold (its result is then the final evaluation).
     env_kwargs : dict, optional
         Passed to ``make``.
     **hyperparameters
@@ -102,16 +103,26 @@ def train_dqn(env_id: str = "CartPole-v1", *, steps: int = DEFAULT_STEPS, seed: 
     threshold = getattr(getattr(env, "spec", None), "reward_threshold", None)
     agent = DQN(env.observation_space, env.action_space, seed=seed, **hyperparameters)
 
+    state = {"checked": 0, "final": None}  # evaluations looked at; the confirming evaluation
+
     def solved(event) -> bool:
+        """Stop once a periodic evaluation reaches the threshold and a final one confirms it."""
         evals = event.history.eval_returns
-        return bool(stop_at_threshold and threshold is not None and len(evals)
-                    and evals[-1] >= threshold)
+        if not stop_at_threshold or threshold is None or len(evals) == state["checked"]:
+            return False
+        state["checked"] = len(evals)
+        if evals[-1] < threshold:
+            return False
+        result = evaluate(eval_env, agent, n_episodes=final_episodes, seed=seed + 1000)
+        state["final"] = result if result.mean >= threshold else None
+        return state["final"] is not None
 
     start = time.perf_counter()
     history = train(env, agent, total_steps=steps, seed=seed, verbose=verbose, callbacks=solved,
                     eval_env=eval_env, eval_every=eval_every, eval_episodes=eval_episodes)
     train_time = time.perf_counter() - start
-    evaluation = evaluate(eval_env, agent, n_episodes=final_episodes, seed=seed + 1000)
+    evaluation = state["final"] or evaluate(eval_env, agent, n_episodes=final_episodes,
+                                            seed=seed + 1000)
     model_path = None
     if out is not None:
         model_path = pathlib.Path(out) / "model.npz"

@@ -1,0 +1,361 @@
+"""DQN: the TD target and its gradient, the target network, errors, files, and learning CartPole."""
+import doctest
+
+import numpy as np
+import pytest
+
+import tinyrl.agents.dqn as dqn_module
+from tinyrl.agents.dqn import DQN, DQNConfig
+from tinyrl.agents.replay import Batch
+from tinyrl.agents.training import evaluate, train
+from tinyrl.envs import make
+from tinyrl.envs.spaces import Box, Discrete
+from tinyrl.nn.gradient_check import _numeric_gradient
+
+OBS = Box(-np.inf, np.inf, shape=(3,))
+ACTIONS = Discrete(4)
+
+
+def small_agent(**kw):
+    """A float64 agent on a 3-feature, 4-action problem (float64 for finite differences)."""
+    kw = {"hidden": (8,), "dtype": "float64", "loss": "mse", "seed": 0, "double": False,
+          "train_freq": 1, "gradient_steps": 1, **kw}
+    return DQN(OBS, ACTIONS, **kw)
+
+
+def random_batch(n=6, seed=1, terminated=None, truncated=None):
+    rng = np.random.default_rng(seed)
+    return Batch(obs=rng.normal(size=(n, 3)), actions=rng.integers(0, 4, size=n),
+                 rewards=rng.normal(size=n), next_obs=rng.normal(size=(n, 3)),
+                 terminated=np.zeros(n, bool) if terminated is None else np.asarray(terminated),
+                 truncated=np.zeros(n, bool) if truncated is None else np.asarray(truncated))
+
+
+def perturb_weights(net, seed=5, scale=0.5):
+    """Move every weight so that the online and the target network differ."""
+    rng = np.random.default_rng(seed)
+    for p in net.parameters().values():
+        p += scale * rng.normal(size=p.shape)
+
+
+def test_module_doctest():
+    result = doctest.testmod(dqn_module)
+    assert result.attempted > 0 and result.failed == 0
+
+
+# -- the TD target ------------------------------------------------------------------------
+def test_td_target_matches_a_loop_over_transitions():
+    agent = small_agent(gamma=0.9)
+    perturb_weights(agent.target_network)
+    b = random_batch(terminated=[True, False, False, True, False, False])
+    y = agent.td_targets(b.rewards, b.next_obs, b.terminated)
+    for i in range(len(b)):
+        q_next = agent.target_network.forward(b.next_obs[i:i + 1])[0]  # (A,)
+        expected = b.rewards[i] + (0.0 if b.terminated[i] else 0.9 * q_next.max())
+        assert y[i] == pytest.approx(expected, abs=1e-12)
+
+
+def test_terminated_does_not_bootstrap_but_truncated_does():
+    agent = small_agent(gamma=0.99)
+    b = random_batch(n=4, terminated=[True, True, False, False],
+                     truncated=[False, False, True, True])
+    y = agent.td_targets(b.rewards, b.next_obs, b.terminated)
+    np.testing.assert_array_equal(y[:2], b.rewards[:2])  # terminal: y = r exactly
+    v_next = agent.target_network.forward(b.next_obs[2:]).max(axis=1)
+    np.testing.assert_allclose(y[2:], b.rewards[2:] + 0.99 * v_next)  # time limit: bootstrap
+    assert not np.allclose(v_next, 0.0)
+
+
+def test_truncation_reaches_the_target_through_the_buffer():
+    """A time-limit transition stored by observe bootstraps; a terminal one does not."""
+    agent = small_agent(learning_starts=10**6)
+    s, s2 = np.ones(3), np.full(3, 2.0)
+    agent.observe(s, 1, 1.0, s2, terminated=False, truncated=True)
+    agent.observe(s, 1, 1.0, s2, terminated=True, truncated=False)
+    buf = agent.buffer
+    np.testing.assert_array_equal(buf.terminated[:2], [False, True])
+    np.testing.assert_array_equal(buf.truncated[:2], [True, False])
+    y = agent.td_targets(buf.rewards[:2], buf.next_obs[:2], buf.terminated[:2])
+    v = agent.target_network.forward(s2[None]).max()
+    np.testing.assert_allclose(y, [1.0 + 0.99 * v, 1.0])
+
+
+def test_double_dqn_target():
+    agent = small_agent(double=True, gamma=0.9)
+    perturb_weights(agent.target_network)
+    b = random_batch()
+    best = agent.q_network.forward(b.next_obs).argmax(axis=1)  # the online net picks a'
+    evaluated = agent.target_network.forward(b.next_obs)[np.arange(len(b)), best]
+    expected = b.rewards + 0.9 * evaluated
+    np.testing.assert_allclose(agent.td_targets(b.rewards, b.next_obs, b.terminated), expected)
+    plain = small_agent(gamma=0.9)
+    plain.target_network.set_parameters(agent.target_network.parameters())
+    assert not np.allclose(plain.td_targets(b.rewards, b.next_obs, b.terminated), expected)
+
+
+def test_reward_clipping_in_the_target():
+    agent = small_agent(reward_clip=1.0)
+    b = random_batch(n=3, terminated=[True, True, True])
+    y = agent.td_targets(np.array([5.0, -0.5, -3.0]), b.next_obs, b.terminated)
+    np.testing.assert_array_equal(y, [1.0, -0.5, -1.0])
+
+
+# -- the gradient -------------------------------------------------------------------------
+def test_gradient_reaches_only_the_taken_action():
+    agent = small_agent()
+    b = random_batch(n=8)
+    _, grad_q, _ = agent.loss_gradient(b)
+    taken = np.zeros((8, 4), bool)
+    taken[np.arange(8), b.actions] = True
+    assert np.all(grad_q[~taken] == 0.0)
+    y = agent.td_targets(b.rewards, b.next_obs, b.terminated)
+    q_taken = agent.q_network.forward(b.obs)[np.arange(8), b.actions]
+    np.testing.assert_allclose(grad_q[taken], (q_taken - y) / 8)  # one taken action per row
+
+
+def test_huber_gradient_is_the_clipped_td_error():
+    agent = small_agent(loss="huber")
+    b = random_batch(n=5)
+    b.rewards[:] = [10.0, -10.0, 0.0, 0.0, 0.0]  # two huge TD errors
+    _, grad_q, _ = agent.loss_gradient(b)
+    y = agent.td_targets(b.rewards, b.next_obs, b.terminated)
+    q_taken = agent.q_network.forward(b.obs)[np.arange(5), b.actions]
+    np.testing.assert_allclose(grad_q[np.arange(5), b.actions], np.clip(q_taken - y, -1, 1) / 5)
+
+
+def numeric_gradient(cost, params):
+    """Central differences of cost() for every parameter array (tinyrl.nn's gradcheck helper)."""
+    return {name: _numeric_gradient(cost, p, 1e-6) for name, p in params.items()}
+
+
+def relative_error(a, b):
+    return np.linalg.norm(a - b) / (np.linalg.norm(a) + np.linalg.norm(b))
+
+
+def test_backprop_treats_the_target_as_a_constant():
+    """Finite differences of L(theta) = mean 1/2 (y - Q_theta(s, a))^2 with y held fixed.
+
+    Right after construction the target network equals the online one, so an agent that
+    differentiated through y would give the other gradient computed here.
+    """
+    agent = small_agent(gamma=0.9)
+    b = random_batch(n=6)
+    rows = np.arange(6)
+    _, grad_q, _ = agent.loss_gradient(b)
+    agent.q_network.backward(grad_q)
+    analytic = {k: g.copy() for k, g in agent.q_network.gradients().items()}
+
+    y_fixed = agent.td_targets(b.rewards, b.next_obs, b.terminated)
+
+    def semi_gradient_cost():  # the lecture's: the label y does not move with theta
+        q = agent.q_network.forward(b.obs)[rows, b.actions]
+        return 0.5 * np.mean((y_fixed - q) ** 2)
+
+    def full_gradient_cost():  # the mistake: y recomputed from the same weights theta
+        q = agent.q_network.forward(b.obs)[rows, b.actions]
+        y = b.rewards + 0.9 * agent.q_network.forward(b.next_obs).max(axis=1)
+        return 0.5 * np.mean((y - q) ** 2)
+
+    params = agent.q_network.parameters()
+    semi = numeric_gradient(semi_gradient_cost, params)
+    full = numeric_gradient(full_gradient_cost, params)
+    for name in params:
+        assert relative_error(analytic[name], semi[name]) < 1e-6, name
+    assert max(relative_error(analytic[n], full[n]) for n in params) > 1e-2
+
+
+def test_an_update_lowers_the_loss_on_its_batch():
+    agent = small_agent(lr=1e-2, batch_size=16, optimizer="rmsprop")
+    b = random_batch(n=16)
+    before = agent.loss_gradient(b)[0]
+    for _ in range(20):
+        loss, grad_q, _ = agent.loss_gradient(b)
+        agent.q_network.backward(grad_q, input_grad=False)
+        agent.optimizer.step(agent.q_network.parameters(), agent.q_network.gradients())
+    assert agent.loss_gradient(b)[0] < 0.5 * before
+
+
+# -- the target network -------------------------------------------------------------------
+def fill(agent, n, seed=0):
+    rng = np.random.default_rng(seed)
+    for _ in range(n):
+        logs = agent.observe(rng.normal(size=3), int(rng.integers(4)), float(rng.normal()),
+                             rng.normal(size=3), bool(rng.random() < 0.1), False)
+    return logs
+
+
+def params_of(net):
+    return {k: v.copy() for k, v in net.parameters().items()}
+
+
+def test_target_network_is_frozen_between_hard_syncs():
+    agent = small_agent(batch_size=4, learning_starts=4, target_update_interval=25)
+    fill(agent, 26)                                      # first sync at step 25
+    frozen, online = params_of(agent.target_network), params_of(agent.q_network)
+    fill(agent, 23, seed=1)                              # steps 27..49: no sync
+    assert agent.updates == 49 - 4 + 1
+    for name, p in agent.target_network.parameters().items():
+        np.testing.assert_array_equal(p, frozen[name])
+        assert not np.allclose(agent.q_network.parameters()[name], online[name])
+    fill(agent, 1, seed=2)                               # step 50: theta^- <- theta
+    for name, p in agent.target_network.parameters().items():
+        np.testing.assert_array_equal(p, agent.q_network.parameters()[name])
+
+
+def test_soft_target_update():
+    agent = small_agent(batch_size=4, learning_starts=4, target_update_interval=10, tau=0.1)
+    fill(agent, 9)
+    before = params_of(agent.target_network)
+    fill(agent, 1, seed=1)                               # step 10: Polyak averaging
+    for name, p in agent.target_network.parameters().items():
+        expected = 0.1 * agent.q_network.parameters()[name] + 0.9 * before[name]
+        np.testing.assert_allclose(p, expected)
+
+
+def test_learning_starts_and_train_freq():
+    agent = small_agent(batch_size=4, learning_starts=10, train_freq=3, gradient_steps=2)
+    assert fill(agent, 9) == {} and agent.updates == 0
+    assert set(fill(agent, 3)) == {"loss", "td_error", "q"}  # steps 10..12: trains at 12
+    assert agent.updates == 2
+
+
+# -- acting and exploration ---------------------------------------------------------------
+def test_epsilon_decays_linearly_and_greedy_acts_by_argmax():
+    agent = small_agent(epsilon_start=1.0, epsilon_end=0.1, exploration_steps=100,
+                        learning_starts=10**6)
+    fill(agent, 50)
+    assert agent.epsilon == pytest.approx(0.55)
+    fill(agent, 100)
+    assert agent.epsilon == pytest.approx(0.1)
+    obs = np.random.default_rng(3).normal(size=(20, 3))
+    greedy = [agent.act(o, explore=False) for o in obs]
+    np.testing.assert_array_equal(greedy, agent.q_values(obs).argmax(axis=1))
+
+
+def test_actions_respect_the_start_of_the_discrete_space():
+    agent = DQN(OBS, Discrete(3, start=-1), hidden=(4,), seed=0, learning_starts=10**6)
+    actions = {agent.act(np.zeros(3)) for _ in range(200)}
+    assert actions == {-1, 0, 1}
+    agent.observe(np.zeros(3), -1, 0.0, np.zeros(3), False, False)
+    assert agent.buffer.actions[0] == 0  # stored as the index of the Q-network's output
+
+
+def test_same_seed_same_agent():
+    runs = []
+    for _ in range(2):
+        agent = small_agent(batch_size=4, learning_starts=4)
+        fill(agent, 40)
+        runs.append((params_of(agent.q_network), [agent.act(np.ones(3)) for _ in range(20)]))
+    for name in runs[0][0]:
+        np.testing.assert_array_equal(runs[0][0][name], runs[1][0][name])
+    assert runs[0][1] == runs[1][1]
+
+
+# -- errors -------------------------------------------------------------------------------
+def test_continuous_actions_are_rejected():
+    with pytest.raises(TypeError, match=r"DQN needs a Discrete action space .*got Box\("):
+        DQN(OBS, Box(-1.0, 1.0, shape=(2,)))
+
+
+def test_image_observations_are_rejected():
+    with pytest.raises(TypeError, match=r"Box observation space of shape \(n_features,\)"):
+        DQN(Box(0, 255, shape=(8, 8)), ACTIONS)
+
+
+@pytest.mark.parametrize("kw, message", [
+    ({"lr": 0}, r"lr must be a number in \(0.0, inf\), got 0"),
+    ({"gamma": 1.5}, r"gamma must be a number in \[0.0, 1.0\], got 1.5"),
+    ({"tau": 0.0}, r"tau must be a number in \(0.0, 1.0\]"),
+    ({"batch_size": 0}, "batch_size must be a positive int, got 0"),
+    ({"hidden": (64, -1)}, r"hidden must be a tuple of positive ints, got \(64, -1\)"),
+    ({"loss": "l1"}, r"loss must be one of \['huber', 'mse'\], got 'l1'"),
+    ({"optimizer": "sgd"}, r"optimizer must be one of \['adam', 'rmsprop'\]"),
+    ({"dtype": "float16"}, "dtype must be 'float32' or 'float64'"),
+    ({"learning_starts": -1}, "learning_starts must be an int >= 0"),
+])
+def test_bad_hyperparameters(kw, message):
+    with pytest.raises(ValueError, match=message):
+        DQN(OBS, ACTIONS, **kw)
+
+
+def test_unknown_hyperparameter():
+    with pytest.raises(TypeError, match=r"unknown DQN hyper-parameter\(s\) \['learning_rate'\]"):
+        DQN(OBS, ACTIONS, learning_rate=1e-3)
+
+
+def test_wrong_observation_shape():
+    agent = small_agent(epsilon_start=0.0, epsilon_end=0.0)
+    with pytest.raises(ValueError, match=r"obs must have shape \(3,\), got \(4,\)"):
+        agent.act(np.zeros(4))
+
+
+# -- files --------------------------------------------------------------------------------
+def test_save_and_load(tmp_path):
+    agent = small_agent(batch_size=4, learning_starts=4, double=True, dtype="float32")
+    fill(agent, 30)
+    agent.save(tmp_path / "dqn.npz")
+    loaded = DQN.load(tmp_path / "dqn.npz")
+    assert loaded.config == agent.config and loaded.steps == 30
+    assert loaded.epsilon == agent.epsilon
+    obs = np.random.default_rng(0).normal(size=(10, 3))
+    np.testing.assert_array_equal(loaded.q_values(obs), agent.q_values(obs))
+    np.testing.assert_array_equal(loaded.target_network.forward(obs.astype(np.float32)),
+                                  agent.target_network.forward(obs.astype(np.float32)))
+
+
+# -- learning -----------------------------------------------------------------------------
+def assert_losses_finite(history):
+    """Episodes without a gradient step log NaN; every other one must be finite."""
+    loss = history.metrics["loss"]
+    reported = loss[~np.isnan(loss)]
+    assert reported.size > 0 and np.isfinite(reported).all()
+
+
+def test_learns_cartpole():
+    """The default job, seed 0: a greedy mean return >= 195 over 100 unseen episodes.
+
+    ``train_dqn`` evaluates every 1,000 steps and stops once 100 episodes confirm the
+    threshold 475, within 50,000 steps; its final evaluation uses start states that no
+    training or periodic evaluation episode saw.
+    """
+    from tinyrl.agents.run import train_dqn
+
+    run = train_dqn("CartPole-v1", seed=0, verbose=0)
+    assert run.evaluation.mean >= 195, (run.summary("CartPole-v1"), run.history.eval_returns)
+    assert len(run.evaluation.returns) == 100
+    assert_losses_finite(run.history)
+
+
+def test_trains_on_gymnasium_cartpole():
+    gym = pytest.importorskip("gymnasium")
+    env = gym.make("CartPole-v1")
+    agent = DQN(env.observation_space, env.action_space, seed=0, hidden=(32,), learning_starts=200,
+                train_freq=4, gradient_steps=2)
+    history = train(env, agent, total_steps=2_000, seed=0, verbose=0)
+    assert agent.updates == 2 * ((2_000 - 200) // 4 + 1)  # a round at every 4th step from 200
+    assert_losses_finite(history)
+    assert evaluate(env, agent, n_episodes=2).returns.min() >= 1
+
+
+# -- the job of `tinyrl train dqn` --------------------------------------------------------
+def test_train_dqn_saves_a_model_that_acts_the_same(tmp_path):
+    from tinyrl.agents.run import train_dqn
+
+    run = train_dqn("CartPole-v1", steps=600, seed=0, out=tmp_path, verbose=0, eval_every=300,
+                    final_episodes=5, hidden=(16,), learning_starts=300)
+    assert run.model_path == tmp_path / "model.npz" and run.model_path.exists()
+    assert run.history.total_steps == 600 and len(run.history.eval_returns) == 2  # every 300
+    assert run.threshold == 475 and run.solved == (run.evaluation.mean >= 475)
+    assert run.summary("CartPole-v1").startswith("CartPole-v1: mean return ")
+    loaded = DQN.load(run.model_path)
+    obs = np.random.default_rng(0).normal(size=(50, 4))
+    np.testing.assert_array_equal(loaded.q_values(obs), run.agent.q_values(obs))
+
+
+def test_cli_train_writes_model_and_curve(tmp_path, capsys):
+    from tinyrl.cli import main
+
+    assert main(["train", "dqn", "CartPole-v1", "--steps", "300", "--out", str(tmp_path),
+                 "--quiet"]) == 0
+    assert (tmp_path / "model.npz").exists() and (tmp_path / "learning_curve.png").exists()
+    assert "greedy episodes after 300 steps" in capsys.readouterr().out
