@@ -137,6 +137,8 @@ def _run_train(args) -> int:
     # A network this small runs fastest on one BLAS thread; more threads only contend for
     # the cores (a 10x slow-down was measured on a busy 2-core machine). Set before numpy loads.
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    import numpy as np
+
     from tinyrl.agents.run import train_dqn
     from tinyrl.plot.curves import plot_learning_curves
 
@@ -146,6 +148,10 @@ def _run_train(args) -> int:
     run = train_dqn(args.env_id, steps=args.steps, seed=args.seed, out=out,
                     verbose=0 if args.quiet else 1)
     ax = plot_learning_curves(run.history, window=20, title=f"DQN on {args.env_id}")
+    h = run.history  # the periodic greedy evaluations, placed at the episode they followed
+    ax.plot(np.searchsorted(np.cumsum(h.lengths), h.eval_steps) + 1, h.eval_returns, "o-",
+            markersize=3, label="greedy evaluation (10 episodes)")
+    ax.legend()
     curve = os.path.join(out, "learning_curve.png")
     ax.figure.savefig(curve, dpi=100, bbox_inches="tight")
     print(run.summary(args.env_id))
