@@ -39,7 +39,7 @@ import numpy as np
 
 from tinyrl.nn import MLP, Dropout, load_digits, optim
 from tinyrl.nn.data import train_val_test_split
-from tinyrl.plot import weight_images
+from tinyrl.plot import moving_average, weight_images
 
 # %% [markdown]
 # ## A network that overfits
@@ -135,15 +135,16 @@ runs["L1, lambda=0.0005"] = train(l1=0.0005)
 fig, axes = plt.subplots(1, 3, figsize=(15, 3.4))
 for name, (net, history) in runs.items():
     line, = axes[0].plot(epoch_axis, history.train_loss, label=name)
-    axes[1].plot(epoch_axis, history.val_loss, color=line.get_color(), label=name)
-    axes[2].plot(epoch_axis, history.val_accuracy, color=line.get_color(), label=name)
+    axes[1].plot(epoch_axis, moving_average(history.val_loss, 10), color=line.get_color(), label=name)
+    axes[2].plot(epoch_axis, moving_average(history.val_accuracy, 10), color=line.get_color(), label=name)
 axes[0].set(xlabel="epoch", ylabel="cross-entropy", title="Training loss", yscale="log")
 lowest = min(min(history.val_loss) for net, history in runs.values())
 axes[1].set_ylim(0.9 * lowest, 1.6 * lowest)
-axes[1].set(xlabel="epoch", ylabel="cross-entropy", title="Validation loss (zoomed in)")
-axes[2].set(xlabel="epoch", ylabel="accuracy", title="Validation accuracy")
+axes[1].set(xlabel="epoch", ylabel="cross-entropy (moving average of 10)", title="Validation loss (zoomed in)")
+axes[2].set(xlabel="epoch", ylabel="accuracy (moving average of 10)", title="Validation accuracy")
 axes[2].set_ylim(0.8, 1.0)
 axes[0].legend()
+fig.tight_layout()
 plt.show()
 
 print(f"{'':20s} {'train loss':>10s} {'val loss':>9s} {'gap':>6s} {'best val acc':>12s}")
@@ -155,11 +156,12 @@ for name, (net, history) in runs.items():
 # %% [markdown]
 # **What you should see:** every regulariser keeps the *training* loss higher (left):
 # each makes memorising harder. $\ell_2$ and $\ell_1$ shrink the gap between validation and
-# training loss the most; dropout mostly lowers the validation loss of the early epochs and
-# gives the best validation accuracy at some point of training. On this small, clean data
-# set the differences in validation accuracy are a few points at most: regularisation
-# matters more the larger the network is compared with its data. The strengths $\lambda$
-# and $p$ are hyper-parameters: try 10 times larger and smaller values.
+# training loss the most (see the table), but here mostly by raising the training loss:
+# their validation loss is no lower than without regularisation. Dropout lowers the
+# validation loss and gives the best validation accuracy. On this small, clean data set
+# the differences in validation accuracy are a point or two: regularisation matters more
+# the larger the network is compared with its data, and the strengths $\lambda$ and $p$
+# are hyper-parameters to tune on the validation set (try 10 times larger and smaller).
 
 # %% [markdown]
 # ## What the penalties do to the weights
