@@ -14,7 +14,8 @@ Contenders, each trained on 50,000 steps of CartPole-v1 per seed:
   exploration from 1.0). It runs on tinyrl's CartPole through gymnasium (``tinyrl/CartPole-v1``).
 * ``tinyrl-zoo``: tinyrl's DQN with exactly those hyper-parameters (same network, same
   number of gradient steps): the like-for-like speed comparison.
-* ``tinyrl``: tinyrl's DQN with its own defaults (:class:`tinyrl.agents.DQNConfig`).
+* ``tinyrl``: tinyrl's DQN with its own defaults (:class:`tinyrl.agents.DQNConfig`): the
+  same network and schedule, plus double DQN.
 
 Protocol, the same for all: after the first episode that ends past each multiple of
 ``--check-every`` steps, a 10-episode greedy evaluation; if its mean reaches 475, a
@@ -52,7 +53,8 @@ def tinyrl_zoo_config(steps):
                 gamma=ZOO["gamma"], target_update_interval=ZOO["target_update_interval"],
                 train_freq=ZOO["train_freq"], gradient_steps=ZOO["gradient_steps"],
                 exploration_steps=int(ZOO["exploration_fraction"] * steps),
-                epsilon_end=ZOO["exploration_final_eps"], loss="huber", max_grad_norm=10.0)
+                epsilon_end=ZOO["exploration_final_eps"], loss="huber", max_grad_norm=10.0,
+                double=False)  # SB3's DQN is not double DQN
 
 
 class Checkpoints:

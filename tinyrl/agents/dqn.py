@@ -43,12 +43,14 @@ import numpy as np
 from tinyrl.agents.replay import ReplayBuffer
 from tinyrl.agents.schedules import Linear
 from tinyrl.nn import MLP, losses, optim
+from tinyrl.nn.layers import INITIALISERS
 from tinyrl.nn.optim import clip_grad_norm
 
 __all__ = ["DQN", "DQNConfig"]
 
 _OPTIMIZERS = {"adam": optim.Adam, "rmsprop": optim.RMSprop}
 _LOSSES = {"huber": losses.huber, "mse": losses.quadratic}
+_INITS = INITIALISERS
 
 
 @dataclass(frozen=True)
@@ -66,6 +68,7 @@ class DQNConfig:
     """
 
     hidden: tuple = (128, 128)      # widths of the Q-network's hidden ReLU layers
+    init: str = "he"                # weight initialiser of tinyrl.nn.Dense: "he", "glorot", "normal"
     lr: float = 2.3e-3              # learning rate of the optimiser
     optimizer: str = "adam"         # "adam" or "rmsprop"
     gamma: float = 0.99             # discount factor of the TD target
@@ -105,7 +108,7 @@ class DQNConfig:
         for name in ("reward_clip", "max_grad_norm"):
             if getattr(self, name) is not None:
                 _check_range(name, getattr(self, name), 0.0, None, low_open=True)
-        for name, choices in (("optimizer", _OPTIMIZERS), ("loss", _LOSSES)):
+        for name, choices in (("optimizer", _OPTIMIZERS), ("loss", _LOSSES), ("init", _INITS)):
             if getattr(self, name) not in choices:
                 raise ValueError(f"{name} must be one of {sorted(choices)}, got {getattr(self, name)!r}")
         dtype = np.dtype(self.dtype).name if self.dtype in (np.float32, np.float64) else self.dtype
@@ -186,7 +189,7 @@ class DQN:
         net_seed, buffer_seed, act_seed = np.random.SeedSequence(seed).spawn(3)
         self.rng = np.random.default_rng(act_seed)
         self.q_network = MLP([self.obs_shape[0], *c.hidden, self.n_actions], activation="relu",
-                             seed=net_seed.generate_state(1)[0], dtype=c.dtype)
+                             init=c.init, seed=net_seed.generate_state(1)[0], dtype=c.dtype)
         self.target_network = self.q_network.copy()       # theta^- <- theta
         self.buffer = ReplayBuffer(c.buffer_size, self.obs_shape, dtype=c.dtype,
                                    rng=np.random.default_rng(buffer_seed))
