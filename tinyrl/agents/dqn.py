@@ -57,18 +57,19 @@ _INITS = INITIALISERS
 class DQNConfig:
     """The hyper-parameters of :class:`DQN`, one line each; validated on construction.
 
-    The defaults reach a mean greedy return of 475 on CartPole-v1 within 50,000 steps on 4
-    of 5 seeds (``benchmarks/bench_dqn.py``; learning is not monotone: keep the best policy
-    or stop once solved). They are rl-baselines3-zoo's CartPole setting with a 128-128
-    network and double DQN: training in rounds of 128 gradient steps every 256 environment
-    steps, against a target network refreshed just before each round (``target_update_interval``
-    < ``train_freq``). The
+    The defaults reach a mean greedy return of 475 on CartPole-v1 within 50,000 steps on 5
+    of 5 seeds (``benchmarks/bench_dqn.py``, checked every 1,000 steps; 4 of 5 with "he"
+    initialisation). Learning is not monotone: stop once solved, as ``train_dqn`` does.
+    They are rl-baselines3-zoo's CartPole setting with a 128-128 network, Glorot
+    initialisation and double DQN: rounds of 128 gradient steps every 256 environment
+    steps, against a target network refreshed just before each round
+    (``target_update_interval`` < ``train_freq``). The
     lecture's one gradient step per environment step is ``train_freq=1, gradient_steps=1``
     with, e.g., ``target_update_interval=500``.
     """
 
     hidden: tuple = (128, 128)      # widths of the Q-network's hidden ReLU layers
-    init: str = "he"                # weight initialiser of tinyrl.nn.Dense: "he", "glorot", "normal"
+    init: str = "glorot"            # Dense initialiser: "glorot", "he" or "normal" (N(0, 1/n_in))
     lr: float = 2.3e-3              # learning rate of the optimiser
     optimizer: str = "adam"         # "adam" or "rmsprop"
     gamma: float = 0.99             # discount factor of the TD target
