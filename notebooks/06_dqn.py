@@ -33,7 +33,7 @@ FAST = os.environ.get("TINYRL_FAST") == "1"   # set by the test suite: smaller b
 import matplotlib.pyplot as plt
 import numpy as np
 
-from tinyrl.agents import DQN, LogDecay, QLearning, ReplayBuffer, evaluate, train
+from tinyrl.agents import DQN, Batch, LogDecay, QLearning, ReplayBuffer, evaluate, train
 from tinyrl.envs import DiscretizeObservation, make
 from tinyrl.plot import frame_strip, moving_average, plot_learning_curves, record_episode, show_animation
 
@@ -113,18 +113,21 @@ print(agent.config)
 
 # %%
 buffer = ReplayBuffer(100, env.observation_space.shape, seed=0)
+env.action_space.seed(0)
 obs, _ = env.reset(seed=0)
 for t in range(40):                                   # 40 random transitions
     action = env.action_space.sample()
     next_obs, reward, terminated, truncated, _ = env.step(action)
     buffer.add(obs, action, reward, next_obs, terminated, truncated)
     obs = next_obs if not (terminated or truncated) else env.reset()[0]
-batch = buffer.sample(5)
+rows = np.r_[2:5, np.flatnonzero(buffer.terminated)]  # 3 transitions, then every fall of the pole
+batch = Batch(buffer.obs[rows], buffer.actions[rows], buffer.rewards[rows], buffer.next_obs[rows],
+              buffer.terminated[rows], buffer.truncated[rows])
 y = agent.td_targets(batch.rewards, batch.next_obs, batch.terminated)
 loss, grad_q, info = agent.loss_gradient(batch)
 print("actions taken     ", batch.actions)
 print("terminated        ", batch.terminated)
-print("TD targets y      ", y.round(3), " (= r = 1 where terminated)")
+print("TD targets y      ", y.round(3), " (= r = 1 where terminated: no bootstrap)")
 print("dL/dQ(s, .) per transition (only the taken action's column is non-zero):\n", grad_q.round(4))
 
 # %% [markdown]
@@ -216,11 +219,14 @@ axes[1].legend()
 plt.show()
 
 # %% [markdown]
-# **What you should see:** on the left, the greedy return stays low while $\epsilon$ is
-# large and the replay memory fills, then climbs to the 500-step limit within a few tens of
-# thousands of steps; the band is the range over seeds. On the right, the training
-# episodes lag behind (they still take random actions) and are noisy: even a solved agent
-# sometimes drops, one of the known instabilities of DQN.
+# **What you should see:** on the left, the greedy return stays around 100 for the first
+# 20,000 steps, then climbs; in the full run two of the three seeds reach the 500-step limit
+# (above the dashed 475) between 35,000 and 50,000 steps, the third peaks lower (the band is
+# the range over seeds). Learning is not monotone: a seed that scored 500 can drop again
+# a few thousand steps later, one of DQN's known instabilities; that is why
+# `tinyrl train dqn` stops as soon as an evaluation solves the task and keeps that network.
+# On the right, the training episodes lag behind the greedy ones (they still take random
+# actions with $\epsilon = 0.04$) and swing with the same instabilities.
 
 # %% [markdown]
 # ## Ablation: without replay, without a target network
@@ -252,11 +258,12 @@ plot_evaluations({"DQN": dqn_runs, **ablation_runs}, ax, "Ablation on CartPole-v
 plt.show()
 
 # %% [markdown]
-# **What you should see:** without replay the agent learns little or collapses after a
-# brief success: it keeps fitting whatever the last episode looked like and forgets the
-# rest. Without a target network learning is less stable: evaluations rise and fall more.
-# CartPole is forgiving (the DQN paper's Atari games are not), so a variant can still do
-# well on some seed; compare the whole bands, not single points.
+# **What you should see:** without replay the greedy return rises to a few hundred at
+# best and falls back, never solving the task: the network keeps fitting whatever the last
+# moments looked like and forgets the rest. Without a target network it fails outright
+# here: the greedy return stays near 9 (the pole falls at once) on both seeds, as the Q
+# values chase their own moving targets through each round of 128 gradient steps. Compare
+# whole bands, not single points: with few seeds, one lucky run can look like a success.
 
 # %% [markdown]
 # ## Watch the learned policy
