@@ -13,6 +13,26 @@ Subpackages, each importable on its own (``from tinyrl.nn import MLP``):
 __version__ = "0.1.0"
 
 
+def _prefer_single_threaded_blas():
+    """Ask BLAS for one thread, unless the user chose, or NumPy is already loaded.
+
+    tinyrl's networks are small (a DQN's 4-128-128-2 at batch 64): a multi-threaded BLAS
+    only adds hand-over costs there, and on a busy machine its spinning threads made one
+    64x128 @ 128x128 product 6x slower (384 us against 60 us, 2 cores) and a DQN run 7x
+    slower. The variables are read once, when NumPy loads, so this only works when tinyrl
+    is imported first; ``OPENBLAS_NUM_THREADS=4 python ...`` overrides it.
+    """
+    import os
+    import sys
+
+    if "numpy" not in sys.modules:
+        for variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+            os.environ.setdefault(variable, "1")
+
+
+_prefer_single_threaded_blas()
+
+
 def _register_with_gymnasium():
     """Register tinyrl's envs in gymnasium as ``tinyrl/<id>`` (see :mod:`tinyrl.envs.interop`).
 

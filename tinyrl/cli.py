@@ -132,11 +132,7 @@ def _add_train(subparsers) -> None:
 
 
 def _run_train(args) -> int:
-    import os
-
-    # A network this small runs fastest on one BLAS thread; more threads only contend for
-    # the cores (a 10x slow-down was measured on a busy 2-core machine). Set before numpy loads.
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    # BLAS is already single-threaded here: `import tinyrl` asks for it before numpy loads.
     import numpy as np
 
     from tinyrl.agents.run import train_dqn
