@@ -132,6 +132,8 @@ def _add_train(subparsers) -> None:
 
 
 def _run_train(args) -> int:
+    import os
+
     # BLAS is already single-threaded here: `import tinyrl` asks for it before numpy loads.
     import numpy as np
 
