@@ -29,6 +29,9 @@ import os
 import time
 
 FAST = os.environ.get("TINYRL_FAST") == "1"   # set by the test suite: smaller budgets
+# A 4-128-128-2 network is too small for multi-threaded BLAS: its threads only wait for each
+# other (8x slower on a busy 2-core machine). Must be set before NumPy is first imported.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -220,11 +223,11 @@ plt.show()
 
 # %% [markdown]
 # **What you should see:** on the left, the greedy return stays around 100 for the first
-# 20,000 steps, then climbs; in the full run two of the three seeds reach the 500-step limit
-# (above the dashed 475) between 35,000 and 50,000 steps, the third peaks lower (the band is
-# the range over seeds). Learning is not monotone: a seed that scored 500 can drop again
-# a few thousand steps later, one of DQN's known instabilities; that is why
-# `tinyrl train dqn` stops as soon as an evaluation solves the task and keeps that network.
+# 25,000 steps, then climbs; in the full run every seed reaches the 500-step limit (above
+# the dashed 475) somewhere between about 27,000 and 45,000 steps (the band is the range over
+# seeds). Learning is not monotone: a seed that scored 500 can drop again a few thousand
+# steps later, one of DQN's known instabilities; that is why `tinyrl train dqn` stops as
+# soon as an evaluation solves the task and keeps that network.
 # On the right, the training episodes lag behind the greedy ones (they still take random
 # actions with $\epsilon = 0.04$) and swing with the same instabilities.
 
@@ -258,9 +261,9 @@ plot_evaluations({"DQN": dqn_runs, **ablation_runs}, ax, "Ablation on CartPole-v
 plt.show()
 
 # %% [markdown]
-# **What you should see:** without replay the greedy return rises to a few hundred at
-# best and falls back, never solving the task: the network keeps fitting whatever the last
-# moments looked like and forgets the rest. Without a target network it fails outright
+# **What you should see:** without replay the greedy return rises to a few hundred and
+# falls back again and again (one seed touched 500 once in our run): the network keeps
+# fitting whatever the last moments looked like and forgets the rest. Without a target network it fails outright
 # here: the greedy return stays near 9 (the pole falls at once) on both seeds, as the Q
 # values chase their own moving targets through each round of 128 gradient steps. Compare
 # whole bands, not single points: with few seeds, one lucky run can look like a success.
