@@ -5,6 +5,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.7
 #   kernelspec:
 #     display_name: Python 3
 #     language: python
@@ -159,17 +161,15 @@ plt.show()
 # position and velocity are ignored (1 bucket each), the pole angle gets 6 buckets and its
 # angular velocity 12, for $6 \times 12 = 72$ states. The velocities are bounded by hand to
 # $\pm 0.5$ m/s and $\pm 50°$/s. The tutorial *rounds* $(b - 1) \cdot \text{scaling}$, which
-# makes its end buckets half as wide; `DiscretizeObservation` uses equal buckets, so we widen
-# the bounds by half a bucket on each side to get the tutorial's exact cells.
+# makes its two end buckets half as wide as the others; `DiscretizeObservation(...,
+# rule="round")` is that rule (its default, `"floor"`, cuts equal buckets like Gymnasium's).
 
 # %%
 def tutorial_cartpole(render_mode=None):
     """CartPole-v1 observed through the tutorial's (1, 1, 6, 12) buckets: Discrete(72)."""
     env = make("CartPole-v1", render_mode=render_mode)
-    buckets = np.array([1, 1, 6, 12])
     high = np.array([env.observation_space.high[0], 0.5, env.observation_space.high[2], math.radians(50)])
-    half_bucket = np.where(buckets > 1, high / np.maximum(buckets - 1, 1), 0.0)   # (4,)
-    return DiscretizeObservation(env, buckets=tuple(buckets), low=-high - half_bucket, high=high + half_bucket)
+    return DiscretizeObservation(env, buckets=(1, 1, 6, 12), low=-high, high=high, rule="round")
 
 
 cartpole = tutorial_cartpole()

@@ -105,16 +105,12 @@ def test_sarsa_earns_more_online_than_q_learning(cliff_runs):
 def tutorial_cartpole():
     """CartPole-v1 cut into the tutorial's (1, 1, 6, 12) buckets, with its rounding rule.
 
-    The tutorial's ``discretize_state`` rounds ``(buckets - 1) * scaling``, so its end buckets
-    are half as wide; that is equal buckets over bounds widened by half a bucket each side.
     Bounds: the env's for x and theta, +-0.5 m/s and +-50 degrees/s for the velocities.
     """
     env = make("CartPole-v1")
     high = np.array([env.observation_space.high[0], 0.5, env.observation_space.high[2],
                      math.radians(50)])
-    buckets = np.array([1, 1, 6, 12])
-    half = np.where(buckets > 1, high / np.maximum(buckets - 1, 1), 0.0)  # (2 high / (b-1)) / 2
-    return DiscretizeObservation(env, buckets=tuple(buckets), low=-high - half, high=high + half)
+    return DiscretizeObservation(env, buckets=(1, 1, 6, 12), low=-high, high=high, rule="round")
 
 
 def test_tabular_q_learning_balances_cartpole_v1():

@@ -75,6 +75,30 @@ def test_discretize_observation_buckets():
             DiscretizeObservation(base, buckets=bad, low=-1.0, high=1.0)
 
 
+def _tutorial_discretize_state(obs, buckets, low, high):
+    """The GameDev Academy tutorial's discretize_state, written out per coordinate."""
+    ratios = [(obs[i] + abs(low[i])) / (high[i] - low[i]) for i in range(len(obs))]
+    new_obs = [int(round((buckets[i] - 1) * ratios[i])) for i in range(len(obs))]
+    return tuple(min(buckets[i] - 1, max(0, new_obs[i])) for i in range(len(obs)))
+
+
+def test_discretize_round_rule_is_the_tutorials_and_floor_over_widened_bounds():
+    base = make("CartPole-v1")
+    high = np.array([base.observation_space.high[0], 0.5, base.observation_space.high[2],
+                     math.radians(50)])
+    buckets = np.array([1, 1, 6, 12])
+    rounded = DiscretizeObservation(base, buckets=tuple(buckets), low=-high, high=high, rule="round")
+    half = np.where(buckets > 1, high / np.maximum(buckets - 1, 1), 0.0)      # half a bucket
+    widened = DiscretizeObservation(base, buckets=tuple(buckets), low=-high - half, high=high + half)
+    points = np.random.default_rng(0).uniform(-1.2 * high, 1.2 * high, size=(5000, 4))
+    for p in points:
+        bucket = rounded.bucket_of(rounded.observation(p))
+        assert bucket == _tutorial_discretize_state(p, buckets, -high, high)
+        assert bucket == widened.bucket_of(widened.observation(p))
+    with pytest.raises(ValueError, match="rule must be one of"):
+        DiscretizeObservation(base, buckets=2, low=-1.0, high=1.0, rule="nearest")
+
+
 def test_discretize_agrees_with_gymnasiums_rule():
     gymnasium = pytest.importorskip("gymnasium")
     from gymnasium.wrappers import DiscretizeObservation as GymDiscretize

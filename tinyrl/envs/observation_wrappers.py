@@ -73,6 +73,11 @@ class DiscretizeObservation(_ObservationWrapper):
     ``Discrete(prod(buckets))`` (the same rule as Gymnasium's ``DiscretizeObservation``).
     A coordinate with 1 bucket is ignored.
 
+    ``rule="round"`` is the GameDev Academy tutorial's ``discretize_state`` instead:
+    bucket ``round((buckets[i] - 1) * (x_i - low_i) / (high_i - low_i))``, whose two end
+    buckets are half as wide as the others (the same cells as ``"floor"`` over bounds
+    widened by half a bucket on each side).
+
     Parameters
     ----------
     env : Env
@@ -82,6 +87,8 @@ class DiscretizeObservation(_ObservationWrapper):
     low, high : float or sequence of d floats, optional
         Bounds; default the observation space's (they must then be finite where
         ``buckets > 1``).
+    rule : {"floor", "round"}
+        Equal-width buckets (default), or the tutorial's rounding.
 
     Examples
     --------
@@ -102,7 +109,12 @@ class DiscretizeObservation(_ObservationWrapper):
     (29, (0, 0, 2, 5))
     """
 
-    def __init__(self, env, buckets, low=None, high=None):
+    RULES = ("floor", "round")
+
+    def __init__(self, env, buckets, low=None, high=None, rule="floor"):
+        if rule not in self.RULES:
+            raise ValueError(f"DiscretizeObservation: rule must be one of {self.RULES}, got {rule!r}")
+        self.rule = rule
         super().__init__(env)
         space = env.observation_space
         if not (hasattr(space, "low") and hasattr(space, "high")) or len(space.shape) != 1:
@@ -134,7 +146,11 @@ class DiscretizeObservation(_ObservationWrapper):
 
     def observation(self, obs) -> int:
         x = np.clip(np.asarray(obs, dtype=np.float64), self.low, self.high)   # (d,)
-        index = np.minimum(((x - self.low) / self._width).astype(np.int64), self.buckets - 1)
+        if self.rule == "round":       # tutorial: round((b - 1) * scaling), scaling in [0, 1]
+            scaling = (x - self.low) / (self.high - self.low)
+            index = np.rint((self.buckets - 1) * scaling).astype(np.int64)
+        else:
+            index = np.minimum(((x - self.low) / self._width).astype(np.int64), self.buckets - 1)
         return int(np.ravel_multi_index(index, self.buckets))
 
 
