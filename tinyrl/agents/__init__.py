@@ -12,7 +12,7 @@
 from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy
 from tinyrl.agents.schedules import Constant, Exponential, Linear, LogDecay, Polynomial, Schedule
 from tinyrl.agents.tabular import ExpectedSarsa, QLearning, Sarsa, TabularAgent
-from tinyrl.agents.training import EpisodeEnd, Evaluation, History, evaluate, train
+from tinyrl.agents.training import EpisodeEnd, Evaluation, History, as_policy, evaluate, train
 from tinyrl.agents.replay import Batch, ReplayBuffer
 from tinyrl.agents.dqn import DQN, DQNConfig
 from tinyrl.agents.run import DQNRun, train_dqn
@@ -21,6 +21,6 @@ __all__ = [
     "Boltzmann", "EpsilonGreedy",
     "Constant", "Exponential", "Linear", "LogDecay", "Polynomial", "Schedule",
     "ExpectedSarsa", "QLearning", "Sarsa", "TabularAgent",
-    "EpisodeEnd", "Evaluation", "History", "evaluate", "train",
+    "EpisodeEnd", "Evaluation", "History", "as_policy", "evaluate", "train",
     "Batch", "ReplayBuffer", "DQN", "DQNConfig", "DQNRun", "train_dqn",
 ]

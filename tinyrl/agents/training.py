@@ -52,7 +52,7 @@ from tqdm.auto import tqdm
 
 from tinyrl.agents.history import EpisodeEnd, Evaluation, History
 
-__all__ = ["train", "evaluate", "History", "Evaluation", "EpisodeEnd"]
+__all__ = ["train", "evaluate", "as_policy", "History", "Evaluation", "EpisodeEnd"]
 
 
 def _check_count(name: str, value, allow_none: bool = True):
@@ -63,7 +63,7 @@ def _check_count(name: str, value, allow_none: bool = True):
     return int(value)
 
 
-def _policy_fn(policy) -> Callable:
+def as_policy(policy) -> Callable:
     """obs -> action, from an agent (its greedy ``act``) or from a plain callable."""
     if hasattr(policy, "act"):
         return lambda obs: policy.act(obs, explore=False)
@@ -98,7 +98,7 @@ def evaluate(env, policy, n_episodes: int = 100, seed: int | None = 0,
     """
     n_episodes = _check_count("n_episodes", n_episodes, allow_none=False)
     max_steps = _check_count("max_steps", max_steps)
-    act = _policy_fn(policy)
+    act = as_policy(policy)
     returns = np.zeros(n_episodes)
     lengths = np.zeros(n_episodes, dtype=np.int64)
     for i in range(n_episodes):

@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import animation as mpl_animation
 
-from tinyrl.agents.training import _policy_fn as policy_function  # agent or callable -> obs -> action
+from tinyrl.agents.training import as_policy  # agent or callable -> (obs -> action)
 
 __all__ = ["Episode", "record_episode", "animate", "show_animation", "frame_strip"]
 
@@ -75,7 +75,7 @@ def record_episode(env, policy, *, seed=0, max_steps=1000):
     if mode != "rgb_array":
         raise ValueError(f"env must be made with render_mode='rgb_array' to record frames, "
                          f"got render_mode={mode!r}")
-    act = policy_function(policy)
+    act = as_policy(policy)
     obs, _ = env.reset(seed=seed)
     frames, rewards = [env.render()], []
     terminated = truncated = False
