@@ -1,6 +1,6 @@
 """tinyrl's DQN against Stable-Baselines3's DQN on CartPole-v1: seeds solved, wall-clock time.
 
-    python benchmarks/bench_dqn.py                   # 5 seeds, 50,000 steps each (~10+ min)
+    python benchmarks/bench_dqn.py                   # 5 seeds, 50,000 steps each (~10 min)
     python benchmarks/bench_dqn.py --seeds 2         # a quicker look
 
 Contenders, each trained on 50,000 steps of CartPole-v1 per seed:
@@ -18,12 +18,20 @@ Contenders, each trained on 50,000 steps of CartPole-v1 per seed:
   same network and schedule, plus double DQN.
 
 Protocol, the same for all: after the first episode that ends past each multiple of
-``--check-every`` steps, a 10-episode greedy evaluation; if its mean reaches 475, a
+``--check-every`` steps (1,000), a 10-episode greedy evaluation; if its mean reaches 475, a
 100-episode evaluation confirms it. A seed is *solved* when a 100-episode mean reaches 475
 within the budget; "time to solve" is the training wall-clock time up to that point.
 Training always continues to the full budget, whose wall-clock time gives the speed ratio,
-and ends with a final 100-episode evaluation (which also counts as a checkpoint). Evaluation time is not counted as training
-time. All evaluations run on tinyrl's CartPole-v1 with seeds no training episode uses.
+and ends with a final 100-episode evaluation (which also counts as a checkpoint; DQN's
+return is not monotone, so it can be far below the best one). Evaluation time is not
+counted as training time. All evaluations run on tinyrl's CartPole-v1 with seeds no
+training episode uses.
+
+Measured on a shared 2-core machine (one run, 5 seeds, 1 thread, the defaults of this file):
+every contender solved 5/5; median time to solve sb3-zoo 41.5 s, tinyrl-zoo 20.3 s,
+tinyrl 8.5 s; full budget 73.3 / 37.0 / 13.9 s per seed (1.98x and 5.26x faster). SB3
+held its policy better: its final means were [500, 500, 500, 500, 111] against tinyrl's
+[500, 34, 83, 19, 500]. tinyrl-zoo's gap to 3x is Adam's temporaries in tinyrl.nn.optim.
 
 Timings are wall clock on whatever machine runs this, with ``--threads`` BLAS/torch threads
 for both libraries (1 by default: these networks are too small to gain from more, and on a
@@ -153,7 +161,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--steps", type=int, default=50_000)
-    parser.add_argument("--check-every", type=int, default=5_000)
+    parser.add_argument("--check-every", type=int, default=1_000)
     parser.add_argument("--threads", type=int, default=1, help="BLAS/torch threads (1)")
     parser.add_argument("--set", nargs="+", default=[], metavar="FIELD=VALUE",
                         help="override tinyrl's defaults, e.g. --set lr=5e-4 hidden=(64,64)")
