@@ -5,6 +5,12 @@ array of the same name in ``grads`` (both dicts name -> ndarray, as returned by
 ``net.parameters()`` and ``net.gradients()``). State (velocities, running averages) is
 kept per name, so one optimiser serves one network.
 
+The update rules allocate nothing after the first step: every intermediate goes into a
+preallocated scratch array of the parameter's shape and dtype (``out=``, ``*=``, ``+=``),
+because a fresh temporary per operation is what made a step slow (a 256x256 float32
+array is 256 KB, and a new one costs an allocation and page faults). The operations and
+their order are those of the plain formulas, so the results are the same to the last bit.
+
 >>> w = {"w": np.array([1.0])}
 >>> SGD(lr=0.1).step(w, {"w": np.array([2.0])})
 >>> w["w"]
@@ -34,6 +40,7 @@ class Optimizer:
         self.lr = _positive("lr", lr)
         self.state = {}                 # per-parameter arrays, by name
         self.t = 0                      # number of steps taken
+        self._scratch = {}              # per-parameter work arrays, by name (no state)
 
     def step(self, params: dict, grads: dict) -> None:
         """One update of every array in ``params`` (in place) from ``grads``."""
@@ -48,8 +55,20 @@ class Optimizer:
             slot[key] = np.zeros_like(like)
         return slot[key]
 
+    def _work(self, name, like):
+        """Two uninitialised arrays shaped like ``like`` for parameter ``name``'s intermediates.
+
+        Created on the first step and reused afterwards. Two, not one: ``lr g / (sqrt(s) +
+        eps)`` (and Nesterov's ``mu v - lr g``) needs numerator and denominator at once, and
+        computing them in the formula's order is what keeps the results bit-for-bit.
+        """
+        if name not in self._scratch:
+            self._scratch[name] = (np.empty_like(like), np.empty_like(like))
+        return self._scratch[name]
+
     def __repr__(self):
-        args = ", ".join(f"{k}={v!r}" for k, v in vars(self).items() if k not in ("state", "t"))
+        hidden = ("state", "t", "_scratch")
+        args = ", ".join(f"{k}={v!r}" for k, v in vars(self).items() if k not in hidden)
         return f"{type(self).__name__}({args})"
 
 
@@ -69,16 +88,20 @@ class SGD(Optimizer):
         self.nesterov = bool(nesterov)
 
     def _update(self, name, p, g):
+        tmp, step = self._work(name, p)
+        np.multiply(self.lr, g, out=step)               # step = lr g
         if not self.momentum:
-            p -= self.lr * g
+            p -= step                                   # w <- w - lr g
             return
         v = self._buffer(name, "velocity", p)
         v *= self.momentum
-        v -= self.lr * g
+        v -= step                                       # v <- mu v - lr g
         if self.nesterov:
-            p += self.momentum * v - self.lr * g
+            np.multiply(self.momentum, v, out=tmp)
+            tmp -= step                                 # tmp = mu v - lr g
+            p += tmp                                    # w <- w + mu v - lr g
         else:
-            p += v
+            p += v                                      # w <- w + v
 
 
 class RMSprop(Optimizer):
@@ -93,9 +116,16 @@ class RMSprop(Optimizer):
 
     def _update(self, name, p, g):
         s = self._buffer(name, "square_avg", p)
+        tmp, step = self._work(name, p)
         s *= self.rho
-        s += (1.0 - self.rho) * np.square(g)
-        p -= self.lr * g / (np.sqrt(s) + self.eps)
+        np.square(g, out=tmp)
+        tmp *= 1.0 - self.rho
+        s += tmp                                        # s <- rho s + (1 - rho) g^2
+        np.multiply(self.lr, g, out=step)
+        np.sqrt(s, out=tmp)
+        tmp += self.eps
+        step /= tmp                                     # step = lr g / (sqrt(s) + eps)
+        p -= step                                       # w <- w - step
 
 
 class Adam(Optimizer):
@@ -114,13 +144,21 @@ class Adam(Optimizer):
     def _update(self, name, p, g):
         m = self._buffer(name, "m", p)
         v = self._buffer(name, "v", p)
+        tmp, step = self._work(name, p)
         m *= self.beta1
-        m += (1.0 - self.beta1) * g
+        np.multiply(1.0 - self.beta1, g, out=tmp)
+        m += tmp                                        # m <- b1 m + (1 - b1) g
         v *= self.beta2
-        v += (1.0 - self.beta2) * np.square(g)
+        np.square(g, out=tmp)
+        tmp *= 1.0 - self.beta2
+        v += tmp                                        # v <- b2 v + (1 - b2) g^2
         m_hat_scale = 1.0 / (1.0 - self.beta1 ** self.t)
-        v_hat = v / (1.0 - self.beta2 ** self.t)
-        p -= self.lr * m_hat_scale * m / (np.sqrt(v_hat) + self.eps)
+        np.multiply(self.lr * m_hat_scale, m, out=step)    # lr m_hat, m_hat = m / (1 - b1^t)
+        np.divide(v, 1.0 - self.beta2 ** self.t, out=tmp)  # v_hat = v / (1 - b2^t)
+        np.sqrt(tmp, out=tmp)
+        tmp += self.eps
+        step /= tmp                                     # step = lr m_hat / (sqrt(v_hat) + eps)
+        p -= step                                       # w <- w - step
 
 
 def clip_grad_norm(grads: dict, max_norm: float) -> float:
