@@ -92,3 +92,18 @@ def test_repr_shows_hyper_parameters_only():
     opt = optim.Adam(lr=0.01)
     opt.step({"w": np.ones(2)}, {"w": np.ones(2)})
     assert repr(opt) == "Adam(lr=0.01, beta1=0.9, beta2=0.999, eps=1e-08)"
+
+
+@pytest.mark.parametrize("rule, make, h", CASES[1:], ids=[c[0] for c in CASES[1:]])
+def test_state_without_gradient_decays_to_zero_not_to_subnormals(rule, make, h):
+    params = {"w": np.ones(4, dtype=np.float32)}
+    opt = make()
+    opt.step(params, {"w": np.full(4, 1e-3, dtype=np.float32)})
+    subnormal_steps = 0
+    for _ in range(9000):                                  # a dead unit: zero gradient
+        opt.step(params, {"w": np.zeros(4, dtype=np.float32)})
+        state = np.concatenate(list(opt.state["w"].values()))
+        subnormal_steps += np.any((state != 0) & (np.abs(state) < np.finfo(np.float32).tiny))
+    assert subnormal_steps == 0
+    assert all(a.dtype == np.float32 and not a.any() for a in opt.state["w"].values())
+    assert np.all(np.isfinite(params["w"]))
