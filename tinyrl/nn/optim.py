@@ -33,6 +33,9 @@ def _fraction(name, value):
     return float(value)
 
 
+FLUSH_EVERY = 16    # steps between two flushes of subnormal state (see _flush_subnormals)
+
+
 class Optimizer:
     """Base class: ``step`` loops over the parameter arrays and calls ``_update``."""
 
@@ -67,17 +70,24 @@ class Optimizer:
                                    np.empty(like.shape, dtype=bool))
         return self._scratch[name][:2]
 
-    def _flush_subnormals(self, name, a):
-        """Set the entries of state ``a`` below the smallest normal float to zero, in place.
+    def _flush_subnormals(self, name, a, decay):
+        """Every ``FLUSH_EVERY`` steps, zero the entries of state ``a`` that would otherwise
+        sink below the smallest normal float before the next flush, in place.
 
         A state that decays without gradient (a dead ReLU unit's ``m <- b1 m``) sinks into
         the subnormal range, where every multiply costs ~100x: in the DQN benchmark most of
         Adam's first moment was subnormal and a step took 4x longer. Such an entry moves
         the weight by less than its rounding error, so flushing it leaves the results alone.
+        Between two flushes an entry shrinks at most by ``decay ** FLUSH_EVERY``, so zeroing
+        ``|a| < smallest_normal / decay ** FLUSH_EVERY`` keeps every state normal at every
+        step, while the three passes over ``a`` run once in ``FLUSH_EVERY`` steps.
         """
+        horizon = decay ** FLUSH_EVERY
+        if self.t % FLUSH_EVERY or horizon == 0.0:  # decay 0: nothing carries over
+            return
         tmp, _, small = self._scratch[name]
         np.abs(a, out=tmp)
-        np.less(tmp, np.finfo(a.dtype).smallest_normal, out=small)
+        np.less(tmp, np.finfo(a.dtype).smallest_normal / horizon, out=small)
         np.copyto(a, 0, where=small)
 
     def __repr__(self):
@@ -110,7 +120,7 @@ class SGD(Optimizer):
         v = self._buffer(name, "velocity", p)
         v *= self.momentum
         v -= step                                       # v <- mu v - lr g
-        self._flush_subnormals(name, v)
+        self._flush_subnormals(name, v, self.momentum)
         if self.nesterov:
             np.multiply(self.momentum, v, out=tmp)
             tmp -= step                                 # tmp = mu v - lr g
@@ -136,7 +146,7 @@ class RMSprop(Optimizer):
         np.square(g, out=tmp)
         tmp *= 1.0 - self.rho
         s += tmp                                        # s <- rho s + (1 - rho) g^2
-        self._flush_subnormals(name, s)
+        self._flush_subnormals(name, s, self.rho)
         np.multiply(self.lr, g, out=step)
         np.sqrt(s, out=tmp)
         tmp += self.eps
@@ -164,12 +174,12 @@ class Adam(Optimizer):
         m *= self.beta1
         np.multiply(1.0 - self.beta1, g, out=tmp)
         m += tmp                                        # m <- b1 m + (1 - b1) g
-        self._flush_subnormals(name, m)
+        self._flush_subnormals(name, m, self.beta1)
         v *= self.beta2
         np.square(g, out=tmp)
         tmp *= 1.0 - self.beta2
         v += tmp                                        # v <- b2 v + (1 - b2) g^2
-        self._flush_subnormals(name, v)
+        self._flush_subnormals(name, v, self.beta2)
         m_hat_scale = 1.0 / (1.0 - self.beta1 ** self.t)
         np.multiply(self.lr * m_hat_scale, m, out=step)    # lr m_hat, m_hat = m / (1 - b1^t)
         np.divide(v, 1.0 - self.beta2 ** self.t, out=tmp)  # v_hat = v / (1 - b2^t)
