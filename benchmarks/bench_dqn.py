@@ -27,13 +27,12 @@ return is not monotone, so it can be far below the best one). Evaluation time is
 counted as training time. All evaluations run on tinyrl's CartPole-v1 with seeds no
 training episode uses.
 
-Measured on a shared 2-core machine (one run, 5 seeds, 1 thread, the defaults of this file):
-every contender solved 5/5; median time to solve sb3-zoo 39.8 s, tinyrl-zoo 14.4 s,
-tinyrl 7.5 s; full budget 64.6 / 25.2 / 12.2 s per seed (2.57x and 5.28x faster), after
-the optimisers became in place and flush subnormal state (before: 1.98x and 5.26x). SB3
-held its policy better: its final means were [500, 500, 500, 500, 111] against
-tinyrl-zoo's [186, 493, 139, 95, 212] and tinyrl's [500, 34, 83, 19, 500]. tinyrl-zoo's
-remaining gap to 3x is the 256-256 network's forward and backward passes.
+Measured on an otherwise idle 2-core machine (one run, 5 seeds, 1 thread, the defaults of
+this file): every contender solved 5/5; median time to solve sb3-zoo 38.2 s, tinyrl-zoo
+11.4 s, tinyrl 6.3 s; full budget 63.2 / 20.7 / 10.1 s per seed (3.06x and 6.23x faster).
+Before the optimisers became in place and flushed subnormal state the same runs gave 1.98x
+and 5.26x. SB3 held its policy better: its final means were [500, 500, 500, 500, 111]
+against tinyrl-zoo's [186, 493, 139, 95, 212] and tinyrl's [500, 34, 83, 19, 500].
 
 Timings are wall clock on whatever machine runs this, with ``--threads`` BLAS/torch threads
 for both libraries (1 by default: these networks are too small to gain from more, and on a
