@@ -104,12 +104,16 @@ def _gauss_seidel_sweep(mdp, V, gamma):
 
     Sequential by nature, so a Python loop over the states: for teaching and small MDPs.
     """
+    if isinstance(mdp, TabularMDP):
+        def expected_next(s):
+            return mdp.transitions[s] @ V                                       # (A,)
+    else:
+        probabilities, successors = mdp.probabilities, mdp.successors
+        def expected_next(s):
+            return (probabilities[s] * V[successors[s]]).sum(-1)                # (A,)
+    rewards = mdp.expected_rewards                                              # (S, A)
     for s in range(mdp.n_states):
-        if isinstance(mdp, TabularMDP):
-            expected_next = mdp.transitions[s] @ V                              # (A,)
-        else:
-            expected_next = (mdp.probabilities[s] * V[mdp.successors[s]]).sum(-1)  # (A,)
-        V[s] = np.max(mdp.expected_rewards[s] + gamma * expected_next)
+        V[s] = np.max(rewards[s] + gamma * expected_next(s))
     return V
 
 
