@@ -151,7 +151,9 @@ def summarise(name, runs):
                 f"{sorted(r['solved_time'] for r in solved)[len(solved) // 2]:6.1f} s"
                 if solved else f"{'-':>21}")
     total = sum(r["time"] for r in runs)
-    print(f"{name:<11} {len(solved)}/{len(runs)} solved | median to solve {to_solve} | "
+    held = sum(r["final"] >= SOLVED_AT for r in runs)
+    print(f"{name:<11} {len(solved)}/{len(runs)} solved, {held}/{len(runs)} held at the end | "
+          f"median to solve {to_solve} | "
           f"budget: {total / len(runs):6.1f} s/seed wall, {sum(r['cpu'] for r in runs) / len(runs):6.1f}"
           f" s/seed cpu, {runs[0]['updates']:,} gradient steps | final 100-ep means "
           f"{[round(r['final']) for r in runs]}")
@@ -160,7 +162,9 @@ def summarise(name, runs):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--seeds", type=int, default=5, help="number of seeds (5)")
+    parser.add_argument("--first-seed", type=int, default=0,
+                        help="seeds are first-seed, first-seed + 1, ... (0)")
     parser.add_argument("--steps", type=int, default=50_000)
     parser.add_argument("--check-every", type=int, default=1_000)
     parser.add_argument("--threads", type=int, default=1, help="BLAS/torch threads (1)")
@@ -183,13 +187,13 @@ def main(argv=None):
     results = {}
     for name in args.only:
         results[name] = []
-        for seed in range(args.seeds):
+        for seed in range(args.first_seed, args.first_seed + args.seeds):
             r = contenders[name](seed)
             print(f"  {name} seed {seed}: solved at {r['solved_step']} ({r['solved_time']}), "
                   f"budget {r['time']:.1f} s wall / {r['cpu']:.1f} s cpu, final {r['final']:.1f}",
                   flush=True)
             results[name].append(r)
-    print(f"\nCartPole-v1, {args.steps:,} steps, {args.seeds} seeds, {args.threads} thread(s), "
+    print(f"\nCartPole-v1, {args.steps:,} steps, {args.seeds} seeds from {args.first_seed}, {args.threads} thread(s), "
           f"checks every {args.check_every:,} steps, tinyrl overrides {overrides}; "
           f"solved = a 100-episode greedy mean >= {SOLVED_AT:g}")
     totals = {name: summarise(name, runs) for name, runs in results.items()}
