@@ -193,8 +193,8 @@ def main(argv=None):
                   f"budget {r['time']:.1f} s wall / {r['cpu']:.1f} s cpu, final {r['final']:.1f}",
                   flush=True)
             results[name].append(r)
-    print(f"\nCartPole-v1, {args.steps:,} steps, {args.seeds} seeds from {args.first_seed}, {args.threads} thread(s), "
-          f"checks every {args.check_every:,} steps, tinyrl overrides {overrides}; "
+    print(f"\nCartPole-v1, {args.steps:,} steps, {args.seeds} seeds from {args.first_seed}, "
+          f"{args.threads} thread(s), checks every {args.check_every:,} steps, tinyrl overrides {overrides}; "
           f"solved = a 100-episode greedy mean >= {SOLVED_AT:g}")
     totals = {name: summarise(name, runs) for name, runs in results.items()}
     for name in ("tinyrl-zoo", "tinyrl"):
