@@ -106,8 +106,9 @@ print(agent.config)
 #
 # $$y = r + \gamma \max_{a'} Q_{\theta^-}(s', a') \qquad (y = r \text{ if } s' \text{ is terminal})$$
 #
-# with the loss $L(\theta) = \mathbb{E}\left[\tfrac12 (y - Q_\theta(s, a))^2\right]$ (tinyrl's default
-# is the Huber loss: the same near 0, its gradient clipped to $[-1, 1]$ for large errors).
+# with the loss $L(\theta) = \mathbb{E}\left[\tfrac12 (y - Q_\theta(s, a))^2\right]$, tinyrl's default
+# (`loss="huber"` is the alternative many DQNs use: the same near 0, its gradient clipped to
+# $[-1, 1]$ for large errors).
 # $y$ plays the part of a label in supervised learning: it is computed with the weights
 # $\theta^-$ of the **target network** and is *not differentiated*, so the gradient is
 # $-(y - Q_\theta(s, a)) \nabla_\theta Q_\theta(s, a)$ and reaches only the output of the action
@@ -285,5 +286,5 @@ show_animation(episode, fps=50, max_frames=20 if FAST else 100, title="DQN")
 # position, the network sees all four numbers: the pole stays upright and the cart stays
 # near the middle for the whole 500 steps (truncated, not terminated).
 #
-# **Try it:** `DQN(..., hidden=(16,))`, `double=True`, `loss="mse"` or a larger `lr`: which of
+# **Try it:** `DQN(..., hidden=(16,))`, `double=False`, `loss="huber"` or a larger `lr`: which of
 # them still solves CartPole, and how fast?

@@ -54,5 +54,11 @@ def test_box_and_multidiscrete():
     assert not box.contains(np.zeros(3, dtype=np.float32)) and not box.is_bounded()
     with pytest.raises(ValueError, match="low <= high"):
         Box(1.0, -1.0, shape=(2,))
+    with pytest.raises(ValueError, match=r"an integer dtype \(int64\) needs finite bounds"):
+        Box(0, np.inf, shape=(2,), dtype=np.int64)       # inf cannot be stored in an int
+    with pytest.raises(ValueError, match="must not be NaN"):
+        Box(np.nan, 1.0, shape=(2,))
+    pixels = Box(0, 255, shape=(2, 2), dtype=np.uint8, seed=0)
+    assert pixels.high.dtype == np.uint8 and pixels.high.max() == 255 and pixels.is_bounded()
     multi = MultiDiscrete([2, 3], seed=0)
     assert multi.contains(multi.sample()) and not multi.contains(np.array([2, 0]))

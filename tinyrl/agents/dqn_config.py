@@ -30,20 +30,23 @@ INITS = INITIALISERS  # Dense initialisers by name
 class DQNConfig:
     """The hyper-parameters of :class:`DQN`, one line each; validated on construction.
 
-    The defaults reach a mean greedy return of 475 on CartPole-v1 within 50,000 steps on 5
-    of 5 seeds (``benchmarks/bench_dqn.py``, checked every 1,000 steps; 4 of 5 with "he"
-    initialisation). Learning is not monotone: stop once solved, as ``train_dqn`` does.
-    They are rl-baselines3-zoo's CartPole setting with a 128-128 network, Glorot
-    initialisation and double DQN: rounds of 128 gradient steps every 256 environment
-    steps, against a target network refreshed just before each round
-    (``target_update_interval`` < ``train_freq``). The
-    lecture's one gradient step per environment step is ``train_freq=1, gradient_steps=1``
-    with, e.g., ``target_update_interval=500``.
+    The defaults are rl-baselines3-zoo's CartPole-v1 setting (rounds of 128 gradient steps
+    every 256 environment steps, against a target network refreshed just before each round,
+    since ``target_update_interval`` < ``train_freq``) with four changes: a 128-128
+    network, double DQN, the lecture's squared-error loss instead of Huber, and a learning
+    rate of 1e-3 instead of 2.3e-3. The last two are what make the policy *hold* once
+    CartPole is solved. Over 20 tuning seeds (100-119, 50,000 steps,
+    ``benchmarks/bench_dqn.py``'s protocol), every seed reached a 100-episode greedy mean
+    of 475. At the end of the budget, 19 of 20 were still at or above it. With Huber and
+    2.3e-3 it was 5 of 10 at the end, and Stable-Baselines3's zoo DQN held 2 of 10.
+
+    The lecture's one gradient step per environment step is ``train_freq=1,
+    gradient_steps=1`` with, e.g., ``target_update_interval=500``.
     """
 
     hidden: tuple = (128, 128)      # widths of the Q-network's hidden ReLU layers
     init: str = "glorot"            # Dense initialiser: "glorot", "he" or "normal" (N(0, 1/n_in))
-    lr: float = 2.3e-3              # learning rate of the optimiser
+    lr: float = 1e-3                # learning rate of the optimiser
     optimizer: str = "adam"         # "adam" or "rmsprop"
     gamma: float = 0.99             # discount factor of the TD target
     buffer_size: int = 100_000      # capacity of the replay memory, in transitions
@@ -53,7 +56,7 @@ class DQNConfig:
     gradient_steps: int = 128       # gradient steps per round of training
     target_update_interval: int = 10  # environment steps between target-network updates
     tau: float = 1.0                # 1: hard copy theta^- <- theta; < 1: soft (Polyak) update
-    loss: str = "huber"             # "huber" (clipped TD-error gradient) or "mse"
+    loss: str = "mse"               # "mse" (the lecture's (1/2)(y - Q)^2) or "huber"
     double: bool = True             # double DQN: online net picks a', target net evaluates it
     reward_clip: float | None = None  # clip rewards to [-c, c] in the target (c=1: the lecture's)
     max_grad_norm: float | None = 10.0  # clip the global gradient norm (None: no clipping)

@@ -4,7 +4,9 @@
 shared :func:`~tinyrl.agents.training.train` loop (progress bar, an evaluation every
 ``eval_every`` steps), stops early once an evaluation reaches the environment's
 ``reward_threshold`` (475 for CartPole-v1) and 100 greedy episodes confirm it, and saves
-the model. DQN's learning curve is not monotone, so stopping when solved matters. The command line only parses its arguments and draws the curve.
+the model. DQN's learning curve is not monotone, so stopping when solved keeps a network
+that is known to solve the task. The command line only parses its arguments and draws the
+curve.
 """
 from __future__ import annotations
 

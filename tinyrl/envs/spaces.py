@@ -131,11 +131,17 @@ class Box(Space):
             shape = np.broadcast_shapes(np.shape(low), np.shape(high))
         shape = tuple(int(d) for d in shape)
         try:
-            self.low = np.broadcast_to(np.asarray(low, dtype=np.float64), shape).astype(dtype)
-            self.high = np.broadcast_to(np.asarray(high, dtype=np.float64), shape).astype(dtype)
+            low64 = np.broadcast_to(np.asarray(low, dtype=np.float64), shape)
+            high64 = np.broadcast_to(np.asarray(high, dtype=np.float64), shape)
         except ValueError:
             raise ValueError(f"Box: low of shape {np.shape(low)} and high of shape "
                              f"{np.shape(high)} do not broadcast to shape={shape}") from None
+        if np.isnan(low64).any() or np.isnan(high64).any():
+            raise ValueError(f"Box: bounds must not be NaN, got low={low!r}, high={high!r}")
+        if dtype.kind in "iub" and not (np.isfinite(low64).all() and np.isfinite(high64).all()):
+            raise ValueError(f"Box: an integer dtype ({dtype}) needs finite bounds, got "
+                             f"low={low!r}, high={high!r}")
+        self.low, self.high = low64.astype(dtype), high64.astype(dtype)
         if np.any(self.low > self.high):
             raise ValueError(f"Box: need low <= high element-wise, got low={low!r}, high={high!r}")
         super().__init__(shape, dtype, seed)
