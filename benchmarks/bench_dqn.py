@@ -189,9 +189,10 @@ def main(argv=None):
         results[name] = []
         for seed in range(args.first_seed, args.first_seed + args.seeds):
             r = contenders[name](seed)
-            print(f"  {name} seed {seed}: solved at {r['solved_step']} ({r['solved_time']}), "
-                  f"budget {r['time']:.1f} s wall / {r['cpu']:.1f} s cpu, final {r['final']:.1f}",
-                  flush=True)
+            solved = (f"solved at {r['solved_step']:,} steps ({r['solved_time']:.1f} s)"
+                      if r["solved_step"] is not None else "not solved")
+            print(f"  {name} seed {seed}: {solved}, budget {r['time']:.1f} s wall / "
+                  f"{r['cpu']:.1f} s cpu, final {r['final']:.1f}", flush=True)
             results[name].append(r)
     print(f"\nCartPole-v1, {args.steps:,} steps, {args.seeds} seeds from {args.first_seed}, "
           f"{args.threads} thread(s), checks every {args.check_every:,} steps, tinyrl overrides {overrides}; "

@@ -5,6 +5,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
 #   kernelspec:
 #     display_name: Python 3
 #     language: python
@@ -114,6 +116,11 @@ print(agent.config)
 # $-(y - Q_\theta(s, a)) \nabla_\theta Q_\theta(s, a)$ and reaches only the output of the action
 # taken. *Terminated* (the pole fell) means no bootstrap; *truncated* (the 500-step limit)
 # still bootstraps, since the state has a future.
+#
+# tinyrl's `DQN` uses **double DQN** by default (van Hasselt et al., 2016): the online
+# network picks the next action and the target network scores it,
+# $y = r + \gamma\, Q_{\theta^-}\big(s', \arg\max_{a'} Q_\theta(s', a')\big)$, which curbs
+# the max's habit of overestimating. `double=False` gives the lecture's formula above.
 
 # %%
 buffer = ReplayBuffer(100, env.observation_space.shape, seed=0)
@@ -223,12 +230,13 @@ axes[1].legend()
 plt.show()
 
 # %% [markdown]
-# **What you should see:** on the left, the greedy return stays around 100 for the first
-# 25,000 steps, then climbs; in the full run every seed reaches the 500-step limit (above
-# the dashed 475) somewhere between about 27,000 and 45,000 steps (the band is the range over
-# seeds). Learning is not monotone: a seed that scored 500 can drop again a few thousand
-# steps later, one of DQN's known instabilities; that is why `tinyrl train dqn` stops as
-# soon as an evaluation solves the task and keeps that network.
+# **What you should see:** on the left, the greedy return wanders between 100 and 300 for
+# the first 30,000 steps, then climbs; in the full run every seed reaches the 500-step limit
+# (above the dashed 475) between 32,500 and 42,500 steps (the band is the range over seeds).
+# Learning is not monotone: seed 0 scored 500 at 32,500 steps, fell to 128, held 500 from
+# 37,500 to 47,500 and fell again to about 120 in the last evaluation, one of DQN's known
+# instabilities (the printout above shows it: 119 over 100 episodes at the end). That is why
+# `tinyrl train dqn` stops as soon as an evaluation solves the task and keeps that network.
 # On the right, the training episodes lag behind the greedy ones (they still take random
 # actions with $\epsilon = 0.04$) and swing with the same instabilities.
 
@@ -257,17 +265,28 @@ ablation_seeds = seeds[:2]
 ablation_runs = {"no replay": [run(seed, buffer_size=64, batch_size=64) for seed in ablation_seeds],
                  "no target network": [run(seed, agent_class=NoTargetDQN) for seed in ablation_seeds]}
 
-fig, ax = plt.subplots(figsize=(8, 4))
+for name, runs in ablation_runs.items():
+    for seed, (agent, history) in zip(ablation_seeds, runs):
+        print(f"{name:>17}, seed {seed}: best evaluation {history.eval_returns.max():3.0f}, "
+              f"last {history.eval_returns[-1]:3.0f}")
+
+fig, ax = plt.subplots(figsize=(10, 4))
 plot_evaluations({"DQN": dqn_runs, **ablation_runs}, ax, "Ablation on CartPole-v1")
+ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))  # outside: the bands fill the axes
+plt.tight_layout()
 plt.show()
 
 # %% [markdown]
-# **What you should see:** without replay the greedy return rises to a few hundred and
-# falls back again and again (one seed touched 500 once in our run): the network keeps
-# fitting whatever the last moments looked like and forgets the rest. Without a target network it fails outright
-# here: the greedy return stays near 9 (the pole falls at once) on both seeds, as the Q
-# values chase their own moving targets through each round of 128 gradient steps. Compare
-# whole bands, not single points: with few seeds, one lucky run can look like a success.
+# **What you should see:** every variant touches 500 at some point, so one good evaluation
+# proves little; what differs is whether the return *stays* up. Without replay it climbs
+# slowly and jumps around (seed 0 touched 500 twice, seed 1 never passed about 320): the
+# network keeps fitting whatever the last moments looked like and forgets the rest. Without
+# a target network, seed 0 held 500 from 35,000 to 45,000 steps and then collapsed below 70,
+# and seed 1 touched 500 twice and ended near 100: the Q values chase their own moving
+# targets through each round of 128 gradient steps. Full DQN ends its last three
+# evaluations at 500 on seeds 1 and 2 (seed 0's last drop is the instability above).
+# Compare whole bands, not single points: with few seeds, one lucky run can look like a
+# success.
 
 # %% [markdown]
 # ## Watch the learned policy

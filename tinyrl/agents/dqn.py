@@ -21,9 +21,10 @@ Two details make or break an implementation, and the tests check both:
 * ``terminated`` (the pole fell: the value of s' is 0) stops the bootstrap;
   ``truncated`` (a time limit cut the episode) does not, since s' still has a future.
 
-Options: the Huber loss instead of the squared error (its gradient is the TD error clipped
-to [-1, 1]), double DQN (van Hasselt et al., 2016: the online network picks ``a'``, the target
-network evaluates it), reward clipping, gradient-norm clipping, Adam or RMSprop.
+Options: the squared error (the default) or the Huber loss (its gradient is the TD error
+clipped to [-1, 1]); double DQN (van Hasselt et al., 2016: the online network picks ``a'``,
+the target network evaluates it; on by default); reward clipping, gradient-norm clipping,
+Adam or RMSprop.
 
 >>> from tinyrl.envs import make
 >>> env = make("CartPole-v1")
@@ -74,7 +75,7 @@ class DQN:
     seed : int, optional
         Seeds the initial weights, the exploration and the replay sampling.
     **hyperparameters
-        Any field of :class:`DQNConfig`, e.g. ``hidden=(64, 64), lr=5e-4, double=True``.
+        Any field of :class:`DQNConfig`, e.g. ``hidden=(64, 64), lr=5e-4, double=False``.
 
     Attributes
     ----------
