@@ -197,3 +197,16 @@ def test_references_covering_all_of_tinyrl_do_not_flag_the_graders_own_frames():
     exercise = dataclasses.replace(get("01"), references=("tinyrl",))
     report = grade_submission(source.load(solution), exercise)
     assert report.score == report.max_score, [c.feedback for c in report.checks if c.score < c.points]
+
+
+def test_the_submission_imports_the_graders_own_tinyrl():
+    """The child runs with ``python -I``; it must still see the tinyrl that grades it, not a
+    copy installed elsewhere (a checkout graded beside an installed release)."""
+    import tinyrl
+    from tinyrl.grading.sandbox import Call, run
+
+    source = "import tinyrl\ndef where():\n    return tinyrl.__file__\n"
+    result = run(source, [Call(k=0, group=0, function="where", args=())])
+    assert result.import_failure is None
+    assert result.outcomes[0].status == "ok", result.outcomes[0]
+    assert os.path.realpath(result.outcomes[0].output) == os.path.realpath(tinyrl.__file__)

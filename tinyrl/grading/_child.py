@@ -3,7 +3,10 @@
 Run by :mod:`tinyrl.grading.sandbox` as ``python -I _child.py JOBDIR RESPONSE_FD``; it imports
 nothing of tinyrl (so no reference is loaded unless the student imports it). In order:
 
-1. read ``JOBDIR/request.json`` (the source, the calls, the limits) while files may be read;
+1. read ``JOBDIR/request.json`` (the source, the calls, the limits) while files may be read,
+   and put the folder of the grader's own tinyrl first on ``sys.path`` (``-I`` ignores
+   ``PYTHONPATH`` and the current directory, so a submission would otherwise import whichever
+   tinyrl is installed, maybe another version than the one grading it);
 2. set the memory, CPU-time and file-size limits (hard limits, so they cannot be raised);
 3. move into an empty working directory and add an audit hook that refuses files outside it
    (reads are also allowed from Python's own directories), new processes, signals, sockets,
@@ -200,6 +203,7 @@ def main(jobdir, fd):
 
     with open(os.path.join(jobdir, "request.json")) as f:
         request = json.load(f)
+    sys.path.insert(0, request["tinyrl_home"])        # the grader's tinyrl, for drivers too
     calls = [dict(c, args=decode(c["args"])) for c in request["calls"]]
     drivers = {}
     for c in calls:

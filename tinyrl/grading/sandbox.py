@@ -66,6 +66,13 @@ class RunResult:
     outcomes: dict
 
 
+def tinyrl_home() -> str:
+    """The folder that holds the grader's own ``tinyrl`` package (put first on the child's path,
+    so a submission imports that tinyrl, not another copy installed elsewhere)."""
+    import tinyrl
+    return os.path.dirname(os.path.dirname(os.path.abspath(tinyrl.__file__)))
+
+
 def readable_roots() -> list[str]:
     """Directories a submission may read: Python's, its packages', tinyrl's, system data."""
     import tinyrl
@@ -210,7 +217,8 @@ def run(source, calls, *, references=(), timeout=10.0, import_timeout=60.0, memo
     try:
         while pending:
             cpu = int(import_timeout + timeout * len(pending) + 10)
-            request = {"source": source, "workdir": workdir, "references": list(references),
+            request = {"source": source, "workdir": workdir, "tinyrl_home": tinyrl_home(),
+                       "references": list(references),
                        "readable": readable_roots(),
                        "limits": {"RLIMIT_AS": memory_mb * 2**20, "RLIMIT_CPU": cpu,
                                   "RLIMIT_FSIZE": 16 * 2**20, "RLIMIT_CORE": 0},
