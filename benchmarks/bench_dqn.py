@@ -13,9 +13,12 @@ Contenders, each trained on 50,000 steps of CartPole-v1 per seed:
   net_arch [256, 256]; SB3's defaults for the rest (Huber loss, Adam, max_grad_norm 10,
   exploration from 1.0). It runs on tinyrl's CartPole through gymnasium (``tinyrl/CartPole-v1``).
 * ``tinyrl-zoo``: tinyrl's DQN with exactly those hyper-parameters (same network, same
-  number of gradient steps): the like-for-like speed comparison.
+  number of gradient steps) and PyTorch's initialisation (``init="pytorch"``: W and b
+  uniform on +-1/sqrt(n_in)): the like-for-like comparison. The start matters: with
+  tinyrl's Glorot start instead, this setting held its policy to the end on 2 of seeds
+  0-19, against 13 of 20 with PyTorch's start, the same as SB3's 13.
 * ``tinyrl``: tinyrl's DQN with its own defaults (:class:`tinyrl.agents.DQNConfig`): the
-  same network and schedule, plus double DQN.
+  zoo's schedule with a 128-128 network, double DQN, squared error and learning rate 1e-3.
 
 Protocol, the same for all: after the first episode that ends past each multiple of
 ``--check-every`` steps (1,000), a 10-episode greedy evaluation; if its mean reaches 475, a
@@ -28,11 +31,18 @@ counted as training time. All evaluations run on tinyrl's CartPole-v1 with seeds
 training episode uses.
 
 Measured on an otherwise idle 2-core machine (one run, 5 seeds, 1 thread, the defaults of
-this file): every contender solved 5/5; median time to solve sb3-zoo 38.2 s, tinyrl-zoo
-11.4 s, tinyrl 6.3 s; full budget 63.2 / 20.7 / 10.1 s per seed (3.06x and 6.23x faster).
-Before the optimisers became in place and flushed subnormal state the same runs gave 1.98x
-and 5.26x. SB3 held its policy better: its final means were [500, 500, 500, 500, 111]
-against tinyrl-zoo's [186, 493, 139, 95, 212] and tinyrl's [500, 34, 83, 19, 500].
+this file): every contender solved 5/5; median time to solve sb3-zoo 39.9 s, tinyrl-zoo
+14.3 s, tinyrl 7.2 s; full budget 66.1 / 21.2 / 9.8 s per seed (**3.12x** like for like,
+**6.76x** with tinyrl's defaults). Held at the end (final 100-episode mean >= 475):
+sb3-zoo 4/5 [500, 500, 500, 500, 111], tinyrl-zoo 4/5 [489, 500, 500, 249, 500], tinyrl 2/5
+[119, 500, 500, 464, 129].
+
+Five seeds cannot tell these apart, so each contender also ran 40 seeds, 0-19 and 200-219
+(``--seeds 20`` and ``--first-seed 200 --seeds 20``, one contender per core with
+``--only``): every contender solved all 40, and held at the end sb3-zoo 13 + 11 = 24/40,
+tinyrl-zoo 13 + 12 = 25/40, tinyrl 14 + 15 = 29/40. The like-for-like pair agrees, as an
+identical algorithm should; with Glorot's start instead of PyTorch's, tinyrl-zoo held only
+2/20 on seeds 0-19.
 
 Timings are wall clock on whatever machine runs this, with ``--threads`` BLAS/torch threads
 for both libraries (1 by default: these networks are too small to gain from more, and on a
@@ -63,7 +73,8 @@ def tinyrl_zoo_config(steps):
                 train_freq=ZOO["train_freq"], gradient_steps=ZOO["gradient_steps"],
                 exploration_steps=int(ZOO["exploration_fraction"] * steps),
                 epsilon_end=ZOO["exploration_final_eps"], loss="huber", max_grad_norm=10.0,
-                double=False)  # SB3's DQN is not double DQN
+                double=False,      # SB3's DQN is not double DQN
+                init="pytorch")    # SB3's nn.Linear layers start from PyTorch's default
 
 
 class Checkpoints:

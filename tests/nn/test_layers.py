@@ -8,7 +8,8 @@ from tinyrl.nn import MLP, Dense, Dropout, ReLU, Sequential, Sigmoid, Softmax, S
 
 
 @pytest.mark.parametrize("init, variance", [("normal", 1 / 200), ("he", 2 / 200),
-                                            ("glorot", 2 / (200 + 300))])
+                                            ("glorot", 2 / (200 + 300)),
+                                            ("pytorch", 1 / (3 * 200))])  # U(+-1/sqrt(n_in))
 def test_initialisers_have_their_variance(init, variance):
     W = Dense(200, 300, init=init, seed=0).W
     assert W.shape == (200, 300)
@@ -16,6 +17,16 @@ def test_initialisers_have_their_variance(init, variance):
     assert W.var() == pytest.approx(variance, rel=0.02)
     assert np.array_equal(W, Dense(200, 300, init=init, seed=0).W)
     assert not np.array_equal(W, Dense(200, 300, init=init, seed=1).W)
+
+
+def test_pytorch_init_draws_biases_too_within_nn_linears_bound():
+    """PyTorch's ``nn.Linear``: W and b uniform on +-1/sqrt(in_features); other inits: b = 0."""
+    layer = Dense(200, 300, init="pytorch", seed=0)
+    bound = 1 / np.sqrt(200)
+    assert np.abs(layer.W).max() <= bound and np.abs(layer.W).max() > 0.99 * bound
+    assert np.abs(layer.b).max() <= bound
+    assert layer.b.std() == pytest.approx(bound / np.sqrt(3), rel=0.15)   # U(-a, a): a/sqrt(3)
+    assert not Dense(200, 300, init="glorot", seed=0).b.any()
 
 
 def test_sigmoid_and_softmax_never_overflow():

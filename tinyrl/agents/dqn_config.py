@@ -33,19 +33,21 @@ class DQNConfig:
     The defaults are rl-baselines3-zoo's CartPole-v1 setting (rounds of 128 gradient steps
     every 256 environment steps, against a target network refreshed just before each round,
     since ``target_update_interval`` < ``train_freq``) with four changes: a 128-128
-    network, double DQN, the lecture's squared-error loss instead of Huber, and a learning
-    rate of 1e-3 instead of 2.3e-3. The last two are what make the policy *hold* once
-    CartPole is solved. Over 20 tuning seeds (100-119, 50,000 steps,
-    ``benchmarks/bench_dqn.py``'s protocol), every seed reached a 100-episode greedy mean
-    of 475. At the end of the budget, 19 of 20 were still at or above it. With Huber and
-    2.3e-3 it was 5 of 10 at the end, and Stable-Baselines3's zoo DQN held 2 of 10.
+    network (half the time per step of 256-256), double DQN, the lecture's squared-error
+    loss instead of Huber, and a learning rate of 1e-3 instead of 2.3e-3. The last two were
+    chosen so that the policy *holds* once CartPole is solved (DQN's return is not
+    monotone). With ``benchmarks/bench_dqn.py``'s protocol (50,000 steps, 100-episode
+    greedy means), on the tuning seeds 100-119 every seed reached 475 and 19 of 20 were
+    still at or above it at the end (Huber and 2.3e-3: 5 of 10 on seeds 100-109). On seeds
+    0-19 and 200-219, not used for tuning, 40 of 40 reached 475 and 29 of 40 held it;
+    Stable-Baselines3's zoo DQN, on the same seeds, 40 of 40 and 24 of 40.
 
     The lecture's one gradient step per environment step is ``train_freq=1,
     gradient_steps=1`` with, e.g., ``target_update_interval=500``.
     """
 
     hidden: tuple = (128, 128)      # widths of the Q-network's hidden ReLU layers
-    init: str = "glorot"            # Dense initialiser: "glorot", "he" or "normal" (N(0, 1/n_in))
+    init: str = "glorot"            # Dense initialiser: "glorot", "he", "normal" or "pytorch"
     lr: float = 1e-3                # learning rate of the optimiser
     optimizer: str = "adam"         # "adam" or "rmsprop"
     gamma: float = 0.99             # discount factor of the TD target

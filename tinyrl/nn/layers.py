@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-INITIALISERS = ("normal", "glorot", "he")
+INITIALISERS = ("normal", "glorot", "he", "pytorch")
 
 
 class Layer:
@@ -65,10 +65,13 @@ class Dense(Layer):
     ----------
     n_in, n_out : int
         Input and output widths; ``W`` has shape ``(n_in, n_out)``, ``b`` shape ``(n_out,)``.
-    init : {"normal", "glorot", "he"}
+    init : {"normal", "glorot", "he", "pytorch"}
         Weight initialiser. ``"normal"``: ``W ~ N(0, 1/n_in)`` (Nielsen's improved
         initialisation, good for sigmoid and tanh); ``"glorot"``: uniform on
-        ``+-sqrt(6 / (n_in + n_out))``; ``"he"``: ``N(0, 2/n_in)`` (for ReLU). Biases start at 0.
+        ``+-sqrt(6 / (n_in + n_out))``; ``"he"``: ``N(0, 2/n_in)`` (for ReLU). Biases start at
+        0, except with ``"pytorch"``: ``W`` and ``b`` uniform on ``+-1/sqrt(n_in)``, the default
+        of PyTorch's ``nn.Linear``, so a network can start like a PyTorch one (which matters:
+        see ``benchmarks/bench_dqn.py``).
     l1, l2 : float
         Weight penalties (biases are not penalised): the layer adds
         ``l1 * sum|W| + l2/2 * sum W**2`` to the cost and their gradients to ``dW``.
@@ -103,14 +106,15 @@ class Dense(Layer):
         self.n_in, self.n_out, self.init = int(n_in), int(n_out), init
         self.l1, self.l2 = float(l1), float(l2)
         rng = np.random.default_rng(seed) if rng is None else rng
-        if init == "glorot":
-            limit = np.sqrt(6.0 / (n_in + n_out))
+        if init in ("glorot", "pytorch"):
+            limit = np.sqrt(6.0 / (n_in + n_out)) if init == "glorot" else 1.0 / np.sqrt(n_in)
             W = rng.uniform(-limit, limit, size=(n_in, n_out))
         else:
             variance = (2.0 if init == "he" else 1.0) / n_in
             W = rng.normal(0.0, np.sqrt(variance), size=(n_in, n_out))
         self.W = W.astype(self.dtype)                         # (n_in, n_out)
-        self.b = np.zeros(n_out, dtype=self.dtype)            # (n_out,)
+        b = rng.uniform(-limit, limit, size=n_out) if init == "pytorch" else np.zeros(n_out)
+        self.b = b.astype(self.dtype)                         # (n_out,)
         self.dW = np.zeros_like(self.W)
         self.db = np.zeros_like(self.b)
         self._x = None

@@ -296,7 +296,7 @@ class MLP(Sequential):
         ``losses.cross_entropy``, ``losses.binary_cross_entropy`` and a DQN expect. The
         lecture's all-sigmoid network with squared error is
         ``MLP(sizes, output_activation="sigmoid")`` with ``loss="quadratic"``.
-    init : {"normal", "glorot", "he"}, optional
+    init : {"normal", "glorot", "he", "pytorch"}, optional
         Weight initialiser of every Dense layer; default ``"he"`` for ReLU, else
         ``"normal"`` (N(0, 1/n_in)).
     dropout : float
