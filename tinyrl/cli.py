@@ -145,10 +145,12 @@ def _run_train(args) -> int:
     out = args.out or os.path.join("runs", f"{args.algorithm}-{args.env_id}-seed{args.seed}")
     run = train_dqn(args.env_id, steps=args.steps, seed=args.seed, out=out,
                     verbose=0 if args.quiet else 1)
-    ax = plot_learning_curves(run.history, window=20, title=f"DQN on {args.env_id}")
+    ax = plot_learning_curves({"training episodes (epsilon-greedy)": run.history}, window=20,
+                              title=f"DQN on {args.env_id}")
     h = run.history  # the periodic greedy evaluations, placed at the episode they followed
     ax.plot(np.searchsorted(np.cumsum(h.lengths), h.eval_steps) + 1, h.eval_returns, "o-",
             markersize=3, label="greedy evaluation (10 episodes)")
+    ax.set_ylabel("return (training: moving average of 20 episodes)")
     ax.legend()
     curve = os.path.join(out, "learning_curve.png")
     ax.figure.savefig(curve, dpi=100, bbox_inches="tight")
