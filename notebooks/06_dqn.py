@@ -306,4 +306,7 @@ show_animation(episode, fps=50, max_frames=20 if FAST else 100, title="DQN")
 # near the middle for the whole 500 steps (truncated, not terminated).
 #
 # **Try it:** `DQN(..., hidden=(16,))`, `double=False`, `loss="huber"` or a larger `lr`: which of
-# them still solves CartPole, and how fast?
+# them still solves CartPole, and how fast? Initial weights matter too: with the zoo's
+# settings (`hidden=(256, 256), lr=2.3e-3, loss="huber", double=False`), PyTorch's start
+# `init="pytorch"` instead of Glorot's kept the policy above 475 to the end on 13 of 20 seeds
+# instead of 2 (`benchmarks/bench_dqn.py`).
