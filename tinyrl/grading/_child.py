@@ -3,10 +3,10 @@
 Run by :mod:`tinyrl.grading.sandbox` as ``python -I _child.py JOBDIR RESPONSE_FD``; it imports
 nothing of tinyrl (so no reference is loaded unless the student imports it). In order:
 
-1. read ``JOBDIR/request.json`` (the source, the calls, the limits) while files may be read,
-   and put the folder of the grader's own tinyrl first on ``sys.path`` (``-I`` ignores
-   ``PYTHONPATH`` and the current directory, so a submission would otherwise import whichever
-   tinyrl is installed, maybe another version than the one grading it);
+1. read ``JOBDIR/request.json`` (the source, the calls, the limits) while files may be read;
+   if ``import tinyrl`` would find another copy than the grader's, put the grader's folder
+   first on ``sys.path`` (``-I`` ignores ``PYTHONPATH`` and the current directory, so a
+   submission would otherwise import whichever tinyrl is installed, maybe another version);
 2. set the memory, CPU-time and file-size limits (hard limits, so they cannot be raised);
 3. move into an empty working directory and add an audit hook that refuses files outside it
    (reads are also allowed from Python's own directories), new processes, signals, sockets,
@@ -195,6 +195,16 @@ def _restore(saved):
         current.update(names)
 
 
+def _use_tinyrl_from(home):
+    """Make ``import tinyrl`` find the grader's own copy in ``home``. Only when it would find
+    another: ``home`` is usually site-packages, which must not go before the standard library."""
+    import importlib.util
+    spec = importlib.util.find_spec("tinyrl")          # finds; runs none of tinyrl's code
+    found = spec and spec.origin and os.path.dirname(os.path.dirname(spec.origin))
+    if not found or os.path.realpath(found) != os.path.realpath(home):
+        sys.path.insert(0, home)
+
+
 def main(jobdir, fd):
     out = os.fdopen(fd, "w", buffering=1)
 
@@ -203,7 +213,7 @@ def main(jobdir, fd):
 
     with open(os.path.join(jobdir, "request.json")) as f:
         request = json.load(f)
-    sys.path.insert(0, request["tinyrl_home"])        # the grader's tinyrl, for drivers too
+    _use_tinyrl_from(request["tinyrl_home"])          # before the drivers, which may import it
     calls = [dict(c, args=decode(c["args"])) for c in request["calls"]]
     drivers = {}
     for c in calls:

@@ -66,18 +66,17 @@ class RunResult:
     outcomes: dict
 
 
-def tinyrl_home() -> str:
-    """The folder that holds the grader's own ``tinyrl`` package (put first on the child's path,
-    so a submission imports that tinyrl, not another copy installed elsewhere)."""
+def tinyrl_package() -> str:
+    """The folder of the grader's own ``tinyrl`` package; the child imports this copy, not
+    another one installed elsewhere."""
     import tinyrl
-    return os.path.dirname(os.path.dirname(os.path.abspath(tinyrl.__file__)))
+    return os.path.dirname(os.path.abspath(tinyrl.__file__))
 
 
 def readable_roots() -> list[str]:
     """Directories a submission may read: Python's, its packages', tinyrl's, system data."""
-    import tinyrl
     roots = {sys.prefix, sys.base_prefix, sys.exec_prefix, *site.getsitepackages(),
-             os.path.dirname(os.path.abspath(tinyrl.__file__)), "/usr/lib", "/usr/share",
+             tinyrl_package(), "/usr/lib", "/usr/share",
              "/usr/local/lib", "/proc/self", "/dev/urandom", "/sys/devices/system/cpu"}
     return sorted(roots)
 
@@ -217,7 +216,7 @@ def run(source, calls, *, references=(), timeout=10.0, import_timeout=60.0, memo
     try:
         while pending:
             cpu = int(import_timeout + timeout * len(pending) + 10)
-            request = {"source": source, "workdir": workdir, "tinyrl_home": tinyrl_home(),
+            request = {"source": source, "workdir": workdir, "tinyrl_home": os.path.dirname(tinyrl_package()),
                        "references": list(references),
                        "readable": readable_roots(),
                        "limits": {"RLIMIT_AS": memory_mb * 2**20, "RLIMIT_CPU": cpu,
