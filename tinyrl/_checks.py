@@ -1,0 +1,161 @@
+"""The one argument checker: every public function validates its inputs through these helpers.
+
+Every message has one format, ``"<argument>: expected <what>, got <value>"``, e.g.::
+
+    gamma: expected a number in [0, 1], got 1.5
+    batch_size: expected an int >= 1, got bool True
+
+A value of the wrong *type* raises :class:`ArgumentTypeError`, which is both a ``TypeError``
+and a ``ValueError`` (so ``except ValueError`` catches every bad argument, as it always has);
+a value of the right type but out of range raises ``ValueError``. ``bool`` is never accepted
+as a number (``True`` is an ``int`` to Python, never to tinyrl), and strings are never parsed.
+
+>>> check_gamma(0.9)
+0.9
+>>> check_int("episodes", 3, low=1)
+3
+>>> check_int("episodes", True, low=1)
+Traceback (most recent call last):
+...
+tinyrl._checks.ArgumentTypeError: episodes: expected an int >= 1, got bool True
+"""
+
+import math
+import numbers
+
+import numpy as np
+
+__all__ = [
+    "ArgumentTypeError",
+    "check_choice",
+    "check_finite_array",
+    "check_gamma",
+    "check_int",
+    "check_number",
+    "check_probability",
+    "describe",
+    "fail",
+]
+
+
+class ArgumentTypeError(TypeError, ValueError):
+    """An argument of the wrong type (also a ``ValueError``, so one ``except`` catches all)."""
+
+
+def describe(value) -> str:
+    """How a message shows what it got: ``'1.5'``, ``"str '0.9'"``, ``'bool True'``."""
+    if isinstance(value, bool) or not isinstance(value, (numbers.Number, np.generic)):
+        text = repr(value)
+        if len(text) > 60:
+            text = text[:57] + "..."
+        return f"{type(value).__name__} {text}"
+    return repr(value.item() if isinstance(value, np.generic) else value)
+
+
+def fail(name: str, expected: str, value, *, error=ValueError):
+    """Raise ``error("<name>: expected <expected>, got <value>")``.
+
+    For an :class:`ArgumentTypeError` the value is shown with its type (``got float 2.0``).
+    """
+    got = describe(value)
+    if issubclass(error, TypeError) and not got.startswith(type(value).__name__ + " "):
+        got = f"{type(value).__name__} {got}"
+    raise error(f"{name}: expected {expected}, got {got}")
+
+
+def _is_int(value) -> bool:
+    return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+
+
+def _is_real(value) -> bool:
+    return isinstance(value, (numbers.Real, np.integer, np.floating)) and not isinstance(
+        value, (bool, np.bool_)
+    )
+
+
+def _interval(low, high, low_open=False, high_open=False) -> str:
+    if low is not None and high is not None:
+        return f"{'(' if low_open else '['}{low}, {high}{')' if high_open else ']'}"
+    if low is not None:
+        return f"{'>' if low_open else '>='} {low}"
+    if high is not None:
+        return f"{'<' if high_open else '<='} {high}"
+    return ""
+
+
+def check_int(name: str, value, *, low=None, high=None, allow_none: bool = False):
+    """``value`` as a Python ``int`` in ``[low, high]`` (either bound optional), or None if allowed."""
+    if value is None and allow_none:
+        return None
+    bounds = _interval(low, high)
+    expected = "an int" + (f" in {bounds}" if low is not None and high is not None else
+                           f" {bounds}" if bounds else "") + (" or None" if allow_none else "")
+    if not _is_int(value):
+        fail(name, expected, value, error=ArgumentTypeError)
+    if (low is not None and value < low) or (high is not None and value > high):
+        fail(name, expected, value)
+    return int(value)
+
+
+def check_number(name: str, value, *, low=None, high=None, low_open: bool = False,
+                 high_open: bool = False, allow_none: bool = False):
+    """``value`` as a finite Python ``float`` in the interval, or None if allowed."""
+    if value is None and allow_none:
+        return None
+    bounds = _interval(low, high, low_open, high_open)
+    expected = ("a finite number" if not bounds else
+                f"a number in {bounds}" if low is not None and high is not None else
+                f"a number {bounds}") + (" or None" if allow_none else "")
+    if not _is_real(value):
+        fail(name, expected, value, error=ArgumentTypeError)
+    value = float(value)
+    if not math.isfinite(value):
+        fail(name, expected, value)
+    if low is not None and (value <= low if low_open else value < low):
+        fail(name, expected, value)
+    if high is not None and (value >= high if high_open else value > high):
+        fail(name, expected, value)
+    return value
+
+
+def check_gamma(gamma, name: str = "gamma") -> float:
+    """The discount factor: a number in [0, 1] (every solver and agent checks it here)."""
+    return check_number(name, gamma, low=0, high=1)
+
+
+def check_probability(name: str, value) -> float:
+    """A probability (epsilon, dropout rate, slip chance): a number in [0, 1]."""
+    return check_number(name, value, low=0, high=1)
+
+
+def check_choice(name: str, value, options):
+    """``value`` if it is one of ``options`` (compared with ``==``), else a ValueError listing them."""
+    options = tuple(options)
+    if not isinstance(value, (str, int, float, type(None))) or value not in options:
+        fail(name, "one of " + ", ".join(repr(o) for o in options), value)
+    return value
+
+
+def check_finite_array(name: str, array, *, shape=None, dtype=float) -> np.ndarray:
+    """``array`` as an ndarray of ``dtype`` with only finite entries (and ``shape`` if given).
+
+    ``shape`` may hold ``None`` for any size along that axis. NaN and inf are refused with
+    the index of the first one, since one NaN observation turns a whole network into NaN.
+    """
+    try:
+        out = np.asarray(array, dtype=dtype)
+    except (TypeError, ValueError):
+        fail(name, "an array of numbers", array, error=ArgumentTypeError)
+    if shape is not None:
+        ok = out.ndim == len(shape) and all(s is None or s == n for s, n in zip(shape, out.shape))
+        if not ok:
+            wanted = "(" + ", ".join("any" if s is None else str(s) for s in shape) + \
+                (",)" if len(shape) == 1 else ")")
+            raise ValueError(f"{name}: expected an array of shape {wanted}, got shape {out.shape}")
+    if out.dtype.kind in "fc":
+        bad = ~np.isfinite(out)
+        if bad.any():
+            index = tuple(int(i) for i in np.argwhere(bad)[0])
+            raise ValueError(f"{name}: expected finite values, got {out[index]} at index "
+                             f"{index if out.ndim != 1 else index[0]}")
+    return out
