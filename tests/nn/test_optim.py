@@ -75,11 +75,18 @@ def test_clip_grad_norm():
 
 
 def test_hyper_parameters_are_validated():
-    with pytest.raises(ValueError, match="lr must be > 0; got -1"):
+    with pytest.raises(ValueError, match=r"^lr: expected a number > 0, got -1.0$"):
         optim.SGD(lr=-1)
-    with pytest.raises(ValueError, match=r"momentum must be in \[0, 1\); got 1.5"):
+    with pytest.raises(ValueError, match=r"^momentum: expected a number in \[0, 1\), got 1.5$"):
         optim.SGD(lr=0.1, momentum=1.5)
-    with pytest.raises(ValueError, match="nesterov=True needs momentum > 0"):
+    with pytest.raises(ValueError, match=r"^momentum: expected a number in \(0, 1\) when "
+                                         r"nesterov=True, got 0.0$"):
         optim.SGD(lr=0.1, nesterov=True)
-    with pytest.raises(ValueError, match="beta2"):
+    with pytest.raises(ValueError, match=r"^beta2: expected a number in \[0, 1\), got 1.0$"):
         optim.Adam(beta2=1.0)
+    with pytest.raises(TypeError, match=r"^lr: expected a number > 0, got bool True$"):
+        optim.RMSprop(lr=True)
+    with pytest.raises(TypeError, match=r"^eps: expected a number > 0, got str '1e-8'$"):
+        optim.Adam(eps="1e-8")
+    with pytest.raises(ValueError, match=r"^max_norm: expected a number > 0, got 0.0$"):
+        optim.clip_grad_norm({"w": np.ones(2)}, 0)

@@ -1,49 +1,131 @@
-"""Gradient-descent optimisers and gradient clipping.
+"""Gradient descent and its variants: the lecture's update rules, then the optimisers.
 
-``optimizer.step(params, grads)`` updates every array of ``params`` **in place** from the
-array of the same name in ``grads`` (both dicts name -> ndarray, as returned by
-``net.parameters()`` and ``net.gradients()``). State (velocities, running averages) is
-kept per name, so one optimiser serves one network.
+For parameters ``theta`` with gradient ``g = dC/dtheta`` and learning rate ``lr``:
 
-The update rules allocate nothing after the first step: every intermediate goes into a
-preallocated scratch array of the parameter's shape and dtype (``out=``, ``*=``, ``+=``),
-because a fresh temporary per operation is what made a step slow (a 256x256 float32
-array is 256 KB, and a new one costs an allocation and page faults). The operations and
-their order are those of the plain formulas, so the results are the same to the last bit.
+    SGD       theta <- theta - lr g
+    momentum  v <- mu v - lr g;  theta <- theta + v
+    Nesterov  v <- mu v - lr g;  theta <- theta + mu v - lr g
+    RMSprop   s <- rho s + (1 - rho) g^2;  theta <- theta - lr g / (sqrt(s) + eps)
+    Adam      m <- b1 m + (1 - b1) g;  v <- b2 v + (1 - b2) g^2;
+              theta <- theta - lr m_hat / (sqrt(v_hat) + eps),
+              m_hat = m / (1 - b1^t),  v_hat = v / (1 - b2^t)
 
->>> w = {"w": np.array([1.0])}
->>> SGD(lr=0.1).step(w, {"w": np.array([2.0])})
->>> w["w"]
-array([0.8])
+The functions below are these rules, one each, on arrays of any shape (new arrays out).
+The classes ``SGD``, ``RMSprop`` and ``Adam`` apply them to a whole network, **in place**
+and without temporaries (:mod:`tinyrl.nn._inplace`, equal to these to the last bit).
 """
 from __future__ import annotations
 
 import numpy as np
 
-
-def _positive(name, value):
-    if not value > 0:
-        raise ValueError(f"{name} must be > 0; got {value!r}")
-    return float(value)
+from tinyrl._checks import check_number, fail
+from tinyrl.nn import _inplace
 
 
-def _fraction(name, value):
-    if not 0.0 <= value < 1.0:
-        raise ValueError(f"{name} must be in [0, 1); got {value!r}")
-    return float(value)
+def sgd_update(theta, g, lr):
+    """The lecture's gradient-descent step ``theta <- theta - lr g``.
+
+    Parameters
+    ----------
+    theta, g : ndarray, both of the parameter's shape
+    lr : float
+
+    Returns
+    -------
+    theta : ndarray of the same shape, a new array
+    """
+    return theta - lr * g
 
 
-FLUSH_EVERY = 16    # steps between two flushes of subnormal state (see _flush_subnormals)
+def momentum_update(theta, g, v, lr, mu):
+    """Momentum (Polyak's heavy ball): ``v <- mu v - lr g;  theta <- theta + v``.
+
+    Parameters
+    ----------
+    theta, g, v : ndarray, all of the parameter's shape
+        ``v`` is the velocity, 0 before the first step.
+    lr, mu : float
+
+    Returns
+    -------
+    theta, v : ndarrays of the same shape, new arrays
+    """
+    v = mu * v - lr * g
+    return theta + v, v
 
 
+def nesterov_update(theta, g, v, lr, mu):
+    """Nesterov momentum (Sutskever et al., 2013, as PyTorch writes it):
+    ``v <- mu v - lr g;  theta <- theta + (mu v - lr g)``: the step looks ahead along ``v``.
+
+    Parameters and returns as :func:`momentum_update`.
+    """
+    v = mu * v - lr * g
+    return theta + (mu * v - lr * g), v
+
+
+def rmsprop_update(theta, g, s, lr, rho, eps):
+    """RMSprop (Hinton's lecture 6e; Karpathy's Pong uses it):
+    ``s <- rho s + (1 - rho) g^2;  theta <- theta - lr g / (sqrt(s) + eps)``.
+
+    Parameters
+    ----------
+    theta, g, s : ndarray, all of the parameter's shape
+        ``s`` is the running mean of ``g^2``, 0 before the first step.
+    lr, rho, eps : float
+
+    Returns
+    -------
+    theta, s : ndarrays of the same shape, new arrays
+    """
+    s = rho * s + (1 - rho) * g ** 2
+    return theta - lr * g / (np.sqrt(s) + eps), s
+
+
+def adam_update(theta, g, m, v, t, lr, beta1, beta2, eps):
+    """Adam (Kingma and Ba, 2015, Algorithm 1), step ``t = 1, 2, ...``:
+    ``m <- b1 m + (1 - b1) g;  v <- b2 v + (1 - b2) g^2;``
+    ``theta <- theta - lr m_hat / (sqrt(v_hat) + eps)`` with the bias corrections
+    ``m_hat = m / (1 - b1^t)``, ``v_hat = v / (1 - b2^t)`` (both moments start at 0).
+
+    Parameters
+    ----------
+    theta, g, m, v : ndarray, all of the parameter's shape
+    t : int
+        The step number, from 1.
+    lr, beta1, beta2, eps : float
+
+    Returns
+    -------
+    theta, m, v : ndarrays of the same shape, new arrays
+    """
+    m = beta1 * m + (1 - beta1) * g
+    v = beta2 * v + (1 - beta2) * g ** 2
+    v_hat = v / (1 - beta2 ** t)
+    lr_m_hat = lr * (1 / (1 - beta1 ** t)) * m      # lr m_hat (scalars first, as in _inplace)
+    return theta - lr_m_hat / (np.sqrt(v_hat) + eps), m, v
+
+
+# -- the optimisers: one per rule, with the state of every parameter of a network -----------
 class Optimizer:
-    """Base class: ``step`` loops over the parameter arrays and calls ``_update``."""
+    """Base class: ``step`` updates every parameter array in place with ``_update``.
+
+    ``optimizer.step(params, grads)`` takes two dicts name -> ndarray (``net.parameters()``
+    and ``net.gradients()``) and changes each array of ``params`` in place. State
+    (velocities, running averages) is kept per name in ``state``, so one optimiser serves
+    one network; ``t`` counts the steps.
+
+    >>> w = {"w": np.array([1.0])}
+    >>> SGD(lr=0.1).step(w, {"w": np.array([2.0])})
+    >>> w["w"]
+    array([0.8])
+    """
 
     def __init__(self, lr):
-        self.lr = _positive("lr", lr)
+        self.lr = check_number("lr", lr, low=0, low_open=True)
         self.state = {}                 # per-parameter arrays, by name
         self.t = 0                      # number of steps taken
-        self._scratch = {}              # per-parameter work arrays, by name (no state)
+        self._scratch = {}              # per-parameter _inplace.Scratch, by name (no state)
 
     def step(self, params: dict, grads: dict) -> None:
         """One update of every array in ``params`` (in place) from ``grads``."""
@@ -51,44 +133,18 @@ class Optimizer:
         for name, p in params.items():
             self._update(name, p, grads[name])
 
-    def _buffer(self, name, key, like):
+    def _state(self, name, key, like):
         """A zero-initialised state array for parameter ``name``, created on first use."""
         slot = self.state.setdefault(name, {})
         if key not in slot:
             slot[key] = np.zeros_like(like)
         return slot[key]
 
-    def _work(self, name, like):
-        """Two uninitialised arrays shaped like ``like`` for parameter ``name``'s intermediates.
-
-        Created on the first step and reused afterwards. Two, not one: ``lr g / (sqrt(s) +
-        eps)`` (and Nesterov's ``mu v - lr g``) needs numerator and denominator at once, and
-        computing them in the formula's order is what keeps the results bit-for-bit.
-        """
+    def _work(self, name, like) -> _inplace.Scratch:
+        """The work arrays of parameter ``name``, created on its first step."""
         if name not in self._scratch:
-            self._scratch[name] = (np.empty_like(like), np.empty_like(like),
-                                   np.empty(like.shape, dtype=bool))
-        return self._scratch[name][:2]
-
-    def _flush_subnormals(self, name, a, decay):
-        """Every ``FLUSH_EVERY`` steps, zero the entries of state ``a`` that would otherwise
-        sink below the smallest normal float before the next flush, in place.
-
-        A state that decays without gradient (a dead ReLU unit's ``m <- b1 m``) sinks into
-        the subnormal range, where every multiply costs ~100x: in the DQN benchmark most of
-        Adam's first moment was subnormal and a step took 4x longer. Such an entry moves
-        the weight by less than its rounding error, so flushing it leaves the results alone.
-        Between two flushes an entry shrinks at most by ``decay ** FLUSH_EVERY``, so zeroing
-        ``|a| < smallest_normal / decay ** FLUSH_EVERY`` keeps every state normal at every
-        step, while the three passes over ``a`` run once in ``FLUSH_EVERY`` steps.
-        """
-        horizon = decay ** FLUSH_EVERY
-        if self.t % FLUSH_EVERY or horizon == 0.0:  # decay 0: nothing carries over
-            return
-        tmp, _, small = self._scratch[name]
-        np.abs(a, out=tmp)
-        np.less(tmp, np.finfo(a.dtype).smallest_normal / horizon, out=small)
-        np.copyto(a, 0, where=small)
+            self._scratch[name] = _inplace.Scratch.like(like)
+        return self._scratch[name]
 
     def __repr__(self):
         hidden = ("state", "t", "_scratch")
@@ -97,96 +153,51 @@ class Optimizer:
 
 
 class SGD(Optimizer):
-    """Stochastic gradient descent, optionally with (Nesterov) momentum.
-
-    Plain: ``w <- w - lr * dC/dw`` (the lecture's rule). Momentum ``mu``:
-    ``v <- mu v - lr g;  w <- w + v``. Nesterov (Sutskever et al., 2013, in the form
-    PyTorch uses): ``v <- mu v - lr g;  w <- w + mu v - lr g``.
-    """
+    """Stochastic gradient descent (:func:`sgd_update`), optionally with momentum ``mu``
+    (:func:`momentum_update`) or Nesterov momentum (:func:`nesterov_update`)."""
 
     def __init__(self, lr=0.1, *, momentum=0.0, nesterov=False):
         super().__init__(lr)
-        self.momentum = _fraction("momentum", momentum)
+        self.momentum = check_number("momentum", momentum, low=0, high=1, high_open=True)
         if nesterov and not momentum:
-            raise ValueError("nesterov=True needs momentum > 0; got momentum=0")
+            fail("momentum", "a number in (0, 1) when nesterov=True", momentum)
         self.nesterov = bool(nesterov)
 
     def _update(self, name, p, g):
-        tmp, step = self._work(name, p)
-        np.multiply(self.lr, g, out=step)               # step = lr g
+        work = self._work(name, p)
         if not self.momentum:
-            p -= step                                   # w <- w - lr g
+            _inplace.sgd_update(p, g, self.lr, work)
             return
-        v = self._buffer(name, "velocity", p)
-        v *= self.momentum
-        v -= step                                       # v <- mu v - lr g
-        self._flush_subnormals(name, v, self.momentum)
-        if self.nesterov:
-            np.multiply(self.momentum, v, out=tmp)
-            tmp -= step                                 # tmp = mu v - lr g
-            p += tmp                                    # w <- w + mu v - lr g
-        else:
-            p += v                                      # w <- w + v
+        rule = _inplace.nesterov_update if self.nesterov else _inplace.momentum_update
+        rule(p, g, self._state(name, "velocity", p), self.lr, self.momentum, self.t, work)
 
 
 class RMSprop(Optimizer):
-    """RMSprop (Hinton's lecture 6e; Karpathy's Pong uses it):
-    ``s <- rho s + (1 - rho) g^2;  w <- w - lr g / (sqrt(s) + eps)``.
-    """
+    """RMSprop (:func:`rmsprop_update`) with decay ``rho`` of the mean of ``g^2``."""
 
     def __init__(self, lr=1e-3, *, rho=0.99, eps=1e-8):
         super().__init__(lr)
-        self.rho = _fraction("rho", rho)
-        self.eps = _positive("eps", eps)
+        self.rho = check_number("rho", rho, low=0, high=1, high_open=True)
+        self.eps = check_number("eps", eps, low=0, low_open=True)
 
     def _update(self, name, p, g):
-        s = self._buffer(name, "square_avg", p)
-        tmp, step = self._work(name, p)
-        s *= self.rho
-        np.square(g, out=tmp)
-        tmp *= 1.0 - self.rho
-        s += tmp                                        # s <- rho s + (1 - rho) g^2
-        self._flush_subnormals(name, s, self.rho)
-        np.multiply(self.lr, g, out=step)
-        np.sqrt(s, out=tmp)
-        tmp += self.eps
-        step /= tmp                                     # step = lr g / (sqrt(s) + eps)
-        p -= step                                       # w <- w - step
+        _inplace.rmsprop_update(p, g, self._state(name, "square_avg", p), self.lr, self.rho,
+                                self.eps, self.t, self._work(name, p))
 
 
 class Adam(Optimizer):
-    """Adam (Kingma and Ba, 2015), with bias correction:
-    ``m <- b1 m + (1 - b1) g;  v <- b2 v + (1 - b2) g^2;``
-    ``w <- w - lr m_hat / (sqrt(v_hat) + eps)`` where ``m_hat = m / (1 - b1^t)``,
-    ``v_hat = v / (1 - b2^t)``.
-    """
+    """Adam (:func:`adam_update`), with bias correction; PyTorch's defaults."""
 
     def __init__(self, lr=1e-3, *, beta1=0.9, beta2=0.999, eps=1e-8):
         super().__init__(lr)
-        self.beta1 = _fraction("beta1", beta1)
-        self.beta2 = _fraction("beta2", beta2)
-        self.eps = _positive("eps", eps)
+        self.beta1 = check_number("beta1", beta1, low=0, high=1, high_open=True)
+        self.beta2 = check_number("beta2", beta2, low=0, high=1, high_open=True)
+        self.eps = check_number("eps", eps, low=0, low_open=True)
 
     def _update(self, name, p, g):
-        m = self._buffer(name, "m", p)
-        v = self._buffer(name, "v", p)
-        tmp, step = self._work(name, p)
-        m *= self.beta1
-        np.multiply(1.0 - self.beta1, g, out=tmp)
-        m += tmp                                        # m <- b1 m + (1 - b1) g
-        self._flush_subnormals(name, m, self.beta1)
-        v *= self.beta2
-        np.square(g, out=tmp)
-        tmp *= 1.0 - self.beta2
-        v += tmp                                        # v <- b2 v + (1 - b2) g^2
-        self._flush_subnormals(name, v, self.beta2)
-        m_hat_scale = 1.0 / (1.0 - self.beta1 ** self.t)
-        np.multiply(self.lr * m_hat_scale, m, out=step)    # lr m_hat, m_hat = m / (1 - b1^t)
-        np.divide(v, 1.0 - self.beta2 ** self.t, out=tmp)  # v_hat = v / (1 - b2^t)
-        np.sqrt(tmp, out=tmp)
-        tmp += self.eps
-        step /= tmp                                     # step = lr m_hat / (sqrt(v_hat) + eps)
-        p -= step                                       # w <- w - step
+        m, v = self._state(name, "m", p), self._state(name, "v", p)
+        _inplace.adam_update(p, g, m, v, self.t, self.lr, self.beta1, self.beta2, self.eps,
+                             self._work(name, p))
 
 
 def clip_grad_norm(grads: dict, max_norm: float) -> float:
@@ -202,7 +213,7 @@ def clip_grad_norm(grads: dict, max_norm: float) -> float:
     float
         The global norm ``sqrt(sum_i ||g_i||^2)`` before clipping.
     """
-    max_norm = _positive("max_norm", max_norm)
+    max_norm = check_number("max_norm", max_norm, low=0, low_open=True)
     norm = float(np.sqrt(sum(float(np.vdot(g, g)) for g in grads.values())))
     if norm > max_norm:
         scale = max_norm / (norm + 1e-12)

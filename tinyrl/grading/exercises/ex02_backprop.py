@@ -130,7 +130,8 @@ def _sgd_inputs(rng):
 
 
 def _sgd(params, grads, lr):
-    optim.SGD(lr=lr).step(params, grads)
+    for name, p in params.items():
+        p[...] = optim.sgd_update(p, grads[name], lr)      # p <- p - lr g, in the caller's array
 
 
 def _ascent(params, grads, lr):
@@ -206,7 +207,8 @@ BACKPROP = Check(
         Mistake("no_hidden_prime", "the hidden delta lacks the factor sigma'(z1): "
                 "delta1 = (delta2 W2^T) * sigma'(z1)", _bp_mistake(hidden_prime=False)),
         Mistake("summed_cost", "the gradients are n times too large: the quadratic cost "
-                "averages over the batch, C = 1/(2n) sum ||a - y||^2", _bp_mistake(batch_mean=False)),
+                "averages over the batch, C = 1/(2n) sum ||a - y||^2",
+                _bp_mistake(batch_mean=False)),
     ))
 
 EXERCISE = Exercise(id="02", title="Backprop", references=("tinyrl.nn",),
