@@ -6,7 +6,7 @@ import pytest
 
 MODULES = ["tinyrl.nn"] + [f"tinyrl.nn.{name}" for name in (
     "activations", "data", "dropout", "gradient_check", "layers", "losses", "network", "optim",
-    "perceptron", "training", "demo")]
+    "_inplace", "perceptron", "serialization", "training", "demo")]
 
 
 @pytest.mark.parametrize("name", MODULES)

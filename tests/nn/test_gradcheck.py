@@ -2,8 +2,20 @@
 import numpy as np
 import pytest
 
-from tinyrl.nn import (MLP, Dense, Dropout, Identity, ReLU, Sequential, Sigmoid, Softmax, Step,
-                       Tanh, gradcheck, losses)
+from tinyrl.nn import (
+    MLP,
+    Dense,
+    Dropout,
+    Identity,
+    ReLU,
+    Sequential,
+    Sigmoid,
+    Softmax,
+    Step,
+    Tanh,
+    gradcheck,
+    losses,
+)
 
 rng = np.random.default_rng(0)
 X = rng.normal(size=(7, 4))

@@ -4,7 +4,17 @@ import warnings
 import numpy as np
 import pytest
 
-from tinyrl.nn import MLP, Dense, Dropout, ReLU, Sequential, Sigmoid, Softmax, Step, Tanh
+from tinyrl.nn import (
+    MLP,
+    Dense,
+    Dropout,
+    ReLU,
+    Sequential,
+    Sigmoid,
+    Softmax,
+    Step,
+    Tanh,
+)
 
 
 @pytest.mark.parametrize("init, variance", [("normal", 1 / 200), ("he", 2 / 200),
@@ -110,31 +120,52 @@ def test_float32_stays_float32():
 
 def test_wrong_input_width_names_the_layer_and_the_widths():
     net = MLP([64, 30, 10], seed=0)
-    with pytest.raises(ValueError, match=r"dense0 expects input of shape \(batch, 64\); "
-                                         r"got shape \(5, 63\)"):
+    with pytest.raises(ValueError, match=r"^dense0 input: expected an array of shape "
+                                         r"\(batch, 64\), got shape \(5, 63\)$"):
         net.forward(np.zeros((5, 63)))
-    with pytest.raises(ValueError, match=r"x\[None, :\]"):
+    with pytest.raises(ValueError, match=r"^dense0 input: expected an array of shape "
+                                         r"\(batch, 64\), got shape \(64,\) \(a single sample "
+                                         r"x needs x\[None, :\]\)$"):
         net.forward(np.zeros(64))
-    with pytest.raises(ValueError, match="dense1 expects 30 inputs but dense0 produces 20"):
+    with pytest.raises(ValueError, match=r"^layers: expected dense1 to take the 20 outputs of "
+                                         r"dense0, got n_in=30$"):
         Sequential([Dense(64, 20), Sigmoid(), Dense(30, 10)])
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    ({"init": "xavier"}, "init must be one of"),
-    ({"l2": -1.0}, "l2 must be >= 0; got -1.0"),
-    ({"dtype": np.int32}, "dtype must be float32 or float64"),
+    ({"init": "xavier"}, r"^init: expected one of 'normal', 'glorot', 'he', 'pytorch', got str "
+                         r"'xavier'$"),
+    ({"l2": -1.0}, r"^l2: expected a number >= 0, got -1.0$"),
+    ({"l1": "0.1"}, r"^l1: expected a number >= 0, got str '0.1'$"),
+    ({"dtype": np.int32}, r"^dtype: expected float32 or float64, got int32$"),
+    ({"n_out": 0}, r"^n_out: expected an int >= 1, got 0$"),
+    ({"n_in": 3.0}, r"^n_in: expected an int >= 1, got float 3.0$"),
 ])
 def test_dense_validates_its_arguments(kwargs, match):
     with pytest.raises((ValueError, TypeError), match=match):
-        Dense(3, 2, **kwargs)
+        Dense(**{"n_in": 3, "n_out": 2, **kwargs})
 
 
 def test_other_constructor_errors():
-    with pytest.raises(ValueError, match=r"p \(drop probability\) must be in \[0, 1\); got 1.0"):
+    with pytest.raises(ValueError, match=r"^p: expected a number in \[0, 1\), got 1.0$"):
         Dropout(1.0)
-    with pytest.raises(ValueError, match="activation must be one of"):
+    with pytest.raises(ValueError, match=r"^activation: expected one of 'identity', 'linear', "
+                                         r"'relu', 'sigmoid', 'softmax', 'step', 'tanh', got str "
+                                         r"'swish'$"):
         MLP([3, 2], activation="swish")
-    with pytest.raises(TypeError, match="once"):
+    with pytest.raises(ValueError, match=r"^output_activation: expected one of .* got NoneType "
+                                         r"None$"):
+        MLP([3, 2], output_activation=None)
+    with pytest.raises(TypeError, match=r"^sizes: expected the layer widths once, as MLP\(sizes\) "
+                                        r"or MLP\(layers=sizes\), got both$"):
         MLP([3, 2], layers=[3, 2])
+    with pytest.raises(ValueError, match=r"^sizes\[1\]: expected an int >= 1, got 0$"):
+        MLP([3, 0, 2])
+    with pytest.raises(ValueError, match=r"^sizes: expected at least two widths \(input \.\.\. "
+                                         r"output\), got list \[3\]$"):
+        MLP([3])
+    with pytest.raises(TypeError, match=r"^layers: expected a non-empty list of Layer objects, "
+                                        r"got list \[\]$"):
+        Sequential([])
     assert isinstance(MLP(layers=[3, 4, 2], activation="relu").layers[1], ReLU)
     assert isinstance(MLP([3, 4, 2], activation="tanh").layers[1], Tanh)

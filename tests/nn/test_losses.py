@@ -18,10 +18,19 @@ def test_quadratic_is_the_lectures_half_squared_error():
 def test_classification_losses_take_labels_or_one_hot_rows():
     one_hot = np.eye(5)[LABELS]
     assert losses.cross_entropy(Z, LABELS) == losses.cross_entropy(Z, one_hot)
-    with pytest.raises(ValueError, match=r"labels must lie in \[0, 5\)"):
+    with pytest.raises(ValueError, match=r"^labels: expected labels in \[0, 5\) \(one per "
+                                         r"output unit\), got values from 0 to 5$"):
         losses.cross_entropy(Z, np.array([0, 5, 1, 2, 3, 4, 0, 1]))
-    with pytest.raises(ValueError, match=r"y_true must have shape \(8, 5\)"):
+    with pytest.raises(ValueError, match=r"^y_true: expected shape \(8, 5\) like y_pred for loss "
+                                         r"'huber', got shape \(8,\)$"):
         losses.huber(Z, LABELS)
+    with pytest.raises(ValueError, match=r"^y_true: expected shape \(8, 5\) like y_pred \(or "
+                                         r"integer labels of shape \(batch,\)\) for loss "
+                                         r"'cross_entropy', got shape \(8, 4\)$"):
+        losses.cross_entropy(Z, Z[:, :4])
+    with pytest.raises(ValueError, match=r"^y_pred: expected an array of shape \(batch, n_out\), "
+                                         r"got shape \(5,\)$"):
+        losses.quadratic(Z[0], Z[0])
 
 
 def test_cross_entropy_is_stable_for_huge_logits():
@@ -69,7 +78,8 @@ def test_losses_match_pytorch(name, ours, target):
 def test_get_by_name_and_errors():
     assert losses.get("quadratic") is losses.quadratic
     assert losses.get(losses.Huber).delta == 1.0
-    with pytest.raises(ValueError, match="loss must be a losses.Loss or one of"):
+    with pytest.raises(ValueError, match=r"^loss: expected a losses.Loss or one of "
+                                         r"'binary_cross_entropy', .*got str 'hinge'$"):
         losses.get("hinge")
-    with pytest.raises(ValueError, match="delta must be > 0"):
+    with pytest.raises(ValueError, match=r"^delta: expected a number > 0, got 0.0$"):
         losses.Huber(delta=0)

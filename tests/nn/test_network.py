@@ -27,9 +27,10 @@ def test_backward_returns_the_input_gradient_and_can_skip_it():
 def test_copy_shares_no_arrays():
     net = MLP([4, 5, 3], dropout=0.5, seed=0)
     twin = net.copy()
-    for (name, a), b in zip(net.parameters().items(), twin.parameters().values()):
+    for (name, a), b in zip(net.parameters().items(), twin.parameters().values(),
+                            strict=True):
         assert np.array_equal(a, b) and not np.shares_memory(a, b), name
-    for a, b in zip(net.gradients().values(), twin.gradients().values()):
+    for a, b in zip(net.gradients().values(), twin.gradients().values(), strict=True):
         assert not np.shares_memory(a, b)
     twin.parameters()["dense0.W"][...] = 0.0
     assert net.parameters()["dense0.W"].any()
@@ -46,10 +47,14 @@ def test_set_parameters_copies_in_place_and_blends_with_tau():
     np.testing.assert_array_equal(target.predict(X), online.predict(X))
     online.parameters()["dense0.W"][0, 0] += 1.0
     assert target.parameters()["dense0.W"][0, 0] != online.parameters()["dense0.W"][0, 0]
-    with pytest.raises(ValueError, match=r"dense0.W must have shape \(4, 5\); got \(4, 6\)"):
+    with pytest.raises(ValueError, match=r"^params\['dense0.W'\]: expected shape \(4, 5\), got "
+                                         r"shape \(4, 6\)$"):
         target.set_parameters(MLP([4, 6, 3]).parameters())
-    with pytest.raises(ValueError, match="params lacks"):
+    with pytest.raises(ValueError, match=r"^params: expected the keys \['dense0.W', 'dense0.b', "
+                                         r"'dense1.W', 'dense1.b'\], got no \['dense0.W', "):
         target.set_parameters({})
+    with pytest.raises(ValueError, match=r"^tau: expected a number in \(0, 1\], got 0.0$"):
+        target.set_parameters(online.parameters(), tau=0)
 
 
 def test_save_then_load_gives_identical_predictions(tmp_path):
@@ -80,7 +85,7 @@ def test_same_seed_same_weights_and_history_bit_for_bit():
                           verbose=0, seed=seed)
         return net, history
 
-    (a, ha), (b, hb), (c, hc) = run(0), run(0), run(1)
+    (a, ha), (b, hb), (_, hc) = run(0), run(0), run(1)
     for name in a.parameters():
         assert np.array_equal(a.parameters()[name], b.parameters()[name])
     assert ha == hb and ha != hc

@@ -2,7 +2,14 @@
 import numpy as np
 import pytest
 
-from tinyrl.nn import GATES, Perceptron, half_adder, nand_perceptron, truth_table, xor_circuit
+from tinyrl.nn import (
+    GATES,
+    Perceptron,
+    half_adder,
+    nand_perceptron,
+    truth_table,
+    xor_circuit,
+)
 
 
 def test_nand_perceptron_reproduces_the_truth_table():
@@ -39,9 +46,18 @@ def test_nand_circuit_computes_xor_and_a_half_adder():
 
 
 def test_errors_name_the_argument():
-    with pytest.raises(ValueError, match=r"X must have shape \(batch, 2\); got \(4, 3\)"):
+    with pytest.raises(ValueError, match=r"^X: expected an array of shape \(batch, 2\), got "
+                                         r"shape \(4, 3\)$"):
         nand_perceptron().predict(np.zeros((4, 3)))
-    with pytest.raises(ValueError, match="labels 0 or 1"):
+    with pytest.raises(ValueError, match=r"^y: expected 2 labels 0 or 1, got array\(\[0, 2\]\)$"):
         Perceptron([0.0, 0.0]).fit(np.zeros((2, 2)), [0, 2])
-    with pytest.raises(ValueError, match="gate must be one of"):
+    with pytest.raises(ValueError, match=r"^gate: expected one of 'AND', 'NAND', 'OR', 'XOR', got "
+                                         r"str 'NOR'$"):
         truth_table("NOR")
+    with pytest.raises(ValueError, match=r"^weights: expected a non-empty 1-D array, got shape "
+                                         r"\(0,\)$"):
+        Perceptron([])
+    with pytest.raises(ValueError, match=r"^lr: expected a number > 0, got 0.0$"):
+        Perceptron([0.0, 0.0]).fit(np.zeros((2, 2)), [0, 1], lr=0)
+    with pytest.raises(TypeError, match=r"^epochs: expected an int >= 0, got float 10.0$"):
+        Perceptron([0.0, 0.0]).fit(np.zeros((2, 2)), [0, 1], epochs=10.0)

@@ -2,8 +2,17 @@
 import numpy as np
 import pytest
 
-from tinyrl.nn import (MLP, Dense, Dropout, Identity, Sequential, Sigmoid, load_digits, optim,
-                       train_val_test_split)
+from tinyrl.nn import (
+    MLP,
+    Dense,
+    Dropout,
+    Identity,
+    Sequential,
+    Sigmoid,
+    load_digits,
+    optim,
+    train_val_test_split,
+)
 
 
 @pytest.fixture(scope="module")
@@ -79,17 +88,51 @@ def test_nan_loss_names_the_epoch_and_the_learning_rate():
 
 
 @pytest.mark.parametrize("net_kwargs, fit_kwargs, y, match", [
-    ({}, {}, np.array([0, 1, 10, 2]), r"labels must lie in \[0, 10\).*got values from 0 to 10"),
-    ({}, {"loss": "huber"}, np.array([0, 1, 2, 3]), "integer labels, but loss 'huber' needs"),
-    ({}, {}, np.zeros((4, 9)), r"targets of shape \(n, 10\); got shape \(4, 9\)"),
+    ({}, {}, np.array([0, 1, 10, 2]),
+     r"^labels: expected labels in \[0, 10\) \(one per output unit\), got values from 0 to 10$"),
+    ({}, {"loss": "huber"}, np.array([0, 1, 2, 3]),
+     r"^y: expected targets of shape \(n, 10\) for loss 'huber', got integer labels of shape "
+     r"\(4,\)$"),
+    ({}, {}, np.zeros((4, 9)), r"^y: expected integer labels of shape \(n,\) or targets of "
+                               r"shape \(n, 10\), got shape \(4, 9\) and dtype float64$"),
     ({"output_activation": "softmax"}, {}, np.array([0, 1, 2, 3]),
-     "takes logits, but the network ends in Softmax"),
-    ({}, {"optimizer": "sgd"}, np.array([0, 1, 2, 3]), "optimizer must be an optim.Optimizer"),
-    ({}, {"epochs": 0}, np.array([0, 1, 2, 3]), "epochs must be a positive integer; got 0"),
+     r"^loss: expected 'quadratic' or 'huber' for a network that ends in Softmax "
+     r"\('cross_entropy' takes logits: build the network with output_activation='identity'\), "
+     r"got 'cross_entropy'$"),
+    ({}, {"optimizer": "sgd"}, np.array([0, 1, 2, 3]),
+     r"^optimizer: expected an optim.Optimizer, e.g. optim.SGD\(lr=3.0\), got str 'sgd'$"),
+    ({}, {"epochs": 0}, np.array([0, 1, 2, 3]), r"^epochs: expected an int >= 1, got 0$"),
+    ({}, {"batch_size": True}, np.array([0, 1, 2, 3]),
+     r"^batch_size: expected an int >= 1, got bool True$"),
+    ({}, {}, np.array([0, 1, 2]), r"^y: expected 4 rows like X, got 3$"),
 ])
 def test_fit_errors(net_kwargs, fit_kwargs, y, match):
     net = MLP([64, 5, 10], seed=0, **net_kwargs)
     with pytest.raises((ValueError, TypeError), match=match):
         net.fit(np.zeros((4, 64)), y, verbose=0, **fit_kwargs)
-    with pytest.raises(ValueError, match=r"X must have shape \(n, 64\); got \(4, 8, 8\)"):
+    with pytest.raises(ValueError, match=r"^X: expected an array of shape \(any, 64\), got "
+                                         r"shape \(4, 8, 8\)$"):
         MLP([64, 10]).fit(np.zeros((4, 8, 8)), np.zeros(4, int), verbose=0)
+
+
+@pytest.mark.parametrize("where, match", [
+    ("X", r"^X: expected finite values, got nan at index \(2, 1\)$"),
+    ("y", r"^y: expected finite values, got inf at index \(3, 0\)$"),
+    ("X_val", r"^validation_data\[0\]: expected finite values, got -inf at index \(0, 2\)$"),
+    ("y_val", r"^validation_data\[1\]: expected finite values, got nan at index \(1, 0\)$"),
+])
+def test_non_finite_data_is_refused_before_training_naming_the_argument(where, match):
+    """A NaN input used to surface as a NaN loss that blamed the learning rate."""
+    rng = np.random.default_rng(0)
+    data = {"X": rng.normal(size=(8, 3)), "y": rng.normal(size=(8, 1)),
+            "X_val": rng.normal(size=(4, 3)), "y_val": rng.normal(size=(4, 1))}
+    index, value = {"X": ((2, 1), np.nan), "y": ((3, 0), np.inf),
+                    "X_val": ((0, 2), -np.inf), "y_val": ((1, 0), np.nan)}[where]
+    data[where][index] = value
+    net = MLP([3, 4, 1], seed=0)
+    before = {k: v.copy() for k, v in net.parameters().items()}
+    sgd = optim.SGD(lr=0.1)
+    with pytest.raises(ValueError, match=match):
+        net.fit(data["X"], data["y"], loss="quadratic", optimizer=sgd, verbose=0,
+                validation_data=(data["X_val"], data["y_val"]))
+    assert sgd.t == 0 and all(np.array_equal(v, before[k]) for k, v in net.parameters().items())

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from tinyrl._checks import fail
 from tinyrl.nn.layers import Layer
 
 
@@ -119,11 +120,12 @@ ACTIVATIONS = {"identity": Identity, "linear": Identity, "step": Step, "sigmoid"
                "tanh": Tanh, "relu": ReLU, "softmax": Softmax}
 
 
-def get_activation(name: str) -> Layer:
-    """A new activation layer from its name (``"sigmoid"``, ``"relu"``, ...)."""
-    try:
-        return ACTIVATIONS[str(name).lower()]()
-    except KeyError:
-        raise ValueError(
-            f"activation must be one of {sorted(ACTIVATIONS)}; got {name!r}"
-        ) from None
+def get_activation(name: str, argument: str = "activation") -> Layer:
+    """A new activation layer from its name (``"sigmoid"``, ``"relu"``, ..., any case).
+
+    ``argument`` is the name the caller's user gave it, for the error message.
+    """
+    layer = ACTIVATIONS.get(name.lower()) if isinstance(name, str) else None
+    if layer is None:
+        fail(argument, "one of " + ", ".join(repr(k) for k in sorted(ACTIVATIONS)), name)
+    return layer()

@@ -16,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
+from tinyrl._checks import check_choice, check_int, check_number
+
 
 def one_hot(labels, n_classes=None):
     """Integer labels as one-hot rows (the lecture's ``y(x)``: a 1 at the true digit).
@@ -36,13 +38,13 @@ def one_hot(labels, n_classes=None):
     """
     labels = np.asarray(labels)
     if labels.ndim != 1 or not (np.issubdtype(labels.dtype, np.integer) or labels.size == 0):
-        raise ValueError("labels must be a 1-D array of integer class labels; got "
+        raise ValueError("labels: expected a 1-D array of integer class labels, got "
                          f"shape {labels.shape} and dtype {labels.dtype}")
     if n_classes is None:
         n_classes = int(labels.max()) + 1 if labels.size else 0
     if labels.size and (labels.min() < 0 or labels.max() >= n_classes):
-        raise ValueError(f"labels must lie in [0, {n_classes}) (one per output unit); got "
-                         f"values from {labels.min()} to {labels.max()}")
+        raise ValueError(f"labels: expected labels in [0, {n_classes}) (one per output unit), "
+                         f"got values from {labels.min()} to {labels.max()}")
     Y = np.zeros((labels.size, n_classes))
     Y[np.arange(labels.size), labels] = 1.0
     return Y
@@ -83,15 +85,15 @@ def read_idx(path):
     with (gzip.open(path, "rb") if compressed else path.open("rb")) as f:
         content = f.read()
     if len(content) < 4 or content[:2] != b"\x00\x00" or content[2] not in _IDX_DTYPES:
-        raise ValueError(f"{path} is not an IDX file: expected the magic bytes 00 00 <type> "
-                         f"<ndim>; got {content[:4]!r}")
+        raise ValueError(f"{path}: expected an IDX file (magic bytes 00 00 <type> <ndim>), "
+                         f"got {content[:4]!r}")
     ndim = content[3]
     shape = tuple(int(s) for s in np.frombuffer(content, ">u4", count=ndim, offset=4))
     dtype = np.dtype(_IDX_DTYPES[content[2]])
     expected = 4 + 4 * ndim + int(np.prod(shape)) * dtype.itemsize
     if len(content) != expected:
-        raise ValueError(f"{path}: header announces shape {shape} ({expected} bytes in all) "
-                         f"but the file holds {len(content)} bytes")
+        raise ValueError(f"{path}: expected {expected} bytes for the shape {shape} its header "
+                         f"announces, got {len(content)} bytes")
     data = np.frombuffer(content, dtype, offset=4 + 4 * ndim).reshape(shape)
     return data.astype(dtype.newbyteorder("="))
 
@@ -112,9 +114,7 @@ def load_mnist(directory, kind="train"):
         The lecture's 28 x 28 = 784 inputs, intensities 0..255 divided by 255.
     y : ndarray of shape (n,), int64
     """
-    prefix = {"train": "train", "test": "t10k"}.get(kind)
-    if prefix is None:
-        raise ValueError(f"kind must be 'train' or 'test'; got {kind!r}")
+    prefix = {"train": "train", "test": "t10k"}[check_choice("kind", kind, ("train", "test"))]
     arrays = []
     for part in ("images-idx3-ubyte", "labels-idx1-ubyte"):
         candidates = [Path(directory) / f"{prefix}-{part}{ext}" for ext in ("", ".gz")]
@@ -124,7 +124,8 @@ def load_mnist(directory, kind="train"):
         arrays.append(read_idx(found[0]))
     images, labels = arrays
     if images.shape[0] != labels.shape[0]:
-        raise ValueError(f"{images.shape[0]} images but {labels.shape[0]} labels in {directory}")
+        raise ValueError(f"{directory}: expected a label per image, got {labels.shape[0]} labels "
+                         f"for {images.shape[0]} images")
     return images.reshape(len(images), -1) / 255.0, labels.astype(np.int64)
 
 
@@ -138,16 +139,10 @@ class Split:
 
 
 def _count(size, n, name):
-    """A part size given as a fraction of ``n`` or a count."""
-    if isinstance(size, (int, np.integer)) and not isinstance(size, bool):
-        count = int(size)
-    elif isinstance(size, float) and 0.0 <= size < 1.0:
-        count = int(round(size * n))
-    else:
-        raise ValueError(f"{name} must be a fraction in [0, 1) or a count; got {size!r}")
-    if not 0 <= count <= n:
-        raise ValueError(f"{name}={size!r} asks for {count} of only {n} samples")
-    return count
+    """A part size given as a fraction of ``n`` (a float in [0, 1)) or a count (an int)."""
+    if isinstance(size, (float, np.floating)):
+        return int(round(check_number(name, size, low=0, high=1, high_open=True) * n))
+    return check_int(name, size, low=0, high=n)
 
 
 def train_val_test_split(X, y, *, val=0.0, test=0.2, seed=None):
@@ -172,11 +167,12 @@ def train_val_test_split(X, y, *, val=0.0, test=0.2, seed=None):
     """
     X, y = np.asarray(X), np.asarray(y)
     if len(X) != len(y):
-        raise ValueError(f"X and y must have the same length; got {len(X)} and {len(y)}")
+        raise ValueError(f"y: expected {len(X)} rows like X, got {len(y)}")
     n = len(X)
     n_val, n_test = _count(val, n, "val"), _count(test, n, "test")
     if n_val + n_test > n:
-        raise ValueError(f"val + test = {n_val + n_test} exceeds the {n} samples")
+        raise ValueError(f"val + test: expected at most the {n} samples, got "
+                         f"{n_val} + {n_test} = {n_val + n_test}")
     order = np.random.default_rng(seed).permutation(n)
     test_idx, val_idx = order[:n_test], order[n_test:n_test + n_val]
     train_idx = order[n_test + n_val:]
@@ -204,11 +200,10 @@ def minibatches(X, y=None, *, batch_size, seed=None, rng=None, shuffle=True):
     (X_batch, y_batch) with ``X_batch`` of shape (<= batch_size, ...); ``y_batch`` is None
     when ``y`` is None.
     """
-    if not isinstance(batch_size, (int, np.integer)) or batch_size < 1:
-        raise ValueError(f"batch_size must be a positive integer; got {batch_size!r}")
+    batch_size = check_int("batch_size", batch_size, low=1)
     n = len(X)
     if y is not None and len(y) != n:
-        raise ValueError(f"X and y must have the same length; got {n} and {len(y)}")
+        raise ValueError(f"y: expected {n} rows like X, got {len(y)}")
     if shuffle:
         order = (np.random.default_rng(seed) if rng is None else rng).permutation(n)
     else:

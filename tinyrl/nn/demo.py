@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from tinyrl.nn import optim
 from tinyrl.nn.data import load_digits, train_val_test_split
 from tinyrl.nn.network import MLP
-from tinyrl.nn.training import History
+from tinyrl.nn.training import FitHistory
 
 N_TEST = 397            # 1797 images: 1400 to train on, 397 to test on
 
@@ -23,7 +23,7 @@ class DigitsResult:
     """The trained network, its per-epoch history and its accuracy on the test images."""
 
     net: MLP
-    history: History
+    history: FitHistory
     test_accuracy: float
     n_train: int
     n_test: int

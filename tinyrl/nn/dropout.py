@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from tinyrl._checks import check_number
 from tinyrl.nn.layers import Layer
 
 
@@ -36,9 +37,7 @@ class Dropout(Layer):
     """
 
     def __init__(self, p=0.5, *, seed=None, rng=None):
-        if not 0.0 <= p < 1.0:
-            raise ValueError(f"p (drop probability) must be in [0, 1); got {p!r}")
-        self.p = float(p)
+        self.p = check_number("p", p, low=0, high=1, high_open=True)    # the drop probability
         self.rng = np.random.default_rng(seed) if rng is None else rng
         self.fixed_mask = None
         self._mask = None
@@ -64,8 +63,8 @@ class Dropout(Layer):
             return X
         if self.fixed_mask is not None:
             if self.fixed_mask.shape != X.shape:
-                raise ValueError(f"{self.name}: fixed mask has shape {self.fixed_mask.shape}"
-                                 f" but the input has shape {X.shape}")
+                raise ValueError(f"{self.name} input: expected shape {self.fixed_mask.shape} "
+                                 f"like the fixed mask, got shape {X.shape}")
             keep = self.fixed_mask
         else:
             keep = self.rng.random(X.shape) >= self.p         # (batch, n), True = kept

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from tinyrl._checks import ArgumentTypeError, check_number
 from tinyrl.nn import losses as losses_module
 from tinyrl.nn.dropout import Dropout
 
@@ -83,12 +84,14 @@ def gradcheck(net, X, y, loss="quadratic", *, eps=1e-6):
     True
     """
     loss = losses_module.get(loss)
+    eps = check_number("eps", eps, low=0, low_open=True)
     if net.dtype != np.float64:
-        raise TypeError(f"gradcheck needs a float64 network; got dtype {net.dtype}")
+        raise ArgumentTypeError(f"net: expected a float64 network, got dtype {net.dtype}")
     for layer in net.layers:
         if isinstance(layer, Dropout) and layer.training and layer.p and layer.fixed_mask is None:
-            raise ValueError(f"{layer.name} draws a new mask on every forward pass; call "
-                             f"{layer.name}.fix_mask(mask) or net.eval() before gradcheck")
+            raise ValueError(f"net: expected the same network at every forward pass, got "
+                             f"{layer.name} drawing a new mask each time (call "
+                             f"{layer.name}.fix_mask(mask) or net.eval() before gradcheck)")
     X = np.array(X, dtype=np.float64)                          # a copy, perturbed below
 
     def cost():

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from tinyrl._checks import ArgumentTypeError, check_choice, check_int, check_number
+
 INITIALISERS = ("normal", "glorot", "he", "pytorch")
 
 
@@ -49,12 +51,15 @@ class Layer:
 
 
 def _check_batch(X, n_in: int, name: str) -> None:
-    """Raise if ``X`` is not a batch of ``n_in``-wide rows, naming the layer."""
+    """Raise if ``X`` is not a batch of ``n_in``-wide rows, naming the layer.
+
+    Not ``check_finite_array``: this runs on every forward pass, so it looks at the shape only.
+    """
     if getattr(X, "ndim", 0) != 2 or X.shape[1] != n_in:
-        shape = getattr(X, "shape", type(X).__name__)
+        got = f"shape {X.shape}" if hasattr(X, "shape") else type(X).__name__
         hint = " (a single sample x needs x[None, :])" if getattr(X, "ndim", 0) == 1 else ""
         raise ValueError(
-            f"{name} expects input of shape (batch, {n_in}); got shape {shape}{hint}"
+            f"{name} input: expected an array of shape (batch, {n_in}), got {got}{hint}"
         )
 
 
@@ -92,19 +97,13 @@ class Dense(Layer):
 
     def __init__(self, n_in, n_out, *, init="normal", l1=0.0, l2=0.0, seed=None, rng=None,
                  dtype=np.float64):
-        for arg, value in (("n_in", n_in), ("n_out", n_out)):
-            if not isinstance(value, (int, np.integer)) or value < 1:
-                raise ValueError(f"{arg} must be a positive integer; got {value!r}")
-        if init not in INITIALISERS:
-            raise ValueError(f"init must be one of {INITIALISERS}; got {init!r}")
-        for arg, value in (("l1", l1), ("l2", l2)):
-            if not value >= 0:
-                raise ValueError(f"{arg} must be >= 0; got {value!r}")
+        n_in, n_out = check_int("n_in", n_in, low=1), check_int("n_out", n_out, low=1)
+        self.init = check_choice("init", init, INITIALISERS)
+        self.l1, self.l2 = check_number("l1", l1, low=0), check_number("l2", l2, low=0)
         self.dtype = np.dtype(dtype)
         if self.dtype not in (np.float32, np.float64):
-            raise TypeError(f"dtype must be float32 or float64; got {self.dtype}")
-        self.n_in, self.n_out, self.init = int(n_in), int(n_out), init
-        self.l1, self.l2 = float(l1), float(l2)
+            raise ArgumentTypeError(f"dtype: expected float32 or float64, got {self.dtype}")
+        self.n_in, self.n_out = n_in, n_out
         rng = np.random.default_rng(seed) if rng is None else rng
         if init in ("glorot", "pytorch"):
             limit = np.sqrt(6.0 / (n_in + n_out)) if init == "glorot" else 1.0 / np.sqrt(n_in)

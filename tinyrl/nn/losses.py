@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from tinyrl._checks import check_number, fail
 from tinyrl.nn.activations import sigmoid
 from tinyrl.nn.data import one_hot
 
@@ -41,13 +42,14 @@ class Loss:
         y_pred = np.asarray(y_pred)
         y_true = np.asarray(y_true)
         if y_pred.ndim != 2:
-            raise ValueError(f"y_pred must have shape (batch, n_out); got {y_pred.shape}")
+            raise ValueError(f"y_pred: expected an array of shape (batch, n_out), got shape "
+                             f"{y_pred.shape}")
         if self.classification and y_true.ndim == 1 and y_true.shape[0] == y_pred.shape[0]:
             y_true = one_hot(y_true, y_pred.shape[1])
         if y_true.shape != y_pred.shape:
-            raise ValueError(f"{self.name}: y_true must have shape {y_pred.shape} like y_pred"
-                             f"{' (or integer labels of shape (batch,))' if self.classification else ''}"
-                             f"; got {y_true.shape}")
+            labels = " (or integer labels of shape (batch,))" if self.classification else ""
+            raise ValueError(f"y_true: expected shape {y_pred.shape} like y_pred{labels} for "
+                             f"loss {self.name!r}, got shape {y_true.shape}")
         return y_pred, y_true
 
     def __repr__(self):
@@ -117,9 +119,7 @@ class Huber(Loss):
     name = "huber"
 
     def __init__(self, delta=1.0):
-        if not delta > 0:
-            raise ValueError(f"delta must be > 0; got {delta!r}")
-        self.delta = float(delta)
+        self.delta = check_number("delta", delta, low=0, low_open=True)
 
     def value_and_gradient(self, y_pred, y_true):
         a, y = self._targets(y_pred, y_true)
@@ -149,8 +149,8 @@ def get(loss) -> Loss:
         return loss
     if isinstance(loss, type) and issubclass(loss, Loss):
         return loss()
-    try:
-        return _BY_NAME[str(loss).lower()]
-    except KeyError:
-        raise ValueError(f"loss must be a losses.Loss or one of {sorted(_BY_NAME)}; "
-                         f"got {loss!r}") from None
+    found = _BY_NAME.get(loss.lower()) if isinstance(loss, str) else None
+    if found is None:
+        fail("loss", "a losses.Loss or one of " + ", ".join(repr(k) for k in sorted(_BY_NAME)),
+             loss)
+    return found

@@ -11,18 +11,16 @@ place, and the gradient arrays are reused by every ``backward``).
 from __future__ import annotations
 
 import copy
-import json
 
 import numpy as np
 
-from tinyrl.nn import training
-from tinyrl.nn.activations import ACTIVATIONS, get_activation
+from tinyrl._checks import ArgumentTypeError, check_int, check_number, fail
+from tinyrl.nn import serialization, training
+from tinyrl.nn.activations import get_activation
 from tinyrl.nn.data import one_hot
 from tinyrl.nn.dropout import Dropout
 from tinyrl.nn.layers import Dense, Layer
 from tinyrl.nn.optim import clip_grad_norm
-
-LAYER_TYPES = {cls.__name__: cls for cls in (Dense, Dropout, *ACTIVATIONS.values())}
 
 
 class Sequential:
@@ -47,7 +45,7 @@ class Sequential:
     def __init__(self, layers):
         layers = list(layers)
         if not layers or not all(isinstance(layer, Layer) for layer in layers):
-            raise TypeError(f"layers must be a non-empty list of Layer objects; got {layers!r}")
+            fail("layers", "a non-empty list of Layer objects", layers, error=ArgumentTypeError)
         counts: dict = {}
         for layer in layers:
             kind = type(layer).__name__.lower()
@@ -57,13 +55,14 @@ class Sequential:
         if not dense:
             self.dtype = np.dtype(np.float64)
         elif len({d.dtype for d in dense}) > 1:
-            raise TypeError(f"all Dense layers need one dtype; got {[d.dtype.name for d in dense]}")
+            raise ArgumentTypeError(f"layers: expected Dense layers of one dtype, got "
+                                    f"{[d.dtype.name for d in dense]}")
         else:
             self.dtype = dense[0].dtype
-        for before, after in zip(dense, dense[1:]):
+        for before, after in zip(dense, dense[1:], strict=False):
             if before.n_out != after.n_in:
-                raise ValueError(f"{after.name} expects {after.n_in} inputs but {before.name} "
-                                 f"produces {before.n_out}")
+                raise ValueError(f"layers: expected {after.name} to take the {before.n_out} "
+                                 f"outputs of {before.name}, got n_in={after.n_in}")
         self.layers = layers
         self._params = {f"{layer.name}.{k}": v for layer in layers
                         for k, v in layer.parameters().items()}
@@ -158,7 +157,7 @@ class Sequential:
     def fit(self, X, y, **kwargs):
         """Train with minibatch gradient descent; see ``tinyrl.nn.training.fit``.
 
-        Returns a ``History`` of training/validation loss and accuracy per epoch.
+        Returns a ``FitHistory`` of training/validation loss and accuracy per epoch.
         """
         return training.fit(self, X, y, **kwargs)
 
@@ -219,26 +218,27 @@ class Sequential:
         With ``tau < 1`` blend instead (Polyak averaging, for soft target networks):
         ``w <- tau * w_new + (1 - tau) * w``.
         """
-        if not 0.0 < tau <= 1.0:
-            raise ValueError(f"tau must be in (0, 1]; got {tau!r}")
-        missing = set(self._params) - set(params)
+        tau = check_number("tau", tau, low=0, high=1, low_open=True)
+        missing = sorted(set(self._params) - set(params))
         if missing:
-            raise ValueError(f"params lacks {sorted(missing)}; expected keys {sorted(self._params)}")
+            raise ValueError(f"params: expected the keys {sorted(self._params)}, got no "
+                             f"{missing}")
         for name, p in self._params.items():
             source = np.asarray(params[name])
             if source.shape != p.shape:
-                raise ValueError(f"{name} must have shape {p.shape}; got {source.shape}")
+                raise ValueError(f"params[{name!r}]: expected shape {p.shape}, got shape "
+                                 f"{source.shape}")
             if tau == 1.0:
                 np.copyto(p, source)
             else:
                 p *= 1.0 - tau
                 p += tau * source
 
-    def load_parameters_from(self, other: "Sequential", *, tau=1.0) -> None:
+    def load_parameters_from(self, other: Sequential, *, tau=1.0) -> None:
         """``set_parameters(other.parameters(), tau=tau)``: e.g. refresh a target network."""
         self.set_parameters(other.parameters(), tau=tau)
 
-    def copy(self) -> "Sequential":
+    def copy(self) -> Sequential:
         """A deep copy sharing no arrays with this network (e.g. a DQN target network)."""
         return copy.deepcopy(self)
 
@@ -248,30 +248,25 @@ class Sequential:
 
     def save(self, path) -> None:
         """Save architecture and parameters to a ``.npz`` file (no pickle inside)."""
-        arrays = {name: np.asarray(p) for name, p in self._params.items()}
-        arrays["__architecture__"] = np.array(json.dumps(self.architecture()))
-        np.savez(path, **arrays)
+        serialization.save_npz(path, self._params, self.architecture(),
+                               key=serialization.ARCHITECTURE_KEY)
 
     @classmethod
     def load(cls, path, *, seed=None):
         """A network saved by ``save``, read with ``allow_pickle=False``.
 
-        ``seed`` seeds the masks of any Dropout layer (masks are not saved).
+        ``seed`` seeds the masks of any Dropout layer (masks are not saved). A file that is
+        not such a network (damaged, other arrays, NaN weights, ...) raises one
+        ``ValueError`` naming the file and what is wrong (see ``tinyrl.nn.serialization``).
         """
-        with np.load(path, allow_pickle=False) as data:
-            spec = json.loads(str(data["__architecture__"]))
-            rng = np.random.default_rng(seed)
-            layers = []
-            for entry in spec:
-                entry = dict(entry)
-                layer_type = LAYER_TYPES.get(entry.pop("type"))
-                if layer_type is None:
-                    raise ValueError(f"{path}: unknown layer type in {spec!r}")
-                layers.append(layer_type(**entry, rng=rng) if layer_type in (Dense, Dropout)
-                              else layer_type(**entry))
-            net = cls.__new__(cls)
+        arrays, architecture = serialization.load_npz(path, key=serialization.ARCHITECTURE_KEY)
+        layers = serialization.build_layers(path, architecture, rng=np.random.default_rng(seed))
+        net = cls.__new__(cls)
+        try:
             Sequential.__init__(net, layers)
-            net.set_parameters({name: data[name] for name in net._params})
+        except ValueError as error:                 # widths or dtypes that do not fit
+            serialization.bad_file(path, "layers that fit together", str(error))
+        net.set_parameters(serialization.check_parameters(path, arrays, net._params))
         return net
 
     def __repr__(self):
@@ -311,30 +306,33 @@ class MLP(Sequential):
     --------
     >>> net = MLP([64, 30, 10], activation="sigmoid", seed=0)
     >>> net
-    MLP([Dense(n_in=64, n_out=30, init='normal', l1=0.0, l2=0.0, dtype='float64'), Sigmoid(), Dense(n_in=30, n_out=10, init='normal', l1=0.0, l2=0.0, dtype='float64'), Identity()])
+    MLP([Dense(n_in=64, n_out=30, init='normal', l1=0.0, l2=0.0, dtype='float64'), Sigmoid(),
+    Dense(n_in=30, n_out=10, init='normal', l1=0.0, l2=0.0, dtype='float64'), Identity()])
     """
 
     def __init__(self, sizes=None, *, layers=None, activation="sigmoid",
                  output_activation="identity", init=None, dropout=0.0, l1=0.0, l2=0.0,
                  seed=None, dtype=np.float64):
         if (sizes is None) == (layers is None):
-            raise TypeError("give the layer widths once, as MLP(sizes) or MLP(layers=sizes)")
+            given = "neither" if sizes is None else "both"
+            raise ArgumentTypeError("sizes: expected the layer widths once, as MLP(sizes) or "
+                                    f"MLP(layers=sizes), got {given}")
         sizes = list(sizes if sizes is not None else layers)
-        if len(sizes) < 2 or not all(isinstance(s, (int, np.integer)) and s > 0 for s in sizes):
-            raise ValueError(f"sizes must be at least two positive ints (input ... output); "
-                             f"got {sizes!r}")
-        get_activation(activation), get_activation(output_activation)   # validate names
+        if len(sizes) < 2:
+            fail("sizes", "at least two widths (input ... output)", sizes)
+        sizes = [check_int(f"sizes[{i}]", s, low=1) for i, s in enumerate(sizes)]
+        get_activation(activation), get_activation(output_activation, "output_activation")
         if init is None:
             init = "he" if str(activation).lower() == "relu" else "normal"
         rng = np.random.default_rng(seed)
         stack = []
-        for i, (n_in, n_out) in enumerate(zip(sizes, sizes[1:])):
+        for i, (n_in, n_out) in enumerate(zip(sizes, sizes[1:], strict=False)):
             stack.append(Dense(n_in, n_out, init=init, l1=l1, l2=l2, rng=rng, dtype=dtype))
             if i < len(sizes) - 2:
                 stack.append(get_activation(activation))
                 if dropout:
                     stack.append(Dropout(dropout, rng=rng))
             else:
-                stack.append(get_activation(output_activation))
+                stack.append(get_activation(output_activation, "output_activation"))
         super().__init__(stack)
 

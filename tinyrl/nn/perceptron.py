@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tinyrl._checks import check_int, check_number, fail
+
 # Truth tables: the four inputs (a, b) in the order 00, 01, 10, 11, and each gate's output.
 _INPUTS = np.array([[0, 0], [0, 1], [1, 0], [1, 1]])
 GATES = {
@@ -28,10 +30,9 @@ GATES = {
 
 def truth_table(gate: str):
     """``(X, y)`` of a logic gate: X of shape (4, 2) with rows 00, 01, 10, 11; y of shape (4,)."""
-    try:
-        X, y = GATES[gate.upper()]
-    except (KeyError, AttributeError):
-        raise ValueError(f"gate must be one of {sorted(GATES)}; got {gate!r}") from None
+    if not isinstance(gate, str) or gate.upper() not in GATES:
+        fail("gate", "one of " + ", ".join(repr(g) for g in sorted(GATES)), gate)
+    X, y = GATES[gate.upper()]
     return X.copy(), y.copy()
 
 
@@ -71,7 +72,7 @@ class Perceptron:
     def __init__(self, weights, bias=0.0):
         self.weights = np.array(weights, dtype=float)
         if self.weights.ndim != 1 or self.weights.size == 0:
-            raise ValueError(f"weights must be a non-empty 1-D array; got shape "
+            raise ValueError(f"weights: expected a non-empty 1-D array, got shape "
                              f"{self.weights.shape}")
         self.bias = float(bias)
 
@@ -88,7 +89,8 @@ class Perceptron:
         """
         X = np.asarray(X, dtype=float)
         if X.ndim != 2 or X.shape[1] != self.weights.size:
-            raise ValueError(f"X must have shape (batch, {self.weights.size}); got {X.shape}")
+            raise ValueError(f"X: expected an array of shape (batch, {self.weights.size}), got "
+                             f"shape {X.shape}")
         return X @ self.weights + self.bias
 
     def predict(self, X):
@@ -115,15 +117,17 @@ class Perceptron:
         -------
         PerceptronHistory
         """
+        epochs = check_int("epochs", epochs, low=0)
+        lr = check_number("lr", lr, low=0, low_open=True)
         X = np.asarray(X, dtype=float)
         y = np.asarray(y)
         if y.shape != (len(X),) or not np.isin(y, (0, 1)).all():
-            raise ValueError(f"y must be {len(X)} labels 0 or 1; got {y!r}")
+            raise ValueError(f"y: expected {len(X)} labels 0 or 1, got {y!r}")
         self.weighted_sum(X[:1])                              # validates the shape of X
         errors = []
         for _ in range(epochs):
             mistakes = 0
-            for x_i, y_i in zip(X, y):
+            for x_i, y_i in zip(X, y, strict=True):
                 error = y_i - int(x_i @ self.weights + self.bias > 0)
                 if error:
                     self.weights += lr * error * x_i

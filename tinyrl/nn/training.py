@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from tqdm.auto import tqdm
 
+from tinyrl._checks import ArgumentTypeError, check_finite_array, check_int, fail
 from tinyrl.nn import losses as losses_module
 from tinyrl.nn.activations import Sigmoid, Softmax
 from tinyrl.nn.data import minibatches, one_hot
@@ -18,8 +19,8 @@ from tinyrl.nn.optim import SGD, Optimizer
 
 
 @dataclass
-class History:
-    """Per-epoch measurements of ``fit`` (lists of floats, one entry per epoch).
+class FitHistory:
+    """What ``fit`` returns: per-epoch measurements (lists of floats, one entry per epoch).
 
     Losses are the data loss ``E`` alone (no weight penalty), so runs with and without
     L1/L2 compare directly. Accuracies are empty lists for non-classification targets,
@@ -43,14 +44,14 @@ def _targets(net, y, loss, what):
     y = np.asarray(y)
     if y.ndim == 1 and np.issubdtype(y.dtype, np.integer):
         if not loss.classification:
-            raise ValueError(f"{what} holds integer labels, but loss {loss.name!r} needs "
-                             f"targets of shape (n, {net.n_out})")
+            raise ValueError(f"{what}: expected targets of shape (n, {net.n_out}) for loss "
+                             f"{loss.name!r}, got integer labels of shape {y.shape}")
         return one_hot(y, net.n_out).astype(net.dtype), y    # checks labels in [0, n_out)
     if y.ndim != 2 or y.shape[1] != net.n_out:
-        raise ValueError(f"{what} must be integer labels of shape (n,) or targets of shape "
-                         f"(n, {net.n_out}); got shape {y.shape} and dtype {y.dtype}")
+        raise ValueError(f"{what}: expected integer labels of shape (n,) or targets of shape "
+                         f"(n, {net.n_out}), got shape {y.shape} and dtype {y.dtype}")
     labels = np.argmax(y, axis=1) if loss.classification and net.n_out > 1 else None
-    return y.astype(net.dtype, copy=False), labels
+    return check_finite_array(what, y, dtype=net.dtype), labels
 
 
 def _measure(net, X, Y, labels, loss):
@@ -62,7 +63,7 @@ def _measure(net, X, Y, labels, loss):
 
 def fit(net, X, y, *, epochs=30, batch_size=10, optimizer=None, loss="cross_entropy",
         validation_data=None, verbose=1, seed=None, clip_norm=None):
-    """Train ``net`` by minibatch gradient descent; returns a ``History``.
+    """Train ``net`` by minibatch gradient descent; returns a ``FitHistory``.
 
     Parameters
     ----------
@@ -91,10 +92,13 @@ def fit(net, X, y, *, epochs=30, batch_size=10, optimizer=None, loss="cross_entr
 
     Returns
     -------
-    History
+    FitHistory
 
     Raises
     ------
+    ValueError
+        If an argument is out of range, or ``X``, ``y`` or ``validation_data`` holds NaN
+        or infinity (the message names the argument and the index of the first one).
     FloatingPointError
         If the training loss becomes NaN or infinite (names the epoch; usually the
         learning rate is too high).
@@ -102,28 +106,27 @@ def fit(net, X, y, *, epochs=30, batch_size=10, optimizer=None, loss="cross_entr
     loss = losses_module.get(loss)
     optimizer = SGD(lr=0.1) if optimizer is None else optimizer
     if not isinstance(optimizer, Optimizer):
-        raise TypeError(f"optimizer must be an optim.Optimizer, e.g. optim.SGD(lr=3.0); "
-                        f"got {optimizer!r}")
-    for name, value in (("epochs", epochs), ("batch_size", batch_size)):
-        if not isinstance(value, (int, np.integer)) or value < 1:
-            raise ValueError(f"{name} must be a positive integer; got {value!r}")
+        fail("optimizer", "an optim.Optimizer, e.g. optim.SGD(lr=3.0)", optimizer,
+             error=ArgumentTypeError)
+    epochs = check_int("epochs", epochs, low=1)
+    batch_size = check_int("batch_size", batch_size, low=1)
     if loss.name in ("cross_entropy", "binary_cross_entropy") and \
             isinstance(net.layers[-1], (Softmax, Sigmoid)):
-        raise ValueError(f"loss {loss.name!r} takes logits, but the network ends in "
-                         f"{type(net.layers[-1]).__name__}: use output_activation='identity' "
-                         f"(or loss='quadratic' for the lecture's sigmoid output)")
-    X = np.asarray(X, dtype=net.dtype)
-    if X.ndim != 2 or X.shape[1] != net.n_in:
-        raise ValueError(f"X must have shape (n, {net.n_in}); got {X.shape}")
+        raise ValueError(f"loss: expected 'quadratic' or 'huber' for a network that ends in "
+                         f"{type(net.layers[-1]).__name__} ({loss.name!r} takes logits: build "
+                         f"the network with output_activation='identity'), got {loss.name!r}")
+    # Checked before training: one NaN input would only show up as a NaN loss much later.
+    X = check_finite_array("X", X, shape=(None, net.n_in), dtype=net.dtype)
     Y, labels = _targets(net, y, loss, "y")
     if len(Y) != len(X):
-        raise ValueError(f"X and y must have the same length; got {len(X)} and {len(Y)}")
+        raise ValueError(f"y: expected {len(X)} rows like X, got {len(Y)}")
     if validation_data is not None:
-        X_val = np.asarray(validation_data[0], dtype=net.dtype)
+        X_val = check_finite_array("validation_data[0]", validation_data[0],
+                                   shape=(None, net.n_in), dtype=net.dtype)
         Y_val, labels_val = _targets(net, validation_data[1], loss, "validation_data[1]")
 
     rng = np.random.default_rng(seed)
-    history = History()
+    history = FitHistory()
     was_training = net.training
     bar = tqdm(range(1, epochs + 1), desc="training", unit="epoch", disable=not verbose)
     try:
