@@ -98,11 +98,22 @@ def adam_update(theta, g, m, v, t, lr, beta1, beta2, eps):
     Returns
     -------
     theta, m, v : ndarrays of the same shape, new arrays
+
+    Examples
+    --------
+    Bias correction makes the first step ``-lr sign(g)``, whatever the size of ``g``:
+
+    >>> theta, m, v = adam_update(np.zeros(2), np.array([20.0, -0.5]), np.zeros(2),
+    ...                           np.zeros(2), t=1, lr=0.1, beta1=0.9, beta2=0.999, eps=1e-8)
+    >>> theta
+    array([-0.1,  0.1])
     """
     m = beta1 * m + (1 - beta1) * g
     v = beta2 * v + (1 - beta2) * g ** 2
     v_hat = v / (1 - beta2 ** t)
-    lr_m_hat = lr * (1 / (1 - beta1 ** t)) * m      # lr m_hat (scalars first, as in _inplace)
+    # lr m_hat with m_hat = m / (1 - b1^t), the scalars multiplied first as in _inplace
+    # (so that the two agree to the last bit)
+    lr_m_hat = lr * (1 / (1 - beta1 ** t)) * m
     return theta - lr_m_hat / (np.sqrt(v_hat) + eps), m, v
 
 
