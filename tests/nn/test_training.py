@@ -113,6 +113,10 @@ def test_fit_errors(net_kwargs, fit_kwargs, y, match):
     with pytest.raises(ValueError, match=r"^X: expected an array of shape \(any, 64\), got "
                                          r"shape \(4, 8, 8\)$"):
         MLP([64, 10]).fit(np.zeros((4, 8, 8)), np.zeros(4, int), verbose=0)
+    with pytest.raises(ValueError, match=r"^validation_data\[1\]: expected 3 rows like "
+                                         r"validation_data\[0\], got 2$"):
+        MLP([64, 10]).fit(np.zeros((4, 64)), np.zeros(4, int), verbose=0,
+                          validation_data=(np.zeros((3, 64)), np.zeros(2, int)))
 
 
 @pytest.mark.parametrize("where, match", [

@@ -124,6 +124,9 @@ def fit(net, X, y, *, epochs=30, batch_size=10, optimizer=None, loss="cross_entr
         X_val = check_finite_array("validation_data[0]", validation_data[0],
                                    shape=(None, net.n_in), dtype=net.dtype)
         Y_val, labels_val = _targets(net, validation_data[1], loss, "validation_data[1]")
+        if len(Y_val) != len(X_val):
+            raise ValueError(f"validation_data[1]: expected {len(X_val)} rows like "
+                             f"validation_data[0], got {len(Y_val)}")
 
     rng = np.random.default_rng(seed)
     history = FitHistory()
