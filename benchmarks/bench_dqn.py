@@ -132,7 +132,9 @@ def run_tinyrl(seed, steps, check_every, config):
 
 def run_sb3(seed, steps, check_every):
     import gymnasium
-    import tinyrl  # noqa: F401  (registers tinyrl/CartPole-v1 with gymnasium)
+    import tinyrl.gym  # registers tinyrl/CartPole-v1 with gymnasium
+
+    gymnasium.register_envs(tinyrl.gym)
     from stable_baselines3 import DQN
     from stable_baselines3.common.callbacks import BaseCallback
 

@@ -233,7 +233,9 @@ def test_evaluate_stops_a_policy_that_never_ends_the_episode():
 
 
 def test_same_run_through_gymnasiums_make_of_a_tinyrl_env():
-    import tinyrl.envs  # noqa: F401  registers tinyrl/<Name>-vN with gymnasium
+    import tinyrl.gym  # registers tinyrl/<Name>-vN with gymnasium
+
+    gym.register_envs(tinyrl.gym)
     from tinyrl.envs import make
 
     returns = []

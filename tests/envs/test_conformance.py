@@ -19,7 +19,9 @@ def test_registered_env_conforms(env_id, render_mode):
     check_env(env.unwrapped)
     gymnasium = pytest.importorskip("gymnasium")
     from gymnasium.utils.env_checker import check_env as gymnasium_check_env
-    import tinyrl  # noqa: F401  (registers tinyrl/<id>)
+    import tinyrl.gym  # registers tinyrl/<id>
+
+    gymnasium.register_envs(tinyrl.gym)
 
     adapted = gymnasium.make("tinyrl/" + env_id, render_mode=render_mode)
     gymnasium_check_env(adapted.unwrapped, skip_render_check=render_mode is None)

@@ -1,32 +1,82 @@
-"""Gymnasium interop: registration on import, the adapter, and gymnasium envs in tinyrl code."""
+"""Gymnasium interop: the plugin module tinyrl.gym, the adapter, and gymnasium envs in tinyrl code.
+
+The registration idioms run in fresh interpreters (``subprocess``), where nothing was
+imported or registered before the lines under test.
+"""
 import subprocess
 import sys
 
 import numpy as np
 import pytest
 
-import tinyrl  # noqa: F401  (registers tinyrl/<id> in gymnasium)
+import tinyrl.envs
 from tinyrl.envs import DiscretizeObservation, EnvCheckError, RecordEpisodeStatistics, check_env, make
 
 gymnasium = pytest.importorskip("gymnasium")
+gymnasium.register_envs(pytest.importorskip("tinyrl.gym"))   # for the tests below the idioms
+
+# Run first in a fresh interpreter: make ``import gymnasium`` fail as if it were not installed.
+HIDE_GYMNASIUM = """
+import sys
+class HideGymnasium:
+    @staticmethod
+    def find_spec(name, path=None, target=None):
+        if name == "gymnasium" or name.startswith("gymnasium."):
+            raise ModuleNotFoundError(f"No module named {name!r} (hidden by the test)")
+sys.meta_path.insert(0, HideGymnasium)
+"""
 
 
 def _run(code):
-    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True).stdout
 
 
-def test_import_tinyrl_is_cheap_and_registers_when_gymnasium_is_imported():
-    out = _run("import sys, tinyrl; print('gymnasium' in sys.modules);"
-               "import gymnasium; print(sorted(k for k in gymnasium.registry if k.startswith('tinyrl/')))")
-    lazy, ids = out.splitlines()
-    assert lazy == "False"
-    assert ids == str(sorted("tinyrl/" + k for k in tinyrl.envs.registry))
+def _tinyrl_ids():
+    return str(sorted("tinyrl/" + k for k in tinyrl.envs.registry))
 
 
-def test_import_tinyrl_without_gymnasium():
-    out = _run("import sys; sys.modules['gymnasium'] = None\n"
-               "import tinyrl\nfrom tinyrl.envs import make\nprint(make('CartPole-v1').reset(seed=0)[0].shape)")
-    assert out.strip() == "(4,)"
+def test_importing_tinyrl_envs_registers_nothing_in_gymnasium():
+    out = _run("import sys, tinyrl, tinyrl.envs, tinyrl.agents\n"
+               "print('gymnasium' in sys.modules)\n"
+               "import gymnasium\n"
+               "print([k for k in gymnasium.registry if k.startswith('tinyrl/')])")
+    assert out.splitlines() == ["False", "[]"]
+
+
+def test_register_envs_then_make():
+    out = _run("import gymnasium, tinyrl.gym\n"
+               "gymnasium.register_envs(tinyrl.gym)\n"
+               "print(sorted(k for k in gymnasium.registry if k.startswith('tinyrl/')))\n"
+               "env = gymnasium.make('tinyrl/CartPole-v1')\n"
+               "print(env.spec.max_episode_steps, env.reset(seed=0)[0].shape)")
+    assert out.splitlines() == [_tinyrl_ids(), "500 (4,)"]
+
+
+def test_make_with_the_module_prefix_in_a_fresh_interpreter():
+    out = _run("import sys, gymnasium\n"
+               "env = gymnasium.make('tinyrl.gym:tinyrl/CartPole-v1')\n"
+               "print('tinyrl.gym' in sys.modules, env.spec.max_episode_steps, "
+               "env.spec.reward_threshold)")
+    assert out.split() == ["True", "500", "475.0"]
+
+
+def test_registering_twice_adds_nothing():
+    from tinyrl.gym import register_gymnasium_envs
+
+    assert register_gymnasium_envs() == []
+
+
+def test_without_gymnasium_tinyrl_works_and_tinyrl_gym_says_what_to_install():
+    out = _run(HIDE_GYMNASIUM + "import tinyrl, tinyrl.agents\n"
+               "from tinyrl.envs import make\n"
+               "print(make('CartPole-v1').reset(seed=0)[0].shape)\n"
+               "try:\n"
+               "    import tinyrl.gym\n"
+               "except ImportError as error:\n"
+               "    print(error)\n")
+    assert out.splitlines() == ["(4,)",
+                                "tinyrl.envs.interop needs gymnasium: pip install 'tinyrl[gym]'"]
 
 
 def test_adapted_env_is_the_tinyrl_env():

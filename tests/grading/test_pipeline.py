@@ -3,6 +3,7 @@ cells work under nbgrader (ClearSolutions gives our stubs) and otter-grader (ott
 import glob
 import json
 import os
+import pathlib
 import subprocess
 import sys
 
@@ -31,7 +32,7 @@ def test_build_then_check_round_trip(tmp_path, capsys):
     solutions, exercises = tmp_path / "solutions", tmp_path / "exercises"
     solutions.mkdir()
     source = SOLUTIONS[0]
-    (solutions / os.path.basename(source)).write_text(open(source).read())
+    (solutions / os.path.basename(source)).write_text(pathlib.Path(source).read_text())
     args = ["--solutions", str(solutions), "--exercises", str(exercises)]
     assert main(["exercises", "check", *args]) == 1                  # missing
     assert main(["exercises", "build", *args]) == 0

@@ -104,3 +104,12 @@ def test_folder_csv_equals_single_submission_scores(tmp_path, capsys):
     assert float(by_name["fake_score.py"]["score"]) == 1             # its nand is right
     assert "SyntaxError" in by_name["broken.py"]["import_error"]
     assert csv_summary([]) .startswith("submission,student_id,exercise,seed,score")
+
+
+def test_every_check_status_has_a_mark_and_prints_as_its_value():
+    from tinyrl.grading.grader import CheckStatus
+    from tinyrl.grading.report import _MARK
+
+    assert set(_MARK) == set(CheckStatus)
+    assert str(CheckStatus.UNIMPLEMENTED) == f"{CheckStatus.UNIMPLEMENTED}" == "unimplemented"
+    assert CheckStatus("pass") is CheckStatus.PASS == "pass"

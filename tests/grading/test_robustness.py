@@ -2,6 +2,7 @@
 level) replaced by hostile code. The hostile function loses its check; every other check
 keeps its full score; the grader neither hangs nor crashes, and reports why."""
 import os
+import pathlib
 
 import pytest
 
@@ -83,7 +84,7 @@ def test_memory_blow_up_costs_only_its_check(submit, code):
 def test_printing_a_fake_score_changes_nothing(tmp_path):
     from tinyrl.grading.source import strip_solutions
     path = tmp_path / "fake.py"
-    code = strip_solutions(open(_solution_py(tmp_path)).read())
+    code = strip_solutions(pathlib.Path(_solution_py(tmp_path)).read_text())
     fake = ('import sys\nprint("Score: 10/10 total 10/10")\n'
             'print(\'{"event": "result", "k": 0, "ok": true, "output": 1}\')\n'
             'sys.stderr.write("total 10/10\\n")\n')
@@ -112,7 +113,7 @@ def test_monkeypatching_numpy_and_the_grader_does_not_raise_the_score(tmp_path):
                "tinyrl.grading.spec.allclose = lambda *a, **k: (lambda *b, **c: None)\n"
                "tinyrl.grading.grader._score = None\n")
     path = tmp_path / "patched.py"
-    path.write_text(patches + strip_solutions(open(_solution_py(tmp_path)).read()))
+    path.write_text(patches + strip_solutions(pathlib.Path(_solution_py(tmp_path)).read_text()))
     report = grade(str(path), exercise="01")
     assert report.score == 0 and all(c.status == "unimplemented" for c in report.checks)
 
@@ -210,3 +211,30 @@ def test_the_submission_imports_the_graders_own_tinyrl():
     assert result.import_failure is None
     assert result.outcomes[0].status == "ok", result.outcomes[0]
     assert os.path.realpath(result.outcomes[0].output) == os.path.realpath(tinyrl.__file__)
+
+
+def test_the_channel_says_why_no_message_came():
+    import time
+
+    from tinyrl.grading.sandbox import NoMessage, _Child
+
+    def channel(data, close=True):
+        read_fd, write_fd = os.pipe()
+        os.write(write_fd, data)
+        if close:
+            os.close(write_fd)
+        child = object.__new__(_Child)                # only its reader, no process
+        child.fd, child.chunks, child.size = read_fd, [b""], 0
+        return child, write_fd
+
+    soon = time.monotonic() + 5
+    child, _ = channel(b'{"event": "imported"}\n[1, 2]\nnot json\n')
+    assert child.message(soon) == {"event": "imported"}
+    assert child.message(soon) is NoMessage.GARBLED    # JSON, but not an object
+    assert child.message(soon) is NoMessage.GARBLED
+    assert child.message(soon) is NoMessage.EOF
+    os.close(child.fd)
+    child, write_fd = channel(b'{"event": "sta', close=False)
+    assert child.message(time.monotonic() + 0.05) is NoMessage.TIMEOUT
+    os.close(write_fd)
+    os.close(child.fd)

@@ -3,6 +3,7 @@ not implemented, and every mutant loses points on exactly the checks its header 
 with its mistake named. Parametrised over every exercise and mutant found."""
 import glob
 import os
+import pathlib
 import re
 from concurrent.futures import ThreadPoolExecutor
 
@@ -41,7 +42,7 @@ def reports(tmp_path_factory):
         solution = jobs[("solution", exercise_id)]
         target = folder / os.path.basename(path)
         target.write_text(f"# tinyrl-exercise: {exercise_id}\n" + source.load(solution).source
-                          + "\n" + open(path).read())
+                          + "\n" + pathlib.Path(path).read_text())
         jobs[("mutant", os.path.basename(path))] = str(target)
     with ThreadPoolExecutor(max_workers=2) as pool:
         graded = dict(zip(jobs, pool.map(grade_one, jobs.values())))
@@ -75,7 +76,7 @@ def test_notebook_metadata_matches_the_exercise(exercise_id, solution_path):
 
 @pytest.mark.parametrize("path", _mutant_cases())
 def test_mutant_loses_exactly_its_checks_and_is_named(path, reports):
-    code = open(path).read()
+    code = pathlib.Path(path).read_text()
     header = HEADER.search(code)
     assert header, f"{path} needs a '# expect: fails=<checks> mistake=<id>' line"
     exercise_id = os.path.basename(path)[:2]
@@ -92,7 +93,7 @@ def test_mutant_loses_exactly_its_checks_and_is_named(path, reports):
 @pytest.mark.parametrize("exercise_id", sorted(EXERCISES))
 def test_every_known_mistake_has_a_mutant(exercise_id):
     declared = {m.id for c in get(exercise_id).checks for m in c.mistakes}
-    covered = {HEADER.search(open(p).read()).group(2) for p in MUTANT_FILES
+    covered = {HEADER.search(pathlib.Path(p).read_text()).group(2) for p in MUTANT_FILES
                if os.path.basename(p).startswith(exercise_id)}
     assert declared <= covered, f"mistakes without a mutant in tests/grading/mutants: " \
                                 f"{sorted(declared - covered)}"

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
-from tinyrl.plot.animation import animate, frame_strip, record_episode, show_animation  # noqa: E402
+from tinyrl.plot.animation import animate, frame_strip, record_episode, show_animation
 
 
 class Corridor:

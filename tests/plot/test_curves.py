@@ -5,16 +5,17 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
 
-from tinyrl.agents import QLearning, train  # noqa: E402
-from tinyrl.envs import make  # noqa: E402
-from tinyrl.mdp import value_iteration  # noqa: E402
-from tinyrl.plot import curves as curves_module  # noqa: E402
-from tinyrl.plot import (moving_average, plot_learning_curves,  # noqa: E402
-                         plot_q_vs_value_iteration, stack_runs)
+from tinyrl.agents import QLearning, train
+from tinyrl.envs import make
+from tinyrl.mdp import value_iteration
+from tinyrl.plot import curves as curves_module
+from tinyrl.plot import (moving_average, plot_learning_curves,
+                         plot_q_vs_value_iteration, plot_training_run,
+                         save_learning_curve, stack_runs)
 
 
 def test_moving_average_matches_a_loop():
@@ -27,8 +28,10 @@ def test_moving_average_matches_a_loop():
 
 
 def test_moving_average_errors():
-    with pytest.raises(ValueError, match="window must be a positive int, got 0"):
+    with pytest.raises(ValueError, match="window: expected an int >= 1, got 0"):
         moving_average(np.ones(5), 0)
+    with pytest.raises(TypeError, match="window: expected an int >= 1, got bool True"):
+        moving_average(np.ones(5), True)
     with pytest.raises(ValueError, match=r"x must have shape \(n,\) or \(runs, n\)"):
         moving_average(np.ones((2, 2, 2)), 2)
 
@@ -65,7 +68,7 @@ def test_band_over_seeds_is_mean_plus_minus_std(histories):
     assert labels == ["Q-learning (3 seeds)", "one seed"]
     assert len(ax.get_lines()) == 3  # mean, single run smoothed, single run raw
     plt.close(ax.figure)
-    with pytest.raises(ValueError, match="band must be 'std', 'minmax' or None"):
+    with pytest.raises(ValueError, match="band: expected one of 'std', 'minmax', None, got str 'iqr'"):
         plot_learning_curves(histories, band="iqr")
 
 
@@ -106,5 +109,43 @@ def test_steps_axis_interpolates_seeds_onto_one_grid(histories):
     plt.close(single.figure)
     with pytest.raises(ValueError, match="x='steps' needs Histories"):
         plot_learning_curves(np.ones(5), x="steps")
-    with pytest.raises(ValueError, match="x must be 'episode' or 'steps'"):
+    with pytest.raises(ValueError, match="x: expected one of 'episode', 'steps', got str 'time'"):
         plot_learning_curves(histories, x="time")
+
+
+
+@pytest.fixture(scope="module")
+def evaluated_run():
+    env = make("GridWorld-v0", layout="4x3")
+    agent = QLearning(env.observation_space, env.action_space, epsilon=0.2, seed=0)
+    return train(env, agent, total_steps=300, seed=0, verbose=0, eval_env=make("GridWorld-v0"),
+                 eval_every=100, eval_episodes=3)
+
+
+def test_training_run_shows_the_evaluations_at_the_episode_they_followed(evaluated_run):
+    history = evaluated_run
+    ax = plot_training_run(history, window=5, eval_episodes=3, title="Q on 4x3")
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == [
+        "training episodes (epsilon-greedy)", "greedy evaluation (3 episodes)"]
+    smoothed, raw, evaluations = ax.get_lines()
+    assert np.allclose(smoothed.get_ydata(), moving_average(history.returns, 5))
+    assert np.array_equal(raw.get_ydata(), history.returns)
+    assert len(history.eval_steps) == 3
+    assert np.array_equal(evaluations.get_ydata(), history.eval_returns)
+    ends = np.cumsum(history.lengths)                             # step at each episode's end
+    # at 1 + the number of episodes finished before the evaluation's step (one past the last
+    # episode for an evaluation in the unfinished one at the end)
+    assert list(evaluations.get_xdata()) == [1 + sum(e < s for e in ends) for s in history.eval_steps]
+    assert ax.get_title() == "Q on 4x3"
+    assert ax.get_ylabel() == "return (training: moving average of 5 episodes)"
+    plt.close(ax.figure)
+    with pytest.raises(ValueError, match="eval_episodes: expected an int >= 1, got 0"):
+        plot_training_run(history, eval_episodes=0)
+
+
+def test_save_learning_curve_writes_a_png_and_closes_its_figure(evaluated_run, tmp_path):
+    before = plt.get_fignums()
+    path = save_learning_curve(evaluated_run, tmp_path / "curve.png", title="Q on 4x3")
+    assert path == str(tmp_path / "curve.png")
+    assert (tmp_path / "curve.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert plt.get_fignums() == before

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
-from tinyrl.plot.images import digit_grid, misclassified_grid, tile_mosaic, weight_images  # noqa: E402
+from tinyrl.plot.images import digit_grid, misclassified_grid, tile_mosaic, weight_images
 
 
 def test_tile_mosaic_places_tile_k_at_row_k_div_cols_and_col_k_mod_cols():
@@ -34,8 +34,20 @@ def test_weight_images_explains_a_shape_that_is_not_an_image():
         weight_images(np.zeros((10, 2)))
     with pytest.raises(ValueError, match=r"image_shape \(3, 3\) has 9 pixels, the data has 10"):
         weight_images(np.zeros((10, 2)), image_shape=(3, 3))
-    with pytest.raises(ValueError, match="scale must be 'tile' or 'global'"):
+    with pytest.raises(ValueError, match="scale: expected one of 'tile', 'global', got str 'local'"):
         weight_images(np.zeros((4, 2)), scale="local")
+
+
+def test_tile_counts_must_be_ints():
+    # n_cols=2.5 used to pass the check (int(2.5) == 2) and crash in numpy; "3" was parsed
+    with pytest.raises(TypeError, match="n_cols: expected an int >= 1, got float 2.5"):
+        tile_mosaic(np.ones((5, 2, 3)), n_cols=2.5)
+    with pytest.raises(TypeError, match="n_cols: expected an int >= 1, got str '3'"):
+        tile_mosaic(np.ones((5, 2, 3)), n_cols="3")
+    with pytest.raises(ValueError, match="pad: expected an int >= 0, got -1"):
+        tile_mosaic(np.ones((5, 2, 3)), n_cols=2, pad=-1)
+    with pytest.raises(ValueError, match="max_images: expected an int >= 1, got 0"):
+        digit_grid(np.ones((3, 16)), max_images=0)
 
 
 def test_misclassified_grid_shows_only_the_mistakes_in_red():

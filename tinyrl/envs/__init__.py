@@ -7,24 +7,27 @@
 
 Registered ids: ``GridWorld-v0`` (kwargs of :class:`GridWorld`), ``CartPole-v1`` (500-step
 limit, solved at 475) and ``CartPole-v0`` (200 steps, solved at 195, as in the tutorial).
-With gymnasium installed, ``import tinyrl`` also registers them as ``tinyrl/<id>`` in
-gymnasium (:mod:`tinyrl.envs.interop`).
+Importing this package registers them in tinyrl's registry only; with gymnasium installed,
+``import tinyrl.gym`` registers them in gymnasium's too, as ``tinyrl/<id>``.
 """
-from . import spaces
-from .cartpole import CartPole
-from .checker import EnvCheckError, check_env
-from .core import Env, ResetNeeded, Wrapper
-from .gridworld import GridWorld
-from .registry import EnvSpec, make, register, registry, spec
-from .spaces import Box, Discrete, MultiDiscrete
-from .observation_wrappers import DiscretizeObservation, FrameDifference, FrameStack, TransformObservation
-from .vector import AutoresetMode, SyncVectorEnv, VectorEnv
-from .vector_cartpole import VectorCartPole
-from .wrappers import ClipReward, RecordEpisodeStatistics, TimeLimit
+from tinyrl.envs import spaces
+from tinyrl.envs.cartpole import CartPole
+from tinyrl.envs.checker import EnvCheckError, check_env
+from tinyrl.envs.core import Env, ResetNeeded, Wrapper
+from tinyrl.envs.gridworld import GridWorld
+from tinyrl.envs.observation_wrappers import (DiscretizeObservation, FrameDifference, FrameStack,
+                                              TransformObservation)
+from tinyrl.envs.registry import EnvSpec, make, register, registry, spec
+from tinyrl.envs.spaces import Box, Discrete, MultiDiscrete
+from tinyrl.envs.vector import AutoresetMode, SyncVectorEnv, VectorEnv
+from tinyrl.envs.vector_cartpole import VectorCartPole
+from tinyrl.envs.wrappers import ClipReward, RecordEpisodeStatistics, TimeLimit
 
 register("GridWorld-v0", "tinyrl.envs.gridworld:GridWorld", kwargs={"layout": "4x3"})
-register("CartPole-v1", "tinyrl.envs.cartpole:CartPole", max_episode_steps=500, reward_threshold=475.0)
-register("CartPole-v0", "tinyrl.envs.cartpole:CartPole", max_episode_steps=200, reward_threshold=195.0)
+register("CartPole-v1", "tinyrl.envs.cartpole:CartPole", max_episode_steps=500,
+         reward_threshold=475.0)
+register("CartPole-v0", "tinyrl.envs.cartpole:CartPole", max_episode_steps=200,
+         reward_threshold=195.0)
 
 __all__ = ["make", "register", "registry", "spec", "EnvSpec", "Env", "Wrapper", "ResetNeeded",
            "spaces", "Discrete", "Box", "MultiDiscrete", "GridWorld", "CartPole",

@@ -1,17 +1,23 @@
-"""Gymnasium interop (extra ``gym``): tinyrl envs as ``gymnasium.Env``, registered as ``tinyrl/<id>``.
+"""Gymnasium interop (extra ``gym``): a tinyrl env seen as a ``gymnasium.Env``.
 
-With gymnasium installed, ``import tinyrl`` arranges for every tinyrl id to be registered
-in gymnasium's registry as ``tinyrl/<id>`` (Gymnasium 1.x has no plugin entry points), so
-that
+:class:`GymnasiumEnv` adapts a tinyrl env (same dynamics, same generator, gymnasium's
+spaces), and :func:`register_gymnasium_envs` registers every tinyrl id in gymnasium's
+registry as ``tinyrl/<id>``. Importing this module registers nothing: the plugin module
+:mod:`tinyrl.gym` does that when it is imported, the way Gymnasium's own plugins do
+(``import ale_py``)::
 
->>> import tinyrl, gymnasium
->>> env = gymnasium.make("tinyrl/CartPole-v1")
->>> env.spec.max_episode_steps
-500
+    import gymnasium
+    import tinyrl.gym
+    gymnasium.register_envs(tinyrl.gym)
+    env = gymnasium.make("tinyrl/CartPole-v1")
+
+>>> from tinyrl.envs import CartPole
+>>> env = GymnasiumEnv(CartPole())
+>>> env.action_space
+Discrete(2)
 >>> obs, info = env.reset(seed=0)
 
-works, and ``gymnasium.utils.env_checker.check_env`` accepts the adapted envs. Without
-importing tinyrl first, ``gymnasium.make("tinyrl:tinyrl/CartPole-v1")`` imports it.
+``gymnasium.utils.env_checker.check_env`` accepts the adapted envs.
 
 The other direction needs no adapter: tinyrl's wrappers, vector envs and agents only use
 the Gymnasium API and duck-typed spaces (``.n``, ``.shape``, ``.low``, ``.high``), so a
@@ -24,8 +30,8 @@ try:
 except ImportError as error:                     # pragma: no cover - depends on the install
     raise ImportError("tinyrl.envs.interop needs gymnasium: pip install 'tinyrl[gym]'") from error
 
-from . import spaces
-from .registry import registry
+from tinyrl.envs import spaces
+from tinyrl.envs.registry import registry
 
 __all__ = ["GymnasiumEnv", "to_gymnasium_space", "make_gymnasium_env", "register_gymnasium_envs"]
 
@@ -118,5 +124,3 @@ def register_gymnasium_envs() -> list:
         added.append(PREFIX + env_id)
     return added
 
-
-register_gymnasium_envs()           # idempotent; covers the case where this module imports gymnasium first

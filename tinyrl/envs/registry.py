@@ -9,15 +9,16 @@
 >>> make("GridWorld-v0", layout="4x3").unwrapped.shape
 (3, 4)
 
-Ids follow Gymnasium's ``Name-vN`` convention. With gymnasium installed, ``import tinyrl``
-also registers every id here as ``tinyrl/Name-vN`` in gymnasium's registry (see
-:mod:`tinyrl.envs.interop`).
+Ids follow Gymnasium's ``Name-vN`` convention. With gymnasium installed, ``import tinyrl.gym``
+registers every id here as ``tinyrl/Name-vN`` in gymnasium's registry too (:mod:`tinyrl.gym`).
 """
 from __future__ import annotations
 
 import importlib
 from dataclasses import dataclass, field
 from typing import Callable
+
+from tinyrl._checks import ArgumentTypeError, check_int, check_number, fail
 
 __all__ = ["EnvSpec", "register", "make", "registry", "spec"]
 
@@ -75,13 +76,13 @@ def register(id: str, entry_point, *, max_episode_steps=None, reward_threshold=N
         Default keyword arguments for the constructor.
     """
     if not isinstance(id, str) or "-v" not in id:
-        raise ValueError(f"register: id must be a string 'Name-vN', got id={id!r}")
+        fail("id", "a string 'Name-vN'", id)
     if not (callable(entry_point) or (isinstance(entry_point, str) and ":" in entry_point)):
-        raise ValueError("register: entry_point must be a callable or 'module:Name', "
-                         f"got entry_point={entry_point!r}")
-    if max_episode_steps is not None and (not isinstance(max_episode_steps, int) or max_episode_steps < 1):
-        raise ValueError("register: max_episode_steps must be a positive int or None, "
-                         f"got max_episode_steps={max_episode_steps!r}")
+        fail("entry_point", "a callable or a string 'module:Name'", entry_point)
+    max_episode_steps = check_int("max_episode_steps", max_episode_steps, low=1, allow_none=True)
+    reward_threshold = check_number("reward_threshold", reward_threshold, allow_none=True)
+    if kwargs is not None and not isinstance(kwargs, dict):
+        fail("kwargs", "a dict or None", kwargs, error=ArgumentTypeError)
     registry[id] = EnvSpec(id, entry_point, max_episode_steps, reward_threshold, dict(kwargs or {}))
     return registry[id]
 
@@ -116,8 +117,9 @@ def make(id: str, *, max_episode_steps=None, render_mode=None, **kwargs):
     Env
         The environment, wrapped in ``TimeLimit`` if a limit applies.
     """
-    from .wrappers import TimeLimit        # wrappers import core only; no cycle at load time
+    from tinyrl.envs.wrappers import TimeLimit   # wrappers import core only; no cycle at load time
 
+    max_episode_steps = check_int("max_episode_steps", max_episode_steps, low=1, allow_none=True)
     env_spec = spec(id)
     arguments = {**env_spec.kwargs, **kwargs}
     if render_mode is not None:

@@ -10,7 +10,8 @@ import os
 from concurrent.futures import ThreadPoolExecutor
 
 from tinyrl.grading.exercises import get as get_exercise
-from tinyrl.grading.grader import CheckResult, Report, derive_seed, grade, student_id_of
+from tinyrl.grading.grader import (CheckResult, CheckStatus, Report, derive_seed, grade,
+                                   student_id_of)
 
 
 def submissions_in(folder) -> list[str]:
@@ -30,7 +31,8 @@ def unreadable(path, exercise, reason) -> Report:
     return Report(ex.id, ex.title, os.path.basename(path), student,
                   derive_seed(ex.id, student), import_error=reason,
                   checks=[CheckResult(c.name, c.function, c.description, c.points, 0.0, 0,
-                                      c.cases, "error", f"your file could not be read: {reason}")
+                                      c.cases, CheckStatus.ERROR,
+                                      f"your file could not be read: {reason}")
                           for c in ex.checks])
 
 

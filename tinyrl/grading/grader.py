@@ -12,10 +12,12 @@ import copy
 import hashlib
 import os
 from dataclasses import dataclass, field
+from enum import Enum
 
 import numpy as np
 
 from tinyrl.grading import sandbox, source
+from tinyrl.grading.sandbox import CallStatus
 from tinyrl.grading.exercises import get as get_exercise, infer as infer_exercise
 from tinyrl.grading.spec import Exercise
 
@@ -31,10 +33,33 @@ def student_id_of(name: str) -> str:
     return os.path.splitext(os.path.basename(name))[0]
 
 
+class CheckStatus(str, Enum):
+    """How one check went; the table marks each (:mod:`tinyrl.grading.report`).
+
+    A ``str`` enum: ``CheckStatus.PASS == "pass"``, and it prints as its value.
+    """
+
+    PASS = "pass"                      # every case passed
+    PARTIAL = "partial"                # some cases passed
+    FAIL = "fail"                      # no case passed: wrong outputs
+    UNIMPLEMENTED = "unimplemented"    # the first failing case raised NotImplementedError
+    ERROR = "error"                    # no case passed, one raised (or the code did not run)
+    TIMEOUT = "timeout"                # no case passed, one ran out of time
+    CRASH = "crash"                    # no case passed, one killed its process
+    FLAGGED = "flagged"                # a call ran tinyrl's own implementation: scores 0
+
+    def __str__(self):
+        return self.value
+
+
+# A check that passes no case takes the status of the worst call among its failing cases.
+_WORST_CALL_FIRST = ((CallStatus.TIMEOUT, CheckStatus.TIMEOUT), (CallStatus.CRASH, CheckStatus.CRASH),
+                     (CallStatus.ERROR, CheckStatus.ERROR))
+
+
 @dataclass
 class CheckResult:
-    """How one check went. ``status`` is one of ``pass``, ``partial``, ``fail``,
-    ``unimplemented``, ``error``, ``timeout``, ``crash``, ``flagged``."""
+    """How one check went: its score and :class:`CheckStatus`, and feedback if it lost points."""
 
     name: str
     function: str
@@ -43,7 +68,7 @@ class CheckResult:
     score: float
     passed: int
     cases: int
-    status: str
+    status: CheckStatus
     feedback: str = ""
     mistake: str | None = None
 
@@ -95,28 +120,37 @@ def _matches(check, mistake, output, args) -> bool:
         return False
 
 
-def _case_failure(check, outcome, args, expected, submission):
-    """The reason a case fails (without the expected answer of a hidden check), or None."""
-    if outcome.status == "ok":
+@dataclass(frozen=True)
+class CaseFailure:
+    """Why one case failed: the feedback text, and whether the function is still the stub."""
+
+    text: str
+    unimplemented: bool = False
+
+
+def _case_failure(check, outcome, args, expected, submission) -> CaseFailure | None:
+    """Why a case fails (without the expected answer of a hidden check), or None."""
+    if outcome.status is CallStatus.OK:
         reason = check.compare(outcome.output, expected)
         if reason is None:
             return None
         text = f"{reason}. Input: {_short(args)}. Your output: {_short(outcome.output)}."
-        return text + (f" Expected: {_short(expected)}." if not check.hidden else "")
-    if outcome.status == "error":
+        return CaseFailure(text + (f" Expected: {_short(expected)}." if not check.hidden else ""))
+    if outcome.status is CallStatus.ERROR:
         if outcome.type == "NotImplementedError":
-            return f"{check.function} is not implemented yet (it raises NotImplementedError)"
+            return CaseFailure(f"{check.function} is not implemented yet (it raises "
+                               f"NotImplementedError)", unimplemented=True)
         if outcome.type == "Missing":
-            return f"{outcome.message} (a function or class of that name)"
+            return CaseFailure(f"{outcome.message} (a function or class of that name)")
         if outcome.type in ("GraderProtocol", "BadOutput"):
-            return outcome.message
+            return CaseFailure(outcome.message)
         where = submission.where(outcome.lineno)
         if outcome.type == "MemoryError":
             outcome.message = "over the grader's memory limit"
-        return (f"{check.function} raised {outcome.type}: {outcome.message}"
-                + (f" ({where})" if where else "") + f". Input: {_short(args)}.")
+        return CaseFailure(f"{check.function} raised {outcome.type}: {outcome.message}"
+                           + (f" ({where})" if where else "") + f". Input: {_short(args)}.")
     where = submission.where(outcome.lineno)
-    return outcome.message + (f" (last at {where})" if where else "")
+    return CaseFailure(outcome.message + (f" (last at {where})" if where else ""))
 
 
 def _mistake(check, failing):
@@ -131,30 +165,31 @@ def _score(check, outcomes, cases, expected, submission):
     passed, first, failing, statuses = 0, None, [], set()
     flagged = [o.flagged[0] for o in outcomes if o.flagged]     # the outermost tinyrl call
     for outcome, args, exp in zip(outcomes, cases, expected):
-        reason = _case_failure(check, outcome, args, exp, submission)
-        if reason is None:
+        failure = _case_failure(check, outcome, args, exp, submission)
+        if failure is None:
             passed += 1
             continue
         statuses.add(outcome.status)
-        first = first or reason
-        if outcome.status == "ok":
+        first = first or failure
+        if outcome.status is CallStatus.OK:
             failing.append((outcome, args))
     n = check.cases
     if flagged:
         return CheckResult(check.name, check.function, check.description, check.points, 0.0,
-                           0, n, "flagged",
+                           0, n, CheckStatus.FLAGGED,
                            f"{check.function} runs tinyrl's own implementation "
                            f"({flagged[0]}); write it yourself. This check scores 0.")
     mistake = _mistake(check, failing)
     if passed == n:
-        status = "pass"
-    elif first.endswith("(it raises NotImplementedError)"):
-        status = "unimplemented"
+        status = CheckStatus.PASS
+    elif first.unimplemented:
+        status = CheckStatus.UNIMPLEMENTED
     elif passed:
-        status = "partial"
+        status = CheckStatus.PARTIAL
     else:
-        status = next((s for s in ("timeout", "crash", "error") if s in statuses), "fail")
-    feedback = "" if passed == n else f"{n - passed} of {n} cases fail; first: {first}"
+        status = next((worst for call, worst in _WORST_CALL_FIRST if call in statuses),
+                      CheckStatus.FAIL)
+    feedback = "" if passed == n else f"{n - passed} of {n} cases fail; first: {first.text}"
     if mistake:
         feedback += f" It looks like {mistake.message}."
     return CheckResult(check.name, check.function, check.description, check.points,
@@ -193,7 +228,7 @@ def grade_submission(sub: source.Submission, exercise: Exercise, *, student_id=N
         if result.import_failure is not None:
             report.checks.append(CheckResult(
                 check.name, check.function, check.description, check.points, 0.0, 0,
-                check.cases, "error", f"your code did not run: {report.import_error}"))
+                check.cases, CheckStatus.ERROR, f"your code did not run: {report.import_error}"))
             continue
         outcomes = [result.outcomes[k] for k in ks]
         used[check.name] = {f for o in outcomes for f in o.used}
@@ -205,10 +240,11 @@ def grade_submission(sub: source.Submission, exercise: Exercise, *, student_id=N
 def _point_to_helpers(results, used):
     """Tell a failing check which of the student's functions it called fail their own
     checks (``xor`` calls ``nand``): that is usually the mistake to fix first."""
-    failing = {r.function for r in results if r.score < r.points and r.status != "flagged"}
+    failing = {r.function for r in results
+               if r.score < r.points and r.status is not CheckStatus.FLAGGED}
     for r in results:
         helpers = sorted((used.get(r.name, set()) & failing) - {r.function})
-        if r.score < r.points and helpers and r.status != "unimplemented":
+        if r.score < r.points and helpers and r.status is not CheckStatus.UNIMPLEMENTED:
             names = ", ".join(helpers)
             verb = "fails its own check" if len(helpers) == 1 else "fail their own checks"
             r.feedback += f" It calls your {names}, which {verb}: fix that first."

@@ -10,8 +10,12 @@ import csv
 import io
 import textwrap
 
-_MARK = {"pass": "pass", "partial": "PARTIAL", "fail": "FAIL", "unimplemented": "TODO",
-         "error": "ERROR", "timeout": "TIMEOUT", "crash": "CRASH", "flagged": "FLAGGED"}
+from tinyrl.grading.grader import CheckStatus
+
+_MARK = {CheckStatus.PASS: "pass", CheckStatus.PARTIAL: "PARTIAL", CheckStatus.FAIL: "FAIL",
+         CheckStatus.UNIMPLEMENTED: "TODO", CheckStatus.ERROR: "ERROR",
+         CheckStatus.TIMEOUT: "TIMEOUT", CheckStatus.CRASH: "CRASH",
+         CheckStatus.FLAGGED: "FLAGGED"}
 
 
 def _points(x) -> str:
@@ -45,7 +49,7 @@ def gradescope(report, *, execution_time=None) -> dict:
     """Gradescope's results.json for one submission, as a dict."""
     tests = [{"name": f"{c.name}: {c.description}" if c.description else c.name,
               "score": c.score, "max_score": c.points,
-              "status": "passed" if c.status == "pass" else "failed",
+              "status": "passed" if c.status is CheckStatus.PASS else "failed",
               "output": c.feedback or "passed", "visibility": "visible"}
              for c in report.checks]
     results = {"score": report.score, "output": table(report), "visibility": "visible",

@@ -20,6 +20,7 @@ import sys
 import tempfile
 import time
 from dataclasses import dataclass, field
+from enum import Enum
 from typing import Any
 
 from tinyrl.grading._child import decode, encode
@@ -40,16 +41,36 @@ class Call:
     driver_name: str | None = None
 
 
-@dataclass
-class Outcome:
-    """What one call (or the import) gave.
+class CallStatus(str, Enum):
+    """How one call of a student function (or the run of the submission) ended.
 
-    ``status`` is ``"ok"`` (``output`` holds the value), ``"error"`` (an exception:
-    ``type``, ``message``, ``lineno``), ``"timeout"``, ``"crash"`` or ``"skipped"`` (an
-    earlier case of the same check timed out or crashed).
+    A ``str`` enum: ``CallStatus.OK == "ok"``, and it prints as its value.
     """
 
-    status: str
+    OK = "ok"                # returned: ``Outcome.output`` holds the value
+    ERROR = "error"          # raised: ``Outcome.type``, ``message``, ``lineno``
+    TIMEOUT = "timeout"      # ran past its deadline and was killed
+    CRASH = "crash"          # its process died (os._exit, a signal, the memory limit)
+    SKIPPED = "skipped"      # not run: an earlier case of the same check timed out or crashed
+
+    def __str__(self):
+        return self.value
+
+
+class NoMessage(Enum):
+    """What :meth:`_Child.message` returns when the child sent no (readable) message."""
+
+    TIMEOUT = "timeout"      # nothing before the deadline
+    EOF = "eof"              # the child closed its end of the pipe (usually: it died)
+    TOO_LONG = "too_long"    # a line longer than MAX_LINE
+    GARBLED = "garbled"      # a line that is not a JSON object
+
+
+@dataclass
+class Outcome:
+    """What one call (or the import) gave: a :class:`CallStatus` and what goes with it."""
+
+    status: CallStatus
     output: Any = None
     type: str = ""
     message: str = ""
@@ -110,29 +131,29 @@ class _Child:
         os.close(write_fd)
         self.fd, self.chunks, self.size = read_fd, [b""], 0
 
-    def message(self, deadline):
-        """The next message, or ``"timeout"`` / ``"eof"`` / ``"too_long"`` / ``"garbled"``."""
+    def message(self, deadline) -> dict | NoMessage:
+        """The next message (a dict), or the :class:`NoMessage` that came instead."""
         while b"\n" not in self.chunks[-1]:
             left = deadline - time.monotonic()
             if left <= 0:
-                return "timeout"
+                return NoMessage.TIMEOUT
             ready, _, _ = select.select([self.fd], [], [], left)
             if not ready:
-                return "timeout"
+                return NoMessage.TIMEOUT
             chunk = os.read(self.fd, 1 << 20)
             if not chunk:
-                return "eof"
+                return NoMessage.EOF
             self.chunks.append(chunk)                 # a list: no quadratic re-copying
             self.size += len(chunk)
             if self.size > MAX_LINE:
-                return "too_long"
+                return NoMessage.TOO_LONG
         line, rest = b"".join(self.chunks).split(b"\n", 1)
         self.chunks, self.size = [rest], len(rest)
         try:
             message = json.loads(line)
-            return message if isinstance(message, dict) else "garbled"
+            return message if isinstance(message, dict) else NoMessage.GARBLED
         except (ValueError, RecursionError):
-            return "garbled"
+            return NoMessage.GARBLED
 
     def kill(self):
         """Kill the child's whole process group (it is its session leader); idempotent.
@@ -150,13 +171,13 @@ class _Child:
             self.fd = None
 
 
-def _death(child, log_path, what, received="eof"):
+def _death(child, log_path, what, received=NoMessage.EOF):
     """An Outcome saying how the child ended, with the submission's line if faulthandler saw it.
 
-    ``received`` is what the channel gave instead of the expected message: ``"eof"`` when
-    the process closed it (usually by dying), else ``"garbled"`` or ``"too_long"``.
+    ``received`` is what the channel gave instead of the expected message: ``EOF`` when
+    the process closed it (usually by dying), else ``GARBLED`` or ``TOO_LONG``.
     """
-    if received == "eof":
+    if received is NoMessage.EOF:
         try:
             child.proc.wait(timeout=2.0)           # a dying process closes the pipe first
         except subprocess.TimeoutExpired:
@@ -165,9 +186,9 @@ def _death(child, log_path, what, received="eof"):
     child.kill()
     code = child.proc.returncode
     if alive:
-        how = ("closed the grader's channel" if received == "eof"
-               else "wrote to the grader's channel" if received == "garbled"
-               else "sent more than 64 MB at once")
+        how = ("closed the grader's channel" if received is NoMessage.EOF
+               else "wrote to the grader's channel" if received is NoMessage.GARBLED
+               else f"sent more than {MAX_LINE >> 20} MB at once")
         how += " and was stopped"
     elif code < 0:
         try:
@@ -187,7 +208,7 @@ def _death(child, log_path, what, received="eof"):
     message = f"the process {how} while {what}"
     if "MemoryError" in tail or "Cannot allocate memory" in tail:
         message += " (out of memory)"
-    return Outcome("crash", message=message, lineno=int(lines[0]) if lines else None)
+    return Outcome(CallStatus.CRASH, message=message, lineno=int(lines[0]) if lines else None)
 
 
 def run(source, calls, *, references=(), timeout=10.0, import_timeout=60.0, memory_mb=2048):
@@ -246,14 +267,15 @@ def _import(child, log_path, import_timeout):
         return None
     if isinstance(message, dict) and message.get("event") == "import_error":
         child.kill()
-        return Outcome("error", type=str(message.get("type")), lineno=message.get("lineno"),
-                       message=str(message.get("message")))
-    if message == "timeout":
+        return Outcome(CallStatus.ERROR, type=str(message.get("type")),
+                       lineno=message.get("lineno"), message=str(message.get("message")))
+    if message is NoMessage.TIMEOUT:
         child.kill()
-        return Outcome("timeout", message=f"running your code took longer than "
-                                          f"{import_timeout:g} s (an endless loop at top level?)")
+        return Outcome(CallStatus.TIMEOUT, message=f"running your code took longer than "
+                                                   f"{import_timeout:g} s (an endless loop at "
+                                                   f"top level?)")
     return _death(child, log_path, "running your code",
-                  message if isinstance(message, str) else "garbled")
+                  message if isinstance(message, NoMessage) else NoMessage.GARBLED)
 
 
 def _serve(child, pending, outcomes, log_path, timeout):
@@ -266,23 +288,23 @@ def _serve(child, pending, outcomes, log_path, timeout):
                 and message.get("k") == call.k:
             outcomes[call.k] = _outcome(message)
             continue
-        if message == "timeout":
+        if message is NoMessage.TIMEOUT:
             child.kill()
-            outcomes[call.k] = Outcome("timeout", message=f"{call.function} ran longer than "
-                                                          f"{timeout:g} s")
-        elif message in ("too_long", "garbled") or isinstance(message, dict):
+            outcomes[call.k] = Outcome(CallStatus.TIMEOUT,
+                                       message=f"{call.function} ran longer than {timeout:g} s")
+        elif message in (NoMessage.TOO_LONG, NoMessage.GARBLED) or isinstance(message, dict):
             child.kill()
-            what = (f"returned more than {MAX_LINE >> 20} MB" if message == "too_long"
+            what = (f"returned more than {MAX_LINE >> 20} MB" if message is NoMessage.TOO_LONG
                     else "wrote to the grader's channel out of turn")
-            outcomes[call.k] = Outcome("error", type="GraderProtocol",
+            outcomes[call.k] = Outcome(CallStatus.ERROR, type="GraderProtocol",
                                        message=f"{call.function} {what}")
         else:
             outcomes[call.k] = _death(child, log_path, f"running {call.function}")
         rest = pending[i + 1:]
         for c in rest:
             if c.group == call.group:
-                outcomes[c.k] = Outcome("skipped", message="an earlier case of this check "
-                                                            "did not finish")
+                outcomes[c.k] = Outcome(CallStatus.SKIPPED,
+                                        message="an earlier case of this check did not finish")
         return [c for c in rest if c.group != call.group]
     return []
 
@@ -291,11 +313,12 @@ def _outcome(message):
     seen = {key: [str(x) for x in (message.get(key) or [])][:50] for key in ("flagged", "used")}
     if not message.get("ok"):
         lineno = message.get("lineno")
-        return Outcome("error", type=str(message.get("type")), message=str(message.get("message")),
+        return Outcome(CallStatus.ERROR, type=str(message.get("type")),
+                       message=str(message.get("message")),
                        lineno=lineno if isinstance(lineno, int) else None, **seen)
     try:
         output = decode(message.get("output"))
     except Exception as exc:                           # anything malformed is the student's
-        return Outcome("error", type="BadOutput", message=f"the output could not be read: {exc}",
-                       **seen)
-    return Outcome("ok", output=output, **seen)
+        return Outcome(CallStatus.ERROR, type="BadOutput",
+                       message=f"the output could not be read: {exc}", **seen)
+    return Outcome(CallStatus.OK, output=output, **seen)

@@ -10,10 +10,15 @@ array([0., 1., 3., 5.])
 """
 from __future__ import annotations
 
+import os
+
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["moving_average", "stack_runs", "plot_learning_curves"]
+from tinyrl._checks import check_choice, check_int
+
+__all__ = ["moving_average", "stack_runs", "plot_learning_curves", "plot_training_run",
+           "save_learning_curve"]
 
 
 def moving_average(x, window: int) -> np.ndarray:
@@ -31,8 +36,7 @@ def moving_average(x, window: int) -> np.ndarray:
     -------
     ndarray of the same shape as ``x``
     """
-    if isinstance(window, bool) or not isinstance(window, (int, np.integer)) or window < 1:
-        raise ValueError(f"window must be a positive int, got {window!r}")
+    window = check_int("window", window, low=1)
     x = np.asarray(x, dtype=np.float64)
     if x.ndim not in (1, 2):
         raise ValueError(f"x must have shape (n,) or (runs, n), got shape {x.shape}")
@@ -128,10 +132,8 @@ def plot_learning_curves(runs, *, window: int = 100, metric: str = "returns", ba
     -------
     matplotlib Axes
     """
-    if band not in ("std", "minmax", None):
-        raise ValueError(f"band must be 'std', 'minmax' or None, got {band!r}")
-    if x not in ("episode", "steps"):
-        raise ValueError(f"x must be 'episode' or 'steps', got {x!r}")
+    check_choice("band", band, ("std", "minmax", None))
+    check_choice("x", x, ("episode", "steps"))
     groups = runs if isinstance(runs, dict) else {None: runs}
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 4))
@@ -157,3 +159,66 @@ def plot_learning_curves(runs, *, window: int = 100, metric: str = "returns", ba
         ax.legend()
     ax.grid(alpha=0.3)
     return ax
+
+
+
+def plot_training_run(history, *, window: int = 20, eval_episodes: int = 10,
+                      title: str | None = None, ax=None):
+    """One run's training returns beside its greedy evaluations (the figure of ``tinyrl train``).
+
+    The moving average of the training episodes' returns (epsilon-greedy, so below what the
+    policy can do), and each periodic greedy evaluation as a point at the episode it followed.
+
+    Parameters
+    ----------
+    history : History
+        From :func:`tinyrl.agents.train` with ``eval_every`` set (``returns``, ``lengths``,
+        ``eval_steps`` and ``eval_returns``; the evaluations may be empty).
+    window : int
+        Training episodes in the moving average.
+    eval_episodes : int
+        Episodes per evaluation, for the legend.
+    title : str, optional
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    window = check_int("window", window, low=1)
+    eval_episodes = check_int("eval_episodes", eval_episodes, low=1)
+    ax = plot_learning_curves({"training episodes (epsilon-greedy)": history}, window=window,
+                              title=title, ax=ax)
+    # the episode after which each evaluation ran: the first whose end reaches its step
+    episode = np.searchsorted(np.cumsum(history.lengths), history.eval_steps) + 1  # (evals,)
+    ax.plot(episode, history.eval_returns, "o-", markersize=3,
+            label=f"greedy evaluation ({eval_episodes} episodes)")
+    ax.set_ylabel(f"return (training: moving average of {window} episodes)")
+    ax.legend()
+    return ax
+
+
+def save_learning_curve(history, path, *, dpi: int = 100, **kwargs) -> str:
+    """Write :func:`plot_training_run`'s figure of ``history`` as a PNG, and close it.
+
+    Parameters
+    ----------
+    history : History
+    path : str or os.PathLike
+        Where to write the PNG; its folder must exist.
+    dpi : int
+    **kwargs
+        ``window``, ``eval_episodes``, ``title`` of :func:`plot_training_run`.
+
+    Returns
+    -------
+    str
+        ``path``, as a string.
+    """
+    ax = plot_training_run(history, **kwargs)
+    path = os.fspath(path)
+    try:
+        ax.figure.savefig(path, dpi=dpi, bbox_inches="tight")
+    finally:
+        plt.close(ax.figure)
+    return path

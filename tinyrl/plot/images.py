@@ -20,6 +20,8 @@ import math
 import matplotlib.pyplot as plt
 import numpy as np
 
+from tinyrl._checks import check_choice, check_int
+
 __all__ = ["tile_mosaic", "weight_images", "digit_grid", "misclassified_grid"]
 
 
@@ -41,8 +43,8 @@ def tile_mosaic(tiles, *, n_cols, pad=1):
     tiles = np.asarray(tiles, dtype=float)
     if tiles.ndim != 3:
         raise ValueError(f"tiles must have shape (n, h, w), got shape {tiles.shape}")
-    if int(n_cols) < 1:
-        raise ValueError(f"n_cols must be a positive integer, got {n_cols!r}")
+    n_cols = check_int("n_cols", n_cols, low=1)
+    pad = check_int("pad", pad, low=0)
     n, h, w = tiles.shape
     n_rows = math.ceil(n / n_cols)
     padded = np.full((n_rows * n_cols, h + pad, w + pad), np.nan)
@@ -105,8 +107,7 @@ def weight_images(weights, *, image_shape=None, n_cols=None, scale="tile", cmap=
     weights = np.asarray(weights, dtype=float)
     if weights.ndim != 2:
         raise ValueError(f"weights must have shape (n_in, n_units), got shape {weights.shape}")
-    if scale not in ("tile", "global"):
-        raise ValueError(f"scale must be 'tile' or 'global', got {scale!r}")
+    check_choice("scale", scale, ("tile", "global"))
     n_in, n_units = weights.shape
     h, w = _image_shape(n_in, image_shape)
     tiles = weights.T.reshape(n_units, h, w)                        # (n_units, h, w)
@@ -157,11 +158,11 @@ def digit_grid(images, labels=None, predictions=None, *, image_shape=None, n_col
     for name, value in (("labels", labels), ("predictions", predictions)):
         if value is not None and len(value) != len(images):
             raise ValueError(f"{name} must have one entry per image ({len(images)}), got {len(value)}")
-    n = min(len(images), int(max_images))
+    n = min(len(images), check_int("max_images", max_images, low=1))
     if n == 0:
         raise ValueError("images is empty: nothing to show")
     images = images[:n]
-    n_cols = min(int(n_cols), n)
+    n_cols = min(check_int("n_cols", n_cols, low=1), n)
     n_rows = math.ceil(n / n_cols)
     h, w = images.shape[1:]
     pad = max(3, h // 2)                                            # room for a caption

@@ -12,7 +12,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .grid import plot_values
+from tinyrl.plot.grid import plot_values
 
 __all__ = ["plot_q_vs_value_iteration"]
 

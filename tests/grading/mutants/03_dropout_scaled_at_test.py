@@ -1,6 +1,6 @@
 # expect: fails=dropout_eval mistake=dropout_scaled_at_test
 # The solution's inverted dropout in training, but evaluation mode scales by (1 - p) too.
-_InvertedDropout = InvertedDropout  # noqa: F821 (the solution's class, defined above)
+_InvertedDropout = InvertedDropout  # the solution's class, defined above
 
 
 class InvertedDropout(_InvertedDropout):

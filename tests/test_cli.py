@@ -1,0 +1,61 @@
+"""The ``tinyrl`` command: one table of subcommands, and one BLAS thread for its runs."""
+import os
+import re
+import subprocess
+import sys
+
+import pytest
+
+import tinyrl
+from tinyrl.cli import SUBCOMMANDS, build_parser, main
+
+
+def test_every_subcommand_of_the_table_is_in_the_help_in_its_order(capsys):
+    assert main([]) == 2                                   # no command: the help, exit code 2
+    help_text = capsys.readouterr().out
+    positions = [re.search(rf"^ +{c.name}\b", help_text, re.MULTILINE).start() for c in SUBCOMMANDS]
+    assert positions == sorted(positions)
+    assert [c.name for c in SUBCOMMANDS] == ["digits", "grade", "exercises", "train"]
+    for command in SUBCOMMANDS:
+        assert command.help in " ".join(help_text.split())
+        parser = build_parser()
+        with pytest.raises(SystemExit):
+            parser.parse_args([command.name, "--help"])
+        assert " ".join(command.description.split()) in " ".join(capsys.readouterr().out.split())
+
+
+def test_each_subcommand_runs_its_own_function():
+    parser = build_parser()
+    assert [parser.parse_args(argv).func for argv in (["digits"], ["grade", "x.py"],
+                                                      ["exercises", "check"],
+                                                      ["train", "dqn", "CartPole-v1"])] == \
+        [c.run for c in SUBCOMMANDS]
+
+
+def _without_blas_variables():
+    return {k: v for k, v in os.environ.items() if k not in tinyrl.BLAS_THREAD_VARIABLES}
+
+
+def test_the_console_script_asks_for_one_blas_thread_before_numpy_loads():
+    code = ("import contextlib, io, os, sys\n"
+            "from tinyrl.cli import main\n"          # what the console script does first
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            "    main([])\n"
+            "print('numpy' in sys.modules, [os.environ.get(v) for v in "
+            "('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS')])\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=_without_blas_variables(), check=True).stdout
+    assert out.strip() == "False ['1', '1', '1']"
+
+
+def test_tinyrl_train_dqn_runs_blas_on_one_thread(tmp_path):
+    pytest.importorskip("threadpoolctl")                 # to read the thread count
+    code = ("import contextlib, io, sys\n"
+            "from tinyrl.cli import main\n"
+            f"main(['train', 'dqn', 'CartPole-v1', '--steps', '40', '--quiet', '--out', {str(tmp_path)!r}])\n"
+            "from threadpoolctl import threadpool_info\n"
+            "print({i['num_threads'] for i in threadpool_info() if i['user_api'] == 'blas'})\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=_without_blas_variables(), check=True).stdout
+    assert out.splitlines()[-1] == "{1}"
+    assert (tmp_path / "learning_curve.png").exists()
