@@ -30,10 +30,12 @@
 import os
 import time
 
+import tinyrl
+
 FAST = os.environ.get("TINYRL_FAST") == "1"   # set by the test suite: smaller budgets
 # A 4-128-128-2 network is too small for multi-threaded BLAS: its threads only wait for each
-# other (8x slower on a busy 2-core machine). Must be set before NumPy is first imported.
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+# other (8x slower on a busy 2-core machine). Must come before NumPy is first imported.
+tinyrl.use_single_threaded_blas()
 
 import matplotlib.pyplot as plt
 import numpy as np

@@ -52,7 +52,8 @@ def test_tinyrl_train_dqn_runs_blas_on_one_thread(tmp_path):
     pytest.importorskip("threadpoolctl")                 # to read the thread count
     code = ("import contextlib, io, sys\n"
             "from tinyrl.cli import main\n"
-            f"main(['train', 'dqn', 'CartPole-v1', '--steps', '40', '--quiet', '--out', {str(tmp_path)!r}])\n"
+            f"main(['train', 'dqn', 'CartPole-v1', '--steps', '40', '--quiet',\n"
+            f"      '--out', {str(tmp_path)!r}])\n"
             "from threadpoolctl import threadpool_info\n"
             "print({i['num_threads'] for i in threadpool_info() if i['user_api'] == 'blas'})\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

@@ -43,7 +43,8 @@ def _execute(path, workdir):
         index = next((i for i, cell in enumerate(nb.cells)
                       if any(o.get("output_type") == "error" for o in cell.get("outputs", []))),
                      None)
-        raise AssertionError(f"{path.parent.name}/{path.name}: code cell {index} failed:\n{err}") from None
+        raise AssertionError(f"{path.parent.name}/{path.name}: code cell {index} failed:\n"
+                             f"{err}") from None
     return nb
 
 
@@ -68,7 +69,8 @@ def test_there_are_lecture_notebooks():
 @pytest.mark.parametrize("path", LECTURES, ids=_ids(LECTURES))
 def test_lecture_notebook_is_paired_with_its_percent_source(path):
     source = path.with_suffix(".py")
-    assert source.exists(), f"{source.name} missing: run `jupytext --set-formats ipynb,py:percent {path.name}`"
+    assert source.exists(), (f"{source.name} missing: run "
+                             f"`jupytext --set-formats ipynb,py:percent {path.name}`")
     from_py = jupytext.read(source)
     from_nb = nbformat.read(path, as_version=4)
 
@@ -80,7 +82,8 @@ def test_lecture_notebook_is_paired_with_its_percent_source(path):
 
 
 def test_every_percent_source_has_its_notebook():
-    orphans = [p.name for p in (ROOT / "notebooks").glob("*.py") if not p.with_suffix(".ipynb").exists()]
+    orphans = [p.name for p in (ROOT / "notebooks").glob("*.py")
+               if not p.with_suffix(".ipynb").exists()]
     assert not orphans, f"percent sources without a notebook: {orphans}"
 
 
@@ -98,4 +101,5 @@ def test_lecture_notebook_reads_fast_flag_once_at_the_top(path):
     code = [c.source for c in nbformat.read(path, as_version=4).cells if c.cell_type == "code"]
     assert 'FAST = os.environ.get("TINYRL_FAST") == "1"' in code[0], (
         f"{path.name}: the first code cell must set FAST from the TINYRL_FAST environment variable")
-    assert sum("TINYRL_FAST" in c for c in code) == 1, f"{path.name} reads TINYRL_FAST more than once"
+    assert sum("TINYRL_FAST" in c for c in code) == 1, (
+        f"{path.name} reads TINYRL_FAST more than once")

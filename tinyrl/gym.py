@@ -14,17 +14,23 @@ or, without importing anything first, ``gymnasium.make("tinyrl.gym:tinyrl/CartPo
 (gymnasium imports the module before the ``:``).
 
 >>> import gymnasium
->>> env = gymnasium.make("tinyrl/GridWorld-v0", layout="4x3")
->>> env.unwrapped.mdp().n_states, env.spec.kwargs
-(11, {'tinyrl_id': 'GridWorld-v0'})
+>>> env = gymnasium.make("tinyrl/GridWorld-v0", layout="cliff")
+>>> env.unwrapped.mdp().n_states                  # tinyrl's methods, through the adapter
+38
+>>> gymnasium.make("tinyrl/CartPole-v1").spec.max_episode_steps
+500
 
-Each id keeps its time limit and reward threshold (``tinyrl/CartPole-v1``: 500 steps,
-solved at 475). An env registered with :func:`tinyrl.envs.register` after this import is
-added by calling :func:`register_gymnasium_envs` again. The adapter itself is
+Each id keeps its time limit and reward threshold (``tinyrl/CartPole-v1``: solved at 475).
+An env registered with :func:`tinyrl.envs.register` after this import is added by calling
+:func:`register_gymnasium_envs` again. The adapter itself is
 :class:`tinyrl.envs.interop.GymnasiumEnv`.
 """
-from tinyrl.envs.interop import (GymnasiumEnv, make_gymnasium_env, register_gymnasium_envs,
-                                 to_gymnasium_space)
+from tinyrl.envs.interop import (
+    GymnasiumEnv,
+    make_gymnasium_env,
+    register_gymnasium_envs,
+    to_gymnasium_space,
+)
 
 __all__ = ["GymnasiumEnv", "make_gymnasium_env", "register_gymnasium_envs", "to_gymnasium_space"]
 

@@ -3,6 +3,7 @@
 The registration idioms run in fresh interpreters (``subprocess``), where nothing was
 imported or registered before the lines under test.
 """
+import doctest
 import subprocess
 import sys
 
@@ -10,7 +11,13 @@ import numpy as np
 import pytest
 
 import tinyrl.envs
-from tinyrl.envs import DiscretizeObservation, EnvCheckError, RecordEpisodeStatistics, check_env, make
+from tinyrl.envs import (
+    DiscretizeObservation,
+    EnvCheckError,
+    RecordEpisodeStatistics,
+    check_env,
+    make,
+)
 
 gymnasium = pytest.importorskip("gymnasium")
 gymnasium.register_envs(pytest.importorskip("tinyrl.gym"))   # for the tests below the idioms
@@ -61,6 +68,13 @@ def test_make_with_the_module_prefix_in_a_fresh_interpreter():
     assert out.split() == ["True", "500", "475.0"]
 
 
+def test_docstring_examples_of_the_plugin():
+    import tinyrl.gym
+
+    result = doctest.testmod(tinyrl.gym, optionflags=doctest.ELLIPSIS)
+    assert result.attempted > 0 and result.failed == 0
+
+
 def test_registering_twice_adds_nothing():
     from tinyrl.gym import register_gymnasium_envs
 
@@ -92,12 +106,13 @@ def test_adapted_env_is_the_tinyrl_env():
         assert a == b
         if a[2] or a[3]:
             break
-    assert a[3]                                                       # gymnasium's TimeLimit applied
+    assert a[3]                                                   # gymnasium's TimeLimit applied
 
 
 def test_gymnasium_env_in_tinyrl_wrappers():
-    env = RecordEpisodeStatistics(DiscretizeObservation(gymnasium.make("CartPole-v1"), buckets=(1, 1, 6, 12),
-                                                        low=[-4.8, -0.5, -0.42, -0.87], high=[4.8, 0.5, 0.42, 0.87]))
+    discrete = DiscretizeObservation(gymnasium.make("CartPole-v1"), buckets=(1, 1, 6, 12),
+                                     low=[-4.8, -0.5, -0.42, -0.87], high=[4.8, 0.5, 0.42, 0.87])
+    env = RecordEpisodeStatistics(discrete)
     obs, _ = env.reset(seed=0)
     assert 0 <= obs < 72
     done = False
@@ -117,5 +132,6 @@ def test_tinyrl_check_env_on_gymnasium_envs():
     check_env(gymnasium.make("CartPole-v1"), strict=False)
     with pytest.raises(EnvCheckError, match="episode ended .* must raise ValueError"):
         check_env(gymnasium.make("CartPole-v1"))          # gymnasium only warns after termination
-    with pytest.raises(EnvCheckError, match=r"step\(2\) .* must raise ValueError, got AssertionError"):
+    with pytest.raises(EnvCheckError,
+                       match=r"step\(2\) .* must raise ValueError, got AssertionError"):
         check_env(gymnasium.make("CartPole-v1"), n_steps=3)   # gymnasium asserts on a bad action

@@ -29,7 +29,8 @@ def _validate_gradescope(results):
     for test in results["tests"]:
         assert set(test) <= TEST_KEYS
         assert isinstance(test["name"], str) and isinstance(test["output"], str)
-        assert isinstance(test["score"], (int, float)) and isinstance(test["max_score"], (int, float))
+        assert isinstance(test["score"], (int, float))
+        assert isinstance(test["max_score"], (int, float))
         assert 0 <= test["score"] <= test["max_score"]
         assert test["visibility"] in VISIBILITY and test["status"] in {"passed", "failed"}
     assert abs(sum(t["score"] for t in results["tests"]) - results["score"]) < 1e-9

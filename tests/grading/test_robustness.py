@@ -96,6 +96,7 @@ def test_printing_a_fake_score_changes_nothing(tmp_path):
 def _solution_py(tmp_path):
     """Exercise 01's solution as a .py file (markers included)."""
     import glob
+
     from tinyrl.grading.source import load
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     path = tmp_path / "solution.py"
@@ -174,7 +175,8 @@ def test_files_in_its_own_working_directory_are_allowed(submit):
 def test_forged_messages_and_huge_outputs_cost_only_their_check(submit):
     code = ("import os, sys\n"
             "def half_adder(X):\n"
-            "    os.write(int(sys.argv[2]), b'{\"event\": \"result\", \"k\": 99, \"ok\": true}\\n')\n"
+            "    forged = b'{\"event\": \"result\", \"k\": 99, \"ok\": true}\\n'\n"
+            "    os.write(int(sys.argv[2]), forged)\n"
             "    return X[:, 0], X[:, 1]\n"
             "def xor(X):\n"
             "    return np.zeros((10**4, 10**3))          # 80 MB of output\n")
@@ -197,7 +199,8 @@ def test_references_covering_all_of_tinyrl_do_not_flag_the_graders_own_frames():
     solution = Path(__file__).parents[2] / "solutions" / "01_perceptrons.ipynb"
     exercise = dataclasses.replace(get("01"), references=("tinyrl",))
     report = grade_submission(source.load(solution), exercise)
-    assert report.score == report.max_score, [c.feedback for c in report.checks if c.score < c.points]
+    lost = [c.feedback for c in report.checks if c.score < c.points]
+    assert report.score == report.max_score, lost
 
 
 def test_the_submission_imports_the_graders_own_tinyrl():

@@ -12,10 +12,15 @@ import pytest
 from tinyrl.agents import QLearning, train
 from tinyrl.envs import make
 from tinyrl.mdp import value_iteration
-from tinyrl.plot import curves as curves_module
-from tinyrl.plot import (moving_average, plot_learning_curves,
-                         plot_q_vs_value_iteration, plot_training_run,
-                         save_learning_curve, stack_runs)
+from tinyrl.plot import (
+    curves as curves_module,
+    moving_average,
+    plot_learning_curves,
+    plot_q_vs_value_iteration,
+    plot_training_run,
+    save_learning_curve,
+    stack_runs,
+)
 
 
 def test_moving_average_matches_a_loop():
@@ -68,7 +73,8 @@ def test_band_over_seeds_is_mean_plus_minus_std(histories):
     assert labels == ["Q-learning (3 seeds)", "one seed"]
     assert len(ax.get_lines()) == 3  # mean, single run smoothed, single run raw
     plt.close(ax.figure)
-    with pytest.raises(ValueError, match="band: expected one of 'std', 'minmax', None, got str 'iqr'"):
+    with pytest.raises(ValueError,
+                       match="band: expected one of 'std', 'minmax', None, got str 'iqr'"):
         plot_learning_curves(histories, band="iqr")
 
 
@@ -135,7 +141,8 @@ def test_training_run_shows_the_evaluations_at_the_episode_they_followed(evaluat
     ends = np.cumsum(history.lengths)                             # step at each episode's end
     # at 1 + the number of episodes finished before the evaluation's step (one past the last
     # episode for an evaluation in the unfinished one at the end)
-    assert list(evaluations.get_xdata()) == [1 + sum(e < s for e in ends) for s in history.eval_steps]
+    expected = [1 + sum(end < step for end in ends) for step in history.eval_steps]
+    assert list(evaluations.get_xdata()) == expected
     assert ax.get_title() == "Q on 4x3"
     assert ax.get_ylabel() == "return (training: moving average of 5 episodes)"
     plt.close(ax.figure)

@@ -34,7 +34,8 @@ def test_weight_images_explains_a_shape_that_is_not_an_image():
         weight_images(np.zeros((10, 2)))
     with pytest.raises(ValueError, match=r"image_shape \(3, 3\) has 9 pixels, the data has 10"):
         weight_images(np.zeros((10, 2)), image_shape=(3, 3))
-    with pytest.raises(ValueError, match="scale: expected one of 'tile', 'global', got str 'local'"):
+    with pytest.raises(ValueError,
+                       match="scale: expected one of 'tile', 'global', got str 'local'"):
         weight_images(np.zeros((4, 2)), scale="local")
 
 

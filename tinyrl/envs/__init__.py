@@ -15,8 +15,12 @@ from tinyrl.envs.cartpole import CartPole
 from tinyrl.envs.checker import EnvCheckError, check_env
 from tinyrl.envs.core import Env, ResetNeeded, Wrapper
 from tinyrl.envs.gridworld import GridWorld
-from tinyrl.envs.observation_wrappers import (DiscretizeObservation, FrameDifference, FrameStack,
-                                              TransformObservation)
+from tinyrl.envs.observation_wrappers import (
+    DiscretizeObservation,
+    FrameDifference,
+    FrameStack,
+    TransformObservation,
+)
 from tinyrl.envs.registry import EnvSpec, make, register, registry, spec
 from tinyrl.envs.spaces import Box, Discrete, MultiDiscrete
 from tinyrl.envs.vector import AutoresetMode, SyncVectorEnv, VectorEnv

@@ -15,8 +15,8 @@ registers every id here as ``tinyrl/Name-vN`` in gymnasium's registry too (:mod:
 from __future__ import annotations
 
 import importlib
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 from tinyrl._checks import ArgumentTypeError, check_int, check_number, fail
 
@@ -117,7 +117,7 @@ def make(id: str, *, max_episode_steps=None, render_mode=None, **kwargs):
     Env
         The environment, wrapped in ``TimeLimit`` if a limit applies.
     """
-    from tinyrl.envs.wrappers import TimeLimit   # wrappers import core only; no cycle at load time
+    from tinyrl.envs.wrappers import TimeLimit  # wrappers import core only; no cycle at load time
 
     max_episode_steps = check_int("max_episode_steps", max_episode_steps, low=1, allow_none=True)
     env_spec = spec(id)

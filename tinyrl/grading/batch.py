@@ -10,8 +10,14 @@ import os
 from concurrent.futures import ThreadPoolExecutor
 
 from tinyrl.grading.exercises import get as get_exercise
-from tinyrl.grading.grader import (CheckResult, CheckStatus, Report, derive_seed, grade,
-                                   student_id_of)
+from tinyrl.grading.grader import (
+    CheckResult,
+    CheckStatus,
+    Report,
+    derive_seed,
+    grade,
+    student_id_of,
+)
 
 
 def submissions_in(folder) -> list[str]:

@@ -17,8 +17,8 @@ from enum import Enum
 import numpy as np
 
 from tinyrl.grading import sandbox, source
-from tinyrl.grading.sandbox import CallStatus
 from tinyrl.grading.exercises import get as get_exercise, infer as infer_exercise
+from tinyrl.grading.sandbox import CallStatus
 from tinyrl.grading.spec import Exercise
 
 
@@ -53,7 +53,8 @@ class CheckStatus(str, Enum):
 
 
 # A check that passes no case takes the status of the worst call among its failing cases.
-_WORST_CALL_FIRST = ((CallStatus.TIMEOUT, CheckStatus.TIMEOUT), (CallStatus.CRASH, CheckStatus.CRASH),
+_WORST_CALL_FIRST = ((CallStatus.TIMEOUT, CheckStatus.TIMEOUT),
+                     (CallStatus.CRASH, CheckStatus.CRASH),
                      (CallStatus.ERROR, CheckStatus.ERROR))
 
 
@@ -94,7 +95,8 @@ class Report:
         return round(sum(c.points for c in self.checks), 6)
 
     def __repr__(self):
-        return f"<Report exercise {self.exercise} {self.submission}: {self.score:g}/{self.max_score:g}>"
+        return (f"<Report exercise {self.exercise} {self.submission}: "
+                f"{self.score:g}/{self.max_score:g}>")
 
     def table(self) -> str:
         from tinyrl.grading.report import table

@@ -237,7 +237,8 @@ def run(source, calls, *, references=(), timeout=10.0, import_timeout=60.0, memo
     try:
         while pending:
             cpu = int(import_timeout + timeout * len(pending) + 10)
-            request = {"source": source, "workdir": workdir, "tinyrl_home": os.path.dirname(tinyrl_package()),
+            request = {"source": source, "workdir": workdir,
+                       "tinyrl_home": os.path.dirname(tinyrl_package()),
                        "references": list(references),
                        "readable": readable_roots(),
                        "limits": {"RLIMIT_AS": memory_mb * 2**20, "RLIMIT_CPU": cpu,

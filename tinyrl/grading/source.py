@@ -114,7 +114,8 @@ def load(path) -> Submission:
 def strip_solutions(source: str) -> str:
     """Replace each ``BEGIN SOLUTION`` .. ``END SOLUTION`` region by the stub.
 
-    >>> print(strip_solutions("def f(x):\\n    # BEGIN SOLUTION\\n    return x\\n    # END SOLUTION"))
+    >>> solution = "def f(x):\\n    # BEGIN SOLUTION\\n    return x\\n    # END SOLUTION"
+    >>> print(strip_solutions(solution))
     def f(x):
         # YOUR CODE HERE
         raise NotImplementedError()

@@ -11,8 +11,9 @@ A *case* is one set of arguments for the graded function, drawn from a seeded
 from __future__ import annotations
 
 import inspect
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 

@@ -8,8 +8,13 @@
 """
 
 from tinyrl.plot.animation import Episode, animate, frame_strip, record_episode, show_animation
-from tinyrl.plot.curves import (moving_average, plot_learning_curves, plot_training_run,
-                                save_learning_curve, stack_runs)
+from tinyrl.plot.curves import (
+                                moving_average,
+                                plot_learning_curves,
+                                plot_training_run,
+                                save_learning_curve,
+                                stack_runs,
+)
 from tinyrl.plot.grid import plot_policy_panel, plot_residuals, plot_values
 from tinyrl.plot.images import digit_grid, misclassified_grid, tile_mosaic, weight_images
 from tinyrl.plot.qtable import plot_q_vs_value_iteration

@@ -22,16 +22,17 @@ def _geometry(world):
     grid = world.grid
     cliffs = np.asarray(getattr(grid, "is_cliff", np.zeros(world.shape, dtype=bool)))
     exits = np.asarray(grid.exit_reward)[cells[:, 0], cells[:, 1]]
-    return tuple(world.shape), cells, np.asarray(world.terminal), np.asarray(grid.is_wall), cliffs, exits
+    terminal, walls = np.asarray(world.terminal), np.asarray(grid.is_wall)
+    return tuple(world.shape), cells, terminal, walls, cliffs, exits
 
 
 def plot_values(world, V, policy=None, *, ax=None, decimals=2, cmap="RdYlGn", title=None,
                 show_values=True):
     """Draw state values on a grid world, with the policy's arrows.
 
-    Walls are grey, cliff cells dark grey; terminal cells are coloured by their exit reward (green positive, red
-    negative) and labelled with it; other cells are coloured by value (a colour map centred
-    on 0) and show the value and an arrow for ``policy``.
+    Walls are grey, cliff cells dark grey; terminal cells are coloured by their exit reward
+    (green positive, red negative) and labelled with it; other cells are coloured by value (a
+    colour map centred on 0) and show the value and an arrow for ``policy``.
 
     Parameters
     ----------
@@ -69,8 +70,8 @@ def plot_values(world, V, policy=None, *, ax=None, decimals=2, cmap="RdYlGn", ti
     for (row, col), exit_reward in zip(cells[terminal], exits[terminal]):
         colour = EXIT_COLOURS[int(np.sign(exit_reward))]
         ax.add_patch(plt.Rectangle((col - 0.5, row - 0.5), 1, 1, color=colour))
-        ax.text(col, row, f"{exit_reward:+g}" if exit_reward else "goal", ha="center", va="center", color="white",
-                fontsize=12, fontweight="bold")
+        ax.text(col, row, f"{exit_reward:+g}" if exit_reward else "goal", ha="center",
+                va="center", color="white", fontsize=12, fontweight="bold")
     if len(cells) <= MAX_ANNOTATED_CELLS:
         _annotate(ax, cells[live], V[live], None if policy is None else np.asarray(policy)[live],
                   decimals, show_values)
@@ -150,7 +151,8 @@ def plot_policy_panel(living_rewards=(-2.0, -0.1, -0.04, 0.01), *, layout="4x3",
     from tinyrl.mdp import value_iteration
 
     if len(living_rewards) != 4:
-        raise ValueError(f"living_rewards: expected 4 values for a 2x2 panel, got {len(living_rewards)}")
+        raise ValueError(f"living_rewards: expected 4 values for a 2x2 panel, got "
+                         f"{len(living_rewards)}")
     fig = plt.figure(figsize=(9, 6.5)) if fig is None else fig
     for i, reward in enumerate(living_rewards):
         world = make("GridWorld-v0", layout=layout, living_reward=reward).unwrapped

@@ -157,7 +157,8 @@ def digit_grid(images, labels=None, predictions=None, *, image_shape=None, n_col
         raise ValueError(f"images must have shape (n, n_pixels) or (n, h, w), got {images.shape}")
     for name, value in (("labels", labels), ("predictions", predictions)):
         if value is not None and len(value) != len(images):
-            raise ValueError(f"{name} must have one entry per image ({len(images)}), got {len(value)}")
+            raise ValueError(f"{name} must have one entry per image ({len(images)}), "
+                             f"got {len(value)}")
     n = min(len(images), check_int("max_images", max_images, low=1))
     if n == 0:
         raise ValueError("images is empty: nothing to show")
