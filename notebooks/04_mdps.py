@@ -5,6 +5,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
 #   kernelspec:
 #     display_name: Python 3
 #     language: python
@@ -35,7 +37,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from tinyrl.envs import make
-from tinyrl.mdp import bellman_backup, policy_evaluation, policy_iteration, policy_regimes, value_iteration
+from tinyrl.mdp import (
+    bellman_backup,
+    policy_evaluation,
+    policy_iteration,
+    policy_regimes,
+    value_iteration,
+)
 from tinyrl.plot import plot_policy_panel, plot_residuals, plot_values
 
 # %% [markdown]

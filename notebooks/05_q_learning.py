@@ -6,7 +6,7 @@
 #       extension: .py
 #       format_name: percent
 #       format_version: '1.3'
-#       jupytext_version: 1.19.7
+#       jupytext_version: 1.19.8
 #   kernelspec:
 #     display_name: Python 3
 #     language: python
@@ -43,12 +43,26 @@ FAST = os.environ.get("TINYRL_FAST") == "1"   # set by the test suite: smaller b
 import matplotlib.pyplot as plt
 import numpy as np
 
-from tinyrl.agents import (Boltzmann, Constant, EpsilonGreedy, Linear, LogDecay, Polynomial, QLearning,
-                           evaluate, train)
+from tinyrl.agents import (
+    Boltzmann,
+    Constant,
+    EpsilonGreedy,
+    Linear,
+    LogDecay,
+    Polynomial,
+    QLearning,
+    evaluate,
+    train,
+)
 from tinyrl.envs import DiscretizeObservation, make
 from tinyrl.mdp import value_iteration
-from tinyrl.plot import (frame_strip, plot_learning_curves, plot_q_vs_value_iteration, record_episode,
-                         show_animation)
+from tinyrl.plot import (
+    frame_strip,
+    plot_learning_curves,
+    plot_q_vs_value_iteration,
+    record_episode,
+    show_animation,
+)
 
 # %% [markdown]
 # ## Q-learning in the robot's room
@@ -135,7 +149,7 @@ for name, alpha in alphas.items():
     agent = QLearning(room_env.observation_space, room_env.action_space, alpha=alpha, epsilon=0.5, gamma=1.0,
                       decay_per="visit", seed=0)
     train(room_env, agent, episodes=300 if FAST else 3000, seed=0, verbose=0,
-          callbacks=[lambda event: trace.append(np.sqrt(np.mean((event.agent.Q.max(axis=1) - optimal.V)[live] ** 2)))])
+          callbacks=[lambda event: trace.append(np.sqrt(np.mean((event.agent.Q.max(axis=1) - optimal.V)[live] ** 2)))])  # noqa: B023 (train calls it in this iteration)
     errors[name] = trace
 fig, ax = plt.subplots(figsize=(7, 3.5))
 for name, trace in errors.items():

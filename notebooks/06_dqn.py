@@ -42,7 +42,13 @@ import numpy as np
 
 from tinyrl.agents import DQN, Batch, LogDecay, QLearning, ReplayBuffer, evaluate, train
 from tinyrl.envs import DiscretizeObservation, make
-from tinyrl.plot import frame_strip, moving_average, plot_learning_curves, record_episode, show_animation
+from tinyrl.plot import (
+    frame_strip,
+    moving_average,
+    plot_learning_curves,
+    record_episode,
+    show_animation,
+)
 
 # %% [markdown]
 # ## Representation matters: why a table fails

@@ -48,15 +48,20 @@ def test_the_console_script_asks_for_one_blas_thread_before_numpy_loads():
     assert out.strip() == "False ['1', '1', '1']"
 
 
+@pytest.mark.skipif(not os.path.isdir("/proc/self/task"), reason="counts threads in /proc")
 def test_tinyrl_train_dqn_runs_blas_on_one_thread(tmp_path):
-    pytest.importorskip("threadpoolctl")                 # to read the thread count
-    code = ("import contextlib, io, sys\n"
+    # OpenBLAS starts its worker threads when NumPy loads: count the process's threads after
+    # a short run, as the console script starts it, and with two BLAS threads asked for.
+    code = ("import os\n"
             "from tinyrl.cli import main\n"
             f"main(['train', 'dqn', 'CartPole-v1', '--steps', '40', '--quiet',\n"
             f"      '--out', {str(tmp_path)!r}])\n"
-            "from threadpoolctl import threadpool_info\n"
-            "print({i['num_threads'] for i in threadpool_info() if i['user_api'] == 'blas'})\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         env=_without_blas_variables(), check=True).stdout
-    assert out.splitlines()[-1] == "{1}"
-    assert (tmp_path / "learning_curve.png").exists()
+            "print(len(os.listdir('/proc/self/task')))\n")
+
+    def threads(**env):
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             env={**_without_blas_variables(), **env}, check=True).stdout
+        return int(out.splitlines()[-1])
+
+    assert threads() == threads(OPENBLAS_NUM_THREADS="2", OMP_NUM_THREADS="2") - 1
+    assert (tmp_path / "learning_curve.png").exists() and (tmp_path / "model.npz").exists()
