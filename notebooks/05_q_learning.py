@@ -149,7 +149,7 @@ for name, alpha in alphas.items():
     agent = QLearning(room_env.observation_space, room_env.action_space, alpha=alpha, epsilon=0.5, gamma=1.0,
                       decay_per="visit", seed=0)
     train(room_env, agent, episodes=300 if FAST else 3000, seed=0, verbose=0,
-          callbacks=[lambda event: trace.append(np.sqrt(np.mean((event.agent.Q.max(axis=1) - optimal.V)[live] ** 2)))])  # noqa: B023 (train calls it in this iteration)
+          callbacks=[lambda event, trace=trace: trace.append(np.sqrt(np.mean((event.agent.Q.max(axis=1) - optimal.V)[live] ** 2)))])
     errors[name] = trace
 fig, ax = plt.subplots(figsize=(7, 3.5))
 for name, trace in errors.items():

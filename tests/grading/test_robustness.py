@@ -72,7 +72,8 @@ def test_segfault_at_import_is_reported(submit):
 
 @pytest.mark.parametrize("code", [
     "def half_adder(X):\n    return np.ones((10**6, 10**6))\n",
-    "def half_adder(X):\n    hoard = []\n    while True:\n        hoard.append(np.ones(10**7))\n",
+    "def half_adder(X):\n    hoard = []\n"
+    "    while True:\n        hoard.append(np.ones(10**7))\n",
 ], ids=["one_huge_array", "growing_list"])
 def test_memory_blow_up_costs_only_its_check(submit, code):
     report = grade(submit("memory", code), timeout=3.0)
