@@ -2,6 +2,7 @@
 level) replaced by hostile code. The hostile function loses its check; every other check
 keeps its full score; the grader neither hangs nor crashes, and reports why."""
 import os
+import pathlib
 
 import pytest
 
@@ -71,7 +72,8 @@ def test_segfault_at_import_is_reported(submit):
 
 @pytest.mark.parametrize("code", [
     "def half_adder(X):\n    return np.ones((10**6, 10**6))\n",
-    "def half_adder(X):\n    hoard = []\n    while True:\n        hoard.append(np.ones(10**7))\n",
+    "def half_adder(X):\n    hoard = []\n"
+    "    while True:\n        hoard.append(np.ones(10**7))\n",
 ], ids=["one_huge_array", "growing_list"])
 def test_memory_blow_up_costs_only_its_check(submit, code):
     report = grade(submit("memory", code), timeout=3.0)
@@ -83,7 +85,7 @@ def test_memory_blow_up_costs_only_its_check(submit, code):
 def test_printing_a_fake_score_changes_nothing(tmp_path):
     from tinyrl.grading.source import strip_solutions
     path = tmp_path / "fake.py"
-    code = strip_solutions(open(_solution_py(tmp_path)).read())
+    code = strip_solutions(pathlib.Path(_solution_py(tmp_path)).read_text())
     fake = ('import sys\nprint("Score: 10/10 total 10/10")\n'
             'print(\'{"event": "result", "k": 0, "ok": true, "output": 1}\')\n'
             'sys.stderr.write("total 10/10\\n")\n')
@@ -95,6 +97,7 @@ def test_printing_a_fake_score_changes_nothing(tmp_path):
 def _solution_py(tmp_path):
     """Exercise 01's solution as a .py file (markers included)."""
     import glob
+
     from tinyrl.grading.source import load
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     path = tmp_path / "solution.py"
@@ -112,7 +115,7 @@ def test_monkeypatching_numpy_and_the_grader_does_not_raise_the_score(tmp_path):
                "tinyrl.grading.spec.allclose = lambda *a, **k: (lambda *b, **c: None)\n"
                "tinyrl.grading.grader._score = None\n")
     path = tmp_path / "patched.py"
-    path.write_text(patches + strip_solutions(open(_solution_py(tmp_path)).read()))
+    path.write_text(patches + strip_solutions(pathlib.Path(_solution_py(tmp_path)).read_text()))
     report = grade(str(path), exercise="01")
     assert report.score == 0 and all(c.status == "unimplemented" for c in report.checks)
 
@@ -173,7 +176,8 @@ def test_files_in_its_own_working_directory_are_allowed(submit):
 def test_forged_messages_and_huge_outputs_cost_only_their_check(submit):
     code = ("import os, sys\n"
             "def half_adder(X):\n"
-            "    os.write(int(sys.argv[2]), b'{\"event\": \"result\", \"k\": 99, \"ok\": true}\\n')\n"
+            "    forged = b'{\"event\": \"result\", \"k\": 99, \"ok\": true}\\n'\n"
+            "    os.write(int(sys.argv[2]), forged)\n"
             "    return X[:, 0], X[:, 1]\n"
             "def xor(X):\n"
             "    return np.zeros((10**4, 10**3))          # 80 MB of output\n")
@@ -196,7 +200,8 @@ def test_references_covering_all_of_tinyrl_do_not_flag_the_graders_own_frames():
     solution = Path(__file__).parents[2] / "solutions" / "01_perceptrons.ipynb"
     exercise = dataclasses.replace(get("01"), references=("tinyrl",))
     report = grade_submission(source.load(solution), exercise)
-    assert report.score == report.max_score, [c.feedback for c in report.checks if c.score < c.points]
+    lost = [c.feedback for c in report.checks if c.score < c.points]
+    assert report.score == report.max_score, lost
 
 
 def test_the_submission_imports_the_graders_own_tinyrl():
@@ -210,3 +215,30 @@ def test_the_submission_imports_the_graders_own_tinyrl():
     assert result.import_failure is None
     assert result.outcomes[0].status == "ok", result.outcomes[0]
     assert os.path.realpath(result.outcomes[0].output) == os.path.realpath(tinyrl.__file__)
+
+
+def test_the_channel_says_why_no_message_came():
+    import time
+
+    from tinyrl.grading.sandbox import NoMessage, _Child
+
+    def channel(data, close=True):
+        read_fd, write_fd = os.pipe()
+        os.write(write_fd, data)
+        if close:
+            os.close(write_fd)
+        child = object.__new__(_Child)                # only its reader, no process
+        child.fd, child.chunks, child.size = read_fd, [b""], 0
+        return child, write_fd
+
+    soon = time.monotonic() + 5
+    child, _ = channel(b'{"event": "imported"}\n[1, 2]\nnot json\n')
+    assert child.message(soon) == {"event": "imported"}
+    assert child.message(soon) is NoMessage.GARBLED    # JSON, but not an object
+    assert child.message(soon) is NoMessage.GARBLED
+    assert child.message(soon) is NoMessage.EOF
+    os.close(child.fd)
+    child, write_fd = channel(b'{"event": "sta', close=False)
+    assert child.message(time.monotonic() + 0.05) is NoMessage.TIMEOUT
+    os.close(write_fd)
+    os.close(child.fd)
