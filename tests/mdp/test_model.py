@@ -112,5 +112,5 @@ def test_random_mdp_is_seeded_and_valid():
     assert not np.array_equal(a.transitions, random_mdp(7, 2, seed=12, n_successors=3).transitions)
     assert ((a.transitions > 0).sum(-1) <= 3).all()
     assert random_mdp(7, 2, seed=0, n_terminal=2).terminal.tolist() == [False] * 5 + [True] * 2
-    with pytest.raises(ValueError, match=r"n_successors: expected an integer in \[1, 7\], got 9"):
+    with pytest.raises(ValueError, match=r"n_successors: expected an int in \[1, 7\], got 9"):
         random_mdp(7, 2, seed=0, n_successors=9)

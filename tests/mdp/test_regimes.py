@@ -96,7 +96,7 @@ def test_regimes_on_a_parameter_of_a_random_mdp_and_errors():
                               reg.policy)
     with pytest.raises(ValueError, match="low, high: expected low < high"):
         policy_regimes(mdp_for, 1.0, 1.0)
-    with pytest.raises(ValueError, match="n_grid: expected an integer >= 2, got 1"):
+    with pytest.raises(ValueError, match="n_grid: expected an int >= 2, got 1"):
         policy_regimes(mdp_for, 0.0, 1.0, n_grid=1)
 
 

@@ -3,8 +3,15 @@
 import numpy as np
 import pytest
 
-from tinyrl.mdp import (bellman_backup, greedy_policy, policy_evaluation, policy_iteration,
-                        q_value_iteration, random_mdp, value_iteration)
+from tinyrl.mdp import (
+    bellman_backup,
+    greedy_policy,
+    policy_evaluation,
+    policy_iteration,
+    q_value_iteration,
+    random_mdp,
+    value_iteration,
+)
 
 
 def random_cases(n=100):
@@ -105,14 +112,15 @@ def test_undiscounted_values_of_a_policy_that_never_ends_are_refused():
 
 
 @pytest.mark.parametrize("call, error, match", [
-    (lambda m: value_iteration(m, tol=0), ValueError, "tol: expected a positive number, got 0"),
+    (lambda m: value_iteration(m, tol=0), ValueError, "tol: expected a number > 0, got 0"),
     (lambda m: value_iteration(m, criterion="max"), ValueError, "criterion: expected one of"),
     (lambda m: value_iteration(m, gamma=2), ValueError, r"gamma: expected a number in \[0, 1\], got 2"),
     (lambda m: value_iteration("mdp"), TypeError, "mdp: expected a TabularMDP or SparseMDP, got str"),
-    (lambda m: value_iteration(m, V0=np.zeros(3)), ValueError, r"V0: expected shape \(4,\), got \(3,\)"),
+    (lambda m: value_iteration(m, V0=np.zeros(3)), ValueError,
+     r"V0: expected an array of shape \(4,\), got shape \(3,\)"),
     (lambda m: policy_evaluation(m, [0, 1, 2, 0]), ValueError, "policy: expected actions in \\[0, 2\\), got 2 at state 2"),
     (lambda m: policy_evaluation(m, np.zeros(4, dtype=int), method="lu"), ValueError, "method: expected one of"),
-    (lambda m: bellman_backup(m, np.zeros(5)), ValueError, r"V: expected shape \(4,\)"),
+    (lambda m: bellman_backup(m, np.zeros(5)), ValueError, r"V: expected an array of shape \(4,\)"),
 ])
 def test_solver_errors_name_the_argument(call, error, match):
     with pytest.raises(error, match=match):

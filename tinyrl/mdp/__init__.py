@@ -3,9 +3,11 @@
 - ``model``            :class:`TabularMDP` (dense) and :class:`SparseMDP` (successor lists)
 - ``validation``       the checks a model runs on its arrays
 - ``generators``       :func:`random_mdp` for tests and exercises
-- ``bellman``          one Bellman backup, greedy policy extraction, the :class:`Solution` object
-- ``value_iteration``  value iteration and Q-value iteration (with a divergence proof for gamma = 1)
+- ``bellman``          the Bellman backups, greedy policy extraction, the :class:`Solution` object
+- ``value_iteration``  value iteration and Q-value iteration
 - ``policy_iteration`` exact and iterative policy evaluation, policy iteration
+- ``divergence``       gamma = 1: the states that never reach a terminal, a proof of divergence
+- ``sweeps``           Gauss-Seidel (in-place) sweeps for value iteration
 - ``regimes``          how the optimal policy changes with a parameter (the phase diagram)
 
 Every solver accepts either form of model and returns a :class:`Solution`.
@@ -16,11 +18,12 @@ True
 """
 
 from .bellman import Solution, bellman_backup, greedy_policy
+from .divergence import unbounded_states
 from .generators import random_mdp
 from .model import SparseMDP, TabularMDP
 from .policy_iteration import policy_evaluation, policy_iteration
 from .regimes import Regime, policy_regimes, solve_exactly
-from .value_iteration import q_value_iteration, unbounded_states, value_iteration
+from .value_iteration import q_value_iteration, value_iteration
 
 __all__ = [
     "TabularMDP", "SparseMDP", "random_mdp",

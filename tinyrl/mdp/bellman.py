@@ -1,23 +1,128 @@
-"""The Bellman backup, greedy policy extraction, and the result object of every solver.
+"""The Bellman backups, greedy policy extraction, and the result object of every solver.
 
 The lecture's Bellman equation (seed 004, with R(s, a, s') and a discount gamma)::
 
-    V*(s) = max_a sum_s' T(s, a, s') [R(s, a, s') + gamma V*(s')]
-          = max_a Q(s, a),   Q(s, a) = R(s, a) + gamma sum_s' T(s, a, s') V(s')
+    V*(s) = max_a sum_s' P(s' | s, a) [R(s, a, s') + gamma V*(s')]
+          = max_a Q(s, a),   Q(s, a) = R(s, a) + gamma sum_s' P(s' | s, a) V(s')
 
-where R(s, a) = sum_s' T(s, a, s') R(s, a, s') is the model's ``expected_rewards``. One
-*backup* applies the right-hand side once to a guess V; value iteration repeats it.
+where R(s, a) = sum_s' P(s' | s, a) R(s, a, s') is the model's ``expected_rewards`` and
+``mdp.q_values(V, gamma)`` computes Q for every (s, a) at once. One *backup* applies the
+right-hand side once to a guess V; value iteration repeats :func:`optimality_backup`,
+iterative policy evaluation repeats :func:`policy_backup`.
 """
 
 from dataclasses import dataclass, field
+from enum import Enum
 
 import numpy as np
 
+from tinyrl._checks import (
+    ArgumentTypeError,
+    check_finite_array,
+    check_gamma,
+    check_int,
+    check_number,
+    fail,
+)
+
 from .model import SparseMDP, TabularMDP
 
-__all__ = ["Solution", "bellman_backup", "greedy_policy"]
+__all__ = ["Solution", "bellman_backup", "greedy_policy", "optimality_backup", "policy_backup"]
 
 TIE_TOLERANCE = 1e-10   # Q values closer than this count as equal when choosing an action
+
+
+def optimality_backup(mdp, V, gamma):
+    """``(T V)(s) = max_a [R(s, a) + gamma sum_s' P(s' | s, a) V(s')]``, shape (S,).
+
+    Unchecked (see :func:`bellman_backup`): ``V`` of shape (S,), 0 at terminal states.
+    """
+    Q = mdp.q_values(V, gamma)          # (S, A): R(s, a) + gamma sum_s' P(s' | s, a) V(s')
+    return Q.max(axis=1)
+
+
+def policy_backup(mdp, V, gamma, policy):
+    """``(T_pi V)(s) = R(s, pi(s)) + gamma sum_s' P(s' | s, pi(s)) V(s')``, shape (S,).
+
+    Unchecked (see :func:`bellman_backup`): ``V`` of shape (S,), 0 at terminal states,
+    ``policy`` an int array of shape (S,).
+    """
+    r_pi = mdp.expected_rewards[np.arange(mdp.n_states), policy]          # (S,)
+    return r_pi + gamma * mdp.expected_next(V, policy)    # sum_s' P(s' | s, pi(s)) V(s')
+
+
+def greedy_policy(mdp_or_Q, V=None, gamma=None, *, tie_tolerance=TIE_TOLERANCE):
+    """Policy extraction: ``pi(s) = argmax_a Q(s, a)``.
+
+    Ties: every action whose Q value is within ``tie_tolerance`` of the best counts as best,
+    and the lowest-numbered of them wins (for GridWorld: up, right, down, left). The
+    tolerance keeps round-off from picking between actions that are equal in exact
+    arithmetic, so value and policy iteration extract the same policy.
+
+    Parameters
+    ----------
+    mdp_or_Q : TabularMDP or SparseMDP, or ndarray of shape (S, A)
+        A model (then ``V`` is required) or the action values themselves.
+    V : array_like of shape (S,), optional
+        State values; the policy is greedy in ``Q = R + gamma P V``.
+    gamma : float, optional
+        Default ``mdp.discount``.
+    tie_tolerance : float >= 0
+
+    Returns
+    -------
+    policy : int ndarray of shape (S,)
+
+    Examples
+    --------
+    >>> greedy_policy(np.array([[1.0, 2.0], [3.0, 3.0 + 1e-13]])).tolist()
+    [1, 0]
+    """
+    tie_tolerance = check_number("tie_tolerance", tie_tolerance, low=0)
+    if isinstance(mdp_or_Q, (TabularMDP, SparseMDP)):
+        if V is None:
+            fail("V", "state values of shape (S,) when an MDP is given", None)
+        gamma = check_mdp(mdp_or_Q, gamma)
+        Q = mdp_or_Q.q_values(check_values(V, mdp_or_Q), gamma)
+    else:
+        Q = check_finite_array("mdp_or_Q", mdp_or_Q, shape=(None, None))     # (S, A)
+    best = Q.max(axis=1, keepdims=True)                               # (S, 1)
+    return np.argmax(Q >= best - tie_tolerance, axis=1)               # first action among the best
+
+
+def bellman_backup(mdp, V, gamma=None, policy=None):
+    """One synchronous sweep of the Bellman equation, with its arguments checked.
+
+    Without a policy, the optimality backup :func:`optimality_backup` ``(T V)(s) = max_a
+    [R(s,a) + gamma sum_s' P(s'|s,a) V(s')]``; with one, the policy's backup
+    :func:`policy_backup` ``(T_pi V)(s) = R(s,pi(s)) + gamma sum_s' P(s'|s,pi(s)) V(s')``.
+    A terminal state's value is 0 by definition: whatever ``V`` holds there is ignored,
+    and the result is 0 there.
+
+    Parameters
+    ----------
+    mdp : TabularMDP or SparseMDP
+    V : array_like of shape (S,)
+    gamma : float in [0, 1], optional
+        Default ``mdp.discount``.
+    policy : int array_like of shape (S,), optional
+
+    Returns
+    -------
+    V_new : ndarray of shape (S,)
+
+    Examples
+    --------
+    >>> from tinyrl.mdp import random_mdp
+    >>> mdp = random_mdp(4, 2, seed=0)
+    >>> bellman_backup(mdp, np.zeros(4)).tolist() == mdp.expected_rewards.max(1).tolist()
+    True
+    """
+    gamma = check_mdp(mdp, gamma)
+    V = np.where(mdp.terminal, 0.0, check_values(V, mdp))              # V(terminal) = 0
+    if policy is None:
+        return optimality_backup(mdp, V, gamma)
+    return policy_backup(mdp, V, gamma, check_policy(policy, mdp))
 
 
 @dataclass
@@ -57,22 +162,44 @@ class Solution:
     gamma: float = 1.0
 
 
+class Stop(Enum):
+    """Why an iterative solver stopped."""
+
+    CONVERGED = "converged"          # the stopping rule was met
+    DIVERGED = "diverged"            # the values were proved to grow without bound
+    BUDGET = "not converged"         # max_iterations sweeps were done first
+
+
+def sweep_solution(V, Q, policy, residuals, tol, gamma, divergence=None):
+    """The :class:`Solution` of a solver that swept until ``residuals[-1] < tol``, until a
+    proof of divergence (``divergence``, its message), or to the end of its budget."""
+    k, last = len(residuals), residuals[-1]
+    stop = (Stop.CONVERGED if last < tol else
+            Stop.BUDGET if divergence is None else Stop.DIVERGED)
+    message = {Stop.CONVERGED: f"converged: residual {last:.3g} < tol {tol:g}",
+               Stop.DIVERGED: divergence,
+               Stop.BUDGET: f"not converged: residual {last:.3g} >= tol {tol:g} after {k} sweeps"}
+    return Solution(V=V, Q=Q, policy=policy, iterations=k, converged=stop is Stop.CONVERGED,
+                    residuals=np.array(residuals), diverged=stop is Stop.DIVERGED,
+                    message=message[stop], gamma=gamma)
+
+
+def check_loop(tol, max_iterations):
+    """The stopping rule's arguments: ``tol > 0`` and ``max_iterations >= 1``, checked."""
+    return (check_number("tol", tol, low=0, low_open=True),
+            check_int("max_iterations", max_iterations, low=1))
+
+
 def check_mdp(mdp, gamma=None):
     """Check that ``mdp`` is a TabularMDP or SparseMDP and resolve ``gamma`` (None -> mdp.discount)."""
     if not isinstance(mdp, (TabularMDP, SparseMDP)):
-        raise TypeError(f"mdp: expected a TabularMDP or SparseMDP, got {type(mdp).__name__}")
-    gamma = mdp.discount if gamma is None else float(gamma)
-    if not 0.0 <= gamma <= 1.0:
-        raise ValueError(f"gamma: expected a number in [0, 1], got {gamma}")
-    return gamma
+        fail("mdp", "a TabularMDP or SparseMDP", mdp, error=ArgumentTypeError)
+    return mdp.discount if gamma is None else check_gamma(gamma)
 
 
 def check_values(V, mdp, name="V"):
-    """Return ``V`` as a float64 array of shape (S,), or raise naming the shape."""
-    V = np.asarray(V, dtype=np.float64)
-    if V.shape != (mdp.n_states,):
-        raise ValueError(f"{name}: expected shape ({mdp.n_states},), got {V.shape}")
-    return V
+    """Return ``V`` as a finite float64 array of shape (S,), or raise naming what is wrong."""
+    return check_finite_array(name, V, shape=(mdp.n_states,))
 
 
 def check_policy(policy, mdp):
@@ -87,79 +214,3 @@ def check_policy(policy, mdp):
         raise ValueError(f"policy: expected actions in [0, {mdp.n_actions}), "
                          f"got {int(policy[s])} at state {s}")
     return policy
-
-
-def bellman_backup(mdp, V, gamma=None, policy=None):
-    """One synchronous sweep of the Bellman equation.
-
-    Without a policy, the optimality backup ``(T V)(s) = max_a [R(s,a) + gamma sum_s'
-    P(s'|s,a) V(s')]``; with one, the policy's backup ``(T_pi V)(s) = R(s,pi(s)) + gamma
-    sum_s' P(s'|s,pi(s)) V(s')``. A terminal state's value is 0 by definition: whatever
-    ``V`` holds there is ignored, and the result is 0 there.
-
-    Parameters
-    ----------
-    mdp : TabularMDP or SparseMDP
-    V : array_like of shape (S,)
-    gamma : float in [0, 1], optional
-        Default ``mdp.discount``.
-    policy : int array_like of shape (S,), optional
-
-    Returns
-    -------
-    V_new : ndarray of shape (S,)
-
-    Examples
-    --------
-    >>> from tinyrl.mdp import random_mdp
-    >>> mdp = random_mdp(4, 2, seed=0)
-    >>> bellman_backup(mdp, np.zeros(4)).tolist() == mdp.expected_rewards.max(1).tolist()
-    True
-    """
-    gamma = check_mdp(mdp, gamma)
-    V = np.where(mdp.terminal, 0.0, check_values(V, mdp))              # V(terminal) = 0
-    if policy is None:
-        return mdp.q_values(V, gamma).max(axis=1)
-    policy = check_policy(policy, mdp)
-    r_pi = mdp.expected_rewards[np.arange(mdp.n_states), policy]          # (S,)
-    return r_pi + gamma * mdp.expected_next(V, policy)
-
-
-def greedy_policy(mdp_or_Q, V=None, gamma=None, *, tie_tolerance=TIE_TOLERANCE):
-    """Policy extraction: ``pi(s) = argmax_a Q(s, a)``.
-
-    Ties: every action whose Q value is within ``tie_tolerance`` of the best counts as best,
-    and the lowest-numbered of them wins (for GridWorld: up, right, down, left). The
-    tolerance keeps round-off from picking between actions that are equal in exact
-    arithmetic, so value and policy iteration extract the same policy.
-
-    Parameters
-    ----------
-    mdp_or_Q : TabularMDP or SparseMDP, or ndarray of shape (S, A)
-        A model (then ``V`` is required) or the action values themselves.
-    V : array_like of shape (S,), optional
-        State values; the policy is greedy in ``Q = R + gamma P V``.
-    gamma : float, optional
-        Default ``mdp.discount``.
-    tie_tolerance : float >= 0
-
-    Returns
-    -------
-    policy : int ndarray of shape (S,)
-
-    Examples
-    --------
-    >>> greedy_policy(np.array([[1.0, 2.0], [3.0, 3.0 + 1e-13]])).tolist()
-    [1, 0]
-    """
-    if isinstance(mdp_or_Q, (TabularMDP, SparseMDP)):
-        if V is None:
-            raise ValueError("V: expected state values of shape (S,) when an MDP is given, got None")
-        gamma = check_mdp(mdp_or_Q, gamma)
-        Q = mdp_or_Q.q_values(check_values(V, mdp_or_Q), gamma)
-    else:
-        Q = np.asarray(mdp_or_Q, dtype=np.float64)
-        if Q.ndim != 2:
-            raise ValueError(f"mdp_or_Q: expected an MDP or Q of shape (S, A), got shape {Q.shape}")
-    best = Q.max(axis=1, keepdims=True)                               # (S, 1)
-    return np.argmax(Q >= best - tie_tolerance, axis=1)               # first action among the best

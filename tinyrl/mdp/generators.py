@@ -2,6 +2,8 @@
 
 import numpy as np
 
+from tinyrl._checks import check_int, check_number
+
 from .model import SparseMDP
 
 __all__ = ["random_mdp"]
@@ -37,14 +39,12 @@ def random_mdp(n_states, n_actions, *, seed, n_successors=None, n_terminal=0,
     >>> mdp.transitions.shape, np.allclose(mdp.transitions.sum(-1), 1)
     ((5, 2, 5), True)
     """
-    for name, value, low in [("n_states", n_states, 1), ("n_actions", n_actions, 1)]:
-        if int(value) != value or value < low:
-            raise ValueError(f"{name}: expected an integer >= {low}, got {value!r}")
-    K = n_states if n_successors is None else n_successors
-    if not 1 <= K <= n_states:
-        raise ValueError(f"n_successors: expected an integer in [1, {n_states}], got {K!r}")
-    if not 0 <= n_terminal < n_states:
-        raise ValueError(f"n_terminal: expected an integer in [0, {n_states}), got {n_terminal!r}")
+    n_states = check_int("n_states", n_states, low=1)
+    n_actions = check_int("n_actions", n_actions, low=1)
+    K = n_states if n_successors is None else check_int("n_successors", n_successors, low=1,
+                                                        high=n_states)
+    n_terminal = check_int("n_terminal", n_terminal, low=0, high=n_states - 1)
+    reward_scale = check_number("reward_scale", reward_scale, low=0)
     rng = np.random.default_rng(seed)
     S, A = n_states, n_actions
     # K distinct successors per (s, a): the first K of a random permutation of the states.

@@ -23,8 +23,16 @@ Both forms expose the same attributes (``n_states``, ``n_actions``, ``discount``
 
 import numpy as np
 
-from .validation import (check_discount, check_labels, check_probabilities, check_rewards,
-                         check_terminal, first_bad, slot_major)
+from tinyrl._checks import check_gamma
+
+from .validation import (
+    check_labels,
+    check_probabilities,
+    check_rewards,
+    check_terminal,
+    first_bad,
+    slot_major,
+)
 
 __all__ = ["TabularMDP", "SparseMDP"]
 
@@ -77,7 +85,7 @@ class TabularMDP:
         P[t, :, t] = 1.0
         R[self.terminal] = 0.0
         self.transitions, self.rewards = P, R
-        self.discount = check_discount(discount)
+        self.discount = check_gamma(discount, "discount")
         self.n_states, self.n_actions = S, A
         self.state_labels = check_labels(state_labels, S, "state_labels")
         self.action_labels = check_labels(action_labels, A, "action_labels")
@@ -221,7 +229,7 @@ class SparseMDP:
         R[t] = 0.0
         self.successors, self.probabilities, self.rewards = succ, p, R
         self._scratch = None          # (A, S) work array of expected_next, made on first use
-        self.discount = check_discount(discount)
+        self.discount = check_gamma(discount, "discount")
         self.n_states, self.n_actions, self.n_successors = S, A, K
         self.state_labels = check_labels(state_labels, S, "state_labels")
         self.action_labels = check_labels(action_labels, A, "action_labels")
@@ -281,17 +289,19 @@ class SparseMDP:
     def to_dense(self):
         """The same MDP as a :class:`TabularMDP` (memory S * A * S floats)."""
         S, A, K = self.successors.shape
-        P = np.zeros((S, A, S))
-        index = (np.arange(S)[:, None, None], np.arange(A)[None, :, None], self.successors)
-        np.add.at(P, index, self.probabilities)                  # duplicates add up
+        # Flat index of (s, a, s') for every slot; bincount adds duplicates up.
+        s, a = np.indices((S, A))                                          # (S, A) each
+        flat = ((s * A + a)[..., None] * S + self.successors).ravel()     # (S * A * K,)
+        p = self.probabilities.ravel()
+        P = np.bincount(flat, weights=p, minlength=S * A * S).reshape(S, A, S)
         if self.rewards.ndim == 2:
             R = self.rewards
         else:
             # R(s,a,s2) = probability-weighted mean reward of the slots that lead to s2,
             # which keeps the expected reward sum_s2 P R unchanged.
-            R = np.zeros((S, A, S))
-            np.add.at(R, index, self.probabilities * self.rewards)
-            R = np.divide(R, P, out=np.zeros_like(R), where=P > 0)
+            R = np.bincount(flat, weights=p * self.rewards.ravel(), minlength=S * A * S)
+            R = R.reshape(S, A, S)
+            np.divide(R, P, out=R, where=P > 0)            # sum p r / sum p = E[r | s, a, s2]
         return TabularMDP(P, R, terminal=self.terminal, discount=self.discount,
                           state_labels=self.state_labels, action_labels=self.action_labels)
 

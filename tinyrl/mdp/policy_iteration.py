@@ -5,42 +5,65 @@ Bellman equation (lecture seed 002, "reward from the strategy" U^pi)::
 
     V^pi(s) = R(s, pi(s)) + gamma sum_s' P(s' | s, pi(s)) V^pi(s')     i.e.  (I - gamma P_pi) V = r_pi
 
-Policy iteration alternates evaluation and greedy improvement
+either by solving the linear system (:func:`evaluate_exactly`) or by repeating the backup
+``V_{k+1} = r_pi + gamma P_pi V_k`` from V_0 = 0 (:func:`evaluate_iteratively`). Policy
+iteration alternates evaluation and greedy improvement
 ``pi_{t+1}(s) = argmax_a Q^{pi_t}(s, a)`` until the policy no longer changes.
 """
 
 import numpy as np
 
-from .bellman import (TIE_TOLERANCE, Solution, bellman_backup, check_mdp, check_policy,
-                      greedy_policy)
+from tinyrl._checks import check_choice, check_int
 
-__all__ = ["policy_evaluation", "policy_iteration"]
+from .bellman import (
+    TIE_TOLERANCE,
+    Solution,
+    check_loop,
+    check_mdp,
+    check_policy,
+    greedy_policy,
+    policy_backup,
+    sweep_solution,
+)
+from .divergence import never_terminating
+from .value_iteration import iterate_backups
+
+__all__ = ["policy_evaluation", "policy_iteration", "evaluate_exactly", "evaluate_iteratively"]
 
 METHODS = ("exact", "iterative")
 MAX_EXACT_STATES = 20_000   # a dense (S, S) solve beyond this needs gigabytes
 
 
-def _never_terminating(mdp, policy):
-    """States from which pi never reaches a terminal state: the largest set closed under pi.
+def evaluate_exactly(P_pi, r_pi, gamma):
+    """``V = (I - gamma P_pi)^-1 r_pi``, the solution of ``V = r_pi + gamma P_pi V``.
 
-    Repeatedly drop states that have a successor outside the set; at most S rounds.
+    ``P_pi`` of shape (n, n) and ``r_pi`` of shape (n,) over the states whose value is
+    unknown (terminal states, whose value is 0, left out). Returns V of shape (n,).
     """
-    mask = ~mdp.terminal
-    while True:
-        keep = mask & mdp.successors_within(mask, policy)
-        if np.array_equal(keep, mask):
-            return mask
-        mask = keep
+    A = np.eye(len(r_pi)) - gamma * P_pi                                # (n, n)
+    return np.linalg.solve(A, r_pi)
+
+
+def evaluate_iteratively(mdp, policy, gamma, *, tol, max_iterations):
+    """``V_{k+1}(s) = R(s, pi(s)) + gamma sum_s' P(s' | s, pi(s)) V_k(s')`` from V_0 = 0.
+
+    Until ``max_s |V_{k+1}(s) - V_k(s)| < tol``: the loop of value iteration with the
+    policy's backup ``T_pi``. Returns the last V, shape (S,), and the list of residuals.
+    """
+    def backup(mdp, V, gamma):
+        return policy_backup(mdp, V, gamma, policy)                      # T_pi V
+    return iterate_backups(mdp, np.zeros(mdp.n_states), gamma, tol=tol,
+                           max_iterations=max_iterations, backup=backup)
 
 
 def _solve_exact(mdp, policy, gamma):
-    """Solve ``(I - gamma P_pi) V = r_pi`` on the states whose value is not fixed at 0."""
+    """:func:`evaluate_exactly` on the states whose value is not fixed at 0."""
     P_pi, r_pi = mdp.policy_model(policy)                               # (S, S), (S,)
     zero = mdp.terminal.copy()
     if gamma == 1.0:
         # Undiscounted, a closed set that never terminates has a finite value only if it
         # collects no reward there; then its value is 0, like a terminal state.
-        closed = _never_terminating(mdp, policy)
+        closed = never_terminating(mdp, policy)
         if np.any(r_pi[closed] != 0):
             s = int(np.argmax(closed & (r_pi != 0)))
             raise ValueError(
@@ -50,8 +73,7 @@ def _solve_exact(mdp, policy, gamma):
         zero |= closed
     live = ~zero
     V = np.zeros(mdp.n_states)
-    A = np.eye(int(live.sum())) - gamma * P_pi[np.ix_(live, live)]      # (n, n)
-    V[live] = np.linalg.solve(A, r_pi[live])
+    V[live] = evaluate_exactly(P_pi[np.ix_(live, live)], r_pi[live], gamma)
     return V
 
 
@@ -95,8 +117,8 @@ def policy_evaluation(mdp, policy, gamma=None, *, method="exact", tol=1e-10,
     """
     gamma = check_mdp(mdp, gamma)
     policy = check_policy(policy, mdp)
-    if method not in METHODS:
-        raise ValueError(f"method: expected one of {METHODS}, got {method!r}")
+    method = check_choice("method", method, METHODS)
+    tol, max_iterations = check_loop(tol, max_iterations)
     if method == "exact":
         if mdp.n_states > MAX_EXACT_STATES:
             raise ValueError(f"method: 'exact' solves a dense system, at most "
@@ -105,21 +127,8 @@ def policy_evaluation(mdp, policy, gamma=None, *, method="exact", tol=1e-10,
         return Solution(V=V, Q=mdp.q_values(V, gamma), policy=policy, iterations=1,
                         converged=True, residuals=np.zeros(0), message="solved exactly",
                         gamma=gamma)
-    if not tol > 0:
-        raise ValueError(f"tol: expected a positive number, got {tol!r}")
-    V, residuals, converged = np.zeros(mdp.n_states), [], False
-    for k in range(1, int(max_iterations) + 1):
-        V_new = bellman_backup(mdp, V, gamma, policy)                   # T_pi V
-        residuals.append(float(np.abs(V_new - V).max()))
-        V = V_new
-        if residuals[-1] < tol:
-            converged = True
-            break
-    message = (f"converged: residual {residuals[-1]:.3g} < tol {tol:g}" if converged else
-               f"not converged after {k} sweeps: residual {residuals[-1]:.3g} >= tol {tol:g}")
-    return Solution(V=V, Q=mdp.q_values(V, gamma), policy=policy, iterations=k,
-                    converged=converged, residuals=np.array(residuals), message=message,
-                    gamma=gamma)
+    V, residuals = evaluate_iteratively(mdp, policy, gamma, tol=tol, max_iterations=max_iterations)
+    return sweep_solution(V, mdp.q_values(V, gamma), policy, residuals, tol, gamma)
 
 
 def policy_iteration(mdp, gamma=None, *, policy=None, evaluation="exact", tol=1e-10,
@@ -159,10 +168,12 @@ def policy_iteration(mdp, gamma=None, *, policy=None, evaluation="exact", tol=1e
     (True, True)
     """
     gamma = check_mdp(mdp, gamma)
+    check_choice("evaluation", evaluation, METHODS)
+    max_iterations = check_int("max_iterations", max_iterations, low=1)
     current = (greedy_policy(mdp.expected_rewards) if policy is None
                else check_policy(policy, mdp).copy())
     changes, converged = [], False
-    for t in range(1, int(max_iterations) + 1):
+    for t in range(1, max_iterations + 1):
         sol = policy_evaluation(mdp, current, gamma, method=evaluation, tol=tol)
         improved = greedy_policy(sol.Q)                                  # (S,)
         s = np.arange(mdp.n_states)

@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tinyrl._checks import check_int, check_number
+
 from .policy_iteration import policy_iteration
 from .value_iteration import value_iteration
 
@@ -94,12 +96,12 @@ def policy_regimes(mdp_for, low, high, *, n_grid=33, xtol=1e-6, solve=solve_exac
     >>> regimes[0].policy.tolist(), regimes[-1].policy.tolist()
     ([0, 0, 0, 0], [1, 1, 1, 1])
     """
+    low = check_number("low", low)
+    high = check_number("high", high)
     if not low < high:
         raise ValueError(f"low, high: expected low < high, got low={low!r}, high={high!r}")
-    if int(n_grid) != n_grid or n_grid < 2:
-        raise ValueError(f"n_grid: expected an integer >= 2, got {n_grid!r}")
-    if not xtol > 0:
-        raise ValueError(f"xtol: expected a positive number, got {xtol!r}")
+    n_grid = check_int("n_grid", n_grid, low=2)
+    xtol = check_number("xtol", xtol, low=0, low_open=True)
     solved = {}
 
     def at(x):

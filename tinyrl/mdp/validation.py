@@ -14,13 +14,6 @@ def first_bad(mask):
     return int(s), int(a)
 
 
-def check_discount(discount):
-    discount = float(discount)
-    if not 0.0 <= discount <= 1.0:
-        raise ValueError(f"discount: expected a number in [0, 1], got {discount}")
-    return discount
-
-
 def check_terminal(terminal, n_states):
     if terminal is None:
         return np.zeros(n_states, dtype=bool)
