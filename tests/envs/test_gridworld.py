@@ -142,9 +142,10 @@ def test_malformed_maps_name_the_row_and_column():
         GridWorld(layout=["...+"])
     with pytest.raises(ValueError, match=r"found 2 at \(row, column\) \[\(0, 0\), \(0, 2\)\]"):
         GridWorld(layout=["S.S+"])
-    with pytest.raises(ValueError, match="unknown layout name 'room'"):
+    with pytest.raises(ValueError, match=r"layout: expected a layout name \('4x3', 'cliff'\) "
+                                         r"or a list of strings, got str 'room'"):
         GridWorld(layout="room")
-    with pytest.raises(ValueError, match="slip must be a probability"):
+    with pytest.raises(ValueError, match=r"slip: expected a number in \[0, 1\], got 1.5"):
         GridWorld(slip=1.5)
     with pytest.raises(ValueError, match="exit_rewards keys"):
         GridWorld(layout=["S.+"], exit_rewards={"#": 1.0})
@@ -160,7 +161,7 @@ def test_errors_on_bad_actions_cells_and_finished_episodes():
         env.step(4)
     with pytest.raises(ValueError, match=r"cell \(1, 1\) is not a state"):
         env.state_of((1, 1))
-    with pytest.raises(ValueError, match="state must be in"):
+    with pytest.raises(ValueError, match=r"state: expected an int in \[0, 10\], got 11"):
         env.cell_of(11)
     assert all(env.state_of(env.cell_of(s)) == s for s in range(env.n_states))
     env.state = env.state_of((0, 2))

@@ -2,7 +2,17 @@
 import numpy as np
 import pytest
 
-from tinyrl.envs import Box, CartPole, Discrete, GridWorld, MultiDiscrete, TimeLimit, make, register, registry
+from tinyrl.envs import (
+    Box,
+    CartPole,
+    Discrete,
+    GridWorld,
+    MultiDiscrete,
+    TimeLimit,
+    make,
+    register,
+    registry,
+)
 
 
 def test_make_applies_the_registered_time_limit():
@@ -40,7 +50,7 @@ def test_discrete_space_matches_gymnasium_sampling():
     assert [int(ours.sample()) for _ in range(50)] == [int(theirs.sample()) for _ in range(50)]
     assert ours.contains(np.int32(6)) and ours.contains(2) and not ours.contains(7)
     assert not ours.contains(3.0) and not ours.contains(np.array([3]))
-    with pytest.raises(ValueError, match="n must be an integer >= 1"):
+    with pytest.raises(ValueError, match="n: expected an int >= 1"):
         Discrete(0)
 
 

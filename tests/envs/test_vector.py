@@ -63,7 +63,9 @@ def test_sync_vector_env_same_step_mode_and_infos():
     assert info["_final_obs"].tolist() == [True, False]
     goal = envs.envs[0].unwrapped.state_of((3, 11))
     assert info["final_obs"][0] == goal and obs[0] == envs.envs[0].unwrapped.start_state
-    with pytest.raises(ValueError, match="autoreset_mode must be one of"):
+    with pytest.raises(ValueError,
+                       match="autoreset_mode: expected one of 'NextStep', 'SameStep', "
+                             "got str 'later'"):
         SyncVectorEnv([CartPole], autoreset_mode="later")
     with pytest.raises(ValueError, match="env 1 has spaces"):
         SyncVectorEnv([CartPole, GridWorld])

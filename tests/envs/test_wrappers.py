@@ -4,9 +4,20 @@ import math
 import numpy as np
 import pytest
 
-from tinyrl.envs import (Box, CartPole, ClipReward, DiscretizeObservation, FrameDifference,
-                         FrameStack, GridWorld, RecordEpisodeStatistics, ResetNeeded, TimeLimit,
-                         TransformObservation, make)
+from tinyrl.envs import (
+    Box,
+    CartPole,
+    ClipReward,
+    DiscretizeObservation,
+    FrameDifference,
+    FrameStack,
+    GridWorld,
+    RecordEpisodeStatistics,
+    ResetNeeded,
+    TimeLimit,
+    TransformObservation,
+    make,
+)
 
 
 def test_time_limit_truncates_and_then_refuses_to_step():
@@ -18,7 +29,7 @@ def test_time_limit_truncates_and_then_refuses_to_step():
         env.step(3)
     env.reset()
     assert env.step(3)[3] is False
-    with pytest.raises(ValueError, match="max_episode_steps must be a positive int"):
+    with pytest.raises(ValueError, match="max_episode_steps: expected an int >= 1, got 0"):
         TimeLimit(CartPole(), 0)
 
 
@@ -38,7 +49,7 @@ def test_clip_reward():
     env = ClipReward(GridWorld(layout="cliff"), -1.0, 1.0)
     env.reset(seed=0)
     assert env.step(1)[1] == -1.0                          # -100 from the cliff, clipped
-    with pytest.raises(ValueError, match="min_reward <= max_reward"):
+    with pytest.raises(ValueError, match="max_reward: expected a number >= 1.0, got -1.0"):
         ClipReward(CartPole(), 1.0, -1.0)
 
 
@@ -47,7 +58,7 @@ def test_transform_observation():
     obs, _ = env.reset(seed=0)
     ref, _ = CartPole().reset(seed=0)
     assert np.array_equal(obs, 2 * ref) and env.observation_space == CartPole().observation_space
-    with pytest.raises(TypeError, match="func must be callable"):
+    with pytest.raises(TypeError, match="func: expected a callable, got int 3"):
         TransformObservation(CartPole(), 3)
 
 
@@ -71,7 +82,9 @@ def test_discretize_observation_buckets():
     with pytest.raises(TypeError, match="Box observation space"):
         DiscretizeObservation(GridWorld(), buckets=2)
     for bad in ((1, 6, 12), 2.5, (1, 1, 0, 3)):
-        with pytest.raises(ValueError, match=r"buckets must be an int or 4 ints"):
+        with pytest.raises(ValueError,
+                           match=r"buckets: expected an int or 4 ints \(one per coordinate\), "
+                                 r"each >= 1"):
             DiscretizeObservation(base, buckets=bad, low=-1.0, high=1.0)
 
 
@@ -95,7 +108,8 @@ def test_discretize_round_rule_is_the_tutorials_and_floor_over_widened_bounds():
         bucket = rounded.bucket_of(rounded.observation(p))
         assert bucket == _tutorial_discretize_state(p, buckets, -high, high)
         assert bucket == widened.bucket_of(widened.observation(p))
-    with pytest.raises(ValueError, match="rule must be one of"):
+    with pytest.raises(ValueError,
+                       match="rule: expected one of 'floor', 'round', got str 'nearest'"):
         DiscretizeObservation(base, buckets=2, low=-1.0, high=1.0, rule="nearest")
 
 
@@ -122,7 +136,7 @@ def test_frame_stack_pads_and_keeps_order():
     assert env.observation_space.shape == (3, 4)
     zero = FrameStack(CartPole(), 2, padding="zero").reset(seed=0)[0]
     assert np.all(zero[0] == 0) and np.array_equal(zero[1], first[2])
-    with pytest.raises(ValueError, match="stack_size must be an int >= 1"):
+    with pytest.raises(ValueError, match="stack_size: expected an int >= 1, got 0"):
         FrameStack(CartPole(), 0)
 
 

@@ -18,6 +18,8 @@ import math
 
 import numpy as np
 
+from tinyrl._checks import check_number
+
 from .core import Env, ResetNeeded
 from .rendering import cartpole_frame
 from .spaces import Box, Discrete
@@ -137,7 +139,6 @@ def _reset_bounds(options, default_low, default_high):
     """``(low, high)`` from reset ``options`` (Gymnasium's ``maybe_parse_reset_bounds``)."""
     if options is None:
         return default_low, default_high
-    low, high = options.get("low", default_low), options.get("high", default_high)
-    if not low <= high:
-        raise ValueError(f"reset: options need low <= high, got low={low!r}, high={high!r}")
+    low = check_number("options['low']", options.get("low", default_low))
+    high = check_number("options['high']", options.get("high", default_high), low=low)
     return low, high

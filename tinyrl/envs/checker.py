@@ -9,6 +9,8 @@ import numbers
 
 import numpy as np
 
+from tinyrl._checks import check_int
+
 __all__ = ["check_env", "EnvCheckError"]
 
 
@@ -74,6 +76,7 @@ def check_env(env, *, seed: int = 0, n_steps: int = 50, strict: bool = True) -> 
     EnvCheckError
         The first rule broken, named in the message.
     """
+    seed, n_steps = check_int("seed", seed, low=0), check_int("n_steps", n_steps, low=1)
     for name in ("action_space", "observation_space"):
         space = getattr(env, name, None)
         _require(space is not None and hasattr(space, "sample") and hasattr(space, "contains"),

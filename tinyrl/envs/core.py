@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from tinyrl._checks import ArgumentTypeError, check_choice, check_int, fail
+
 __all__ = ["Env", "Wrapper", "ResetNeeded"]
 
 
@@ -77,10 +79,9 @@ class Env:
     def reset(self, *, seed=None, options=None):
         """Start an episode; returns ``(obs, info)``. Seeds ``np_random`` when ``seed`` is given."""
         if seed is not None:
-            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-                raise ValueError(f"reset: seed must be a non-negative int or None, got seed={seed!r}")
+            seed = check_int("seed", seed, low=0, allow_none=True)
             self._np_random = np.random.default_rng(seed)
-            self._np_random_seed = int(seed)
+            self._np_random_seed = seed
 
     def step(self, action):
         """Take ``action``; returns ``(obs, reward, terminated, truncated, info)``."""
@@ -103,10 +104,8 @@ class Env:
         return getattr(self, name)
 
     def _check_render_mode(self, render_mode):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"{type(self).__name__}: render_mode must be None or one of "
-                             f"{self.metadata['render_modes']}, got render_mode={render_mode!r}")
-        self.render_mode = render_mode
+        self.render_mode = check_choice("render_mode", render_mode,
+                                        [None, *self.metadata["render_modes"]])
 
     def _invalid_action(self, action):
         return ValueError(f"{type(self).__name__}.step: action {action!r} "
@@ -137,8 +136,7 @@ class Wrapper(Env):
 
     def __init__(self, env: Env):
         if not hasattr(env, "reset") or not hasattr(env, "step"):
-            raise TypeError(f"{type(self).__name__}: env must be an environment with reset and "
-                            f"step, got {type(env).__name__}")
+            fail("env", "an environment with reset and step", env, error=ArgumentTypeError)
         self.env = env
         self._action_space = None
         self._observation_space = None

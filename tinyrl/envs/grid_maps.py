@@ -35,6 +35,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tinyrl._checks import check_int, fail
+
 __all__ = ["GridMap", "parse_map", "LAYOUTS", "DEFAULT_EXIT_REWARDS", "open_grid_layout"]
 
 DEFAULT_EXIT_REWARDS = {"+": 1.0, "-": -1.0, "G": 0.0}
@@ -137,9 +139,10 @@ def open_grid_layout(n: int, m: int | None = None) -> list:
     >>> open_grid_layout(3)
     ['..+', '...', 'S..']
     """
-    m = n if m is None else m
-    if not isinstance(n, int) or not isinstance(m, int) or n < 1 or m < 1 or n * m < 2:
-        raise ValueError(f"open_grid: need integer sizes >= 1 with at least 2 cells, got n={n!r}, m={m!r}")
+    n = check_int("n", n, low=1)
+    m = n if m is None else check_int("m", m, low=1)
+    if n * m < 2:
+        fail("n, m", "sizes with at least 2 cells", (n, m))
     if n == 1:
         return ["S" + "." * (m - 2) + "+"]
     return ["." * (m - 1) + "+"] + ["." * m] * (n - 2) + ["S" + "." * (m - 1)]

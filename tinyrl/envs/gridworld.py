@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from tinyrl._checks import check_int, check_number, check_probability, fail
+
 from .core import Env, ResetNeeded
 from .grid_maps import LAYOUTS, open_grid_layout, parse_map
 from .rendering import fill_circle
@@ -27,11 +29,30 @@ __all__ = ["GridWorld"]
 # two perpendicular directions of action a are (a + 1) % 4 and (a + 3) % 4)
 MOVES = np.array([[-1, 0], [0, 1], [1, 0], [0, -1]])
 LABEL_LIMIT = 100_000          # states; above it the models carry no state_labels (memory)
+LAYOUT_DEFAULTS = {"living_reward": -0.04, "slip": 0.8, "cliff_reward": -100.0}  # of a map
 DENSE_LIMIT = 2000             # states; one (S, A, S) float64 array is 128 MB at 2000 states
 
 # rgb_array colours
 FREE, WALL, CLIFF, START = (245, 245, 245), (90, 90, 90), (120, 40, 40), (205, 220, 250)
 EXIT_GOOD, EXIT_BAD, EXIT_ZERO, AGENT, LINE = (90, 185, 90), (215, 80, 80), (230, 195, 70), (40, 80, 200), (160, 160, 160)
+
+
+def slip_model(slip):
+    """The lecture's slip model: the outcomes of one move as turns and their probabilities.
+
+    The intended direction with probability ``slip``, each perpendicular one with
+    ``(1 - slip) / 2`` (0.8 / 0.1 / 0.1 in the lecture); one outcome when ``slip == 1``.
+
+    Returns
+    -------
+    turns : int ndarray of shape (K,)
+        Added to the action, modulo 4: 0 = as intended, 1 = clockwise, 3 = anticlockwise.
+    probabilities : ndarray of shape (K,)
+    """
+    if slip == 1.0:
+        return np.array([0]), np.array([1.0])
+    side = (1.0 - slip) / 2
+    return np.array([0, 1, 3]), np.array([slip, side, side])
 
 
 class GridWorld(Env):
@@ -86,20 +107,26 @@ class GridWorld(Env):
         self._check_render_mode(render_mode)
         if isinstance(layout, str):
             if layout not in LAYOUTS:
-                raise ValueError(f"GridWorld: unknown layout name {layout!r}; known layouts: "
-                                 f"{sorted(LAYOUTS)}, or pass a list of strings")
+                fail("layout", f"a layout name ({', '.join(map(repr, LAYOUTS))}) or a list of "
+                     f"strings", layout)
             defaults = LAYOUTS[layout]
         else:
             defaults = {"layout": list(layout)}
         self.layout = list(defaults["layout"])
-        self.living_reward = float(defaults.get("living_reward", -0.04) if living_reward is None else living_reward)
-        self.slip = float(defaults.get("slip", 0.8) if slip is None else slip)
-        self.cliff_reward = float(defaults.get("cliff_reward", -100.0) if cliff_reward is None else cliff_reward)
-        if not 0.0 <= self.slip <= 1.0:
-            raise ValueError(f"GridWorld: slip must be a probability in [0, 1], got slip={slip!r}")
+        given = {"living_reward": living_reward, "slip": slip, "cliff_reward": cliff_reward}
+        settings = {**LAYOUT_DEFAULTS, **defaults,
+                    **{name: value for name, value in given.items() if value is not None}}
+        self.living_reward = check_number("living_reward", settings["living_reward"])
+        self.slip = check_probability("slip", settings["slip"])
+        self.cliff_reward = check_number("cliff_reward", settings["cliff_reward"])
         self.grid = parse_map(self.layout, exit_rewards)
         self.shape = self.grid.shape
         self._build_tables()
+        turns, probabilities = slip_model(self.slip)                   # (K,), (K,)
+        # (turn, c_k) with c_k the cumulative probability: step() takes the first turn with
+        # u < c_k; the last c_k is inf, so round-off in the sum cannot leave u unmatched
+        below = np.cumsum(probabilities).tolist()[:-1] + [np.inf]
+        self._slip_table = list(zip(turns.tolist(), below, strict=True))
         self.observation_space = Discrete(self.n_states)
         self.action_space = Discrete(4)
         self.state = None
@@ -139,19 +166,10 @@ class GridWorld(Env):
         reward[cliff] = self.cliff_reward
         self.move_next, self.move_reward = next_state, reward         # (S, 4) each
 
-    def _outcomes(self):
-        """Directions (A, K) and probabilities (K,) of the slip model's K outcomes."""
-        a = np.arange(4)[:, None]
-        if self.slip == 1.0:
-            return a, np.array([1.0])
-        side = (1.0 - self.slip) / 2
-        return np.hstack([a, (a + 1) % 4, (a + 3) % 4]), np.array([self.slip, side, side])
-
     def cell_of(self, state) -> tuple:
         """``(row, col)`` of state index ``state``."""
-        if not 0 <= int(state) < self.n_states:
-            raise ValueError(f"GridWorld.cell_of: state must be in [0, {self.n_states}), got {state!r}")
-        row, col = self.state_cells[int(state)]
+        state = check_int("state", state, low=0, high=self.n_states - 1)
+        row, col = self.state_cells[state]
         return int(row), int(col)
 
     def state_of(self, cell) -> int:
@@ -184,27 +202,20 @@ class GridWorld(Env):
         and bumping back onto the start cell), the dense ``rewards[s, a, s']`` is their
         probability-weighted mean, so the expected reward of every (s, a) is exact.
         """
-        from tinyrl.mdp import SparseMDP, TabularMDP
+        from tinyrl.mdp import SparseMDP
 
-        directions, probs = self._outcomes()                          # (A, K), (K,)
-        successors = self.move_next[:, directions]                    # (S, A, K)
-        rewards = self.move_reward[:, directions]                     # (S, A, K)
-        probabilities = np.broadcast_to(probs, successors.shape)
-        labels = dict(terminal=self.terminal, discount=1.0, action_labels=self.action_labels,
-                      state_labels=self._state_labels())
-        if sparse:
-            return SparseMDP(successors, probabilities, rewards, **labels)
-        S = self.n_states
-        if S > DENSE_LIMIT:
-            raise ValueError(f"GridWorld.mdp: {S} states is too many for the dense (S, A, S) "
-                             f"model (limit {DENSE_LIMIT}); use mdp(sparse=True)")
-        # Flat index of (s, a, s') for every outcome; bincount adds duplicates up.
-        s, a = np.indices((S, 4))                                     # (S, A) each
-        flat = ((s * 4 + a)[..., None] * S + successors).ravel()      # (S * A * K,)
-        P = np.bincount(flat, weights=probabilities.ravel(), minlength=S * 4 * S).reshape(S, 4, S)
-        R = np.bincount(flat, weights=(probabilities * rewards).ravel(), minlength=S * 4 * S).reshape(S, 4, S)
-        np.divide(R, P, out=R, where=P > 0)                           # sum p r / sum p = E[r | s, a, s']
-        return TabularMDP(P, R, **labels)
+        turns, probabilities = slip_model(self.slip)                       # (K,), (K,)
+        directions = (np.arange(4)[:, None] + turns) % 4                   # (A, K)
+        successors = self.move_next[:, directions]                         # (S, A, K)
+        rewards = self.move_reward[:, directions]                          # (S, A, K)
+        probabilities = np.broadcast_to(probabilities, successors.shape)
+        if not sparse and self.n_states > DENSE_LIMIT:
+            raise ValueError(f"GridWorld.mdp: {self.n_states} states is too many for the dense "
+                             f"(S, A, S) model (limit {DENSE_LIMIT}); use mdp(sparse=True)")
+        model = SparseMDP(successors, probabilities, rewards, terminal=self.terminal,
+                          discount=1.0, action_labels=self.action_labels,
+                          state_labels=self._state_labels())
+        return model if sparse else model.to_dense()
 
     def _state_labels(self):
         """``[(row, col), ...]`` per state, or None above LABEL_LIMIT states (use ``cell_of``)."""
@@ -225,10 +236,8 @@ class GridWorld(Env):
         if self._done:
             raise ResetNeeded("GridWorld.step: the episode has ended (or reset() was never "
                               "called); call reset() before step()")
-        a = int(action)
-        u = self.np_random.random()
-        side = (1.0 - self.slip) / 2
-        move = a if u < self.slip else (a + 1) % 4 if u < self.slip + side else (a + 3) % 4
+        u = self.np_random.random()                   # slip_model's outcome k when u < c_k
+        move = (int(action) + next(turn for turn, below in self._slip_table if u < below)) % 4
         s = self.state
         self.state = int(self.move_next[s, move])
         terminated = bool(self.terminal[self.state])

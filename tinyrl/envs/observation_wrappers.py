@@ -13,6 +13,8 @@ from collections import deque
 
 import numpy as np
 
+from tinyrl._checks import ArgumentTypeError, check_choice, check_int, fail
+
 from .core import Wrapper
 from .spaces import Box, Discrete
 
@@ -55,7 +57,7 @@ class TransformObservation(_ObservationWrapper):
     def __init__(self, env, func, observation_space=None):
         super().__init__(env)
         if not callable(func):
-            raise TypeError(f"TransformObservation: func must be callable, got {type(func).__name__}")
+            fail("func", "a callable", func, error=ArgumentTypeError)
         self.func = func
         if observation_space is not None:
             self.observation_space = observation_space
@@ -112,9 +114,7 @@ class DiscretizeObservation(_ObservationWrapper):
     RULES = ("floor", "round")
 
     def __init__(self, env, buckets, low=None, high=None, rule="floor"):
-        if rule not in self.RULES:
-            raise ValueError(f"DiscretizeObservation: rule must be one of {self.RULES}, got {rule!r}")
-        self.rule = rule
+        self.rule = check_choice("rule", rule, self.RULES)
         super().__init__(env)
         space = env.observation_space
         if not (hasattr(space, "low") and hasattr(space, "high")) or len(space.shape) != 1:
@@ -123,8 +123,7 @@ class DiscretizeObservation(_ObservationWrapper):
         d = space.shape[0]
         given = np.asarray(buckets)
         if given.shape not in ((), (d,)) or given.dtype.kind not in "iu" or np.any(given < 1):
-            raise ValueError(f"DiscretizeObservation: buckets must be an int or {d} ints (one per "
-                             f"coordinate), each >= 1, got buckets={buckets!r}")
+            fail("buckets", f"an int or {d} ints (one per coordinate), each >= 1", buckets)
         self.buckets = np.broadcast_to(given, (d,)).astype(np.int64)
         self.low = np.broadcast_to(np.asarray(space.low if low is None else low, dtype=np.float64), (d,)).copy()
         self.high = np.broadcast_to(np.asarray(space.high if high is None else high, dtype=np.float64), (d,)).copy()
@@ -176,10 +175,8 @@ class FrameStack(_ObservationWrapper):
 
     def __init__(self, env, stack_size: int, *, padding: str = "reset"):
         super().__init__(env)
-        if isinstance(stack_size, bool) or not isinstance(stack_size, (int, np.integer)) or stack_size < 1:
-            raise ValueError(f"FrameStack: stack_size must be an int >= 1, got stack_size={stack_size!r}")
-        if padding not in ("reset", "zero"):
-            raise ValueError(f"FrameStack: padding must be 'reset' or 'zero', got padding={padding!r}")
+        stack_size = check_int("stack_size", stack_size, low=1)
+        padding = check_choice("padding", padding, ("reset", "zero"))
         space = env.observation_space
         if not hasattr(space, "low"):
             raise TypeError(f"FrameStack: env needs a Box observation space, got {space}")

@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from tinyrl._checks import check_int, fail
+
 __all__ = ["Space", "Discrete", "Box", "MultiDiscrete"]
 
 
@@ -76,12 +78,8 @@ class Discrete(Space):
     """
 
     def __init__(self, n: int, start: int = 0, seed=None):
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-            raise ValueError(f"Discrete: n must be an integer >= 1, got n={n!r}")
-        if isinstance(start, bool) or not isinstance(start, (int, np.integer)):
-            raise ValueError(f"Discrete: start must be an integer, got start={start!r}")
-        self.n = int(n)
-        self.start = int(start)
+        self.n = check_int("n", n, low=1)
+        self.start = check_int("start", start)
         super().__init__((), np.int64, seed)
 
     def sample(self) -> np.int64:
@@ -201,10 +199,10 @@ class MultiDiscrete(Space):
     """
 
     def __init__(self, nvec, seed=None):
-        self.nvec = np.asarray(nvec, dtype=np.int64)
-        if self.nvec.ndim != 1 or self.nvec.size == 0 or np.any(self.nvec < 1):
-            raise ValueError(f"MultiDiscrete: nvec must be a non-empty 1-d sequence of "
-                             f"integers >= 1, got nvec={nvec!r}")
+        given = np.asarray(nvec)
+        if given.ndim != 1 or given.size == 0 or given.dtype.kind not in "iu" or np.any(given < 1):
+            fail("nvec", "a non-empty 1-d sequence of ints >= 1", nvec)
+        self.nvec = given.astype(np.int64)
         super().__init__(self.nvec.shape, np.int64, seed)
 
     def sample(self) -> np.ndarray:

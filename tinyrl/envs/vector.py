@@ -29,6 +29,8 @@ from enum import Enum
 
 import numpy as np
 
+from tinyrl._checks import check_choice, check_int, fail
+
 from .spaces import Box, Discrete, MultiDiscrete
 
 __all__ = ["AutoresetMode", "VectorEnv", "SyncVectorEnv", "batch_space"]
@@ -120,13 +122,9 @@ class SyncVectorEnv(VectorEnv):
 
     def __init__(self, env_fns, *, autoreset_mode=AutoresetMode.NEXT_STEP):
         if callable(env_fns) or not len(env_fns):
-            raise ValueError("SyncVectorEnv: env_fns must be a non-empty list of functions "
-                             f"that make an env, got {env_fns!r}")
-        try:
-            self.autoreset_mode = AutoresetMode(autoreset_mode)
-        except ValueError:
-            raise ValueError(f"SyncVectorEnv: autoreset_mode must be one of "
-                             f"{[m.value for m in AutoresetMode]}, got {autoreset_mode!r}") from None
+            fail("env_fns", "a non-empty list of functions that make an env", env_fns)
+        self.autoreset_mode = AutoresetMode(
+            check_choice("autoreset_mode", autoreset_mode, [m.value for m in AutoresetMode]))
         self.envs = [fn() for fn in env_fns]
         first = self.envs[0]
         for i, env in enumerate(self.envs):
@@ -143,8 +141,9 @@ class SyncVectorEnv(VectorEnv):
 
     def reset(self, *, seed=None, options=None):
         """Reset every copy; ``seed`` an int (copy i gets seed + i) or a list of seeds."""
-        if seed is None or isinstance(seed, (int, np.integer)):
-            seeds = [None if seed is None else int(seed) + i for i in range(self.num_envs)]
+        if not isinstance(seed, (list, tuple, np.ndarray)):
+            seed = check_int("seed", seed, low=0, allow_none=True)
+            seeds = [None if seed is None else seed + i for i in range(self.num_envs)]
         else:
             seeds = list(seed)
             if len(seeds) != self.num_envs:

@@ -18,9 +18,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from tinyrl._checks import check_choice, check_int
+
 from .cartpole import CartPole, _reset_bounds
 from .rendering import cartpole_frame
-from .spaces import Box, Discrete
+from .spaces import Discrete
 from .vector import AutoresetMode, VectorEnv, batch_space
 
 __all__ = ["VectorCartPole"]
@@ -53,13 +55,10 @@ class VectorCartPole(VectorEnv):
 
     def __init__(self, num_envs: int = 1, *, max_episode_steps: int = 500,
                  sutton_barto_reward: bool = False, render_mode=None):
-        for name, value in (("num_envs", num_envs), ("max_episode_steps", max_episode_steps)):
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-                raise ValueError(f"VectorCartPole: {name} must be an int >= 1, got {name}={value!r}")
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"VectorCartPole: render_mode must be None or 'rgb_array', got {render_mode!r}")
-        self.num_envs, self.max_episode_steps = int(num_envs), int(max_episode_steps)
-        self.sutton_barto_reward, self.render_mode = bool(sutton_barto_reward), render_mode
+        self.num_envs = check_int("num_envs", num_envs, low=1)
+        self.max_episode_steps = check_int("max_episode_steps", max_episode_steps, low=1)
+        self.render_mode = check_choice("render_mode", render_mode, [None, "rgb_array"])
+        self.sutton_barto_reward = bool(sutton_barto_reward)
         single = CartPole()
         self.single_observation_space, self.single_action_space = single.observation_space, Discrete(2)
         self.observation_space = batch_space(single.observation_space, self.num_envs)

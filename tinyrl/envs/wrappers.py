@@ -18,7 +18,7 @@ from __future__ import annotations
 import time
 from collections import deque
 
-import numpy as np
+from tinyrl._checks import check_int, check_number
 
 from .core import ResetNeeded, Wrapper
 
@@ -38,11 +38,7 @@ class TimeLimit(Wrapper):
 
     def __init__(self, env, max_episode_steps: int):
         super().__init__(env)
-        if isinstance(max_episode_steps, bool) or not isinstance(max_episode_steps, (int, np.integer)) \
-                or max_episode_steps < 1:
-            raise ValueError("TimeLimit: max_episode_steps must be a positive int, "
-                             f"got max_episode_steps={max_episode_steps!r}")
-        self.max_episode_steps = int(max_episode_steps)
+        self.max_episode_steps = check_int("max_episode_steps", max_episode_steps, low=1)
         self._elapsed_steps = None          # None until the first reset
 
     def reset(self, *, seed=None, options=None):
@@ -82,9 +78,7 @@ class RecordEpisodeStatistics(Wrapper):
 
     def __init__(self, env, buffer_length: int = 100):
         super().__init__(env)
-        if not isinstance(buffer_length, int) or buffer_length < 1:
-            raise ValueError("RecordEpisodeStatistics: buffer_length must be a positive int, "
-                             f"got buffer_length={buffer_length!r}")
+        buffer_length = check_int("buffer_length", buffer_length, low=1)
         self.return_queue = deque(maxlen=buffer_length)
         self.length_queue = deque(maxlen=buffer_length)
         self.time_queue = deque(maxlen=buffer_length)
@@ -122,10 +116,8 @@ class ClipReward(Wrapper):
 
     def __init__(self, env, min_reward: float = -1.0, max_reward: float = 1.0):
         super().__init__(env)
-        if not min_reward <= max_reward:
-            raise ValueError("ClipReward: need min_reward <= max_reward, "
-                             f"got min_reward={min_reward!r}, max_reward={max_reward!r}")
-        self.min_reward, self.max_reward = float(min_reward), float(max_reward)
+        self.min_reward = check_number("min_reward", min_reward)
+        self.max_reward = check_number("max_reward", max_reward, low=self.min_reward)
 
     def step(self, action):
         obs, reward, terminated, truncated, info = self.env.step(action)
