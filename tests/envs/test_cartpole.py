@@ -77,7 +77,9 @@ def test_bad_actions_and_steps_outside_an_episode():
         env.step(0)
     env.reset(seed=0)
     for bad in (2, -1, 0.5, "left", np.array([1])):
-        with pytest.raises(ValueError, match=r"action .* not in the action space Discrete\(2\)"):
+        with pytest.raises(ValueError,
+                           match=r"action: expected an action in the action space "
+                                 r"Discrete\(2\), got"):
             env.step(bad)
     env.step(np.int64(1))                            # NumPy integers are fine
     while not env.step(1)[2]:

@@ -147,7 +147,7 @@ def test_malformed_maps_name_the_row_and_column():
         GridWorld(layout="room")
     with pytest.raises(ValueError, match=r"slip: expected a number in \[0, 1\], got 1.5"):
         GridWorld(slip=1.5)
-    with pytest.raises(ValueError, match="exit_rewards keys"):
+    with pytest.raises(ValueError, match="exit_rewards: expected keys that are single characters"):
         GridWorld(layout=["S.+"], exit_rewards={"#": 1.0})
     assert GridWorld(layout=["S.T"], exit_rewards={"T": 10.0}).mdp().rewards[1, 1, 2] == pytest.approx(9.96)
 
@@ -157,7 +157,9 @@ def test_errors_on_bad_actions_cells_and_finished_episodes():
     with pytest.raises(ResetNeeded, match="reset"):
         env.step(0)
     env.reset(seed=0)
-    with pytest.raises(ValueError, match=r"action 4 .* Discrete\(4\)"):
+    with pytest.raises(ValueError,
+                       match=r"action: expected an action in the action space "
+                             r"Discrete\(4\), got 4"):
         env.step(4)
     with pytest.raises(ValueError, match=r"cell \(1, 1\) is not a state"):
         env.state_of((1, 1))

@@ -64,9 +64,10 @@ def test_box_and_multidiscrete():
     assert not box.contains(np.zeros(3, dtype=np.float32)) and not box.is_bounded()
     with pytest.raises(ValueError, match="low <= high"):
         Box(1.0, -1.0, shape=(2,))
-    with pytest.raises(ValueError, match=r"an integer dtype \(int64\) needs finite bounds"):
+    with pytest.raises(ValueError,
+                       match=r"low, high: expected finite bounds for an integer dtype \(int64\)"):
         Box(0, np.inf, shape=(2,), dtype=np.int64)       # inf cannot be stored in an int
-    with pytest.raises(ValueError, match="must not be NaN"):
+    with pytest.raises(ValueError, match="low, high: expected bounds that are not NaN"):
         Box(np.nan, 1.0, shape=(2,))
     pixels = Box(0, 255, shape=(2, 2), dtype=np.uint8, seed=0)
     assert pixels.high.dtype == np.uint8 and pixels.high.max() == 255 and pixels.is_bounded()

@@ -77,7 +77,7 @@ def test_discretize_observation_buckets():
         assert index == np.ravel_multi_index(bucket, (1, 1, 6, 12))
     obs, _ = env.reset(seed=0)
     assert env.observation_space.contains(obs)
-    with pytest.raises(ValueError, match="must be finite"):
+    with pytest.raises(ValueError, match="low, high: expected finite bounds for every coordinate"):
         DiscretizeObservation(CartPole(), buckets=4)
     with pytest.raises(TypeError, match="Box observation space"):
         DiscretizeObservation(GridWorld(), buckets=2)

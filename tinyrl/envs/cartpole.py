@@ -93,13 +93,13 @@ class CartPole(Env):
 
     def step(self, action):
         if type(action) is not int and not self.action_space.contains(action):
-            raise self._invalid_action(action)
+            self._refuse_action(action)
         if action == 1:
             force = self.force_mag
         elif action == 0:
             force = -self.force_mag
         else:
-            raise self._invalid_action(action)
+            self._refuse_action(action)
         if self._done:
             raise ResetNeeded("CartPole.step: the episode has ended (or reset() was never "
                               "called); call reset() before step()")

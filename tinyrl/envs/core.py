@@ -107,9 +107,9 @@ class Env:
         self.render_mode = check_choice("render_mode", render_mode,
                                         [None, *self.metadata["render_modes"]])
 
-    def _invalid_action(self, action):
-        return ValueError(f"{type(self).__name__}.step: action {action!r} "
-                          f"({type(action).__name__}) is not in the action space {self.action_space}")
+    def _refuse_action(self, action):
+        """Raise the ValueError of a step with an action outside ``action_space``."""
+        fail("action", f"an action in the action space {self.action_space}", action)
 
     def __str__(self) -> str:
         name = type(self).__name__

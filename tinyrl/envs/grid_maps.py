@@ -101,11 +101,10 @@ def parse_map(layout, exit_rewards=None) -> GridMap:
     rewards = {**DEFAULT_EXIT_REWARDS, **(exit_rewards or {})}
     for char in rewards:
         if not isinstance(char, str) or len(char) != 1 or char in BASIC_CELLS:
-            raise ValueError(f"GridWorld: exit_rewards keys must be single characters other "
-                             f"than {BASIC_CELLS!r}, got {char!r}")
+            fail("exit_rewards", f"keys that are single characters other than {BASIC_CELLS!r}",
+                 char)
     if isinstance(layout, str) or not len(layout) or not all(isinstance(r, str) for r in layout):
-        raise ValueError("GridWorld: layout must be a layout name or a non-empty list of "
-                         f"strings, got layout={layout!r}")
+        fail("layout", "a layout name or a non-empty list of strings", layout)
     width = len(layout[0])
     for i, row in enumerate(layout):
         if len(row) != width or width == 0:

@@ -232,7 +232,7 @@ class GridWorld(Env):
 
     def step(self, action):
         if not self.action_space.contains(action):
-            raise self._invalid_action(action)
+            self._refuse_action(action)
         if self._done:
             raise ResetNeeded("GridWorld.step: the episode has ended (or reset() was never "
                               "called); call reset() before step()")

@@ -128,13 +128,12 @@ class DiscretizeObservation(_ObservationWrapper):
         self.low = np.broadcast_to(np.asarray(space.low if low is None else low, dtype=np.float64), (d,)).copy()
         self.high = np.broadcast_to(np.asarray(space.high if high is None else high, dtype=np.float64), (d,)).copy()
         used = self.buckets > 1
+        bounds = f"low={self.low.tolist()}, high={self.high.tolist()}"
         if not np.all(np.isfinite(self.low[used]) & np.isfinite(self.high[used])):
-            raise ValueError("DiscretizeObservation: low and high must be finite for every "
-                             f"coordinate with more than one bucket; got low={self.low.tolist()}, "
-                             f"high={self.high.tolist()} (pass low=..., high=...)")
+            raise ValueError("low, high: expected finite bounds for every coordinate with more "
+                             f"than one bucket (pass low=..., high=...), got {bounds}")
         if np.any(self.low[used] >= self.high[used]):
-            raise ValueError(f"DiscretizeObservation: need low < high, got low={self.low.tolist()}, "
-                             f"high={self.high.tolist()}")
+            raise ValueError(f"low, high: expected low < high, got {bounds}")
         self.low[~used], self.high[~used] = 0.0, 1.0                  # any finite interval
         self._width = (self.high - self.low) / self.buckets           # (d,) bucket widths
         self.observation_space = Discrete(int(np.prod(self.buckets)))

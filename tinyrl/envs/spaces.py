@@ -132,16 +132,17 @@ class Box(Space):
             low64 = np.broadcast_to(np.asarray(low, dtype=np.float64), shape)
             high64 = np.broadcast_to(np.asarray(high, dtype=np.float64), shape)
         except ValueError:
-            raise ValueError(f"Box: low of shape {np.shape(low)} and high of shape "
-                             f"{np.shape(high)} do not broadcast to shape={shape}") from None
+            raise ValueError(f"low, high: expected bounds that broadcast to shape={shape}, got "
+                             f"shapes {np.shape(low)} and {np.shape(high)}") from None
+        bounds = f"low={low!r}, high={high!r}"
         if np.isnan(low64).any() or np.isnan(high64).any():
-            raise ValueError(f"Box: bounds must not be NaN, got low={low!r}, high={high!r}")
+            raise ValueError(f"low, high: expected bounds that are not NaN, got {bounds}")
         if dtype.kind in "iub" and not (np.isfinite(low64).all() and np.isfinite(high64).all()):
-            raise ValueError(f"Box: an integer dtype ({dtype}) needs finite bounds, got "
-                             f"low={low!r}, high={high!r}")
+            raise ValueError(f"low, high: expected finite bounds for an integer dtype ({dtype}), "
+                             f"got {bounds}")
         self.low, self.high = low64.astype(dtype), high64.astype(dtype)
         if np.any(self.low > self.high):
-            raise ValueError(f"Box: need low <= high element-wise, got low={low!r}, high={high!r}")
+            raise ValueError(f"low, high: expected low <= high element-wise, got {bounds}")
         super().__init__(shape, dtype, seed)
 
     def is_bounded(self) -> bool:

@@ -155,7 +155,7 @@ class SyncVectorEnv(VectorEnv):
     def step(self, actions):
         actions = np.asarray(actions)
         if actions.shape[:1] != (self.num_envs,):
-            raise ValueError(f"SyncVectorEnv.step: actions must have shape ({self.num_envs}, ...), "
+            raise ValueError(f"actions: expected an array of shape ({self.num_envs}, ...), "
                              f"got shape {actions.shape}")
         observations, rewards, terminateds, truncateds, infos = [], [], [], [], []
         for i, (env, action) in enumerate(zip(self.envs, actions)):   # one Python call per copy

@@ -81,8 +81,8 @@ class VectorCartPole(VectorEnv):
         actions = np.asarray(actions)
         if actions.shape != (self.num_envs,) or actions.dtype.kind not in "iub" \
                 or actions.min() < 0 or actions.max() > 1:
-            raise ValueError(f"VectorCartPole.step: actions must be integers in {{0, 1}} of shape "
-                             f"({self.num_envs},), got {actions.dtype} array of shape {actions.shape}"
+            raise ValueError(f"actions: expected integers in {{0, 1}} of shape ({self.num_envs},), "
+                             f"got {actions.dtype} array of shape {actions.shape}"
                              f"{'' if actions.size == 0 else f' with values {np.unique(actions)[:5]}'}")
         state = self.state                                           # (4, N), updated in place
         x, x_dot, theta, theta_dot = state                           # views, (N,) each
