@@ -1,6 +1,7 @@
 """Tabular MDPs and their exact solvers: the Bellman equation, value and policy iteration.
 
-- ``model``            :class:`TabularMDP` (dense) and :class:`SparseMDP` (successor lists)
+- ``model``            :class:`TabularMDP`, the dense model (S, A, S)
+- ``sparse``           :class:`SparseMDP`, successor lists (S, A, K) for large MDPs
 - ``validation``       the checks a model runs on its arrays
 - ``generators``       :func:`random_mdp` for tests and exercises
 - ``bellman``          the Bellman backups, greedy policy extraction, the :class:`Solution` object
@@ -20,9 +21,10 @@ True
 from .bellman import Solution, bellman_backup, greedy_policy
 from .divergence import unbounded_states
 from .generators import random_mdp
-from .model import SparseMDP, TabularMDP
+from .model import TabularMDP
 from .policy_iteration import policy_evaluation, policy_iteration
 from .regimes import Regime, policy_regimes, solve_exactly
+from .sparse import SparseMDP
 from .value_iteration import q_value_iteration, value_iteration
 
 __all__ = [

@@ -25,7 +25,8 @@ from tinyrl._checks import (
     fail,
 )
 
-from .model import SparseMDP, TabularMDP
+from .model import TabularMDP
+from .sparse import SparseMDP
 
 __all__ = ["Solution", "bellman_backup", "greedy_policy", "optimality_backup", "policy_backup"]
 
@@ -191,7 +192,7 @@ def check_loop(tol, max_iterations):
 
 
 def check_mdp(mdp, gamma=None):
-    """Check that ``mdp`` is a TabularMDP or SparseMDP and resolve ``gamma`` (None -> mdp.discount)."""
+    """Check ``mdp`` (a TabularMDP or SparseMDP) and resolve ``gamma`` (None: ``mdp.discount``)."""
     if not isinstance(mdp, (TabularMDP, SparseMDP)):
         fail("mdp", "a TabularMDP or SparseMDP", mdp, error=ArgumentTypeError)
     return mdp.discount if gamma is None else check_gamma(gamma)

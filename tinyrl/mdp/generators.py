@@ -4,7 +4,7 @@ import numpy as np
 
 from tinyrl._checks import check_int, check_number
 
-from .model import SparseMDP
+from .sparse import SparseMDP
 
 __all__ = ["random_mdp"]
 
