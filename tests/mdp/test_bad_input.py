@@ -99,3 +99,14 @@ def test_random_mdp_counts_are_ints():
 def test_policy_regimes_bounds_are_numbers():
     with pytest.raises(ArgumentTypeError, match="low: expected a finite number, got str 'a'"):
         policy_regimes(lambda x: random_mdp(4, 2, seed=0), "a", 1.0)
+
+
+def test_model_arrays_name_what_is_wrong():
+    P = np.ones((2, 1, 2)) / 2
+    P[1, 0, 0] = np.nan
+    with pytest.raises(ValueError,
+                       match=r"transitions: expected finite probabilities, got nan at "
+                             r"\(s, a\) = \(1, 0\)"):
+        TabularMDP(P, np.zeros((2, 1)))
+    with pytest.raises(ArgumentTypeError, match="successors: expected an integer array"):
+        SparseMDP([[[0.0]], [[1.0]]], [[[1.0]], [[1.0]]], np.zeros((2, 1)))

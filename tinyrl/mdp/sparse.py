@@ -12,7 +12,7 @@ multiply-adds over whole contiguous arrays; the public (S, A, K) attributes are 
 
 import numpy as np
 
-from tinyrl._checks import check_gamma
+from tinyrl._checks import ArgumentTypeError, check_gamma
 
 from .model import TabularMDP
 from .validation import (
@@ -67,7 +67,8 @@ class SparseMDP:
             raise ValueError(f"successors: expected shape (S, A, K) with S, A, K >= 1, "
                              f"got {succ.shape}")
         if not np.issubdtype(succ.dtype, np.integer):
-            raise TypeError(f"successors: expected an integer array, got dtype {succ.dtype}")
+            raise ArgumentTypeError(f"successors: expected an integer array, got dtype "
+                                    f"{succ.dtype}")
         S, A, K = succ.shape
         p = np.asarray(probabilities)
         if p.shape != succ.shape:

@@ -37,7 +37,8 @@ def check_probabilities(probabilities, terminal, name):
     """Check non-negative rows summing to 1 on non-terminal states; name the first bad (s, a)."""
     if not np.all(np.isfinite(probabilities)):
         s, a = first_bad(~np.isfinite(probabilities).all(-1))
-        raise ValueError(f"{name}: non-finite probability at (s, a) = ({s}, {a})")
+        bad = probabilities[s, a][~np.isfinite(probabilities[s, a])][0]
+        raise ValueError(f"{name}: expected finite probabilities, got {bad} at (s, a) = ({s}, {a})")
     live = ~terminal[:, None]                                   # (S, 1)
     negative = (probabilities < 0).any(-1) & live               # (S, A)
     if negative.any():
