@@ -2,7 +2,17 @@
 import numpy as np
 import pytest
 
-from tinyrl.envs import Box, CartPole, Discrete, GridWorld, MultiDiscrete, TimeLimit, make, register, registry
+from tinyrl.envs import (
+    Box,
+    CartPole,
+    Discrete,
+    GridWorld,
+    MultiDiscrete,
+    TimeLimit,
+    make,
+    register,
+    registry,
+)
 
 
 def test_make_applies_the_registered_time_limit():
@@ -40,7 +50,7 @@ def test_discrete_space_matches_gymnasium_sampling():
     assert [int(ours.sample()) for _ in range(50)] == [int(theirs.sample()) for _ in range(50)]
     assert ours.contains(np.int32(6)) and ours.contains(2) and not ours.contains(7)
     assert not ours.contains(3.0) and not ours.contains(np.array([3]))
-    with pytest.raises(ValueError, match="n must be an integer >= 1"):
+    with pytest.raises(ValueError, match="n: expected an int >= 1"):
         Discrete(0)
 
 
@@ -54,9 +64,10 @@ def test_box_and_multidiscrete():
     assert not box.contains(np.zeros(3, dtype=np.float32)) and not box.is_bounded()
     with pytest.raises(ValueError, match="low <= high"):
         Box(1.0, -1.0, shape=(2,))
-    with pytest.raises(ValueError, match=r"an integer dtype \(int64\) needs finite bounds"):
+    with pytest.raises(ValueError,
+                       match=r"low, high: expected finite bounds for an integer dtype \(int64\)"):
         Box(0, np.inf, shape=(2,), dtype=np.int64)       # inf cannot be stored in an int
-    with pytest.raises(ValueError, match="must not be NaN"):
+    with pytest.raises(ValueError, match="low, high: expected bounds that are not NaN"):
         Box(np.nan, 1.0, shape=(2,))
     pixels = Box(0, 255, shape=(2, 2), dtype=np.uint8, seed=0)
     assert pixels.high.dtype == np.uint8 and pixels.high.max() == 255 and pixels.is_bounded()
