@@ -69,3 +69,18 @@ def test_finite_array_names_the_first_bad_entry():
         check_finite_array("X", ["a", "b"])
     out = check_finite_array("X", [[1, 2, 3]], shape=(None, 3))
     assert out.dtype == np.float64 and out.shape == (1, 3)
+
+
+def test_index_refuses_floats_bools_and_wrapping():
+    from tinyrl._checks import check_index
+
+    assert check_index("action", 2, 3) == 2 and check_index("action", np.int64(0), 3) == 0
+    assert check_index("action", -1, 3, start=-1) == 0 and check_index("s", 10**9) == 10**9
+    with pytest.raises(ValueError, match=r"^action: expected an int in \[0, 3\], got -1$"):
+        check_index("action", -1, 4)
+    with pytest.raises(ValueError, match=r"^action: expected an int in \[0, 3\], got 4$"):
+        check_index("action", 4, 4)
+    with pytest.raises(ArgumentTypeError, match=r"^obs: expected an int >= 0, got float 1.7$"):
+        check_index("obs", 1.7)
+    with pytest.raises(ArgumentTypeError, match="got bool True"):
+        check_index("action", True, 4)

@@ -159,3 +159,18 @@ def check_finite_array(name: str, array, *, shape=None, dtype=float) -> np.ndarr
             raise ValueError(f"{name}: expected finite values, got {out[index]} at index "
                              f"{index if out.ndim != 1 else index[0]}")
     return out
+
+
+def check_index(name: str, value, n=None, *, start: int = 0) -> int:
+    """The position ``value - start`` of ``value`` in the discrete set {start, ..., start + n - 1}.
+
+    For states and actions of Discrete spaces (no upper end when ``n`` is None). Only ints and
+    integral NumPy scalars pass: ``1.7`` is refused, not truncated to 1, and an index below
+    ``start`` is refused, not wrapped around to the end of a table. Cheap when ``value`` is
+    fine (agents call it at every step); the message is built only on failure.
+    """
+    if type(value) is int or isinstance(value, np.integer):
+        i = int(value) - start
+        if i >= 0 and (n is None or i < n):
+            return i
+    return check_int(name, value, low=start, high=None if n is None else start + n - 1) - start

@@ -1,5 +1,6 @@
 """DQN: the TD target and its gradient, the target network, errors, files, and learning CartPole."""
 import doctest
+import json
 
 import numpy as np
 import pytest
@@ -263,15 +264,18 @@ def test_image_observations_are_rejected():
 
 
 @pytest.mark.parametrize("kw, message", [
-    ({"lr": 0}, r"lr must be a number in \(0.0, inf\), got 0"),
-    ({"gamma": 1.5}, r"gamma must be a number in \[0.0, 1.0\], got 1.5"),
-    ({"tau": 0.0}, r"tau must be a number in \(0.0, 1.0\]"),
-    ({"batch_size": 0}, "batch_size must be a positive int, got 0"),
-    ({"hidden": (64, -1)}, r"hidden must be a tuple of positive ints, got \(64, -1\)"),
-    ({"loss": "l1"}, r"loss must be one of \['huber', 'mse'\], got 'l1'"),
-    ({"optimizer": "sgd"}, r"optimizer must be one of \['adam', 'rmsprop'\]"),
-    ({"dtype": "float16"}, "dtype must be 'float32' or 'float64'"),
-    ({"learning_starts": -1}, "learning_starts must be an int >= 0"),
+    ({"lr": 0}, r"^lr: expected a number > 0, got 0.0$"),
+    ({"gamma": 1.5}, r"^gamma: expected a number in \[0, 1\], got 1.5$"),
+    ({"gamma": "0.9"}, r"^gamma: expected a number in \[0, 1\], got str '0.9'$"),
+    ({"tau": 0.0}, r"^tau: expected a number in \(0, 1\], got 0.0$"),
+    ({"batch_size": 0}, r"^batch_size: expected an int >= 1, got 0$"),
+    ({"hidden": (64, -1)}, r"^hidden: expected a tuple of ints >= 1, got tuple \(64, -1\)$"),
+    ({"loss": "l1"}, r"^loss: expected one of 'mse', 'huber', got str 'l1'$"),
+    ({"optimizer": "sgd"}, r"^optimizer: expected one of 'adam', 'rmsprop', got str 'sgd'$"),
+    ({"dtype": "float16"}, r"^dtype: expected one of 'float32', 'float64', got str 'float16'$"),
+    ({"learning_starts": -1}, r"^learning_starts: expected an int >= 0, got -1$"),
+    ({"buffer_size": 10, "batch_size": 64},
+     r"^batch_size: expected an int <= buffer_size = 10, got 64$"),
 ])
 def test_bad_hyperparameters(kw, message):
     with pytest.raises(ValueError, match=message):
@@ -285,7 +289,7 @@ def test_unknown_hyperparameter():
 
 def test_wrong_observation_shape():
     agent = small_agent(epsilon_start=0.0, epsilon_end=0.0)
-    with pytest.raises(ValueError, match=r"obs must have shape \(3,\), got \(4,\)"):
+    with pytest.raises(ValueError, match=r"obs: expected an array of shape \(3,\), got shape \(4,\)"):
         agent.act(np.zeros(4))
 
 
@@ -359,3 +363,128 @@ def test_cli_train_writes_model_and_curve(tmp_path, capsys):
                  "--quiet"]) == 0
     assert (tmp_path / "model.npz").exists() and (tmp_path / "learning_curve.png").exists()
     assert "greedy episodes after 300 steps" in capsys.readouterr().out
+
+
+# -- the plain functions the class calls ------------------------------------------------
+def test_td_target_formula_and_its_double_variant():
+    r = np.array([1.0, 2.0, -1.0])
+    q_next = np.array([[0.0, 3.0], [1.0, -2.0], [5.0, 4.0]])
+    online = np.array([[9.0, 0.0], [0.0, 9.0], [0.0, 1.0]])       # picks a' = 0, 1, 1
+    done = np.array([False, False, True])                           # truncated is not done
+    np.testing.assert_array_equal(dqn_module.td_target(r, q_next, done, 0.5), [2.5, 2.5, -1.0])
+    np.testing.assert_array_equal(dqn_module.double_td_target(r, q_next, online, done, 0.5),
+                                  [1.0, 1.0, -1.0])
+
+
+def test_q_loss_gradient_formulas():
+    q = np.array([[1.0, 5.0], [0.0, -3.0]])
+    actions, y = np.array([1, 0]), np.array([2.0, 0.5])            # delta = 3, -0.5
+    loss, grad = dqn_module.q_loss_gradient(q, actions, y)
+    assert loss == pytest.approx((9 + 0.25) / 4)
+    np.testing.assert_allclose(grad, [[0.0, 1.5], [-0.25, 0.0]])
+    loss, grad = dqn_module.q_loss_gradient(q, actions, y, "huber")
+    assert loss == pytest.approx((3 - 0.5 + 0.125) / 2)
+    np.testing.assert_allclose(grad, [[0.0, 0.5], [-0.25, 0.0]])
+    with pytest.raises(ValueError, match="^loss: expected one of 'mse', 'huber'"):
+        dqn_module.q_loss_gradient(q, actions, y, "l1")
+
+
+def test_the_class_calls_the_plain_functions():
+    agent = small_agent(double=True, loss="huber", gamma=0.9)
+    perturb_weights(agent.target_network)
+    b = random_batch(n=8)
+    y = dqn_module.double_td_target(b.rewards, agent.target_network.forward(b.next_obs),
+                                    agent.q_network.forward(b.next_obs), b.terminated, 0.9)
+    np.testing.assert_array_equal(agent.td_targets(b.rewards, b.next_obs, b.terminated), y)
+    loss, grad = dqn_module.q_loss_gradient(agent.q_network.forward(b.obs), b.actions, y, "huber")
+    got = agent.loss_gradient(b)
+    assert got[0] == loss
+    np.testing.assert_array_equal(got[1], grad)
+
+
+def test_lecture_preset_is_one_update_per_step_and_a_hard_copy_every_c_steps():
+    c = DQNConfig.lecture(target_update_interval=20)
+    assert (c.train_freq, c.gradient_steps, c.tau, c.double, c.loss, c.max_grad_norm) == \
+        (1, 1, 1.0, False, "mse", None)
+    assert DQNConfig() != DQNConfig.lecture() and DQNConfig().double   # defaults stay tuned
+    agent = DQN(OBS, ACTIONS, config=c, hidden=(8,), batch_size=4, learning_starts=4, seed=0)
+    fill(agent, 19)
+    assert agent.updates == 16
+    assert not np.array_equal(agent.target_network.parameters()["dense0.W"],
+                              agent.q_network.parameters()["dense0.W"])
+    fill(agent, 1, seed=1)                               # step 20: theta^- <- theta
+    for name, p in agent.target_network.parameters().items():
+        np.testing.assert_array_equal(p, agent.q_network.parameters()[name])
+
+
+# -- bad transitions --------------------------------------------------------------------
+@pytest.mark.parametrize("action, match", [
+    (-1, r"^action: expected an int in \[0, 3\], got -1$"),      # used to train action 3
+    (4, r"^action: expected an int in \[0, 3\], got 4$"),        # used to crash later
+    (2.7, r"^action: expected an int in \[0, 3\], got float 2.7$"),
+    (True, "got bool True"),
+])
+def test_actions_outside_the_space_are_refused_at_observe(action, match):
+    agent = small_agent()
+    with pytest.raises(ValueError, match=match):
+        agent.observe(np.zeros(3), action, 0.0, np.zeros(3), False, False)
+    assert len(agent.buffer) == 0 and agent.steps == 0
+    agent.observe(np.zeros(3), np.int64(3), 0.0, np.zeros(3), False, False)   # numpy ints pass
+    assert agent.buffer.actions[0] == 3
+
+
+@pytest.mark.parametrize("where, match", [
+    ("obs", r"^obs: expected finite values, got nan at index 1$"),
+    ("next_obs", r"^next_obs: expected finite values, got inf at index 1$"),
+    ("reward", r"^reward: expected a finite number, got nan$"),
+])
+def test_non_finite_transitions_are_refused_before_they_reach_the_weights(where, match):
+    agent = small_agent(batch_size=2, learning_starts=2)
+    fill(agent, 3)
+    before = params_of(agent.q_network)
+    obs, next_obs, reward = np.zeros(3), np.zeros(3), 0.0
+    if where == "obs":
+        obs[1] = np.nan
+    elif where == "next_obs":
+        next_obs[1] = np.inf
+    else:
+        reward = float("nan")
+    with pytest.raises(ValueError, match=match):
+        agent.observe(obs, 0, reward, next_obs, False, False)
+    fill(agent, 2)
+    assert all(np.isfinite(p).all() for p in agent.q_network.parameters().values())
+    assert any(not np.array_equal(p, before[k]) for k, p in agent.q_network.parameters().items())
+
+
+# -- bad files --------------------------------------------------------------------------
+def _bad_files(tmp_path):
+    """A good file, then one bad file of each kind, as (name, path)."""
+    agent = small_agent()
+    agent.save(tmp_path / "good.npz")
+    good = (tmp_path / "good.npz").read_bytes()
+    (tmp_path / "truncated.npz").write_bytes(good[: len(good) // 2])
+    (tmp_path / "garbage.npz").write_bytes(b"this is not an npz file" * 10)
+    (tmp_path / "empty.npz").write_bytes(b"")
+    np.savez(tmp_path / "pickle.npz", __dqn__=np.array([{"a": 1}], dtype=object))
+    with np.load(tmp_path / "good.npz") as data:
+        arrays = dict(data)
+    np.savez(tmp_path / "json.npz", **{**arrays, "__dqn__": np.array("{not json")})
+    meta = json.loads(str(arrays["__dqn__"]))
+    meta["config"]["learning_rate"] = 1.0
+    np.savez(tmp_path / "field.npz", **{**arrays, "__dqn__": np.array(json.dumps(meta))})
+    nan = {k: (np.full_like(v, np.nan) if k.startswith("q/") else v) for k, v in arrays.items()}
+    np.savez(tmp_path / "nan.npz", **nan)
+    return ["truncated", "garbage", "empty", "pickle", "json", "field", "nan"]
+
+
+def test_load_refuses_bad_files_with_one_clear_error(tmp_path):
+    for name in _bad_files(tmp_path):
+        path = tmp_path / f"{name}.npz"
+        with pytest.raises(ValueError) as info:
+            DQN.load(path)
+        assert str(path) in str(info.value), (name, str(info.value))
+    with pytest.raises(ValueError, match=r": q/dense0.W, q/dense0.b, .* hold NaN or infinite values$"):
+        DQN.load(tmp_path / "nan.npz")
+    with pytest.raises(FileNotFoundError):
+        DQN.load(tmp_path / "missing.npz")
+    assert DQN.load(tmp_path / "good.npz").steps == 0

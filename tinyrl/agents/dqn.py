@@ -1,57 +1,116 @@
 """Deep Q-learning (DQN): Q-learning with a neural network, experience replay and a target net.
 
 The lecture's algorithm (MIT 6.S094, "Deep Q-Learning Algorithm"; "Reinforcement learning
-from zero to deep", "Fixed Target Q-Network"):
+from zero to deep", "Fixed Target Q-Network"); :meth:`DQNConfig.lecture` is exactly this:
 
     initialise the replay memory D and Q_theta with random weights; theta^- <- theta
-    repeat for every step:
-        a = random with probability epsilon, else argmax_a Q_theta(s, a)
-        take a, observe r, s'; store (s, a, r, s', terminated) in D
-        every train_freq steps, gradient_steps times:
-            sample a mini-batch of transitions from D
-            y = r + gamma * max_a' Q_theta^-(s', a')      (y = r if s' is terminal)
-            one gradient step on  L(theta) = mean (1/2) (y - Q_theta(s, a))^2
-        every target_update_interval steps:  theta^- <- tau theta + (1 - tau) theta^-
+    every step: a = epsilon-greedy in Q_theta(s, .); take a, observe r, s'; store it in D;
+                one gradient step on a mini-batch (s, a, r, s', terminated) from D:
+                    y          = td_target(r, Q_theta^-(s', .), terminated, gamma)
+                    L, dL/dQ   = q_loss_gradient(Q_theta(s, .), a, y)
+                    theta     <- theta - lr * dL/dtheta   (backprop of dL/dQ through Q_theta)
+                every C steps: theta^- <- theta
 
-Two details make or break an implementation, and the tests check both:
-
-* The target ``y`` is a *label*: it is computed from the frozen weights theta^- and is not
-  differentiated, so ``dL/dtheta = -(y - Q_theta(s, a)) dQ_theta(s, a)/dtheta``, and only the
-  output ``Q(s, a)`` of the action actually taken receives a gradient.
-* ``terminated`` (the pole fell: the value of s' is 0) stops the bootstrap;
-  ``truncated`` (a time limit cut the episode) does not, since s' still has a future.
-
-Options: the squared error (the default) or the Huber loss (its gradient is the TD error
-clipped to [-1, 1]); double DQN (van Hasselt et al., 2016: the online network picks ``a'``,
-the target network evaluates it; on by default); reward clipping, gradient-norm clipping,
-Adam or RMSprop.
-
->>> from tinyrl.envs import make
->>> env = make("CartPole-v1")
->>> agent = DQN(env.observation_space, env.action_space, hidden=(32,), seed=0)
->>> obs, _ = env.reset(seed=0)
->>> agent.act(obs) in (0, 1), agent.epsilon
-(True, 1.0)
+The target ``y`` is a *label* from the frozen theta^-: it is not differentiated, so only the
+output Q(s, a) of the action taken gets a gradient. ``terminated`` (the pole fell: s' is worth
+0) stops the bootstrap; ``truncated`` (a time limit cut the episode) does not. Options
+(:class:`DQNConfig`): rounds of several gradient steps, double DQN, the Huber loss, reward
+and gradient-norm clipping, soft target updates, Adam or RMSprop (the default is Adam).
 """
 from __future__ import annotations
 
 import dataclasses
-import json
 
 import numpy as np
 
-from tinyrl.agents.dqn_config import LOSSES, OPTIMIZERS, DQNConfig, is_int
+from tinyrl._checks import check_choice, check_index, fail
+from tinyrl.agents import dqn_files
+from tinyrl.agents.dqn_config import LOSSES, OPTIMIZERS, DQNConfig
+from tinyrl.agents.exploration import EpsilonGreedy
 from tinyrl.agents.replay import ReplayBuffer
 from tinyrl.agents.schedules import Linear
 from tinyrl.nn import MLP
 from tinyrl.nn.optim import clip_grad_norm
 
-__all__ = ["DQN", "DQNConfig"]
+__all__ = ["DQN", "DQNConfig", "td_target", "double_td_target", "q_loss_gradient"]
+
+
+def td_target(r, q_next, terminated, gamma):
+    """The TD target  y = r + gamma * (1 - terminated) * max_a' Q_target(s', a').
+
+    Parameters
+    ----------
+    r : ndarray of shape (batch,)
+    q_next : ndarray of shape (batch, n_actions)
+        Q_theta^-(s', .) from the target network: a constant, y is not differentiated.
+    terminated : ndarray of shape (batch,), bool
+        s' is terminal, so y = r. A truncated s' (time limit) is not terminal: it bootstraps.
+    gamma : float
+
+    Returns
+    -------
+    ndarray of shape (batch,)
+    """
+    not_terminal = ~np.asarray(terminated, dtype=bool)              # (1 - terminated), (B,)
+    return r + gamma * q_next.max(axis=1) * not_terminal
+
+
+def double_td_target(r, q_next, q_next_online, terminated, gamma):
+    """Double DQN's target  y = r + gamma * (1 - terminated) * Q_target(s', a*),
+    a* = argmax_a' Q_theta(s', a'): the online net picks a', the target net evaluates it
+    (van Hasselt et al., 2016), which removes the upward bias of max. Shapes as
+    :func:`td_target`; ``q_next_online`` is Q_theta(s', .), of shape (batch, n_actions).
+    """
+    best = q_next_online.argmax(axis=1)                             # a*, (B,)
+    not_terminal = ~np.asarray(terminated, dtype=bool)              # (1 - terminated), (B,)
+    return r + gamma * q_next[np.arange(len(best)), best] * not_terminal
+
+
+def q_loss_gradient(q, actions, y, loss="mse", *, out=None):
+    """The TD loss of a batch and its gradient dL/dQ(s, .), the target y held constant.
+
+    With delta_i = Q(s_i, a_i) - y_i:
+
+        "mse":    L = 1/(2B) sum_i delta_i^2,   dL/dQ(s_i, a_i) = delta_i / B
+        "huber":  L = 1/B sum_i (delta_i^2 / 2 if |delta_i| <= 1 else |delta_i| - 1/2),
+                  dL/dQ(s_i, a_i) = clip(delta_i, -1, 1) / B
+
+    and dL/dQ(s_i, a) = 0 for every other action a: only the action taken is in the loss.
+
+    Parameters
+    ----------
+    q : ndarray of shape (batch, n_actions)
+        Q_theta(s_i, .), the online network's output.
+    actions : int ndarray of shape (batch,)
+    y : ndarray of shape (batch,)
+    loss : {"mse", "huber"}
+    out : ndarray of shape (batch, n_actions), optional
+        Written with the gradient and returned (a training loop reuses one array).
+
+    Returns
+    -------
+    loss : float
+    grad_q : ndarray of shape (batch, n_actions)
+    """
+    B = len(y)
+    rows = np.arange(B)
+    delta = q[rows, actions] - y                                    # (B,)
+    if check_choice("loss", loss, LOSSES) == "mse":
+        value, slope = 0.5 * float(np.vdot(delta, delta)) / B, delta
+    else:
+        abs_delta = np.abs(delta)
+        value = float(np.where(abs_delta <= 1.0, 0.5 * delta * delta, abs_delta - 0.5).sum()) / B
+        slope = np.clip(delta, -1.0, 1.0)
+    grad_q = np.zeros_like(q) if out is None else out              # (B, A)
+    grad_q.fill(0.0)
+    grad_q[rows, actions] = slope / B
+    return value, grad_q
+
 
 def _check_spaces(observation_space, action_space):
     """(obs_shape, n_actions, first action) of a Box observation / Discrete action space."""
     n = getattr(action_space, "n", None)
-    if not is_int(n) or getattr(action_space, "shape", ()) != ():
+    if not isinstance(n, (int, np.integer)) or getattr(action_space, "shape", ()) != ():
         raise TypeError(f"DQN needs a Discrete action space (one Q-value per action), got "
                         f"{action_space!r}; for continuous actions use a policy-gradient agent")
     shape = getattr(observation_space, "shape", None)
@@ -71,7 +130,8 @@ class DQN:
     action_space : Discrete
         One Q-value is learned per action; any other space raises ``TypeError``.
     config : DQNConfig, optional
-        All hyper-parameters at once; keyword arguments override its fields.
+        All hyper-parameters at once (e.g. ``DQNConfig.lecture()``); keyword arguments
+        override its fields.
     seed : int, optional
         Seeds the initial weights, the exploration and the replay sampling.
     **hyperparameters
@@ -82,18 +142,25 @@ class DQN:
     q_network, target_network : tinyrl.nn.MLP
         Q_theta and Q_theta^-, mapping (batch, n_features) to (batch, n_actions).
     buffer : ReplayBuffer
-    steps : int
-        Transitions observed so far (drives learning_starts, train_freq, epsilon).
-    updates : int
-        Gradient steps taken so far.
+    exploration : EpsilonGreedy
+        epsilon decays linearly over ``exploration_steps`` steps.
+    steps, updates : int
+        Transitions observed and gradient steps taken so far.
     epsilon : float
         The current exploration rate.
+
+    >>> from tinyrl.envs import make
+    >>> env = make("CartPole-v1")
+    >>> agent = DQN(env.observation_space, env.action_space, hidden=(32,), seed=0)
+    >>> obs, _ = env.reset(seed=0)
+    >>> agent.act(obs) in (0, 1), agent.epsilon
+    (True, 1.0)
     """
 
     def __init__(self, observation_space, action_space, *, config: DQNConfig | None = None,
                  seed=None, **hyperparameters):
         if config is not None and not isinstance(config, DQNConfig):
-            raise TypeError(f"config must be a DQNConfig, got {type(config).__name__}")
+            fail("config", "a DQNConfig or None", config, error=TypeError)
         unknown = set(hyperparameters) - {f.name for f in dataclasses.fields(DQNConfig)}
         if unknown:
             raise TypeError(f"unknown DQN hyper-parameter(s) {sorted(unknown)}; the fields of "
@@ -109,14 +176,13 @@ class DQN:
                              init=c.init, seed=net_seed.generate_state(1)[0], dtype=c.dtype)
         self.target_network = self.q_network.copy()       # theta^- <- theta
         self.buffer = ReplayBuffer(c.buffer_size, self.obs_shape, dtype=c.dtype,
-                                   rng=np.random.default_rng(buffer_seed))
+                                   n_actions=self.n_actions, rng=np.random.default_rng(buffer_seed))
         self.optimizer = OPTIMIZERS[c.optimizer](lr=c.lr)
-        self.loss = LOSSES[c.loss]
-        self.epsilon_schedule = Linear(start=c.epsilon_start, end=c.epsilon_end,
-                                       duration=c.exploration_steps)
+        self.exploration = EpsilonGreedy(Linear(start=c.epsilon_start, end=c.epsilon_end,
+                                                duration=c.exploration_steps))
         self.steps = 0
         self.updates = 0
-        self.epsilon = self.epsilon_schedule(0)
+        self.epsilon = self.exploration.rate(0)
         # preallocated arrays of the hot paths
         self._params = self.q_network.parameters()
         self._grads = self.q_network.gradients()
@@ -138,30 +204,37 @@ class DQN:
         if obs.shape == self.obs_shape:
             return self.q_network.forward(obs[None])[0]
         if obs.ndim != 2 or obs.shape[1:] != self.obs_shape:
-            raise ValueError(f"obs must have shape {self.obs_shape} or (batch, "
-                             f"{self.obs_shape[0]}), got {obs.shape}")
+            raise ValueError(f"obs: expected an array of shape {self.obs_shape} or (batch, "
+                             f"{self.obs_shape[0]}), got shape {obs.shape}")
         return self.q_network.forward(obs)
 
     def act(self, obs, explore: bool = True) -> int:
         """epsilon-greedy in Q_theta(obs, .) when ``explore``, else greedy (argmax).
+
+        Exploring steps skip the forward pass. Network outputs hardly ever tie, so the
+        greedy action is the first argmax (no tie-breaking draw).
 
         Parameters
         ----------
         obs : ndarray of shape (n_features,)
         explore : bool
         """
-        # the EpsilonGreedy rule, checked first so that exploring steps skip the forward pass
-        if explore and self.rng.random() < self.epsilon:
-            return self._first_action + int(self.rng.integers(self.n_actions))
-        if np.shape(obs) != self.obs_shape:
-            raise ValueError(f"obs must have shape {self.obs_shape}, got {np.shape(obs)}")
-        self._obs_row[0] = obs
-        q = self.q_network.forward(self._obs_row)          # (1, n_actions)
-        return self._first_action + int(q.argmax())
+        a = self.exploration.random_action(self.rng, self.epsilon, self.n_actions) \
+            if explore else None
+        if a is None:
+            if np.shape(obs) != self.obs_shape:
+                raise ValueError(f"obs: expected an array of shape {self.obs_shape}, got shape "
+                                 f"{np.shape(obs)}")
+            self._obs_row[0] = obs
+            a = int(self.q_network.forward(self._obs_row).argmax())  # (1, n_actions) -> index
+        return self._first_action + a
 
     # -- learning -----------------------------------------------------------------------
     def observe(self, obs, action, reward, next_obs, terminated, truncated) -> dict:
         """Store the transition; train and update the target network when it is time.
+
+        An action outside the space, or a NaN or infinite observation or reward, is a
+        ``ValueError`` (one of them would turn every weight into NaN).
 
         Returns
         -------
@@ -170,10 +243,10 @@ class DQN:
             this step (loss, mean |y - Q(s, a)|, mean Q(s, a)), else ``{}``.
         """
         c = self.config
-        self.buffer.add(obs, int(action) - self._first_action, reward, next_obs,
-                        terminated, truncated)
+        a = check_index("action", action, self.n_actions, start=self._first_action)
+        self.buffer.add(obs, a, reward, next_obs, terminated, truncated)
         self.steps += 1
-        self.epsilon = self.epsilon_schedule(self.steps)
+        self.epsilon = self.exploration.rate(self.steps)
         logs = {}
         if (self.steps >= c.learning_starts and self.steps % c.train_freq == 0
                 and len(self.buffer) >= c.batch_size):
@@ -183,15 +256,25 @@ class DQN:
             self.sync_target()
         return logs
 
-    def td_targets(self, rewards, next_obs, terminated) -> np.ndarray:
-        """y = r + gamma * (1 - terminated) * max_a' Q_theta^-(s', a'), not differentiated.
+    def update(self) -> dict:
+        """One gradient step on a mini-batch from the replay memory; returns its logs."""
+        c = self.config
+        batch = self.buffer.sample(c.batch_size, out=self._batch)
+        loss, grad_q, info = self.loss_gradient(batch)      # y, L and dL/dQ(s, .)
+        self.q_network.backward(grad_q, input_grad=False)   # dL/dtheta
+        if c.max_grad_norm is not None:
+            clip_grad_norm(self._grads, c.max_grad_norm)
+        self.optimizer.step(self._params, self._grads)
+        self.updates += 1
+        return {"loss": loss, **info}
 
-        With ``double``: y = r + gamma * (1 - terminated) * Q_theta^-(s', argmax_a' Q_theta(s', a')).
-        A truncated transition bootstraps like any non-terminal one.
+    def td_targets(self, rewards, next_obs, terminated) -> np.ndarray:
+        """:func:`td_target` (or :func:`double_td_target`) of a batch, with the networks.
 
         Parameters
         ----------
         rewards : ndarray of shape (batch,)
+            Clipped to [-reward_clip, reward_clip] first, if set.
         next_obs : ndarray of shape (batch, n_features)
         terminated : ndarray of shape (batch,), bool
 
@@ -202,20 +285,14 @@ class DQN:
         c = self.config
         if c.reward_clip is not None:
             rewards = np.clip(rewards, -c.reward_clip, c.reward_clip)  # the lecture's clipping
-        q_next = self.target_network.forward(next_obs)               # (B, A), frozen theta^-
-        rows = np.arange(len(q_next))
+        q_next = self.target_network.forward(next_obs)                 # (B, A), frozen theta^-
         if c.double:
-            best = self.q_network.forward(next_obs).argmax(axis=1)   # (B,) online net picks a'
-            v_next = q_next[rows, best]                              # target net evaluates it
-        else:
-            v_next = q_next.max(axis=1)                              # (B,)
-        return rewards + c.gamma * v_next * ~np.asarray(terminated, dtype=bool)
+            return double_td_target(rewards, q_next, self.q_network.forward(next_obs),
+                                    terminated, c.gamma)
+        return td_target(rewards, q_next, terminated, c.gamma)
 
     def loss_gradient(self, batch):
         """The TD loss of a batch and its gradient with respect to the Q-network's output.
-
-        ``dL/dQ(s_i, a)`` is ``loss'(Q(s_i, a_i) - y_i) / batch`` for the taken action
-        ``a = a_i`` and 0 for every other action: the target y is a constant.
 
         Parameters
         ----------
@@ -225,32 +302,17 @@ class DQN:
         -------
         loss : float
         grad_q : ndarray of shape (batch, n_actions)
-            Reused by the next call; ``backward`` it right away.
+            :func:`q_loss_gradient`; reused by the next call: ``backward`` it right away.
         info : dict
             ``td_error`` (mean |y - Q(s, a)|) and ``q`` (mean Q(s, a)).
         """
         y = self.td_targets(batch.rewards, batch.next_obs, batch.terminated)  # (B,)
         q = self.q_network.forward(batch.obs)       # (B, A); the forward backward differentiates
-        rows = np.arange(len(batch))
-        q_taken = q[rows, batch.actions]            # Q_theta(s_i, a_i), (B,)
-        loss, grad = self.loss.value_and_gradient(q_taken[:, None], y[:, None])  # grad (B, 1)
-        grad_q = self._grad_q if len(batch) == len(self._grad_q) else np.zeros_like(q)
-        grad_q.fill(0.0)
-        grad_q[rows, batch.actions] = grad[:, 0]    # only Q(s, a) of the taken action
-        td = y - q_taken
-        return loss, grad_q, {"td_error": float(np.abs(td).mean()), "q": float(q_taken.mean())}
-
-    def update(self) -> dict:
-        """One gradient step on a mini-batch from the replay memory; returns its logs."""
-        c = self.config
-        batch = self.buffer.sample(c.batch_size, out=self._batch)
-        loss, grad_q, info = self.loss_gradient(batch)
-        self.q_network.backward(grad_q, input_grad=False)
-        if c.max_grad_norm is not None:
-            clip_grad_norm(self._grads, c.max_grad_norm)
-        self.optimizer.step(self._params, self._grads)
-        self.updates += 1
-        return {"loss": loss, **info}
+        out = self._grad_q if len(batch) == len(self._grad_q) else None
+        loss, grad_q = q_loss_gradient(q, batch.actions, y, self.config.loss, out=out)
+        q_taken = q[np.arange(len(batch)), batch.actions]             # Q_theta(s_i, a_i), (B,)
+        return loss, grad_q, {"td_error": float(np.abs(y - q_taken).mean()),
+                              "q": float(q_taken.mean())}
 
     def sync_target(self) -> None:
         """theta^- <- tau theta + (1 - tau) theta^- (a hard copy when tau = 1)."""
@@ -263,28 +325,9 @@ class DQN:
         The replay memory and the optimiser state are not saved: a loaded agent acts like
         the saved one, and continues learning with a fresh memory.
         """
-        low, high = self.observation_space.low, self.observation_space.high
-        meta = {"config": dataclasses.asdict(self.config), "n_actions": self.n_actions,
-                "first_action": self._first_action, "steps": self.steps, "updates": self.updates,
-                "seed": self.seed}
-        arrays = {f"q/{k}": v for k, v in self._params.items()}
-        arrays.update({f"target/{k}": v for k, v in self.target_network.parameters().items()})
-        np.savez(path, __dqn__=np.array(json.dumps(meta)), obs_low=low, obs_high=high, **arrays)
+        dqn_files.save(self, path)
 
     @classmethod
-    def load(cls, path) -> "DQN":
-        """A DQN saved by :meth:`save` (read with ``allow_pickle=False``)."""
-        from tinyrl.envs.spaces import Box, Discrete
-
-        with np.load(path, allow_pickle=False) as data:
-            meta = json.loads(str(data["__dqn__"]))
-            config = DQNConfig(**{**meta["config"], "hidden": tuple(meta["config"]["hidden"])})
-            agent = cls(Box(data["obs_low"], data["obs_high"], dtype=data["obs_low"].dtype),
-                        Discrete(meta["n_actions"], start=meta["first_action"]),
-                        config=config, seed=meta["seed"])
-            for prefix, net in (("q/", agent.q_network), ("target/", agent.target_network)):
-                net.set_parameters({k[len(prefix):]: data[k] for k in data.files
-                                    if k.startswith(prefix)})
-        agent.steps, agent.updates = meta["steps"], meta["updates"]
-        agent.epsilon = agent.epsilon_schedule(agent.steps)
-        return agent
+    def load(cls, path) -> DQN:
+        """A DQN saved by :meth:`save`; any other file is a ``ValueError`` naming it."""
+        return dqn_files.load(cls, path)

@@ -113,17 +113,28 @@ class EpsilonGreedy(_Exploration):
     """
 
     def __init__(self, epsilon=0.1):
-        self.epsilon = self.schedule = as_schedule(epsilon, "epsilon", low=0.0, high=1.0)
+        self.epsilon = self.schedule = as_schedule(epsilon, "epsilon", low=0, high=1)
 
     def __repr__(self):
         return f"EpsilonGreedy(epsilon={self.epsilon!r})"
 
     @staticmethod
+    def random_action(rng: np.random.Generator, rate: float, n_actions: int) -> int | None:
+        """With probability epsilon = ``rate`` a uniformly random action index, else None.
+
+        The exploring half of the rule, for an agent whose greedy action costs a forward
+        pass (DQN): it computes that action only when this returns None. Draws
+        ``rng.random()``, then ``rng.integers(n_actions)`` when exploring.
+        """
+        if rng.random() < rate:
+            return int(rng.integers(n_actions))
+        return None
+
+    @staticmethod
     def sample(q: np.ndarray, rng: np.random.Generator, rate: float) -> int:
         """One action with epsilon = ``rate``; no input checks (an agent's hot loop)."""
-        if rng.random() < rate:
-            return int(rng.integers(q.shape[-1]))
-        return greedy_action(q, rng)
+        a = EpsilonGreedy.random_action(rng, rate, q.shape[-1])
+        return greedy_action(q, rng) if a is None else a
 
     @staticmethod
     def _probabilities(q, rate):
@@ -141,8 +152,8 @@ class Boltzmann(_Exploration):
     """
 
     def __init__(self, temperature=1.0):
-        self.temperature = self.schedule = as_schedule(temperature, "temperature",
-                                                        low=np.finfo(float).tiny)
+        self.temperature = self.schedule = as_schedule(temperature, "temperature", low=0,
+                                                        low_open=True)
 
     def __repr__(self):
         return f"Boltzmann(temperature={self.temperature!r})"

@@ -23,9 +23,12 @@ around, so adding a transition is O(1) and, once full, overwrites the oldest one
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from tinyrl._checks import check_finite_array, check_index, check_int, check_number, fail
 
 
 @dataclass
@@ -76,6 +79,8 @@ class ReplayBuffer:
         Seed of the buffer's own generator for :meth:`sample`.
     rng : numpy.random.Generator, optional
         Use this generator instead of making one from ``seed``.
+    n_actions : int, optional
+        With it, :meth:`add` refuses an action outside 0 .. n_actions - 1.
 
     Attributes
     ----------
@@ -87,15 +92,19 @@ class ReplayBuffer:
         order until the buffer wraps around).
     """
 
-    def __init__(self, capacity, obs_shape, *, dtype=np.float32, seed=None, rng=None):
-        if isinstance(capacity, bool) or not isinstance(capacity, (int, np.integer)) or capacity < 1:
-            raise ValueError(f"capacity must be a positive int, got {capacity!r}")
+    def __init__(self, capacity, obs_shape, *, dtype=np.float32, seed=None, rng=None,
+                 n_actions=None):
+        capacity = check_int("capacity", capacity, low=1)
         try:
-            obs_shape = tuple(int(n) for n in np.atleast_1d(obs_shape))
+            dims = np.atleast_1d(obs_shape).tolist() if np.ndim(obs_shape) <= 1 else None
         except (TypeError, ValueError):
-            raise ValueError(f"obs_shape must be a tuple of ints, got {obs_shape!r}") from None
+            dims = None
+        if dims is None or not all(type(n) is int and n >= 1 for n in dims):
+            fail("obs_shape", "a tuple of ints >= 1", obs_shape)
+        obs_shape = tuple(dims)
         if rng is not None and not isinstance(rng, np.random.Generator):
-            raise TypeError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
+            fail("rng", "a numpy.random.Generator or None", rng, error=TypeError)
+        self.n_actions = check_int("n_actions", n_actions, low=1, allow_none=True)
         self.capacity = int(capacity)
         self.obs_shape = obs_shape
         self.dtype = np.dtype(dtype)
@@ -128,14 +137,28 @@ class ReplayBuffer:
         Parameters
         ----------
         obs, next_obs : array_like of shape obs_shape
+            Finite numbers (one NaN would turn a network trained on them into NaN).
         action : int
+            An int or integral NumPy scalar, >= 0 (< n_actions if given): no float is
+            truncated and no negative index wraps around.
         reward : float
+            Finite.
         terminated, truncated : bool
         """
         obs, next_obs = np.asarray(obs), np.asarray(next_obs)
         if obs.shape != self.obs_shape or next_obs.shape != self.obs_shape:
             bad, name = (obs, "obs") if obs.shape != self.obs_shape else (next_obs, "next_obs")
-            raise ValueError(f"{name} must have shape {self.obs_shape}, got {bad.shape}")
+            raise ValueError(f"{name}: expected an array of shape {self.obs_shape}, got shape "
+                             f"{bad.shape}")
+        action = check_index("action", action, self.n_actions)
+        try:  # one cheap test: a NaN or inf anywhere makes the dot product NaN or inf
+            finite = math.isfinite(reward) and math.isfinite(np.vdot(obs, next_obs))
+        except TypeError:
+            finite = False
+        if not finite:  # say which (or pass: finite values whose product overflowed)
+            check_finite_array("obs", obs)
+            check_finite_array("next_obs", next_obs)
+            check_number("reward", reward)
         i = self._pos
         self.obs[i] = obs
         self.actions[i] = action
@@ -174,8 +197,7 @@ class ReplayBuffer:
         """
         if self._size == 0:
             raise ValueError("cannot sample from an empty ReplayBuffer: add transitions first")
-        if isinstance(batch_size, bool) or not isinstance(batch_size, (int, np.integer)) or batch_size < 1:
-            raise ValueError(f"batch_size must be a positive int, got {batch_size!r}")
+        batch_size = check_int("batch_size", batch_size, low=1)
         if out is None:
             out = self.empty_batch(batch_size)
         elif len(out) != batch_size:

@@ -16,27 +16,13 @@ array([1.        , 1.        , 0.39361863, 0.1       ])
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from tinyrl._checks import check_number, fail
+
 __all__ = ["Schedule", "Constant", "Linear", "Exponential", "Polynomial", "LogDecay", "as_schedule"]
-
-
-def _check_finite(name: str, value) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} must be a number, got {type(value).__name__} {value!r}")
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return float(value)
-
-
-def _check_positive(name: str, value) -> float:
-    value = _check_finite(name, value)
-    if value <= 0:
-        raise ValueError(f"{name} must be > 0, got {value!r}")
-    return value
 
 
 class Schedule:
@@ -65,7 +51,7 @@ class Constant(Schedule):
     value: float
 
     def __post_init__(self):
-        object.__setattr__(self, "value", _check_finite("value", self.value))
+        object.__setattr__(self, "value", check_number("value", self.value))
 
     def _value(self, t):
         return np.full(np.shape(t), self.value)
@@ -86,9 +72,9 @@ class Linear(Schedule):
     duration: float = 10_000
 
     def __post_init__(self):
-        object.__setattr__(self, "start", _check_finite("start", self.start))
-        object.__setattr__(self, "end", _check_finite("end", self.end))
-        object.__setattr__(self, "duration", _check_positive("duration", self.duration))
+        object.__setattr__(self, "start", check_number("start", self.start))
+        object.__setattr__(self, "end", check_number("end", self.end))
+        object.__setattr__(self, "duration", check_number("duration", self.duration, low=0, low_open=True))
 
     def _value(self, t):
         return self.start + (self.end - self.start) * np.minimum(t / self.duration, 1.0)
@@ -109,12 +95,10 @@ class Exponential(Schedule):
     rate: float = 0.999
 
     def __post_init__(self):
-        object.__setattr__(self, "start", _check_finite("start", self.start))
-        object.__setattr__(self, "end", _check_finite("end", self.end))
-        rate = _check_positive("rate", self.rate)
-        if rate > 1:
-            raise ValueError(f"rate must be in (0, 1], got {rate!r}")
-        object.__setattr__(self, "rate", rate)
+        object.__setattr__(self, "start", check_number("start", self.start))
+        object.__setattr__(self, "end", check_number("end", self.end))
+        object.__setattr__(self, "rate", check_number("rate", self.rate, low=0, high=1,
+                                                      low_open=True))
 
     def _value(self, t):
         return self.end + (self.start - self.end) * self.rate**t
@@ -136,11 +120,8 @@ class Polynomial(Schedule):
     power: float = 1.0
 
     def __post_init__(self):
-        object.__setattr__(self, "start", _check_finite("start", self.start))
-        power = _check_finite("power", self.power)
-        if power < 0:
-            raise ValueError(f"power must be >= 0, got {power!r}")
-        object.__setattr__(self, "power", power)
+        object.__setattr__(self, "start", check_number("start", self.start))
+        object.__setattr__(self, "power", check_number("power", self.power, low=0))
 
     def _value(self, t):
         return self.start * (t + 1.0) ** -self.power
@@ -164,10 +145,8 @@ class LogDecay(Schedule):
     decay: float = 25
 
     def __post_init__(self):
-        object.__setattr__(self, "min_value", _check_finite("min_value", self.min_value))
-        object.__setattr__(self, "decay", _check_positive("decay", self.decay))
-        if self.min_value > 1:
-            raise ValueError(f"min_value must be <= 1, got {self.min_value!r}")
+        object.__setattr__(self, "min_value", check_number("min_value", self.min_value, high=1))
+        object.__setattr__(self, "decay", check_number("decay", self.decay, low=0, low_open=True))
 
     def _value(self, t):
         return np.maximum(self.min_value, np.minimum(1.0, 1.0 - np.log10((t + 1) / self.decay)))
@@ -177,21 +156,24 @@ class LogDecay(Schedule):
 
 
 def as_schedule(value, name: str = "value", low: float | None = None,
-                high: float | None = None) -> Schedule:
+                high: float | None = None, *, low_open: bool = False) -> Schedule:
     """A :class:`Schedule` from a number (made :class:`Constant`) or a schedule.
 
-    With ``low``/``high``, every value the schedule can take must lie in [low, high];
-    otherwise a ``ValueError`` names ``name``, the allowed range and the schedule's range.
+    With ``low``/``high``, every value the schedule can take must lie in [low, high] (in
+    (low, high] with ``low_open``); otherwise a ``ValueError`` names ``name``, the allowed
+    range and the schedule's range.
     """
     if isinstance(value, Schedule):
         schedule = value
     elif callable(value):
-        raise TypeError(f"{name} must be a number or a tinyrl.agents.schedules.Schedule, got "
-                        f"the callable {value!r}; wrap your own decay in a Schedule subclass")
+        fail(name, "a number or a tinyrl.agents.schedules.Schedule (wrap your own decay in a "
+             "Schedule subclass)", value, error=TypeError)
     else:
-        schedule = Constant(_check_finite(name, value))
+        return Constant(check_number(name, value, low=low, high=high, low_open=low_open))
     lo, hi = schedule.bounds()
-    if (low is not None and lo < low) or (high is not None and hi > high):
-        raise ValueError(f"{name} must stay in [{low}, {high}], got a schedule with values in "
-                         f"[{lo}, {hi}]: {schedule!r}")
+    if (low is not None and (lo <= low if low_open else lo < low)) or \
+            (high is not None and hi > high):
+        bounds = f"{'(' if low_open else '['}{low}, {'inf)' if high is None else f'{high}]'}"
+        raise ValueError(f"{name}: expected a schedule with values in {bounds}, got {schedule!r} "
+                         f"with values in [{lo}, {hi}]")
     return schedule
