@@ -9,7 +9,6 @@ import tinyrl.agents.dqn as dqn_module
 from tinyrl.agents.dqn import DQN, DQNConfig
 from tinyrl.agents.replay import Batch
 from tinyrl.agents.training import evaluate, train
-from tinyrl.envs import make
 from tinyrl.envs.spaces import Box, Discrete
 from tinyrl.nn.gradient_check import _numeric_gradient
 
@@ -289,7 +288,8 @@ def test_unknown_hyperparameter():
 
 def test_wrong_observation_shape():
     agent = small_agent(epsilon_start=0.0, epsilon_end=0.0)
-    with pytest.raises(ValueError, match=r"obs: expected an array of shape \(3,\), got shape \(4,\)"):
+    with pytest.raises(ValueError, match=r"^obs: expected an array of shape \(3,\), got shape "
+                                         r"\(4,\)$"):
         agent.act(np.zeros(4))
 
 
@@ -483,7 +483,8 @@ def test_load_refuses_bad_files_with_one_clear_error(tmp_path):
         with pytest.raises(ValueError) as info:
             DQN.load(path)
         assert str(path) in str(info.value), (name, str(info.value))
-    with pytest.raises(ValueError, match=r": q/dense0.W, q/dense0.b, .* hold NaN or infinite values$"):
+    with pytest.raises(ValueError, match=r": q/dense0.W, q/dense0.b, .* hold NaN or infinite "
+                                         r"values$"):
         DQN.load(tmp_path / "nan.npz")
     with pytest.raises(FileNotFoundError):
         DQN.load(tmp_path / "missing.npz")

@@ -44,14 +44,16 @@ def test_linear_and_exponential_endpoints():
 
 
 @pytest.mark.parametrize("make, match", [
-    (lambda: Linear(1.0, 0.0, 0), "duration must be > 0"),
-    (lambda: Exponential(1.0, 0.0, 1.5), r"rate must be in \(0, 1\]"),
-    (lambda: LogDecay(min_value=2.0), "min_value must be <= 1"),
-    (lambda: Constant(float("nan")), "value must be finite"),
-    (lambda: as_schedule(1.5, "alpha", 0.0, 1.0), r"alpha must stay in \[0.0, 1.0\]"),
-    (lambda: EpsilonGreedy(-0.1), r"epsilon must stay in \[0.0, 1.0\]"),
-    (lambda: EpsilonGreedy(Linear(1.5, 0.1, 10)), "epsilon must stay in"),
-    (lambda: Boltzmann(0.0), "temperature must stay in"),
+    (lambda: Linear(1.0, 0.0, 0), r"^duration: expected a number > 0, got 0.0$"),
+    (lambda: Exponential(1.0, 0.0, 1.5), r"^rate: expected a number in \(0, 1\], got 1.5$"),
+    (lambda: LogDecay(min_value=2.0), r"^min_value: expected a number <= 1, got 2.0$"),
+    (lambda: Constant(float("nan")), r"^value: expected a finite number, got nan$"),
+    (lambda: as_schedule(1.5, "alpha", 0, 1), r"^alpha: expected a number in \[0, 1\], got 1.5$"),
+    (lambda: EpsilonGreedy(-0.1), r"^epsilon: expected a number in \[0, 1\], got -0.1$"),
+    (lambda: EpsilonGreedy(Linear(1.5, 0.1, 10)),
+     r"^epsilon: expected a schedule with values in \[0, 1\], got Linear\(.*\) with values "
+     r"in \[0.1, 1.5\]$"),
+    (lambda: Boltzmann(0.0), r"^temperature: expected a number > 0, got 0.0$"),
 ])
 def test_bad_schedules_raise_value_error(make, match):
     with pytest.raises(ValueError, match=match):
@@ -59,9 +61,9 @@ def test_bad_schedules_raise_value_error(make, match):
 
 
 def test_bad_schedule_types():
-    with pytest.raises(TypeError, match="epsilon must be a number or a"):
+    with pytest.raises(TypeError, match="^epsilon: expected a number or a tinyrl.agents.sched"):
         EpsilonGreedy(lambda t: 0.1)
-    with pytest.raises(TypeError, match="value must be a number"):
+    with pytest.raises(TypeError, match="^value: expected a finite number, got str '0.1'$"):
         Constant("0.1")
 
 
@@ -112,7 +114,8 @@ def test_rate_follows_the_schedule():
 
 
 def test_bad_q_values():
-    with pytest.raises(ValueError, match=r"q_values must have shape \(n_actions,\)"):
+    with pytest.raises(ValueError, match=r"^q_values: expected an array of shape \(n_actions,\) "
+                                         r"or \(batch, n_actions\), got shape"):
         EpsilonGreedy(0.1).probabilities(np.zeros((2, 2, 2)))
     with pytest.raises(ValueError, match="select takes the q_values of one state"):
         Boltzmann(1.0).select(np.zeros((3, 2)), np.random.default_rng(0))

@@ -106,20 +106,22 @@ def test_stores_observations_in_the_requested_dtype():
 
 @pytest.mark.parametrize("capacity", [0, -5, 2.5, True, "10"])
 def test_bad_capacity(capacity):
-    with pytest.raises(ValueError, match="capacity must be a positive int"):
+    with pytest.raises(ValueError, match="^capacity: expected an int >= 1, got "):
         ReplayBuffer(capacity, obs_shape=(4,))
 
 
 def test_bad_rng():
-    with pytest.raises(TypeError, match="rng must be a numpy.random.Generator"):
+    with pytest.raises(TypeError, match="^rng: expected a numpy.random.Generator or None, got "):
         ReplayBuffer(4, obs_shape=(4,), rng=np.random.RandomState(0))
 
 
 def test_wrong_observation_shape():
     buf = ReplayBuffer(4, obs_shape=(4,))
-    with pytest.raises(ValueError, match=r"obs must have shape \(4,\), got \(3,\)"):
+    with pytest.raises(ValueError, match=r"^obs: expected an array of shape \(4,\), got shape "
+                                         r"\(3,\)$"):
         buf.add(np.zeros(3), 0, 0.0, np.zeros(4), False)
-    with pytest.raises(ValueError, match=r"next_obs must have shape \(4,\), got \(\)"):
+    with pytest.raises(ValueError, match=r"^next_obs: expected an array of shape \(4,\), got "
+                                         r"shape \(\)$"):
         buf.add(np.zeros(4), 0, 0.0, 0.0, False)
 
 
@@ -128,7 +130,48 @@ def test_sample_errors():
     with pytest.raises(ValueError, match="empty ReplayBuffer"):
         buf.sample(2)
     buf.add(np.zeros(4), 0, 0.0, np.zeros(4), False)
-    with pytest.raises(ValueError, match="batch_size must be a positive int, got 0"):
+    with pytest.raises(ValueError, match="^batch_size: expected an int >= 1, got 0$"):
         buf.sample(0)
     with pytest.raises(ValueError, match="out holds 3 transitions, expected batch_size=2"):
         buf.sample(2, out=buf.empty_batch(3))
+
+
+@pytest.mark.parametrize("obs_shape", [(-4,), (0,), (4, 2.5), "4", ((2, 3),)])
+def test_bad_obs_shape_is_named(obs_shape):
+    with pytest.raises(ValueError, match="^obs_shape: expected a tuple of ints >= 1, got "):
+        ReplayBuffer(4, obs_shape=obs_shape)
+
+
+@pytest.mark.parametrize("action, n_actions, match", [
+    (2.7, None, r"^action: expected an int >= 0, got float 2.7$"),   # used to store 2
+    (-1, None, r"^action: expected an int >= 0, got -1$"),
+    (3, 3, r"^action: expected an int in \[0, 2\], got 3$"),
+    (np.bool_(True), 3, "got bool True$"),
+])
+def test_actions_must_be_indices_in_the_space(action, n_actions, match):
+    buf = ReplayBuffer(4, obs_shape=(2,), n_actions=n_actions)
+    with pytest.raises(ValueError, match=match):
+        buf.add(np.zeros(2), action, 0.0, np.zeros(2), False)
+    assert len(buf) == 0
+    buf.add(np.zeros(2), np.int32(2), 0.0, np.zeros(2), False)
+    assert buf.actions[0] == 2
+
+
+@pytest.mark.parametrize("obs, reward, next_obs, match", [
+    ([0.0, np.nan], 0.0, [0.0, 0.0], r"^obs: expected finite values, got nan at index 1$"),
+    ([0.0, 0.0], 0.0, [-np.inf, 0.0], r"^next_obs: expected finite values, got -inf at index 0$"),
+    ([0.0, 0.0], np.inf, [0.0, 0.0], r"^reward: expected a finite number, got inf$"),
+    ([0.0, 0.0], "1", [0.0, 0.0], r"^reward: expected a finite number, got str '1'$"),
+])
+def test_non_finite_transitions_are_refused(obs, reward, next_obs, match):
+    buf = ReplayBuffer(4, obs_shape=(2,))
+    with pytest.raises(ValueError, match=match):
+        buf.add(np.array(obs), 0, reward, np.array(next_obs), False)
+    assert len(buf) == 0
+
+
+def test_huge_finite_values_are_stored():
+    """The cheap finite test (a dot product) may overflow; then the exact test decides."""
+    buf = ReplayBuffer(4, obs_shape=(2,), dtype=np.float64)
+    buf.add(np.array([1e200, 0.0]), 0, 1.0, np.array([1e200, 1.0]), False)
+    assert len(buf) == 1 and buf.obs[0, 0] == 1e200

@@ -199,11 +199,11 @@ def test_verbose_0_writes_nothing(capsys):
 
 @pytest.mark.parametrize("kwargs, match", [
     ({}, "episodes=... or total_steps"),
-    ({"episodes": 0}, "episodes must be a positive int"),
-    ({"total_steps": 2.5}, "total_steps must be a positive int"),
+    ({"episodes": 0}, r"^episodes: expected an int >= 1 or None, got 0$"),
+    ({"total_steps": 2.5}, r"^total_steps: expected an int >= 1 or None, got float 2.5$"),
     ({"episodes": 1, "eval_every": 10}, "eval_every needs eval_env"),
-    ({"episodes": 1, "eval_episodes": 0}, "eval_episodes must be a positive int"),
-    ({"episodes": 1, "verbose": 3}, "verbose must be 0 or 1"),
+    ({"episodes": 1, "eval_episodes": 0}, r"^eval_episodes: expected an int >= 1, got 0$"),
+    ({"episodes": 1, "verbose": 3}, r"^verbose: expected one of 0, 1, got 3$"),
 ])
 def test_bad_arguments(kwargs, match):
     env = Chain()
@@ -214,9 +214,9 @@ def test_bad_arguments(kwargs, match):
 def test_not_an_agent():
     with pytest.raises(TypeError, match="lacks"):
         train(Chain(), object(), episodes=1)
-    with pytest.raises(TypeError, match="callbacks must be callables"):
+    with pytest.raises(TypeError, match="^callbacks: expected callables, got int 1$"):
         train(Chain(), Scripted(), episodes=1, callbacks=[1])
-    with pytest.raises(TypeError, match="policy must be an agent"):
+    with pytest.raises(TypeError, match="^policy: expected an agent with act"):
         evaluate(Chain(), 3)
 
 

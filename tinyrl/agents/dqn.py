@@ -23,7 +23,7 @@ import dataclasses
 
 import numpy as np
 
-from tinyrl._checks import check_choice, check_index, fail
+from tinyrl._checks import ArgumentTypeError, check_choice, check_index, check_int, fail
 from tinyrl.agents import dqn_files
 from tinyrl.agents.dqn_config import LOSSES, OPTIMIZERS, DQNConfig
 from tinyrl.agents.exploration import EpsilonGreedy
@@ -110,14 +110,15 @@ def q_loss_gradient(q, actions, y, loss="mse", *, out=None):
 def _check_spaces(observation_space, action_space):
     """(obs_shape, n_actions, first action) of a Box observation / Discrete action space."""
     n = getattr(action_space, "n", None)
-    if not isinstance(n, (int, np.integer)) or getattr(action_space, "shape", ()) != ():
+    if n is None or getattr(action_space, "shape", ()) != ():
         raise TypeError(f"DQN needs a Discrete action space (one Q-value per action), got "
                         f"{action_space!r}; for continuous actions use a policy-gradient agent")
     shape = getattr(observation_space, "shape", None)
     if shape is None or len(shape) != 1 or not hasattr(observation_space, "low"):
         raise TypeError(f"DQN needs a Box observation space of shape (n_features,), got "
                         f"{observation_space!r}")
-    return tuple(shape), int(n), int(getattr(action_space, "start", 0))
+    return tuple(shape), check_int("action_space.n", n, low=1), \
+        check_int("action_space.start", getattr(action_space, "start", 0))
 
 
 class DQN:
@@ -160,7 +161,7 @@ class DQN:
     def __init__(self, observation_space, action_space, *, config: DQNConfig | None = None,
                  seed=None, **hyperparameters):
         if config is not None and not isinstance(config, DQNConfig):
-            fail("config", "a DQNConfig or None", config, error=TypeError)
+            fail("config", "a DQNConfig or None", config, error=ArgumentTypeError)
         unknown = set(hyperparameters) - {f.name for f in dataclasses.fields(DQNConfig)}
         if unknown:
             raise TypeError(f"unknown DQN hyper-parameter(s) {sorted(unknown)}; the fields of "

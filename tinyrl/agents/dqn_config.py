@@ -1,4 +1,4 @@
-"""The hyper-parameters of :class:`~tinyrl.agents.dqn.DQN`: one frozen dataclass, checked on creation.
+"""The hyper-parameters of :class:`~tinyrl.agents.dqn.DQN`: a frozen dataclass checked on creation.
 
 Every field has one line saying what it is; a bad value raises a ``ValueError`` that names the
 field, the range it must lie in and the value it got, before any network is built. The
@@ -20,8 +20,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tinyrl._checks import (check_choice, check_gamma, check_int, check_number,
-                            check_probability, fail)
+from tinyrl._checks import (
+    check_choice,
+    check_gamma,
+    check_int,
+    check_number,
+    check_probability,
+    fail,
+)
 from tinyrl.nn import optim
 from tinyrl.nn.layers import INITIALISERS
 

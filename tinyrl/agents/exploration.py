@@ -30,8 +30,8 @@ __all__ = ["EpsilonGreedy", "Boltzmann", "greedy_action"]
 def _check_q(q_values) -> np.ndarray:
     q = np.asarray(q_values, dtype=np.float64)
     if q.ndim not in (1, 2) or q.shape[-1] == 0:
-        raise ValueError(f"q_values must have shape (n_actions,) or (batch, n_actions), got "
-                         f"shape {q.shape}")
+        raise ValueError(f"q_values: expected an array of shape (n_actions,) or (batch, "
+                         f"n_actions), got shape {q.shape}")
     return q
 
 

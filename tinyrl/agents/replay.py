@@ -28,7 +28,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tinyrl._checks import check_finite_array, check_index, check_int, check_number, fail
+from tinyrl._checks import (
+    ArgumentTypeError,
+    check_finite_array,
+    check_index,
+    check_int,
+    check_number,
+    fail,
+)
 
 
 @dataclass
@@ -103,7 +110,7 @@ class ReplayBuffer:
             fail("obs_shape", "a tuple of ints >= 1", obs_shape)
         obs_shape = tuple(dims)
         if rng is not None and not isinstance(rng, np.random.Generator):
-            fail("rng", "a numpy.random.Generator or None", rng, error=TypeError)
+            fail("rng", "a numpy.random.Generator or None", rng, error=ArgumentTypeError)
         self.n_actions = check_int("n_actions", n_actions, low=1, allow_none=True)
         self.capacity = int(capacity)
         self.obs_shape = obs_shape
@@ -124,7 +131,8 @@ class ReplayBuffer:
     @property
     def nbytes(self) -> int:
         """Memory held by the storage arrays, in bytes (the whole capacity, filled or not)."""
-        fields = (self.obs, self.next_obs, self.actions, self.rewards, self.terminated, self.truncated)
+        fields = (self.obs, self.next_obs, self.actions, self.rewards, self.terminated,
+                  self.truncated)
         return sum(a.nbytes for a in fields)
 
     def __repr__(self) -> str:

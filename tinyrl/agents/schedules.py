@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tinyrl._checks import check_number, fail
+from tinyrl._checks import ArgumentTypeError, check_number, fail
 
 __all__ = ["Schedule", "Constant", "Linear", "Exponential", "Polynomial", "LogDecay", "as_schedule"]
 
@@ -74,7 +74,8 @@ class Linear(Schedule):
     def __post_init__(self):
         object.__setattr__(self, "start", check_number("start", self.start))
         object.__setattr__(self, "end", check_number("end", self.end))
-        object.__setattr__(self, "duration", check_number("duration", self.duration, low=0, low_open=True))
+        object.__setattr__(self, "duration", check_number("duration", self.duration, low=0,
+                                                          low_open=True))
 
     def _value(self, t):
         return self.start + (self.end - self.start) * np.minimum(t / self.duration, 1.0)
@@ -167,7 +168,7 @@ def as_schedule(value, name: str = "value", low: float | None = None,
         schedule = value
     elif callable(value):
         fail(name, "a number or a tinyrl.agents.schedules.Schedule (wrap your own decay in a "
-             "Schedule subclass)", value, error=TypeError)
+             "Schedule subclass)", value, error=ArgumentTypeError)
     else:
         return Constant(check_number(name, value, low=low, high=high, low_open=low_open))
     lo, hi = schedule.bounds()

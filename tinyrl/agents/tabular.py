@@ -6,11 +6,12 @@ All three move Q(s, a) towards a TD target by a step of size alpha (the lecture'
     delta    = target - Q(s, a)                     (the TD error)
     Q(s, a) <- Q(s, a) + alpha * delta              (= (1 - alpha) Q(s, a) + alpha * target)
 
-and differ only in the value of the next state s' inside the target r + gamma * value(s'):
+and differ only in the value of s' inside the target r + gamma * value(s'); the three
+functions below are the three updates, and the agent classes call them:
 
-    Q-learning       value(s') = max_a' Q(s', a')                 (off-policy: the greedy policy)
-    SARSA            value(s') = Q(s', a'), a' the action the agent will take next (on-policy)
-    Expected SARSA   value(s') = sum_a' pi(a' | s') Q(s', a')     (on-policy, no sampling noise)
+    q_learning_update       value(s') = max_a' Q(s', a')              (off-policy: greedy)
+    sarsa_update            value(s') = Q(s', a'), a' the next action (on-policy)
+    expected_sarsa_update   value(s') = sum_a' pi(a' | s') Q(s', a')  (on-policy, no noise)
 
 If ``terminated``, s' is a terminal state of the MDP and has no future: target = r. If only
 ``truncated`` (a time limit ran out), s' is an ordinary state and the target bootstraps from it.
@@ -30,10 +31,55 @@ from __future__ import annotations
 
 import numpy as np
 
+from tinyrl._checks import (
+    ArgumentTypeError,
+    check_choice,
+    check_gamma,
+    check_index,
+    check_number,
+    fail,
+)
 from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy, greedy_action
 from tinyrl.agents.schedules import as_schedule
 
-__all__ = ["TabularAgent", "QLearning", "Sarsa", "ExpectedSarsa"]
+__all__ = ["TabularAgent", "QLearning", "Sarsa", "ExpectedSarsa", "q_learning_update",
+           "sarsa_update", "expected_sarsa_update"]
+
+
+def q_learning_update(Q, s, a, r, s_next, terminated, alpha, gamma) -> float:
+    """Q(s, a) <- Q(s, a) + alpha * (r + gamma * max_a' Q(s', a') - Q(s, a)), in place.
+
+    The target is r alone if ``terminated``. ``Q`` is an ndarray of shape (n_states,
+    n_actions), ``s``, ``a``, ``s_next`` are indices into it. Returns the TD error delta.
+    """
+    target = r if terminated else r + gamma * Q[s_next].max()
+    delta = target - Q[s, a]
+    Q[s, a] += alpha * delta
+    return delta
+
+
+def sarsa_update(Q, s, a, r, s_next, a_next, terminated, alpha, gamma) -> float:
+    """Q(s, a) <- Q(s, a) + alpha * (r + gamma * Q(s', a') - Q(s, a)), in place.
+
+    ``a_next`` is the action the agent takes in s' (unused if ``terminated``: target = r).
+    Returns the TD error delta.
+    """
+    target = r if terminated else r + gamma * Q[s_next, a_next]
+    delta = target - Q[s, a]
+    Q[s, a] += alpha * delta
+    return delta
+
+
+def expected_sarsa_update(Q, s, a, r, s_next, pi_next, terminated, alpha, gamma) -> float:
+    """Q(s, a) <- Q(s, a) + alpha * (r + gamma * sum_a' pi(a' | s') Q(s', a') - Q(s, a)).
+
+    In place; ``pi_next`` is pi(. | s'), an ndarray of shape (n_actions,) (unused if
+    ``terminated``: target = r). Returns the TD error delta.
+    """
+    target = r if terminated else r + gamma * float(pi_next @ Q[s_next])
+    delta = target - Q[s, a]
+    Q[s, a] += alpha * delta
+    return delta
 
 
 def _discrete_size(space, name: str) -> tuple[int, int]:
@@ -115,23 +161,18 @@ class TabularAgent:
                  exploration=None, decay_per="episode", initial_q=0.0, seed=None):
         self.n_states, self._s0 = _discrete_size(observation_space, "observation_space")
         self.n_actions, self._a0 = _discrete_size(action_space, "action_space")
-        self.alpha = as_schedule(alpha, "alpha", low=0.0, high=1.0)
-        number = (int, float, np.integer, np.floating)
-        if isinstance(gamma, bool) or not isinstance(gamma, number) or not 0 <= gamma <= 1:
-            raise ValueError(f"gamma must be a number in [0, 1], got {gamma!r}")
-        self.gamma = float(gamma)
+        self.alpha = as_schedule(alpha, "alpha", low=0, high=1)
+        self.gamma = check_gamma(gamma)
         if exploration is None:
             exploration = EpsilonGreedy(0.1 if epsilon is None else epsilon)
         elif epsilon is not None:
             raise ValueError(f"give epsilon or exploration, not both; got epsilon={epsilon!r} "
                              f"and exploration={exploration!r}")
         if not isinstance(exploration, (EpsilonGreedy, Boltzmann)):
-            raise TypeError(f"exploration must be EpsilonGreedy or Boltzmann, got {exploration!r}")
+            fail("exploration", "EpsilonGreedy or Boltzmann", exploration, error=ArgumentTypeError)
         self.exploration = exploration
-        if decay_per not in ("episode", "step", "visit"):
-            raise ValueError(f"decay_per must be 'episode', 'step' or 'visit', got {decay_per!r}")
-        self.decay_per = decay_per
-        self.Q = np.full((self.n_states, self.n_actions), float(initial_q))
+        self.decay_per = check_choice("decay_per", decay_per, ("episode", "step", "visit"))
+        self.Q = np.full((self.n_states, self.n_actions), check_number("initial_q", initial_q))
         self.visits = np.zeros((self.n_states, self.n_actions), dtype=np.int64)
         self._alpha_at, self._rate_at = _Lookup(self.alpha), _Lookup(self.exploration.schedule)
         self.rng = np.random.default_rng(seed)
@@ -157,12 +198,8 @@ class TabularAgent:
         t = self._time(0)
         self._alpha, self._rate = self._alpha_at(t), self._rate_at(t)
 
-    def _state(self, obs) -> int:
-        s = int(obs) - self._s0
-        if not 0 <= s < self.n_states:
-            raise ValueError(f"obs must be a state index in [{self._s0}, "
-                             f"{self._s0 + self.n_states}), got {obs!r}")
-        return s
+    def _state(self, obs, name: str = "obs") -> int:
+        return check_index(name, obs, self.n_states, start=self._s0)
 
     def _explore(self, s: int) -> int:
         """An action index drawn by the exploration strategy in state s."""
@@ -176,21 +213,21 @@ class TabularAgent:
         a = self._explore(s) if explore else greedy_action(self.Q[s], self.rng)
         return a + self._a0
 
-    def _next_value(self, s_next: int, continues: bool) -> float:
-        """value(s') in the TD target (module docstring); ``continues``: the episode goes on."""
+    def _update(self, s: int, a: int, r, s_next: int, terminated: bool, truncated: bool) -> float:
+        """Apply this algorithm's update function (module docstring); return delta."""
         raise NotImplementedError
 
     def observe(self, obs, action, reward, next_obs, terminated, truncated) -> dict:
-        """One TD update from the transition (s, a, r, s'); returns ``{"td_error": |delta|}``."""
-        s, s_next, a = self._state(obs), self._state(next_obs), int(action) - self._a0
-        if terminated:
-            target = float(reward)  # a terminal state has no future: do not bootstrap
-        else:  # includes truncated: s' is a real state whose value we estimate
-            target = reward + self.gamma * self._next_value(s_next, continues=not truncated)
+        """One TD update from the transition (s, a, r, s'); returns ``{"td_error": |delta|}``.
+
+        States and actions must be ints (or integral NumPy scalars) in their spaces: a float
+        is not truncated, and a negative index does not wrap around to the end of Q.
+        """
+        s, s_next = self._state(obs), self._state(next_obs, "next_obs")
+        a = check_index("action", action, self.n_actions, start=self._a0)
         if self.decay_per == "visit":
             self._alpha = self._alpha_at(int(self.visits[s, a]))
-        delta = target - self.Q[s, a]
-        self.Q[s, a] += self._alpha * delta
+        delta = self._update(s, a, reward, s_next, bool(terminated), bool(truncated))
         self.visits[s, a] += 1
         self.steps += 1
         if terminated or truncated:
@@ -218,14 +255,14 @@ class TabularAgent:
 
 
 class QLearning(TabularAgent):
-    """Q-learning: target = r + gamma * max_a' Q(s', a'). See :class:`TabularAgent`."""
+    """Q-learning: :func:`q_learning_update` at every step. See :class:`TabularAgent`."""
 
-    def _next_value(self, s_next, continues):
-        return self.Q[s_next].max()
+    def _update(self, s, a, r, s_next, terminated, truncated):
+        return q_learning_update(self.Q, s, a, r, s_next, terminated, self._alpha, self.gamma)
 
 
 class Sarsa(TabularAgent):
-    """SARSA: target = r + gamma * Q(s', a'), with a' the action actually taken next.
+    """SARSA: :func:`sarsa_update`, with a' the action actually taken next.
 
     ``observe`` draws a' with the exploration strategy (before updating Q(s, a), as in Sutton
     and Barto's algorithm) and the next ``act(next_obs, explore=True)`` returns that same a',
@@ -236,11 +273,13 @@ class Sarsa(TabularAgent):
         super().__init__(observation_space, action_space, **kwargs)
         self._pending = None  # (s', a') chosen in observe, to be returned by the next act
 
-    def _next_value(self, s_next, continues):
-        a_next = self._explore(s_next)
-        if continues:
-            self._pending = (s_next, a_next)
-        return self.Q[s_next, a_next]
+    def _update(self, s, a, r, s_next, terminated, truncated):
+        a_next = None
+        if not terminated:  # a' is drawn only where the target needs it
+            a_next = self._explore(s_next)
+            if not truncated:
+                self._pending = (s_next, a_next)
+        return sarsa_update(self.Q, s, a, r, s_next, a_next, terminated, self._alpha, self.gamma)
 
     def act(self, obs, explore=True):
         if explore and self._pending is not None:
@@ -254,11 +293,13 @@ class Sarsa(TabularAgent):
 
 
 class ExpectedSarsa(TabularAgent):
-    """Expected SARSA: target = r + gamma * sum_a' pi(a' | s') Q(s', a').
+    """Expected SARSA: :func:`expected_sarsa_update`, pi the exploration strategy's policy.
 
     See :class:`TabularAgent`.
     """
 
-    def _next_value(self, s_next, continues):
-        pi = self.exploration.probabilities(self.Q[s_next], self._time(s_next))  # (n_actions,)
-        return float(pi @ self.Q[s_next])
+    def _update(self, s, a, r, s_next, terminated, truncated):
+        pi = None if terminated else \
+            self.exploration.probabilities(self.Q[s_next], self._time(s_next))  # (n_actions,)
+        return expected_sarsa_update(self.Q, s, a, r, s_next, pi, terminated, self._alpha,
+                                     self.gamma)

@@ -45,22 +45,15 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 from tqdm.auto import tqdm
 
+from tinyrl._checks import ArgumentTypeError, check_choice, check_int, fail
 from tinyrl.agents.history import EpisodeEnd, Evaluation, History
 
 __all__ = ["train", "evaluate", "as_policy", "History", "Evaluation", "EpisodeEnd"]
-
-
-def _check_count(name: str, value, allow_none: bool = True):
-    if value is None and allow_none:
-        return None
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise ValueError(f"{name} must be a positive int{' or None' * allow_none}, got {value!r}")
-    return int(value)
 
 
 def as_policy(policy) -> Callable:
@@ -69,8 +62,8 @@ def as_policy(policy) -> Callable:
         return lambda obs: policy.act(obs, explore=False)
     if callable(policy):
         return policy
-    raise TypeError(f"policy must be an agent with act(obs, explore=False) or a callable "
-                    f"obs -> action, got {type(policy).__name__}")
+    fail("policy", "an agent with act(obs, explore=False) or a callable obs -> action", policy,
+         error=ArgumentTypeError)
 
 
 def evaluate(env, policy, n_episodes: int = 100, seed: int | None = 0,
@@ -96,8 +89,8 @@ def evaluate(env, policy, n_episodes: int = 100, seed: int | None = 0,
     Evaluation
         ``returns`` and ``lengths`` of shape (n_episodes,), ``mean`` and ``std``.
     """
-    n_episodes = _check_count("n_episodes", n_episodes, allow_none=False)
-    max_steps = _check_count("max_steps", max_steps)
+    n_episodes = check_int("n_episodes", n_episodes, low=1)
+    max_steps = check_int("max_steps", max_steps, low=1, allow_none=True)
     act = as_policy(policy)
     returns = np.zeros(n_episodes)
     lengths = np.zeros(n_episodes, dtype=np.int64)
@@ -115,9 +108,10 @@ def evaluate(env, policy, n_episodes: int = 100, seed: int | None = 0,
 def _check_agent(agent):
     missing = [name for name in ("act", "observe") if not callable(getattr(agent, name, None))]
     if missing or not hasattr(agent, "epsilon"):
-        raise TypeError(f"agent must have act(obs, explore), observe(obs, action, reward, "
-                        f"next_obs, terminated, truncated) and epsilon; "
-                        f"{type(agent).__name__} lacks {missing or ['epsilon']}")
+        raise ArgumentTypeError(f"agent: expected an object with act(obs, explore), observe(obs, "
+                                f"action, reward, next_obs, terminated, truncated) and epsilon, "
+                                f"got {type(agent).__name__}, which lacks "
+                                f"{missing or ['epsilon']}")
 
 
 def _postfix(history: History, epsilon: float, means: dict[str, float]) -> dict[str, str]:
@@ -161,21 +155,20 @@ def train(env, agent, *, episodes: int | None = None, total_steps: int | None = 
     History
     """
     _check_agent(agent)
-    episodes = _check_count("episodes", episodes)
-    total_steps = _check_count("total_steps", total_steps)
+    episodes = check_int("episodes", episodes, low=1, allow_none=True)
+    total_steps = check_int("total_steps", total_steps, low=1, allow_none=True)
     if episodes is None and total_steps is None:
         raise ValueError("give episodes=... or total_steps=... (or both), got neither")
-    eval_every = _check_count("eval_every", eval_every)
-    eval_episodes = _check_count("eval_episodes", eval_episodes, allow_none=False)
+    eval_every = check_int("eval_every", eval_every, low=1, allow_none=True)
+    eval_episodes = check_int("eval_episodes", eval_episodes, low=1)
     if eval_every is not None and eval_env is None:
         raise ValueError("eval_every needs eval_env: a separate environment to evaluate on "
                          "(evaluating on env itself would reseed its episodes); got eval_env=None")
     callbacks = (callbacks,) if callable(callbacks) else tuple(callbacks)
     for cb in callbacks:
         if not callable(cb):
-            raise TypeError(f"callbacks must be callables, got {cb!r}")
-    if verbose not in (0, 1, True, False):
-        raise ValueError(f"verbose must be 0 or 1, got {verbose!r}")
+            fail("callbacks", "callables", cb, error=ArgumentTypeError)
+    check_choice("verbose", verbose, (0, 1))
     if seed is not None and hasattr(env.action_space, "seed"):
         env.action_space.seed(seed)
     eval_seed = None if seed is None else seed + 1

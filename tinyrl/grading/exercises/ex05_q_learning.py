@@ -3,8 +3,8 @@
 The student writes ``epsilon_greedy(q_values, epsilon, rng)``, ``q_learning_update(Q, state,
 action, reward, next_state, terminated, alpha, gamma)``, ``discretize(obs, low, high,
 buckets)`` and ``q_learning(env, episodes, alpha, gamma, epsilon, seed)``. The references are
-:class:`tinyrl.agents.EpsilonGreedy`, :class:`tinyrl.agents.QLearning` (its ``observe`` and,
-with :func:`tinyrl.agents.train`, the whole loop) and
+:class:`tinyrl.agents.EpsilonGreedy`, :func:`tinyrl.agents.tabular.q_learning_update`,
+:class:`tinyrl.agents.QLearning` with :func:`tinyrl.agents.train` (the whole loop) and
 :class:`tinyrl.envs.DiscretizeObservation`.
 
 Two checks compare behaviour rather than numbers, because a correct student may draw random
@@ -14,11 +14,10 @@ world of Sutton & Barto (example 6.6): Q-learning's greedy path runs along the c
 (return -13) with max_a Q(start, a) = -13, while SARSA's values are those of the cautious
 epsilon-greedy policy, lower than -13.
 """
-from types import SimpleNamespace
-
 import numpy as np
 
 from tinyrl.agents import EpsilonGreedy, QLearning, train
+from tinyrl.agents.tabular import q_learning_update
 from tinyrl.envs import CartPole, DiscretizeObservation
 from tinyrl.grading.spec import Check, Exercise, Mistake, allclose
 
@@ -74,12 +73,9 @@ def update_inputs(rng):
 
 
 def ref_update(Q, state, action, reward, next_state, terminated, alpha, gamma):
-    space = SimpleNamespace(n=Q.shape[0], shape=())
-    agent = QLearning(space, SimpleNamespace(n=Q.shape[1], shape=()), alpha=alpha,
-                      gamma=gamma, epsilon=0.0, initial_q=0.0, seed=0)
-    agent.Q[...] = Q
-    agent.observe(state, action, reward, next_state, terminated, False)
-    return agent.Q.copy()
+    Q = Q.copy()
+    q_learning_update(Q, state, action, reward, next_state, terminated, alpha, gamma)
+    return Q
 
 
 def _target(Q, reward, next_state, terminated, gamma):

@@ -6,18 +6,17 @@ storage arrays ``obs``, ``actions``, ``rewards``, ``next_obs``, ``terminated`` w
 gamma)`` and ``dqn_gradient_step(online, target, obs, actions, rewards, next_obs,
 terminated, gamma, lr)``, which works on two :class:`tinyrl.nn.MLP` networks (students
 legitimately call ``tinyrl.nn``, so only ``tinyrl.agents`` counts as handing in tinyrl's
-answer). The references are :class:`tinyrl.agents.ReplayBuffer` and
-:meth:`tinyrl.agents.DQN.td_targets` / :meth:`~tinyrl.agents.DQN.loss_gradient` with the
-squared error ``L = 1/(2B) sum_i (Q(s_i, a_i) - y_i)^2`` and a plain SGD step.
+answer). The references are :class:`tinyrl.agents.ReplayBuffer` and the plain functions of
+:mod:`tinyrl.agents.dqn`: :func:`~tinyrl.agents.dqn.td_target` (plain, not double, DQN) and
+:func:`~tinyrl.agents.dqn.q_loss_gradient` with the squared error
+``L = 1/(2B) sum_i (Q(s_i, a_i) - y_i)^2``, then a plain SGD step.
 """
 import numpy as np
 
-from tinyrl.agents import DQN, ReplayBuffer
-from tinyrl.agents.replay import Batch
-from tinyrl.envs.spaces import Box, Discrete
+from tinyrl.agents import ReplayBuffer
+from tinyrl.agents.dqn import q_loss_gradient, td_target
 from tinyrl.grading.spec import Check, Exercise, Mistake
 from tinyrl.nn import optim
-
 
 
 # -- the replay buffer ---------------------------------------------------------------------
@@ -120,33 +119,7 @@ def sampled_like(output, expected):
     return None
 
 
-# -- the TD target -------------------------------------------------------------------------
-class _FixedNetwork:
-    """Stands in for a target network whose outputs are given."""
-
-    def __init__(self, q):
-        self.q = q
-
-    def forward(self, X):
-        return self.q
-
-
-def _agent(n_features, n_actions, gamma, batch_size=1):
-    """A DQN whose target and loss are the exercise's: plain (not double) DQN, squared error,
-    no reward or gradient clipping, float64. Every such setting is spelled out, so that a
-    change of DQN's defaults cannot change the exercise."""
-    return DQN(Box(-np.inf, np.inf, shape=(n_features,)), Discrete(n_actions), hidden=(2,),
-               buffer_size=batch_size, batch_size=batch_size, learning_starts=1, loss="mse",
-               double=False, reward_clip=None, max_grad_norm=None, gamma=gamma,
-               dtype="float64", seed=0)
-
-
-def ref_td_target(rewards, next_q, terminated, gamma):
-    agent = _agent(1, next_q.shape[1], gamma)
-    agent.target_network = _FixedNetwork(next_q)
-    return agent.td_targets(rewards, np.zeros((len(rewards), 1)), terminated)
-
-
+# -- the TD target (reference: tinyrl.agents.dqn.td_target) ---------------------------------
 def td_inputs(rng):
     B, A = int(rng.integers(5, 10)), int(rng.integers(2, 4))
     terminated = rng.random(B) < 0.4
@@ -196,11 +169,9 @@ def target_inputs(rng):
 
 
 def ref_gradient_step(online, target, obs, actions, rewards, next_obs, terminated, gamma, lr):
-    agent = _agent(obs.shape[1], online.n_out, gamma, batch_size=len(actions))
-    agent.q_network, agent.target_network = online, target
-    batch = Batch(obs, actions, rewards, next_obs, terminated, np.zeros_like(terminated))
-    loss, grad_q, _ = agent.loss_gradient(batch)        # dL/dQ on the taken actions only
-    online.backward(grad_q, input_grad=False)
+    y = td_target(rewards, target.forward(next_obs), terminated, gamma)           # (B,)
+    loss, grad_q = q_loss_gradient(online.forward(obs), actions, y, "mse")        # (B, A)
+    online.backward(grad_q, input_grad=False)           # dL/dQ on the taken actions only
     optim.SGD(lr=lr).step(online.parameters(), online.gradients())
     return loss
 
@@ -212,7 +183,7 @@ def _sgd(net, lr, grads=None):
 
 
 def _step_all_actions(online, target, obs, actions, rewards, next_obs, terminated, gamma, lr):
-    y = ref_td_target(rewards, target.forward(next_obs), terminated, gamma)       # (B,)
+    y = td_target(rewards, target.forward(next_obs), terminated, gamma)       # (B,)
     q = online.forward(obs)                                                       # (B, A)
     online.backward((q - y[:, None]) / len(y), input_grad=False)
     _sgd(online, lr)
@@ -271,7 +242,7 @@ EXERCISE = Exercise(
               mistakes=(Mistake("samples_empty_rows", "your sample draws indices over the "
                                 "whole capacity, empty rows included: draw them in 0 .. "
                                 "len(buffer) - 1", SamplesEmptyRows),)),
-        Check("td_target", "td_target", 2, td_inputs, ref_td_target,
+        Check("td_target", "td_target", 2, td_inputs, td_target,
               description="y = r + gamma max_a' Q_target(s', a'), y = r when terminated",
               mistakes=(NO_TERMINAL_MASK,)),
         Check("dqn_gradient_step", "dqn_gradient_step", 3, step_inputs, ref_gradient_step,
