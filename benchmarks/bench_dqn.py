@@ -44,6 +44,23 @@ tinyrl-zoo 13 + 12 = 25/40, tinyrl 14 + 15 = 29/40. The like-for-like pair agree
 identical algorithm should; with Glorot's start instead of PyTorch's, tinyrl-zoo held only
 2/20 on seeds 0-19.
 
+How :class:`tinyrl.agents.DQNConfig`'s defaults were chosen (the tuning log)
+-----------------------------------------------------------------------------
+The defaults are rl-baselines3-zoo's CartPole-v1 setting (rounds of 128 gradient steps every
+256 environment steps, against a target network refreshed just before each round, since
+``target_update_interval`` < ``train_freq``) with four changes: a 128-128 network (half the
+time per step of 256-256), double DQN, the lecture's squared-error loss instead of Huber, and
+a learning rate of 1e-3 instead of 2.3e-3. The last two were chosen so that the policy
+*holds* once CartPole is solved (DQN's return is not monotone). With this file's protocol
+(50,000 steps, 100-episode greedy means), on the tuning seeds 100-119 every seed reached 475
+and 19 of 20 were still at or above it at the end (Huber and 2.3e-3: 5 of 10 on seeds
+100-109). On seeds 0-19 and 200-219, not used for tuning, 40 of 40 reached 475 and 29 of 40
+held it; Stable-Baselines3's zoo DQN, on the same seeds, 40 of 40 and 24 of 40. The
+lecture's one gradient step per environment step is ``DQNConfig.lecture()`` (``train_freq=1,
+gradient_steps=1``, a hard target copy every ``target_update_interval=500`` steps, no double
+DQN); try it with ``--set train_freq=1 gradient_steps=1 target_update_interval=500
+double=False max_grad_norm=None``.
+
 Timings are wall clock on whatever machine runs this, with ``--threads`` BLAS/torch threads
 for both libraries (1 by default: these networks are too small to gain from more, and on a
 busy machine extra threads only contend). On a shared machine the absolute numbers are noisy;

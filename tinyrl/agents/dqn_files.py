@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import zipfile
+import zlib
 
 import numpy as np
 
@@ -36,7 +37,7 @@ def load(cls, path):
     """The ``cls`` (DQN) agent saved in ``path``; a ``ValueError`` naming it if it is not one."""
     from tinyrl.envs.spaces import Box, Discrete
 
-    meta, data = _read_npz(path, "__dqn__", allow_inf=("obs_low", "obs_high"))
+    data, meta = _load_npz(path, key="__dqn__", allow_nonfinite=("obs_low", "obs_high"))
     try:
         config = DQNConfig(**{**meta["config"], "hidden": tuple(meta["config"]["hidden"])})
         agent = cls(Box(data["obs_low"], data["obs_high"], dtype=data["obs_low"].dtype),
@@ -47,39 +48,41 @@ def load(cls, path):
                                 if k.startswith(prefix)})
         agent.steps, agent.updates = meta["steps"], meta["updates"]
     except (KeyError, TypeError, ValueError) as error:
-        raise ValueError(f"{path}: not a DQN saved by DQN.save ({type(error).__name__}: "
-                         f"{error})") from error
+        raise ValueError(f"{path}: expected a DQN saved by DQN.save, got {type(error).__name__}: "
+                         f"{error}") from error
     agent.epsilon = agent.exploration.rate(agent.steps)
     return agent
 
 
-def _read_npz(path, meta_key: str, allow_inf=()) -> tuple[dict, dict]:
-    """(metadata, arrays) of an ``.npz`` holding JSON under ``meta_key`` and finite arrays
-    (infinite values allowed in the arrays named in ``allow_inf``, e.g. a Box's bounds).
+def _load_npz(path, *, key: str, allow_nonfinite=()) -> tuple[dict, object]:
+    """(arrays, metadata) of an ``.npz`` holding JSON under ``key`` and finite float arrays
+    (NaN or inf allowed only in the arrays named in ``allow_nonfinite``, e.g. a Box's bounds).
 
-    A truncated or garbage file, a pickle inside, bad JSON or NaN weights raise one
-    ``ValueError`` naming the file and what is wrong; a missing file stays a
-    ``FileNotFoundError``.
+    Every way the file can be wrong (truncated, garbage, pickled objects, no or bad JSON,
+    NaN weights) is one ``ValueError("<path>: expected ..., got ...")``; a missing file stays
+    a ``FileNotFoundError``. The contract of ``tinyrl.nn.serialization.load_npz``, which
+    can replace this function once both are on one branch.
     """
+    def bad(expected, got, error=None):
+        raise ValueError(f"{path}: expected {expected}, got {got}") from error
+
     try:
         with np.load(path, allow_pickle=False) as data:
-            arrays = {k: data[k] for k in data.files}
-    except FileNotFoundError:
-        raise
-    except (OSError, EOFError, zipfile.BadZipFile, ValueError) as error:
-        what = ("it holds pickled data, which tinyrl never writes (loading it could run code)"
-                if "Object arrays" in str(error) else "it is truncated or not an .npz file")
-        raise ValueError(f"{path}: {what} ({type(error).__name__}: {error})") from error
+            arrays = {name: data[name] for name in data.files}
+    except (zipfile.BadZipFile, EOFError, zlib.error) as error:
+        bad("an .npz file (a zip archive)", f"a truncated or damaged file ({error})", error)
+    except ValueError as error:  # allow_pickle=False refused pickled bytes or an object array
+        bad("an .npz file of arrays of numbers", f"pickled data or other bytes ({error})", error)
+    except TypeError as error:  # a lone .npy array is no context manager
+        bad("an .npz file (a zip archive)", "a single .npy array", error)
+    if key not in arrays:
+        bad(f"an .npz file with its {key!r} entry", f"the entries {sorted(arrays)[:8]}")
     try:
-        meta = json.loads(str(arrays.pop(meta_key)))
-    except (KeyError, ValueError) as error:
-        raise ValueError(f"{path}: no valid JSON metadata {meta_key!r} ({type(error).__name__}: "
-                         f"{error})") from error
-    if not isinstance(meta, dict):
-        raise ValueError(f"{path}: the metadata {meta_key!r} is a JSON {type(meta).__name__}, "
-                         f"not an object")
-    bad = [k for k, a in arrays.items() if a.dtype.kind in "fc" and
-           (np.isnan(a).any() or (k not in allow_inf and np.isinf(a).any()))]
-    if bad:
-        raise ValueError(f"{path}: {', '.join(bad)} hold NaN or infinite values")
-    return meta, arrays
+        metadata = json.loads(str(arrays.pop(key)))
+    except ValueError as error:
+        bad(f"JSON in {key!r}", f"something else ({error})", error)
+    for name, array in arrays.items():
+        if name not in allow_nonfinite and array.dtype.kind in "fc" and \
+                not np.isfinite(array).all():
+            bad(f"finite values in {name!r}", "NaN or inf")
+    return arrays, metadata
