@@ -2,11 +2,15 @@
 
 - ``schedules``    constant, linear, exponential and the tutorial's log decay
 - ``exploration``  epsilon-greedy and Boltzmann (softmax) action selection
-- ``tabular``      Q-learning, SARSA and Expected SARSA on a Q-table
+- ``tabular``      Q-learning, SARSA and Expected SARSA on a Q-table (``q_learning_update``,
+                   ``sarsa_update``, ``expected_sarsa_update`` first, then the agents)
 - ``training``     ``train`` / ``evaluate`` and the agent protocol (see its docstring)
 - ``history``      what they return: ``History``, ``Evaluation``, ``EpisodeEnd`` (callbacks)
 - ``replay``       the replay memory of DQN: a ring buffer with seeded uniform sampling
-- ``dqn``          deep Q-learning on a tinyrl.nn MLP, with a target network
+- ``dqn``          deep Q-learning on a tinyrl.nn MLP, with a target network (``td_target``,
+                   ``double_td_target``, ``q_loss_gradient`` first, then the agent)
+- ``dqn_config``   ``DQNConfig``, its hyper-parameters (``DQNConfig.lecture()``: the lecture's)
+- ``dqn_files``    ``DQN.save`` / ``DQN.load``'s ``.npz`` format
 - ``run``          ``train_dqn``: the job of ``tinyrl train dqn CartPole-v1``
 """
 from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy

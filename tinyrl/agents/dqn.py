@@ -270,19 +270,9 @@ class DQN:
         return {"loss": loss, **info}
 
     def td_targets(self, rewards, next_obs, terminated) -> np.ndarray:
-        """:func:`td_target` (or :func:`double_td_target`) of a batch, with the networks.
-
-        Parameters
-        ----------
-        rewards : ndarray of shape (batch,)
-            Clipped to [-reward_clip, reward_clip] first, if set.
-        next_obs : ndarray of shape (batch, n_features)
-        terminated : ndarray of shape (batch,), bool
-
-        Returns
-        -------
-        ndarray of shape (batch,)
-        """
+        """y of shape (batch,): :func:`td_target` (or :func:`double_td_target`) of rewards
+        (batch,) clipped to +-reward_clip if set, next_obs (batch, n_features), terminated
+        (batch,), with the target network (and the online one for double DQN)."""
         c = self.config
         if c.reward_clip is not None:
             rewards = np.clip(rewards, -c.reward_clip, c.reward_clip)  # the lecture's clipping
@@ -293,20 +283,10 @@ class DQN:
         return td_target(rewards, q_next, terminated, c.gamma)
 
     def loss_gradient(self, batch):
-        """The TD loss of a batch and its gradient with respect to the Q-network's output.
-
-        Parameters
-        ----------
-        batch : replay.Batch
-
-        Returns
-        -------
-        loss : float
-        grad_q : ndarray of shape (batch, n_actions)
-            :func:`q_loss_gradient`; reused by the next call: ``backward`` it right away.
-        info : dict
-            ``td_error`` (mean |y - Q(s, a)|) and ``q`` (mean Q(s, a)).
-        """
+        """``(loss, grad_q, info)`` of a ``replay.Batch``: :func:`q_loss_gradient` of Q_theta(s, .)
+        against :meth:`td_targets`. ``grad_q`` (batch, n_actions) is reused by the next call
+        (``backward`` it right away); ``info`` holds ``td_error`` (mean |y - Q(s, a)|) and
+        ``q`` (mean Q(s, a))."""
         y = self.td_targets(batch.rewards, batch.next_obs, batch.terminated)  # (B,)
         q = self.q_network.forward(batch.obs)       # (B, A); the forward backward differentiates
         out = self._grad_q if len(batch) == len(self._grad_q) else None
