@@ -39,8 +39,11 @@ def perturb_weights(net, seed=5, scale=0.5):
 
 
 def test_module_doctest():
-    result = doctest.testmod(dqn_module)
-    assert result.attempted > 0 and result.failed == 0
+    import tinyrl.agents.dqn_config as config_module
+
+    for module in (dqn_module, config_module):
+        result = doctest.testmod(module)
+        assert result.attempted > 0 and result.failed == 0, module.__name__
 
 
 # -- the TD target ------------------------------------------------------------------------

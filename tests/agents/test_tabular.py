@@ -147,7 +147,7 @@ def test_docstring_examples():
 
 
 def test_schedule_lookup_agrees_with_the_schedule_for_long_runs():
-    from tinyrl.agents.tabular import _Lookup
+    from tinyrl.agents._lookup import ScheduleLookup as _Lookup
 
     schedule = LogDecay(min_value=0.01, decay=30)
     lookup = _Lookup(schedule)

@@ -216,7 +216,7 @@ def test_not_an_agent():
         train(Chain(), object(), episodes=1)
     with pytest.raises(TypeError, match="^callbacks: expected callables, got int 1$"):
         train(Chain(), Scripted(), episodes=1, callbacks=[1])
-    with pytest.raises(TypeError, match="^policy: expected an agent with act"):
+    with pytest.raises(TypeError, match="policy must be an agent"):
         evaluate(Chain(), 3)
 
 

@@ -39,6 +39,7 @@ from tinyrl._checks import (
     check_number,
     fail,
 )
+from tinyrl.agents._lookup import ScheduleLookup
 from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy, greedy_action
 from tinyrl.agents.schedules import as_schedule
 
@@ -95,34 +96,6 @@ def _discrete_size(space, name: str) -> tuple[int, int]:
     raise TypeError(f"a tabular agent needs a Discrete {name} (with n and shape ()), got {space!r}")
 
 
-class _Lookup:
-    """schedule(t) for whole t >= 0, read from precomputed values.
-
-    An agent evaluates its schedules at every step; an array lookup is ~20x cheaper than
-    calling the schedule on a scalar (the values agree to the last bit or two). The table
-    doubles as t grows, up to ``MAX_TABLE`` values (8 MB); beyond that a window of values
-    moves forward with t, so memory stays bounded however long the run.
-    """
-
-    MAX_TABLE, WINDOW = 2**20, 4096
-
-    def __init__(self, schedule):
-        self.schedule = schedule
-        self.table = schedule(np.arange(1024.0))  # (size,) values at t = 0, 1, ...
-        self.window_start, self.window = 0, self.table[:0]
-
-    def __call__(self, t: int) -> float:
-        if t < self.table.size:
-            return float(self.table[t])
-        if t < self.MAX_TABLE:
-            self.table = self.schedule(np.arange(float(min(2 * t + 2, self.MAX_TABLE))))
-            return float(self.table[t])
-        if not self.window_start <= t < self.window_start + self.window.size:
-            self.window_start = t
-            self.window = self.schedule(np.arange(t, t + float(self.WINDOW)))
-        return float(self.window[t - self.window_start])
-
-
 class TabularAgent:
     """What Q-learning, SARSA and Expected SARSA share: the table, acting, the update.
 
@@ -174,7 +147,8 @@ class TabularAgent:
         self.decay_per = check_choice("decay_per", decay_per, ("episode", "step", "visit"))
         self.Q = np.full((self.n_states, self.n_actions), check_number("initial_q", initial_q))
         self.visits = np.zeros((self.n_states, self.n_actions), dtype=np.int64)
-        self._alpha_at, self._rate_at = _Lookup(self.alpha), _Lookup(self.exploration.schedule)
+        self._alpha_at = ScheduleLookup(self.alpha)      # alpha(t), read from a table
+        self._rate_at = ScheduleLookup(self.exploration.schedule)
         self.rng = np.random.default_rng(seed)
         self.steps = 0
         self.episodes = 0

@@ -62,8 +62,9 @@ def as_policy(policy) -> Callable:
         return lambda obs: policy.act(obs, explore=False)
     if callable(policy):
         return policy
-    fail("policy", "an agent with act(obs, explore=False) or a callable obs -> action", policy,
-         error=ArgumentTypeError)
+    # kept as it was: tests/plot/test_animation.py (tinyrl.plot's) matches this wording
+    raise ArgumentTypeError(f"policy must be an agent with act(obs, explore=False) or a callable "
+                            f"obs -> action, got {type(policy).__name__}")
 
 
 def evaluate(env, policy, n_episodes: int = 100, seed: int | None = 0,
