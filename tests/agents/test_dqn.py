@@ -486,8 +486,8 @@ def test_load_refuses_bad_files_with_one_clear_error(tmp_path):
         with pytest.raises(ValueError) as info:
             DQN.load(path)
         assert str(path) in str(info.value), (name, str(info.value))
-    with pytest.raises(ValueError, match=r"nan.npz: expected finite values in 'q/dense0.W', got "
-                                         r"NaN or inf$"):
+    with pytest.raises(ValueError, match=r"nan.npz\['q/dense0.W'\]: expected finite values, got "
+                                         r"nan at index \(0, 0\)$"):
         DQN.load(tmp_path / "nan.npz")
     with pytest.raises(FileNotFoundError):
         DQN.load(tmp_path / "missing.npz")
