@@ -67,6 +67,7 @@ busy machine extra threads only contend). On a shared machine the absolute numbe
 the ratio measured within one run is the figure to quote. The CPU time column is less
 sensitive to other processes.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -75,23 +76,41 @@ import os
 import sys
 import time
 
-ZOO = dict(learning_rate=2.3e-3, batch_size=64, buffer_size=100_000, learning_starts=1000,
-           gamma=0.99, target_update_interval=10, train_freq=256, gradient_steps=128,
-           exploration_fraction=0.16, exploration_final_eps=0.04)
+ZOO = dict(
+    learning_rate=2.3e-3,
+    batch_size=64,
+    buffer_size=100_000,
+    learning_starts=1000,
+    gamma=0.99,
+    target_update_interval=10,
+    train_freq=256,
+    gradient_steps=128,
+    exploration_fraction=0.16,
+    exploration_final_eps=0.04,
+)
 ZOO_NET = [256, 256]
 SOLVED_AT = 475.0
 
 
 def tinyrl_zoo_config(steps):
     """The zoo hyper-parameters in DQNConfig's names (epsilon decays over 16% of the budget)."""
-    return dict(hidden=tuple(ZOO_NET), lr=ZOO["learning_rate"], batch_size=ZOO["batch_size"],
-                buffer_size=ZOO["buffer_size"], learning_starts=ZOO["learning_starts"],
-                gamma=ZOO["gamma"], target_update_interval=ZOO["target_update_interval"],
-                train_freq=ZOO["train_freq"], gradient_steps=ZOO["gradient_steps"],
-                exploration_steps=int(ZOO["exploration_fraction"] * steps),
-                epsilon_end=ZOO["exploration_final_eps"], loss="huber", max_grad_norm=10.0,
-                double=False,      # SB3's DQN is not double DQN
-                init="pytorch")    # SB3's nn.Linear layers start from PyTorch's default
+    return dict(
+        hidden=tuple(ZOO_NET),
+        lr=ZOO["learning_rate"],
+        batch_size=ZOO["batch_size"],
+        buffer_size=ZOO["buffer_size"],
+        learning_starts=ZOO["learning_starts"],
+        gamma=ZOO["gamma"],
+        target_update_interval=ZOO["target_update_interval"],
+        train_freq=ZOO["train_freq"],
+        gradient_steps=ZOO["gradient_steps"],
+        exploration_steps=int(ZOO["exploration_fraction"] * steps),
+        epsilon_end=ZOO["exploration_final_eps"],
+        loss="huber",
+        max_grad_norm=10.0,
+        double=False,  # SB3's DQN is not double DQN
+        init="pytorch",
+    )  # SB3's nn.Linear layers start from PyTorch's default
 
 
 class Checkpoints:
@@ -139,16 +158,29 @@ def run_tinyrl(seed, steps, check_every, config):
     agent = DQN(env.observation_space, env.action_space, seed=seed, **config)
     checks = Checkpoints(agent, check_every, seed)
     cpu = time.process_time()
-    train(env, agent, total_steps=steps, seed=seed, verbose=0,
-          callbacks=lambda event: checks.at_episode_end(event.total_steps))
+    train(
+        env,
+        agent,
+        total_steps=steps,
+        seed=seed,
+        verbose=0,
+        callbacks=lambda event: checks.at_episode_end(event.total_steps),
+    )
     cpu = time.process_time() - cpu - checks.eval_cpu
     train_time, final = checks.finish(steps)
-    return dict(solved_step=checks.solved_step, solved_time=checks.solved_time, time=train_time,
-                cpu=cpu, updates=agent.updates, final=final)
+    return dict(
+        solved_step=checks.solved_step,
+        solved_time=checks.solved_time,
+        time=train_time,
+        cpu=cpu,
+        updates=agent.updates,
+        final=final,
+    )
 
 
 def run_sb3(seed, steps, check_every):
     import gymnasium
+
     import tinyrl.gym  # registers tinyrl/CartPole-v1 with gymnasium
 
     gymnasium.register_envs(tinyrl.gym)
@@ -156,10 +188,18 @@ def run_sb3(seed, steps, check_every):
     from stable_baselines3.common.callbacks import BaseCallback
 
     env = gymnasium.make("tinyrl/CartPole-v1")
-    model = DQN("MlpPolicy", env, seed=seed, device="cpu", verbose=0,
-                policy_kwargs=dict(net_arch=ZOO_NET), **ZOO)
-    checks = Checkpoints(lambda obs: int(model.predict(obs, deterministic=True)[0]),
-                         check_every, seed)
+    model = DQN(
+        "MlpPolicy",
+        env,
+        seed=seed,
+        device="cpu",
+        verbose=0,
+        policy_kwargs=dict(net_arch=ZOO_NET),
+        **ZOO,
+    )
+    checks = Checkpoints(
+        lambda obs: int(model.predict(obs, deterministic=True)[0]), check_every, seed
+    )
 
     class AtEpisodeEnd(BaseCallback):
         def _on_step(self):
@@ -171,37 +211,59 @@ def run_sb3(seed, steps, check_every):
     model.learn(total_timesteps=steps, callback=AtEpisodeEnd())
     cpu = time.process_time() - cpu - checks.eval_cpu
     train_time, final = checks.finish(steps)
-    return dict(solved_step=checks.solved_step, solved_time=checks.solved_time, time=train_time,
-                cpu=cpu, updates=model._n_updates, final=final)
+    return dict(
+        solved_step=checks.solved_step,
+        solved_time=checks.solved_time,
+        time=train_time,
+        cpu=cpu,
+        updates=model._n_updates,
+        final=final,
+    )
 
 
 def summarise(name, runs):
     solved = [r for r in runs if r["solved_step"] is not None]
-    to_solve = (f"{sorted(r['solved_step'] for r in solved)[len(solved) // 2]:>7,} steps "
-                f"{sorted(r['solved_time'] for r in solved)[len(solved) // 2]:6.1f} s"
-                if solved else f"{'-':>21}")
+    to_solve = (
+        f"{sorted(r['solved_step'] for r in solved)[len(solved) // 2]:>7,} steps "
+        f"{sorted(r['solved_time'] for r in solved)[len(solved) // 2]:6.1f} s"
+        if solved
+        else f"{'-':>21}"
+    )
     total = sum(r["time"] for r in runs)
     held = sum(r["final"] >= SOLVED_AT for r in runs)
-    print(f"{name:<11} {len(solved)}/{len(runs)} solved, {held}/{len(runs)} held at the end | "
-          f"median to solve {to_solve} | "
-          f"budget: {total / len(runs):6.1f} s/seed wall, {sum(r['cpu'] for r in runs) / len(runs):6.1f}"
-          f" s/seed cpu, {runs[0]['updates']:,} gradient steps | final 100-ep means "
-          f"{[round(r['final']) for r in runs]}")
+    print(
+        f"{name:<11} {len(solved)}/{len(runs)} solved, {held}/{len(runs)} held at the end | "
+        f"median to solve {to_solve} | "
+        f"budget: {total / len(runs):6.1f} s/seed wall, "
+        f"{sum(r['cpu'] for r in runs) / len(runs):6.1f}"
+        f" s/seed cpu, {runs[0]['updates']:,} gradient steps | final 100-ep means "
+        f"{[round(r['final']) for r in runs]}"
+    )
     return total
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=5, help="number of seeds (5)")
-    parser.add_argument("--first-seed", type=int, default=0,
-                        help="seeds are first-seed, first-seed + 1, ... (0)")
+    parser.add_argument(
+        "--first-seed", type=int, default=0, help="seeds are first-seed, first-seed + 1, ... (0)"
+    )
     parser.add_argument("--steps", type=int, default=50_000)
     parser.add_argument("--check-every", type=int, default=1_000)
     parser.add_argument("--threads", type=int, default=1, help="BLAS/torch threads (1)")
-    parser.add_argument("--set", nargs="+", default=[], metavar="FIELD=VALUE",
-                        help="override tinyrl's defaults, e.g. --set lr=5e-4 hidden=(64,64)")
-    parser.add_argument("--only", nargs="+", choices=["sb3-zoo", "tinyrl-zoo", "tinyrl"],
-                        default=["sb3-zoo", "tinyrl-zoo", "tinyrl"])
+    parser.add_argument(
+        "--set",
+        nargs="+",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="override tinyrl's defaults, e.g. --set lr=5e-4 hidden=(64,64)",
+    )
+    parser.add_argument(
+        "--only",
+        nargs="+",
+        choices=["sb3-zoo", "tinyrl-zoo", "tinyrl"],
+        default=["sb3-zoo", "tinyrl-zoo", "tinyrl"],
+    )
     args = parser.parse_args(argv)
     overrides = {k: ast.literal_eval(v) for k, v in (item.split("=", 1) for item in args.set)}
     if "numpy" in sys.modules:
@@ -210,28 +272,42 @@ def main(argv=None):
     import torch
 
     torch.set_num_threads(args.threads)
-    contenders = {"sb3-zoo": lambda s: run_sb3(s, args.steps, args.check_every),
-                  "tinyrl-zoo": lambda s: run_tinyrl(s, args.steps, args.check_every,
-                                                     tinyrl_zoo_config(args.steps)),
-                  "tinyrl": lambda s: run_tinyrl(s, args.steps, args.check_every, overrides)}
+    contenders = {
+        "sb3-zoo": lambda s: run_sb3(s, args.steps, args.check_every),
+        "tinyrl-zoo": lambda s: run_tinyrl(
+            s, args.steps, args.check_every, tinyrl_zoo_config(args.steps)
+        ),
+        "tinyrl": lambda s: run_tinyrl(s, args.steps, args.check_every, overrides),
+    }
     results = {}
     for name in args.only:
         results[name] = []
         for seed in range(args.first_seed, args.first_seed + args.seeds):
             r = contenders[name](seed)
-            solved = (f"solved at {r['solved_step']:,} steps ({r['solved_time']:.1f} s)"
-                      if r["solved_step"] is not None else "not solved")
-            print(f"  {name} seed {seed}: {solved}, budget {r['time']:.1f} s wall / "
-                  f"{r['cpu']:.1f} s cpu, final {r['final']:.1f}", flush=True)
+            solved = (
+                f"solved at {r['solved_step']:,} steps ({r['solved_time']:.1f} s)"
+                if r["solved_step"] is not None
+                else "not solved"
+            )
+            print(
+                f"  {name} seed {seed}: {solved}, budget {r['time']:.1f} s wall / "
+                f"{r['cpu']:.1f} s cpu, final {r['final']:.1f}",
+                flush=True,
+            )
             results[name].append(r)
-    print(f"\nCartPole-v1, {args.steps:,} steps, {args.seeds} seeds from {args.first_seed}, "
-          f"{args.threads} thread(s), checks every {args.check_every:,} steps, tinyrl overrides {overrides}; "
-          f"solved = a 100-episode greedy mean >= {SOLVED_AT:g}")
+    print(
+        f"\nCartPole-v1, {args.steps:,} steps, {args.seeds} seeds from {args.first_seed}, "
+        f"{args.threads} thread(s), checks every {args.check_every:,} steps, "
+        f"tinyrl overrides {overrides}; "
+        f"solved = a 100-episode greedy mean >= {SOLVED_AT:g}"
+    )
     totals = {name: summarise(name, runs) for name, runs in results.items()}
     for name in ("tinyrl-zoo", "tinyrl"):
         if "sb3-zoo" in totals and name in totals:
-            print(f"wall-clock ratio sb3-zoo / {name} over the full budget: "
-                  f"{totals['sb3-zoo'] / totals[name]:.2f}x")
+            print(
+                f"wall-clock ratio sb3-zoo / {name} over the full budget: "
+                f"{totals['sb3-zoo'] / totals[name]:.2f}x"
+            )
 
 
 if __name__ == "__main__":

@@ -17,6 +17,7 @@ Both sides run the same physics on the same actions (the tests check they agree 
 bit), so the ratios compare only the cost of stepping. Timings on a shared machine are
 noisy; the ratios measured within one run are what count.
 """
+
 from __future__ import annotations
 
 import os
@@ -71,7 +72,7 @@ def main(argv=None):
     import gymnasium
 
     rng = np.random.default_rng(0)
-    single = [int(a) for a in rng.integers(2, size=args.steps)]      # Python ints for both
+    single = [int(a) for a in rng.integers(2, size=args.steps)]  # Python ints for both
     batches = rng.integers(2, size=(args.vector_calls, args.num_envs))
 
     rows = []
@@ -79,12 +80,20 @@ def main(argv=None):
     theirs = best(single_env_rate, lambda: gymnasium.make("CartPole-v1"), single, args.repeat)
     rows.append(("CartPole-v1, 1 env, random actions", ours, theirs))
     ours = best(vector_env_rate, lambda: VectorCartPole(args.num_envs), batches, args.repeat)
-    theirs = best(vector_env_rate, lambda: gymnasium.make_vec(
-        "CartPole-v1", num_envs=args.num_envs, vectorization_mode="vector_entry_point"), batches, args.repeat)
+    theirs = best(
+        vector_env_rate,
+        lambda: gymnasium.make_vec(
+            "CartPole-v1", num_envs=args.num_envs, vectorization_mode="vector_entry_point"
+        ),
+        batches,
+        args.repeat,
+    )
     rows.append((f"CartPole, {args.num_envs} vectorised envs", ours, theirs))
 
-    print(f"gymnasium {gymnasium.__version__}, numpy {np.__version__}; best of {args.repeat} runs "
-          f"(noisy shared machine: compare the ratios)")
+    print(
+        f"gymnasium {gymnasium.__version__}, numpy {np.__version__}; best of {args.repeat} runs "
+        f"(noisy shared machine: compare the ratios)"
+    )
     print(f"{'case':40s} {'tinyrl steps/s':>15s} {'gymnasium steps/s':>18s} {'ratio':>7s}")
     for name, ours, theirs in rows:
         print(f"{name:40s} {ours:15.3g} {theirs:18.3g} {ours / theirs:6.2f}x")

@@ -39,7 +39,7 @@ import time
 import numpy as np
 
 GAMMA, EPSILON = 0.96, 0.01
-THRESHOLD = EPSILON * (1 - GAMMA) / GAMMA           # pymdptoolbox's span threshold
+THRESHOLD = EPSILON * (1 - GAMMA) / GAMMA  # pymdptoolbox's span threshold
 MAX_DENSE_BYTES = 6e9
 MAX_SPARSE_TOOLBOX_STATES = 10_000
 FORMS = ("tinyrl-sparse", "tinyrl-dense", "mdptoolbox-dense", "mdptoolbox-sparse")
@@ -76,19 +76,25 @@ def toolbox_inputs(model, dense):
     rows = np.broadcast_to(np.arange(S)[:, None], (S, K))
     if dense:
         P = np.zeros((A, S, S))
-        for a in range(A):            # one (S, S) slice per action; duplicates add up
+        for a in range(A):  # one (S, S) slice per action; duplicates add up
             np.add.at(P[a], (rows, model.successors[:, a]), model.probabilities[:, a])
     else:
         import scipy.sparse
-        P = [scipy.sparse.csr_matrix((model.probabilities[:, a].ravel(),
-                                      (rows.ravel(), model.successors[:, a].ravel())),
-                                     shape=(S, S)) for a in range(A)]
+
+        P = [
+            scipy.sparse.csr_matrix(
+                (model.probabilities[:, a].ravel(), (rows.ravel(), model.successors[:, a].ravel())),
+                shape=(S, S),
+            )
+            for a in range(A)
+        ]
     return P, np.ascontiguousarray(model.expected_rewards)
 
 
 def set_up_and_solve(form, env):
     """One timed set-up and solve: (setup Clock, solve Clock, V, policy, sweeps)."""
     import mdptoolbox.mdp
+
     from tinyrl.mdp import value_iteration
 
     setup, solve = Clock(), Clock()
@@ -114,9 +120,10 @@ def run_one(form, n, repeat):
     """
     import mdptoolbox.mdp  # noqa: F401     imported before the memory baseline
     import scipy.sparse  # noqa: F401
+
     from tinyrl.envs import GridWorld
 
-    env = GridWorld.open_grid(n)                    # the world itself: common to every form
+    env = GridWorld.open_grid(n)  # the world itself: common to every form
     reset_peak()
     base = resident_mb("VmRSS")
     setup, solve, V, policy, iterations = set_up_and_solve(form, env)
@@ -124,13 +131,21 @@ def run_one(form, n, repeat):
     runs = [(setup, solve)]
     while len(runs) < repeat and sum(c.wall for c in runs[0]) < 1.0:
         runs.append(set_up_and_solve(form, env)[:2])
-    return dict(form=form, n=n, states=env.n_states, runs=len(runs),
-                setup=min(r[0].wall for r in runs), setup_cpu=min(r[0].cpu for r in runs),
-                solve=min(r[1].wall for r in runs), solve_cpu=min(r[1].cpu for r in runs),
-                iterations=int(iterations), peak_mb=peak,
-                rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-                V=V.tolist() if V.size <= 1_000_000 else None,
-                policy=policy.tolist() if policy.size <= 1_000_000 else None)
+    return dict(
+        form=form,
+        n=n,
+        states=env.n_states,
+        runs=len(runs),
+        setup=min(r[0].wall for r in runs),
+        setup_cpu=min(r[0].cpu for r in runs),
+        solve=min(r[1].wall for r in runs),
+        solve_cpu=min(r[1].cpu for r in runs),
+        iterations=int(iterations),
+        peak_mb=peak,
+        rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+        V=V.tolist() if V.size <= 1_000_000 else None,
+        policy=policy.tolist() if policy.size <= 1_000_000 else None,
+    )
 
 
 def skip_reason(form, n):
@@ -139,17 +154,24 @@ def skip_reason(form, n):
     if form == "tinyrl-dense" and S > 2000:
         return f"{S} states: above GridWorld's dense limit of 2000 (use the sparse form)"
     if form == "mdptoolbox-dense" and 4 * S * S * 8 > MAX_DENSE_BYTES:
-        return f"needs {4 * S * S * 8 / 1e9:.0f} GB for P (A, S, S) > {MAX_DENSE_BYTES / 1e9:.0f} GB"
+        return (
+            f"needs {4 * S * S * 8 / 1e9:.0f} GB for P (A, S, S) > {MAX_DENSE_BYTES / 1e9:.0f} GB"
+        )
     if form == "mdptoolbox-sparse" and S > MAX_SPARSE_TOOLBOX_STATES:
-        return (f"{S} states: its constructor loops over states in Python (_boundIter, one sparse "
-                f"column per state and action): ~S^2 work, hours at this size")
+        return (
+            f"{S} states: its constructor loops over states in Python (_boundIter, one sparse "
+            f"column per state and action): ~S^2 work, hours at this size"
+        )
     return None
 
 
 def in_subprocess(form, n, repeat):
     """Run one form in a fresh Python process (its own peak memory); None if it failed."""
-    out = subprocess.run([sys.executable, __file__, "--one", form, str(n), "--repeat", str(repeat)],
-                         capture_output=True, text=True)
+    out = subprocess.run(
+        [sys.executable, __file__, "--one", form, str(n), "--repeat", str(repeat)],
+        capture_output=True,
+        text=True,
+    )
     if out.returncode != 0:
         print(f"  {form} N={n} failed: {out.stderr.strip().splitlines()[-1:]}")
         return None
@@ -157,14 +179,21 @@ def in_subprocess(form, n, repeat):
 
 
 def report(results):
-    print(f"\n{'form':<18} {'N':>5} {'states':>8} {'set-up ms (CPU)':>21} {'solve ms (CPU)':>21} "
-          f"{'sweeps':>6} {'peak +MB':>9} {'RSS MB':>7}")
+    print(
+        f"\n{'form':<18} {'N':>5} {'states':>8} {'set-up ms (CPU)':>21} {'solve ms (CPU)':>21} "
+        f"{'sweeps':>6} {'peak +MB':>9} {'RSS MB':>7}"
+    )
     for r in results:
         ms = {key: 1000 * r[key] for key in ("setup", "setup_cpu", "solve", "solve_cpu")}
-        print(f"{r['form']:<18} {r['n']:>5} {r['states']:>8} "
-              f"{ms['setup']:>10.2f} ({ms['setup_cpu']:>8.2f}) {ms['solve']:>10.2f} ({ms['solve_cpu']:>8.2f}) "
-              f"{r['iterations']:>6} {r['peak_mb']:>9.1f} {r['rss_mb']:>7.0f}")
-    print("\nratios, pymdptoolbox's best form / tinyrl-sparse (set-up + solve; wall, CPU in brackets)")
+        print(
+            f"{r['form']:<18} {r['n']:>5} {r['states']:>8} "
+            f"{ms['setup']:>10.2f} ({ms['setup_cpu']:>8.2f}) "
+            f"{ms['solve']:>10.2f} ({ms['solve_cpu']:>8.2f}) "
+            f"{r['iterations']:>6} {r['peak_mb']:>9.1f} {r['rss_mb']:>7.0f}"
+        )
+    print(
+        "\nratios, pymdptoolbox's best form / tinyrl-sparse (set-up + solve; wall, CPU in brackets)"
+    )
     for n in sorted({r["n"] for r in results}):
         ours = next((r for r in results if r["n"] == n and r["form"] == "tinyrl-sparse"), None)
         theirs = [r for r in results if r["n"] == n and r["form"].startswith("mdptoolbox")]
@@ -178,26 +207,37 @@ def report(results):
         agree = ""
         if best["V"] is not None and ours["V"] is not None:
             dV = np.abs(np.array(best["V"]) - np.array(ours["V"])).max()
-            agree = (f", max |V diff| {dV:.1e}, policies agree on "
-                     f"{np.mean(np.array(best['policy']) == np.array(ours['policy'])):.1%} of states")
-        print(f"  N={n}: {best['form']} / tinyrl-sparse = {wall:.1f}x ({cpu:.1f}x); "
-              f"sweeps {best['iterations']} vs {ours['iterations']} ({'same' if same else 'DIFFERENT'})"
-              f"{agree}; peak memory {best['peak_mb']:.0f} MB vs {ours['peak_mb']:.0f} MB")
+            agree = (
+                f", max |V diff| {dV:.1e}, policies agree on "
+                f"{np.mean(np.array(best['policy']) == np.array(ours['policy'])):.1%} of states"
+            )
+        print(
+            f"  N={n}: {best['form']} / tinyrl-sparse = {wall:.1f}x ({cpu:.1f}x); "
+            f"sweeps {best['iterations']} vs {ours['iterations']} "
+            f"({'same' if same else 'DIFFERENT'})"
+            f"{agree}; peak memory {best['peak_mb']:.0f} MB vs {ours['peak_mb']:.0f} MB"
+        )
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[10, 30, 100, 1000])
     parser.add_argument("--forms", nargs="+", default=list(FORMS), choices=FORMS)
-    parser.add_argument("--repeat", type=int, default=7,
-                        help="best of this many runs for runs under a second (default 7)")
+    parser.add_argument(
+        "--repeat",
+        type=int,
+        default=7,
+        help="best of this many runs for runs under a second (default 7)",
+    )
     parser.add_argument("--one", nargs=2, metavar=("FORM", "N"), help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.one:
         print(json.dumps(run_one(args.one[0], int(args.one[1]), args.repeat)))
         return
-    print(f"slip grids N x N, gamma = {GAMMA}, pymdptoolbox's rule: span < {THRESHOLD:.3g} "
-          f"(epsilon {EPSILON}); {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f}")
+    print(
+        f"slip grids N x N, gamma = {GAMMA}, pymdptoolbox's rule: span < {THRESHOLD:.3g} "
+        f"(epsilon {EPSILON}); {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f}"
+    )
     results = []
     for n in args.sizes:
         for form in args.forms:

@@ -18,12 +18,13 @@ thread count of NumPy set to 1 (environment variables set before NumPy is import
 All peers use the same dtype (float32 by default, ``--dtype float64`` for the other).
 Timings on a shared machine are noisy; the ratios measured within one run are what count.
 """
+
 from __future__ import annotations
 
 import os
 
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ[_var] = "1"            # before NumPy loads its BLAS
+    os.environ[_var] = "1"  # before NumPy loads its BLAS
 
 import argparse
 import timeit
@@ -64,7 +65,7 @@ class HandWrittenMLP:
         for i, (W, b) in enumerate(zip(self.W, self.b)):
             z = acts[-1] @ W + b
             acts.append(np.maximum(z, 0) if i < len(self.W) - 1 else z)
-        delta = (acts[-1] - Y) / len(X)                       # squared error, batch mean
+        delta = (acts[-1] - Y) / len(X)  # squared error, batch mean
         for i in range(len(self.W) - 1, -1, -1):
             if self.dW is None:
                 dW = acts[i].T @ delta
@@ -90,7 +91,7 @@ def torch_step_and_forward(torch, sizes, dtype):
 
     def step(X, Y):
         opt.zero_grad(set_to_none=True)
-        loss = mse(model(X), Y, reduction="sum") / (2 * len(X))    # tinyrl's quadratic
+        loss = mse(model(X), Y, reduction="sum") / (2 * len(X))  # tinyrl's quadratic
         loss.backward()
         opt.step()
 
@@ -105,8 +106,8 @@ def per_sample_step(net, X, Y, loss, optimizer):
     """The textbook minibatch step: backprop one sample at a time, sum the gradients."""
     sums = {name: np.zeros_like(g) for name, g in net.gradients().items()}
     for i in range(len(X)):
-        out = net.forward(X[i:i + 1])                          # (1, n_out)
-        net.backward(loss.gradient(out, Y[i:i + 1]) / len(X), input_grad=False)
+        out = net.forward(X[i : i + 1])  # (1, n_out)
+        net.backward(loss.gradient(out, Y[i : i + 1]) / len(X), input_grad=False)
         for name, g in net.gradients().items():
             sums[name] += g
     optimizer.step(net.parameters(), sums)
@@ -121,20 +122,29 @@ def main(argv=None):
     dtype = np.dtype(args.dtype)
     try:
         import torch
+
         torch.set_num_threads(1)
         torch_dtype = getattr(torch, args.dtype)
     except ImportError:
         torch = None
-    print(f"dtype {dtype}, single-threaded (torch {torch.__version__ if torch else 'absent'}, "
-          f"numpy {np.__version__}); microseconds per call, best of {repeats}\n")
-    header = (f"{'case':<26}{'tinyrl':>9}{'numpy':>9}{'numpy+':>9}{'torch':>9}"
-              f"{'torch/tinyrl':>14}{'tinyrl/numpy':>14}{'tinyrl/numpy+':>15}")
+    print(
+        f"dtype {dtype}, single-threaded (torch {torch.__version__ if torch else 'absent'}, "
+        f"numpy {np.__version__}); microseconds per call, best of {repeats}\n"
+    )
+    header = (
+        f"{'case':<26}{'tinyrl':>9}{'numpy':>9}{'numpy+':>9}{'torch':>9}"
+        f"{'torch/tinyrl':>14}{'tinyrl/numpy':>14}{'tinyrl/numpy+':>15}"
+    )
     print(header)
     print("-" * len(header))
     rng = np.random.default_rng(0)
-    cases = [([784, 100, 10], 32, "step"), ([784, 100, 10], 256, "step"),
-             ([4, 64, 64, 2], 64, "step"), ([4, 64, 64, 2], 1, "forward"),
-             ([784, 100, 10], 1, "forward")]
+    cases = [
+        ([784, 100, 10], 32, "step"),
+        ([784, 100, 10], 256, "step"),
+        ([4, 64, 64, 2], 64, "step"),
+        ([4, 64, 64, 2], 1, "forward"),
+        ([784, 100, 10], 1, "forward"),
+    ]
     for sizes, batch, kind in cases:
         X = rng.normal(size=(batch, sizes[0])).astype(dtype)
         Y = rng.normal(size=(batch, sizes[-1])).astype(dtype)
@@ -142,39 +152,52 @@ def main(argv=None):
         plain, prealloc = HandWrittenMLP(net, False), HandWrittenMLP(net, True)
         sgd = optim.SGD(lr=LR)
         if kind == "step":
-            times = [best_time(lambda: net.train_step(X, Y, loss=losses.quadratic, optimizer=sgd),
-                               repeats),
-                     best_time(lambda: plain.step(X, Y), repeats),
-                     best_time(lambda: prealloc.step(X, Y), repeats)]
+            times = [
+                best_time(
+                    lambda: net.train_step(X, Y, loss=losses.quadratic, optimizer=sgd), repeats
+                ),
+                best_time(lambda: plain.step(X, Y), repeats),
+                best_time(lambda: prealloc.step(X, Y), repeats),
+            ]
         else:
-            times = [best_time(lambda: net.forward(X), repeats),
-                     best_time(lambda: plain.forward(X), repeats), float("nan")]
+            times = [
+                best_time(lambda: net.forward(X), repeats),
+                best_time(lambda: plain.forward(X), repeats),
+                float("nan"),
+            ]
         if torch is not None:
             step, forward = torch_step_and_forward(torch, sizes, torch_dtype)
             Xt, Yt = torch.from_numpy(X), torch.from_numpy(Y)
-            times.append(best_time((lambda: step(Xt, Yt)) if kind == "step"
-                                   else (lambda: forward(Xt)), repeats))
+            times.append(
+                best_time(
+                    (lambda: step(Xt, Yt)) if kind == "step" else (lambda: forward(Xt)), repeats
+                )
+            )
         else:
             times.append(float("nan"))
         t_tiny, t_np, t_np_pre, t_torch = times
         name = f"{'-'.join(map(str, sizes))} {kind} b{batch}"
-        print(f"{name:<26}{t_tiny:>9.1f}{t_np:>9.1f}{t_np_pre:>9.1f}{t_torch:>9.1f}"
-              f"{t_torch / t_tiny:>13.2f}x{t_tiny / t_np:>13.2f}x{t_tiny / t_np_pre:>14.2f}x")
+        print(
+            f"{name:<26}{t_tiny:>9.1f}{t_np:>9.1f}{t_np_pre:>9.1f}{t_torch:>9.1f}"
+            f"{t_torch / t_tiny:>13.2f}x{t_tiny / t_np:>13.2f}x{t_tiny / t_np_pre:>14.2f}x"
+        )
 
     # Batched backprop against the per-sample loop, the lecture's 784-30-10 sigmoid net.
     X = rng.random((10, 784)).astype(dtype)
     Y = np.eye(10, dtype=dtype)[rng.integers(0, 10, 10)]
-    net = MLP([784, 30, 10], activation="sigmoid", output_activation="sigmoid", seed=0,
-              dtype=dtype)
+    net = MLP([784, 30, 10], activation="sigmoid", output_activation="sigmoid", seed=0, dtype=dtype)
     sgd = optim.SGD(lr=3.0)
-    t_batch = best_time(lambda: net.train_step(X, Y, loss=losses.quadratic, optimizer=sgd),
-                        repeats)
+    t_batch = best_time(lambda: net.train_step(X, Y, loss=losses.quadratic, optimizer=sgd), repeats)
     t_loop = best_time(lambda: per_sample_step(net, X, Y, losses.quadratic, sgd), repeats)
-    print(f"\n784-30-10 sigmoid step b10: batched {t_batch:.1f} us, per-sample loop "
-          f"{t_loop:.1f} us: batched is {t_loop / t_batch:.2f}x faster")
-    print("\nnumpy = hand-written step with fresh temporaries; numpy+ = with preallocated "
-          "weight gradients.\nTargets: torch/tinyrl >= 1 at 784-100-10 b256, >= 3 at "
-          "4-64-64-2 and batch-1 forward; tinyrl/numpy <= 1.3; batched >= 4x the loop.")
+    print(
+        f"\n784-30-10 sigmoid step b10: batched {t_batch:.1f} us, per-sample loop "
+        f"{t_loop:.1f} us: batched is {t_loop / t_batch:.2f}x faster"
+    )
+    print(
+        "\nnumpy = hand-written step with fresh temporaries; numpy+ = with preallocated "
+        "weight gradients.\nTargets: torch/tinyrl >= 1 at 784-100-10 b256, >= 3 at "
+        "4-64-64-2 and batch-1 forward; tinyrl/numpy <= 1.3; batched >= 4x the loop."
+    )
 
 
 if __name__ == "__main__":

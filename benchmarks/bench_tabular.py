@@ -19,6 +19,7 @@ step budget, epsilon = 0.1):
 
 Timings on a shared machine are noisy; the ratios measured within one run are what count.
 """
+
 from __future__ import annotations
 
 import os
@@ -66,8 +67,9 @@ def gym_discretised(env):
 
 def agent_rate(env, steps: int) -> float:
     """Updates per second of Q-learning driven by ``train``."""
-    agent = QLearning(env.observation_space, env.action_space, alpha=0.1, gamma=0.99,
-                      epsilon=0.1, seed=0)
+    agent = QLearning(
+        env.observation_space, env.action_space, alpha=0.1, gamma=0.99, epsilon=0.1, seed=0
+    )
     history = train(env, agent, total_steps=steps, seed=0, verbose=0)
     return steps / history.wall_time
 
@@ -106,17 +108,23 @@ def main(argv=None):
     rows = {
         "GridWorld 4x3, tinyrl": best_of(repeat, agent_rate, make("GridWorld-v0"), steps),
         "CartPole, tinyrl": best_of(repeat, agent_rate, discretised(make("CartPole-v1")), steps),
-        "CartPole, gymnasium": best_of(repeat, agent_rate,
-                                       discretised(gym.make("CartPole-v1")), steps),
+        "CartPole, gymnasium": best_of(
+            repeat, agent_rate, discretised(gym.make("CartPole-v1")), steps
+        ),
         "CartPole, gymnasium + its wrapper": best_of(
-            repeat, agent_rate, gym_discretised(gym.make("CartPole-v1")), steps),
-        "hand-written loop, GridWorld 4x3": best_of(repeat, hand_written_rate,
-                                                    make("GridWorld-v0"), steps),
+            repeat, agent_rate, gym_discretised(gym.make("CartPole-v1")), steps
+        ),
+        "hand-written loop, GridWorld 4x3": best_of(
+            repeat, hand_written_rate, make("GridWorld-v0"), steps
+        ),
         "hand-written loop, CartPole tinyrl": best_of(
-            repeat, hand_written_rate, discretised(make("CartPole-v1")), steps),
+            repeat, hand_written_rate, discretised(make("CartPole-v1")), steps
+        ),
     }
-    print(f"Q-learning updates per second ({steps} steps, best of {repeat}; noisy machine: "
-          f"compare ratios)")
+    print(
+        f"Q-learning updates per second ({steps} steps, best of {repeat}; noisy machine: "
+        f"compare ratios)"
+    )
     for name, rate in rows.items():
         print(f"  {name:38s} {rate:12,.0f}")
     ratio = rows["CartPole, tinyrl"] / rows["CartPole, gymnasium"]
@@ -125,8 +133,10 @@ def main(argv=None):
     print(f"  ratio CartPole tinyrl / gymnasium with its own wrapper:     {ratio:.2f}x")
     ratio = rows["GridWorld 4x3, tinyrl"] / rows["CartPole, tinyrl"]
     print(f"  ratio GridWorld / discretised CartPole (tinyrl):            {ratio:.2f}x")
-    for env_name, key in (("GridWorld 4x3", "GridWorld 4x3, tinyrl"),
-                          ("CartPole tinyrl", "CartPole, tinyrl")):
+    for env_name, key in (
+        ("GridWorld 4x3", "GridWorld 4x3, tinyrl"),
+        ("CartPole tinyrl", "CartPole, tinyrl"),
+    ):
         ratio = rows[key] / rows[f"hand-written loop, {env_name}"]
         print(f"  ratio agent + train / hand-written loop, {env_name:16s} {ratio:.2f}x")
 

@@ -5,6 +5,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
 #   kernelspec:
 #     display_name: Python 3
 #     language: python
@@ -27,7 +29,7 @@
 # %%
 import os
 
-FAST = os.environ.get("TINYRL_FAST") == "1"   # set by the test suite: smaller budgets
+FAST = os.environ.get("TINYRL_FAST") == "1"  # set by the test suite: smaller budgets
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -43,7 +45,7 @@ from tinyrl.nn import Perceptron, half_adder, nand_perceptron, truth_table, xor_
 
 # %%
 neuron = Perceptron(weights=[0.7, 0.6, 1.4], bias=-1.0)
-X3 = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0], [0, 0, 1]])   # (5, 3)
+X3 = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0], [0, 0, 1]])  # (5, 3)
 for x, out in zip(X3, neuron.predict(X3)):
     print(x, "->", out)
 
@@ -57,8 +59,8 @@ for x, out in zip(X3, neuron.predict(X3)):
 
 # %%
 nand = nand_perceptron()
-X, nand_table = truth_table("NAND")                                # X (4, 2): all inputs
-z = nand.weighted_sum(X)                                           # (4,) w . x + b
+X, nand_table = truth_table("NAND")  # X (4, 2): all inputs
+z = nand.weighted_sum(X)  # (4,) w . x + b
 print(" x1 x2 |  z | output | NAND(x1, x2)")
 for (x1, x2), zi, out, truth in zip(X, z, nand.predict(X), nand_table):
     print(f"  {x1}  {x2} | {zi:2.0f} |   {out}    |   {truth}")
@@ -101,15 +103,20 @@ for gate in ("NAND", "OR", "XOR"):
     X_gate, y_gate = truth_table(gate)
     learner = Perceptron(weights=[0.0, 0.0], bias=0.0)
     result = learner.fit(X_gate, y_gate, epochs=epochs, lr=1.0)
-    mistakes[gate] = result.errors                                  # mistakes per epoch
-    print(f"{gate:4s}: converged={result.converged} after {result.epochs} epochs, "
-          f"w={learner.weights}, b={learner.bias}: outputs {learner.predict(X_gate)}, target {y_gate}")
+    mistakes[gate] = result.errors  # mistakes per epoch
+    print(
+        f"{gate:4s}: converged={result.converged} after {result.epochs} epochs, "
+        f"w={learner.weights}, b={learner.bias}: outputs {learner.predict(X_gate)}, target {y_gate}"
+    )
 
 fig, ax = plt.subplots(figsize=(7, 3))
 for gate, errors in mistakes.items():
     ax.plot(np.arange(1, len(errors) + 1), errors, marker="o", ms=3, label=gate)
-ax.set(xlabel="epoch (one pass over the 4 inputs)", ylabel="mistakes in the epoch",
-       title="Perceptron learning rule: NAND and OR converge, XOR never does")
+ax.set(
+    xlabel="epoch (one pass over the 4 inputs)",
+    ylabel="mistakes in the epoch",
+    title="Perceptron learning rule: NAND and OR converge, XOR never does",
+)
 ax.legend()
 plt.show()
 
@@ -135,17 +142,20 @@ plt.show()
 # %%
 from tinyrl.nn import Sigmoid, Step
 
-z_axis = np.linspace(-6.0, 6.0, 401)[:, None]        # (401, 1) weighted inputs
-w2 = np.linspace(-2.0, 0.0, 401)                       # (401,) candidate weights
-z_sweep = (-2.0 * 1 + w2 * 1 + 3.0)[:, None]          # (401, 1): z for input (1, 1)
+z_axis = np.linspace(-6.0, 6.0, 401)[:, None]  # (401, 1) weighted inputs
+w2 = np.linspace(-2.0, 0.0, 401)  # (401,) candidate weights
+z_sweep = (-2.0 * 1 + w2 * 1 + 3.0)[:, None]  # (401, 1): z for input (1, 1)
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.2))
 for activation, style in ((Step(), "-"), (Sigmoid(), "--")):
     name = type(activation).__name__.lower()
     axes[0].plot(z_axis[:, 0], activation.forward(z_axis)[:, 0], style, label=name)
     axes[1].plot(w2, activation.forward(z_sweep)[:, 0], style, label=name)
 axes[0].set(xlabel="weighted input z = w . x + b", ylabel="output", title="Activation functions")
-axes[1].set(xlabel="weight $w_2$ of the NAND neuron (input (1, 1))", ylabel="output",
-            title="Output as one weight changes")
+axes[1].set(
+    xlabel="weight $w_2$ of the NAND neuron (input (1, 1))",
+    ylabel="output",
+    title="Output as one weight changes",
+)
 axes[1].axvspan(-1.05, -0.95, color="0.85", label="a change of 0.1")
 for ax in axes:
     ax.legend()
@@ -154,7 +164,9 @@ plt.show()
 step, sigmoid = Step(), Sigmoid()
 for w in (-1.05, -0.95):
     zz = np.array([[1.0 + w]])
-    print(f"w2 = {w:+.2f}: step -> {step.forward(zz)[0, 0]:.0f}, sigmoid -> {sigmoid.forward(zz)[0, 0]:.3f}")
+    print(
+        f"w2 = {w:+.2f}: step -> {step.forward(zz)[0, 0]:.0f}, sigmoid -> {sigmoid.forward(zz)[0, 0]:.3f}"
+    )
 
 # %% [markdown]
 # **What you should see:** on the right, moving $w_2$ by 0.1 across -1 flips the step output

@@ -5,6 +5,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
 #   kernelspec:
 #     display_name: Python 3
 #     language: python
@@ -32,7 +34,7 @@
 import os
 from pathlib import Path
 
-FAST = os.environ.get("TINYRL_FAST") == "1"   # set by the test suite: smaller budgets
+FAST = os.environ.get("TINYRL_FAST") == "1"  # set by the test suite: smaller budgets
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -51,19 +53,26 @@ from tinyrl.plot import digit_grid, misclassified_grid, weight_images
 # %%
 mnist = Path("mnist")
 if mnist.is_dir() and not FAST:
-    X_train, y_train = load_mnist(mnist, kind="train")             # (60000, 784) in [0, 1]
-    X_test, y_test = load_mnist(mnist, kind="test")                 # (10000, 784)
+    X_train, y_train = load_mnist(mnist, kind="train")  # (60000, 784) in [0, 1]
+    X_test, y_test = load_mnist(mnist, kind="test")  # (10000, 784)
     image_shape = (28, 28)
 else:
-    X, y = load_digits()                                            # (1797, 64), (1797,)
+    X, y = load_digits()  # (1797, 64), (1797,)
     split = train_val_test_split(X, y, test=397, seed=0)
     (X_train, y_train), (X_test, y_test) = split.train, split.test
     image_shape = (8, 8)
 n_in = X_train.shape[1]
 print(f"{len(X_train)} training and {len(X_test)} test images of {n_in} pixels")
-print("ground truth y(x) of the first training image, a", y_train[0], ":", one_hot(y_train[:1], 10)[0])
-digit_grid(X_train[:20], y_train[:20], image_shape=image_shape, n_cols=10,
-           title="The first 20 training images and their labels")
+print(
+    "ground truth y(x) of the first training image, a", y_train[0], ":", one_hot(y_train[:1], 10)[0]
+)
+digit_grid(
+    X_train[:20],
+    y_train[:20],
+    image_shape=image_shape,
+    n_cols=10,
+    title="The first 20 training images and their labels",
+)
 plt.show()
 
 # %% [markdown]
@@ -77,7 +86,7 @@ plt.show()
 # %%
 net = MLP([n_in, 15, 10], activation="sigmoid", output_activation="sigmoid", seed=0)
 print(net)
-a = net.forward(X_train[:3])                                        # (3, 10)
+a = net.forward(X_train[:3])  # (3, 10)
 print("outputs for the first 3 images:\n", a.round(2))
 print("answers:", a.argmax(axis=1), " truth:", y_train[:3])
 
@@ -116,9 +125,11 @@ net.backward(losses.quadratic.gradient(a, Y3))
 grads = net.gradients()
 print({name: g.shape for name, g in grads.items()})
 hidden = net.layers[1].forward(net.layers[0].forward(X_train[:3]))  # a^{L-1}, (3, 15)
-delta_L = (a - Y3) / 3 * a * (1 - a)                                 # BP1, (3, 10)
+delta_L = (a - Y3) / 3 * a * (1 - a)  # BP1, (3, 10)
 print("BP4 by hand equals dense1.W's gradient:", np.allclose(hidden.T @ delta_L, grads["dense1.W"]))
-print("BP3 by hand equals dense1.b's gradient:", np.allclose(delta_L.sum(axis=0), grads["dense1.b"]))
+print(
+    "BP3 by hand equals dense1.b's gradient:", np.allclose(delta_L.sum(axis=0), grads["dense1.b"])
+)
 
 # %% [markdown]
 # ## Gradient check
@@ -144,8 +155,16 @@ for name, error in errors.items():
 # %%
 epochs = 3 if FAST else 30
 net = MLP([n_in, 15, 10], activation="sigmoid", output_activation="sigmoid", seed=0)
-history = net.fit(X_train, y_train, epochs=epochs, batch_size=10, optimizer=optim.SGD(lr=3.0),
-                  loss="quadratic", validation_data=(X_test, y_test), seed=0)
+history = net.fit(
+    X_train,
+    y_train,
+    epochs=epochs,
+    batch_size=10,
+    optimizer=optim.SGD(lr=3.0),
+    loss="quadratic",
+    validation_data=(X_test, y_test),
+    seed=0,
+)
 test_accuracy = net.accuracy(X_test, y_test)
 print(f"test accuracy after {epochs} epochs: {test_accuracy:.1%}")
 

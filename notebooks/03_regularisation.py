@@ -5,6 +5,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
 #   kernelspec:
 #     display_name: Python 3
 #     language: python
@@ -32,7 +34,7 @@
 # %%
 import os
 
-FAST = os.environ.get("TINYRL_FAST") == "1"   # set by the test suite: smaller budgets
+FAST = os.environ.get("TINYRL_FAST") == "1"  # set by the test suite: smaller budgets
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -53,16 +55,24 @@ from tinyrl.plot import moving_average, weight_images
 # %%
 X, y = load_digits()
 split = train_val_test_split(X, y, val=500, test=0, seed=0)
-X_train, y_train = split.train[0][:200], split.train[1][:200]    # (200, 64): few images
-X_val, y_val = split.val                                          # (500, 64)
+X_train, y_train = split.train[0][:200], split.train[1][:200]  # (200, 64): few images
+X_val, y_val = split.val  # (500, 64)
 epochs = 10 if FAST else 200
 
 
 def train(**regulariser):
     """A fresh 64-100-10 sigmoid network trained with SGD; returns (net, history)."""
     net = MLP([64, 100, 10], activation="sigmoid", seed=0, **regulariser)
-    history = net.fit(X_train, y_train, epochs=epochs, batch_size=10, optimizer=optim.SGD(lr=0.5),
-                      loss="cross_entropy", validation_data=(X_val, y_val), seed=0)
+    history = net.fit(
+        X_train,
+        y_train,
+        epochs=epochs,
+        batch_size=10,
+        optimizer=optim.SGD(lr=0.5),
+        loss="cross_entropy",
+        validation_data=(X_val, y_val),
+        seed=0,
+    )
     return net, history
 
 
@@ -107,7 +117,7 @@ plt.show()
 
 # %%
 drop = Dropout(0.5, seed=0)
-h = np.ones((2, 8))                                              # a batch of hidden activations
+h = np.ones((2, 8))  # a batch of hidden activations
 print("training:\n", drop.forward(h))
 drop.training = False
 print("evaluation:\n", drop.forward(h))
@@ -134,13 +144,21 @@ runs["L1, lambda=0.0005"] = train(l1=0.0005)
 # %%
 fig, axes = plt.subplots(1, 3, figsize=(15, 3.4))
 for name, (net, history) in runs.items():
-    line, = axes[0].plot(epoch_axis, history.train_loss, label=name)
-    axes[1].plot(epoch_axis, moving_average(history.val_loss, 10), color=line.get_color(), label=name)
-    axes[2].plot(epoch_axis, moving_average(history.val_accuracy, 10), color=line.get_color(), label=name)
+    (line,) = axes[0].plot(epoch_axis, history.train_loss, label=name)
+    axes[1].plot(
+        epoch_axis, moving_average(history.val_loss, 10), color=line.get_color(), label=name
+    )
+    axes[2].plot(
+        epoch_axis, moving_average(history.val_accuracy, 10), color=line.get_color(), label=name
+    )
 axes[0].set(xlabel="epoch", ylabel="cross-entropy", title="Training loss", yscale="log")
 lowest = min(min(history.val_loss) for net, history in runs.values())
 axes[1].set_ylim(0.9 * lowest, 1.6 * lowest)
-axes[1].set(xlabel="epoch", ylabel="cross-entropy (moving average of 10)", title="Validation loss (zoomed in)")
+axes[1].set(
+    xlabel="epoch",
+    ylabel="cross-entropy (moving average of 10)",
+    title="Validation loss (zoomed in)",
+)
 axes[2].set(xlabel="epoch", ylabel="accuracy (moving average of 10)", title="Validation accuracy")
 axes[2].set_ylim(0.8, 1.0)
 axes[0].legend()
@@ -150,8 +168,10 @@ plt.show()
 print(f"{'':20s} {'train loss':>10s} {'val loss':>9s} {'gap':>6s} {'best val acc':>12s}")
 for name, (net, history) in runs.items():
     gap = history.val_loss[-1] - history.train_loss[-1]
-    print(f"{name:20s} {history.train_loss[-1]:10.4f} {history.val_loss[-1]:9.4f} {gap:6.3f} "
-          f"{max(history.val_accuracy):12.1%}")
+    print(
+        f"{name:20s} {history.train_loss[-1]:10.4f} {history.val_loss[-1]:9.4f} {gap:6.3f} "
+        f"{max(history.val_accuracy):12.1%}"
+    )
 
 # %% [markdown]
 # **What you should see:** every regulariser keeps the *training* loss higher (left):
@@ -169,11 +189,14 @@ for name, (net, history) in runs.items():
 # %%
 fig, axes = plt.subplots(1, len(runs), figsize=(15, 3), sharex=True, sharey=True)
 for ax, (name, (net, history)) in zip(axes, runs.items()):
-    W = net.parameters()["dense0.W"].ravel()                      # (64 * 100,)
+    W = net.parameters()["dense0.W"].ravel()  # (64 * 100,)
     near_zero = np.mean(np.abs(W) < 0.01)
     ax.hist(W, bins=np.linspace(-1.5, 1.5, 61), color="tab:blue")
-    ax.set(title=f"{name}\n{near_zero:.0%} of |w| < 0.01, rms {np.sqrt(np.mean(W ** 2)):.2f}",
-           xlabel="first-layer weight w", yscale="log")
+    ax.set(
+        title=f"{name}\n{near_zero:.0%} of |w| < 0.01, rms {np.sqrt(np.mean(W**2)):.2f}",
+        xlabel="first-layer weight w",
+        yscale="log",
+    )
 axes[0].set_ylabel("number of weights")
 plt.show()
 

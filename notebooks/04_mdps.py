@@ -31,7 +31,7 @@
 # %%
 import os
 
-FAST = os.environ.get("TINYRL_FAST") == "1"   # set by the test suite (nothing here is slow)
+FAST = os.environ.get("TINYRL_FAST") == "1"  # set by the test suite (nothing here is slow)
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -71,11 +71,20 @@ print("the agent starts in state", obs, "= cell (row, col)", room.cell_of(obs))
 
 # %%
 mdp = room.mdp()
-print("T:", mdp.transitions.shape, " R:", mdp.rewards.shape, " terminal states:", np.flatnonzero(mdp.terminal))
+print(
+    "T:",
+    mdp.transitions.shape,
+    " R:",
+    mdp.rewards.shape,
+    " terminal states:",
+    np.flatnonzero(mdp.terminal),
+)
 up = room.action_labels.index("up")
 for s_next in np.flatnonzero(mdp.transitions[obs, up]):
-    print(f"  to cell {room.cell_of(s_next)} with probability {mdp.transitions[obs, up, s_next]:.1f}, "
-          f"reward {mdp.rewards[obs, up, s_next]:+.2f}")
+    print(
+        f"  to cell {room.cell_of(s_next)} with probability {mdp.transitions[obs, up, s_next]:.1f}, "
+        f"reward {mdp.rewards[obs, up, s_next]:+.2f}"
+    )
 
 # %% [markdown]
 # ## Is the shortest path a solution?
@@ -125,8 +134,14 @@ print(f"{solution.iterations} sweeps, converged: {solution.converged}")
 fig, axes = plt.subplots(1, 2, figsize=(11, 3.4))
 plot_residuals(solution, ax=axes[0], tol=1e-8, label="max_s |V_k(s) - V_{k-1}(s)|")
 axes[0].set_title("Convergence of value iteration")
-plot_values(room, solution.V, solution.policy, ax=axes[1], decimals=3,
-            title="$V^*$ and the greedy policy (R = -0.04)")
+plot_values(
+    room,
+    solution.V,
+    solution.policy,
+    ax=axes[1],
+    decimals=3,
+    title="$V^*$ and the greedy policy (R = -0.04)",
+)
 plt.show()
 
 # %% [markdown]
@@ -161,8 +176,10 @@ print("best action at the start:", room.action_labels[solution.policy[start]])
 
 # %%
 pi_solution = policy_iteration(mdp, gamma=1.0)
-print(f"policy iteration: {pi_solution.iterations} improvement steps; "
-      f"actions changed per step: {pi_solution.residuals.tolist()}")
+print(
+    f"policy iteration: {pi_solution.iterations} improvement steps; "
+    f"actions changed per step: {pi_solution.residuals.tolist()}"
+)
 print("same policy as value iteration:", np.array_equal(pi_solution.policy, solution.policy))
 print("largest value difference:", np.abs(pi_solution.V - solution.V).max())
 # The other five-step route: right along the bottom, then up past the -1.
@@ -171,8 +188,10 @@ right = room.action_labels.index("right")
 for cell, action in (((2, 0), right), ((2, 1), right), ((2, 2), up), ((1, 2), up), ((0, 2), right)):
     bottom_route[room.state_of(cell)] = action
 V_route = policy_evaluation(mdp, bottom_route, gamma=1.0).V
-print(f"value of the start: {V_route[start]:.3f} via the bottom route, "
-      f"{solution.V[start]:.3f} with the optimal policy (up the left side)")
+print(
+    f"value of the start: {V_route[start]:.3f} via the bottom route, "
+    f"{solution.V[start]:.3f} with the optimal policy (up the left side)"
+)
 
 # %% [markdown]
 # ## How the living reward shapes the policy
@@ -198,12 +217,18 @@ plt.show()
 # bisection on the living reward:
 
 # %%
-regimes = policy_regimes(lambda r: make("GridWorld-v0", layout="4x3", living_reward=r).unwrapped.mdp(),
-                         -2.0, 0.05)
+regimes = policy_regimes(
+    lambda r: make("GridWorld-v0", layout="4x3", living_reward=r).unwrapped.mdp(), -2.0, 0.05
+)
 arrows = np.array(room.action_arrows)
 for regime in regimes:
-    shown = "values diverge" if regime.diverged else \
-        "".join(arrows[regime.policy[s]] if not mdp.terminal[s] else "." for s in range(mdp.n_states))
+    shown = (
+        "values diverge"
+        if regime.diverged
+        else "".join(
+            arrows[regime.policy[s]] if not mdp.terminal[s] else "." for s in range(mdp.n_states)
+        )
+    )
     print(f"living reward in [{regime.low:+.4f}, {regime.high:+.4f}]: {shown}")
 
 # %% [markdown]

@@ -38,7 +38,7 @@
 import math
 import os
 
-FAST = os.environ.get("TINYRL_FAST") == "1"   # set by the test suite: smaller budgets
+FAST = os.environ.get("TINYRL_FAST") == "1"  # set by the test suite: smaller budgets
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -76,9 +76,16 @@ from tinyrl.plot import (
 # %%
 room_env = make("GridWorld-v0", layout="4x3")
 room = room_env.unwrapped
-optimal = value_iteration(room.mdp(), gamma=1.0)              # the answer, for comparison only
-agent = QLearning(room_env.observation_space, room_env.action_space, alpha=Polynomial(power=0.8),
-                  decay_per="visit", epsilon=0.5, gamma=1.0, seed=0)
+optimal = value_iteration(room.mdp(), gamma=1.0)  # the answer, for comparison only
+agent = QLearning(
+    room_env.observation_space,
+    room_env.action_space,
+    alpha=Polynomial(power=0.8),
+    decay_per="visit",
+    epsilon=0.5,
+    gamma=1.0,
+    seed=0,
+)
 history = train(room_env, agent, total_steps=20_000 if FAST else 200_000, seed=0)
 print(history)
 fig = plot_q_vs_value_iteration(room, agent, optimal)
@@ -101,8 +108,14 @@ print("cells where the greedy actions differ:", [room.cell_of(s) for s in fig.mi
 # $Q$ values:
 
 # %%
-q = np.array([0.70, 0.63, 0.66, 0.67])                        # Q*(start, .) from notebook 4
-for strategy in (EpsilonGreedy(0.1), EpsilonGreedy(0.5), Boltzmann(0.01), Boltzmann(0.05), Boltzmann(1.0)):
+q = np.array([0.70, 0.63, 0.66, 0.67])  # Q*(start, .) from notebook 4
+for strategy in (
+    EpsilonGreedy(0.1),
+    EpsilonGreedy(0.5),
+    Boltzmann(0.01),
+    Boltzmann(0.05),
+    Boltzmann(1.0),
+):
     print(f"{strategy!r:35s} P(up, right, down, left) = {strategy.probabilities(q).round(3)}")
 
 # %% [markdown]
@@ -112,13 +125,29 @@ for strategy in (EpsilonGreedy(0.1), EpsilonGreedy(0.5), Boltzmann(0.01), Boltzm
 # %%
 seeds = (0, 1) if FAST else (0, 1, 2)
 episodes = 200 if FAST else 1000
-strategies = {"epsilon-greedy, epsilon = 0.1": EpsilonGreedy(0.1),
-              "Boltzmann, k = 0.05": Boltzmann(0.05)}
+strategies = {
+    "epsilon-greedy, epsilon = 0.1": EpsilonGreedy(0.1),
+    "Boltzmann, k = 0.05": Boltzmann(0.05),
+}
 runs = {}
 for name, strategy in strategies.items():
-    runs[name] = [train(room_env, QLearning(room_env.observation_space, room_env.action_space, alpha=0.1,
-                                            gamma=1.0, exploration=strategy, seed=seed),
-                        episodes=episodes, seed=seed, verbose=0) for seed in seeds]
+    runs[name] = [
+        train(
+            room_env,
+            QLearning(
+                room_env.observation_space,
+                room_env.action_space,
+                alpha=0.1,
+                gamma=1.0,
+                exploration=strategy,
+                seed=seed,
+            ),
+            episodes=episodes,
+            seed=seed,
+            verbose=0,
+        )
+        for seed in seeds
+    ]
 ax = plot_learning_curves(runs, window=50, title="4x3 room: return per episode while learning")
 ax.axhline(optimal.V[room_env.reset(seed=0)[0]], color="0.4", ls="--", label="$V^*$(start)")
 ax.legend()
@@ -141,21 +170,46 @@ plt.show()
 
 # %%
 live = ~room.terminal
-alphas = {"alpha = 0.5": 0.5, "alpha = 0.1": 0.1, "alpha = 0.01": 0.01,
-          "alpha = 1 / n^0.8 per (s, a)": Polynomial(power=0.8)}
+alphas = {
+    "alpha = 0.5": 0.5,
+    "alpha = 0.1": 0.1,
+    "alpha = 0.01": 0.01,
+    "alpha = 1 / n^0.8 per (s, a)": Polynomial(power=0.8),
+}
 errors = {}
 for name, alpha in alphas.items():
     trace = []
-    agent = QLearning(room_env.observation_space, room_env.action_space, alpha=alpha, epsilon=0.5, gamma=1.0,
-                      decay_per="visit", seed=0)
-    train(room_env, agent, episodes=300 if FAST else 3000, seed=0, verbose=0,
-          callbacks=[lambda event, trace=trace: trace.append(np.sqrt(np.mean((event.agent.Q.max(axis=1) - optimal.V)[live] ** 2)))])
+    agent = QLearning(
+        room_env.observation_space,
+        room_env.action_space,
+        alpha=alpha,
+        epsilon=0.5,
+        gamma=1.0,
+        decay_per="visit",
+        seed=0,
+    )
+    train(
+        room_env,
+        agent,
+        episodes=300 if FAST else 3000,
+        seed=0,
+        verbose=0,
+        callbacks=[
+            lambda event, trace=trace: trace.append(
+                np.sqrt(np.mean((event.agent.Q.max(axis=1) - optimal.V)[live] ** 2))
+            )
+        ],
+    )
     errors[name] = trace
 fig, ax = plt.subplots(figsize=(7, 3.5))
 for name, trace in errors.items():
     ax.plot(np.arange(1, len(trace) + 1), trace, label=name)
-ax.set(xlabel="episode", ylabel="rms over cells of max_a Q - V*", yscale="log",
-       title="Effect of the learning rate on the 4x3 room")
+ax.set(
+    xlabel="episode",
+    ylabel="rms over cells of max_a Q - V*",
+    yscale="log",
+    title="Effect of the learning rate on the 4x3 room",
+)
 ax.legend(loc="upper right")
 plt.show()
 
@@ -178,11 +232,14 @@ plt.show()
 # makes its two end buckets half as wide as the others; `DiscretizeObservation(...,
 # rule="round")` is that rule (its default, `"floor"`, cuts equal buckets like Gymnasium's).
 
+
 # %%
 def tutorial_cartpole(render_mode=None):
     """CartPole-v1 observed through the tutorial's (1, 1, 6, 12) buckets: Discrete(72)."""
     env = make("CartPole-v1", render_mode=render_mode)
-    high = np.array([env.observation_space.high[0], 0.5, env.observation_space.high[2], math.radians(50)])
+    high = np.array(
+        [env.observation_space.high[0], 0.5, env.observation_space.high[2], math.radians(50)]
+    )
     return DiscretizeObservation(env, buckets=(1, 1, 6, 12), low=-high, high=high, rule="round")
 
 
@@ -200,22 +257,39 @@ rate = LogDecay(min_value=0.1, decay=25)
 t = np.arange(1000)
 fig, ax = plt.subplots(figsize=(6, 2.5))
 ax.plot(t, rate(t))
-ax.set(xlabel="episode t", ylabel="alpha and epsilon", xscale="symlog", title="The tutorial's log decay")
+ax.set(
+    xlabel="episode t",
+    ylabel="alpha and epsilon",
+    xscale="symlog",
+    title="The tutorial's log decay",
+)
 plt.show()
 
 # %%
 cart_episodes = 150 if FAST else 1000
-cart_agent = QLearning(cartpole.observation_space, cartpole.action_space, alpha=rate, epsilon=rate,
-                       gamma=1.0, decay_per="episode", seed=0)
+cart_agent = QLearning(
+    cartpole.observation_space,
+    cartpole.action_space,
+    alpha=rate,
+    epsilon=rate,
+    gamma=1.0,
+    decay_per="episode",
+    seed=0,
+)
 cart_history = train(cartpole, cart_agent, episodes=cart_episodes, seed=0)
 result = evaluate(tutorial_cartpole(), cart_agent, n_episodes=100, seed=10_000)
-print(f"greedy policy over 100 new episodes: mean return {result.mean:.1f} +- {result.std:.1f} "
-      f"(CartPole-v0's 'solved' is 195; v1 stops at 500)")
+print(
+    f"greedy policy over 100 new episodes: mean return {result.mean:.1f} +- {result.std:.1f} "
+    f"(CartPole-v0's 'solved' is 195; v1 stops at 500)"
+)
 print(f"training took {cart_history.wall_time:.1f} s for {cart_history.total_steps} steps")
 
 # %%
-ax = plot_learning_curves({"Q-learning, buckets (1, 1, 6, 12)": cart_history}, window=50,
-                          title="CartPole-v1: return per training episode")
+ax = plot_learning_curves(
+    {"Q-learning, buckets (1, 1, 6, 12)": cart_history},
+    window=50,
+    title="CartPole-v1: return per training episode",
+)
 ax.axhline(195, color="0.4", ls="--", label="195")
 ax.legend()
 plt.show()
@@ -236,18 +310,34 @@ plt.show()
 # still decays):
 
 # %%
-schedules = {"log decay (tutorial)": rate, "constant 0.1": Constant(0.1),
-             "linear 1 -> 0.1 over 500 episodes": Linear(start=1.0, end=0.1, duration=500)}
+schedules = {
+    "log decay (tutorial)": rate,
+    "constant 0.1": Constant(0.1),
+    "linear 1 -> 0.1 over 500 episodes": Linear(start=1.0, end=0.1, duration=500),
+}
 if FAST:
     schedules.pop("linear 1 -> 0.1 over 500 episodes")
 schedule_runs = {}
 for name, epsilon in schedules.items():
-    agent = QLearning(cartpole.observation_space, cartpole.action_space, alpha=rate, epsilon=epsilon,
-                      gamma=1.0, decay_per="episode", seed=0)
+    agent = QLearning(
+        cartpole.observation_space,
+        cartpole.action_space,
+        alpha=rate,
+        epsilon=epsilon,
+        gamma=1.0,
+        decay_per="episode",
+        seed=0,
+    )
     schedule_runs[name] = train(cartpole, agent, episodes=cart_episodes, seed=0, verbose=0)
-    print(f"{name:35s} greedy mean return {evaluate(tutorial_cartpole(), agent, seed=10_000).mean:6.1f}")
-plot_learning_curves(schedule_runs, window=50, show_raw=False,
-                     title="CartPole-v1: exploration schedules (return per training episode)")
+    print(
+        f"{name:35s} greedy mean return {evaluate(tutorial_cartpole(), agent, seed=10_000).mean:6.1f}"
+    )
+plot_learning_curves(
+    schedule_runs,
+    window=50,
+    show_raw=False,
+    title="CartPole-v1: exploration schedules (return per training episode)",
+)
 plt.show()
 
 # %% [markdown]
@@ -265,8 +355,12 @@ plt.show()
 # pygame) and played back in the notebook (`record_episode`, `show_animation`).
 
 # %%
-episode = record_episode(tutorial_cartpole(render_mode="rgb_array"), cart_agent, seed=10_000,
-                         max_steps=50 if FAST else 500)
+episode = record_episode(
+    tutorial_cartpole(render_mode="rgb_array"),
+    cart_agent,
+    seed=10_000,
+    max_steps=50 if FAST else 500,
+)
 print(episode)
 frame_strip(episode, n=6, title="Greedy tabular policy on CartPole-v1")
 plt.show()

@@ -32,7 +32,7 @@ import time
 
 import tinyrl
 
-FAST = os.environ.get("TINYRL_FAST") == "1"   # set by the test suite: smaller budgets
+FAST = os.environ.get("TINYRL_FAST") == "1"  # set by the test suite: smaller budgets
 # A 4-128-128-2 network is too small for multi-threaded BLAS: its threads only wait for each
 # other (8x slower on a busy 2-core machine). Must come before NumPy is first imported.
 tinyrl.use_single_threaded_blas()
@@ -59,8 +59,10 @@ from tinyrl.plot import (
 
 # %%
 digits = 84 * 84 * 4 * np.log10(256)
-print(f"256^(84*84*4) = 10^{digits:,.0f} states: a number with {int(digits) + 1:,} digits "
-      f"(about 10^80 atoms in the universe)")
+print(
+    f"256^(84*84*4) = 10^{digits:,.0f} states: a number with {int(digits) + 1:,} digits "
+    f"(about 10^80 atoms in the universe)"
+)
 
 # %% [markdown]
 # A table must visit every one of its states, and learns nothing about a state from its
@@ -75,15 +77,23 @@ tables = {}
 for buckets in ((1, 1, 6, 12), (3, 3, 12, 24), (6, 6, 24, 48)):
     env = DiscretizeObservation(make("CartPole-v1"), buckets=buckets, low=-bounds, high=bounds)
     rate = LogDecay(min_value=0.1, decay=25)
-    agent = QLearning(env.observation_space, env.action_space, alpha=rate, epsilon=rate, gamma=1.0, seed=0)
+    agent = QLearning(
+        env.observation_space, env.action_space, alpha=rate, epsilon=rate, gamma=1.0, seed=0
+    )
     history = train(env, agent, episodes=table_episodes, seed=0, verbose=0)
     tables[buckets] = history
-    print(f"buckets {buckets}: {env.observation_space.n:6d} states, "
-          f"{np.mean(agent.visits.sum(axis=1) > 0):5.1%} of them ever visited, "
-          f"mean return of the last 100 episodes {history.returns[-100:].mean():6.1f}")
+    print(
+        f"buckets {buckets}: {env.observation_space.n:6d} states, "
+        f"{np.mean(agent.visits.sum(axis=1) > 0):5.1%} of them ever visited, "
+        f"mean return of the last 100 episodes {history.returns[-100:].mean():6.1f}"
+    )
 
-plot_learning_curves({f"{np.prod(buckets):,} states {buckets}": history for buckets, history in tables.items()},
-                     window=25, show_raw=False, title="Tabular Q-learning on CartPole: finer tables learn slower")
+plot_learning_curves(
+    {f"{np.prod(buckets):,} states {buckets}": history for buckets, history in tables.items()},
+    window=25,
+    show_raw=False,
+    title="Tabular Q-learning on CartPole: finer tables learn slower",
+)
 plt.show()
 
 # %% [markdown]
@@ -134,14 +144,20 @@ print(agent.config)
 buffer = ReplayBuffer(100, env.observation_space.shape, seed=0)
 env.action_space.seed(0)
 obs, _ = env.reset(seed=0)
-for t in range(40):                                   # 40 random transitions
+for t in range(40):  # 40 random transitions
     action = env.action_space.sample()
     next_obs, reward, terminated, truncated, _ = env.step(action)
     buffer.add(obs, action, reward, next_obs, terminated, truncated)
     obs = next_obs if not (terminated or truncated) else env.reset()[0]
 rows = np.r_[2:5, np.flatnonzero(buffer.terminated)]  # 3 transitions, then every fall of the pole
-batch = Batch(buffer.obs[rows], buffer.actions[rows], buffer.rewards[rows], buffer.next_obs[rows],
-              buffer.terminated[rows], buffer.truncated[rows])
+batch = Batch(
+    buffer.obs[rows],
+    buffer.actions[rows],
+    buffer.rewards[rows],
+    buffer.next_obs[rows],
+    buffer.terminated[rows],
+    buffer.truncated[rows],
+)
 y = agent.td_targets(batch.rewards, batch.next_obs, batch.terminated)
 loss, grad_q, info = agent.loss_gradient(batch)
 print("actions taken     ", batch.actions)
@@ -166,11 +182,13 @@ for t in range(5_000):
     buffer.add(obs, action, reward, next_obs, terminated, truncated)
     obs = next_obs if not (terminated or truncated) else env.reset()[0]
 print(buffer)
-in_order = buffer.obs[:64, 2]                          # pole angles of 64 consecutive steps
-sampled = buffer.sample(64).obs[:, 2]                  # pole angles of a replayed mini-batch
-print(f"correlation of the pole angle with the next one: in order "
-      f"{np.corrcoef(in_order[:-1], in_order[1:])[0, 1]:.2f}, replayed batch "
-      f"{np.corrcoef(sampled[:-1], sampled[1:])[0, 1]:.2f}")
+in_order = buffer.obs[:64, 2]  # pole angles of 64 consecutive steps
+sampled = buffer.sample(64).obs[:, 2]  # pole angles of a replayed mini-batch
+print(
+    f"correlation of the pole angle with the next one: in order "
+    f"{np.corrcoef(in_order[:-1], in_order[1:])[0, 1]:.2f}, replayed batch "
+    f"{np.corrcoef(sampled[:-1], sampled[1:])[0, 1]:.2f}"
+)
 
 # %% [markdown]
 # ## The target network and reward clipping
@@ -199,8 +217,16 @@ def run(seed, agent_class=DQN, **hyperparameters):
     """Train a DQN on CartPole-v1 with periodic greedy evaluations; returns (agent, history)."""
     env, eval_env = make("CartPole-v1"), make("CartPole-v1")
     agent = agent_class(env.observation_space, env.action_space, seed=seed, **hyperparameters)
-    history = train(env, agent, total_steps=dqn_steps, seed=seed, eval_env=eval_env,
-                    eval_every=eval_every, eval_episodes=10, verbose=1)
+    history = train(
+        env,
+        agent,
+        total_steps=dqn_steps,
+        seed=seed,
+        eval_env=eval_env,
+        eval_every=eval_every,
+        eval_episodes=10,
+        verbose=1,
+    )
     return agent, history
 
 
@@ -209,8 +235,10 @@ dqn_runs = [run(seed) for seed in seeds]
 minutes = (time.perf_counter() - start) / 60
 for seed, (agent, history) in zip(seeds, dqn_runs):
     final = evaluate(make("CartPole-v1"), agent, n_episodes=100, seed=1_000 + seed)
-    print(f"seed {seed}: best evaluation {history.eval_returns.max():.0f}, "
-          f"final greedy mean over 100 episodes {final.mean:.1f}")
+    print(
+        f"seed {seed}: best evaluation {history.eval_returns.max():.0f}, "
+        f"final greedy mean over 100 episodes {final.mean:.1f}"
+    )
 print(f"{len(seeds)} runs of {dqn_steps:,} steps in {minutes:.1f} min")
 
 
@@ -218,22 +246,34 @@ print(f"{len(seeds)} runs of {dqn_steps:,} steps in {minutes:.1f} min")
 def plot_evaluations(runs_by_name, ax, title):
     """Mean greedy evaluation return over seeds against training steps, with its min-max band."""
     for name, runs in runs_by_name.items():
-        steps = runs[0][1].eval_steps                                     # (evaluations,)
+        steps = runs[0][1].eval_steps  # (evaluations,)
         returns = np.stack([history.eval_returns for _, history in runs])  # (seeds, evaluations)
         seeds_text = f"{len(runs)} seed{'s' if len(runs) > 1 else ''}"
-        line, = ax.plot(steps, returns.mean(axis=0), marker="o", ms=3, label=f"{name} ({seeds_text})")
-        ax.fill_between(steps, returns.min(axis=0), returns.max(axis=0), color=line.get_color(), alpha=0.2)
+        (line,) = ax.plot(
+            steps, returns.mean(axis=0), marker="o", ms=3, label=f"{name} ({seeds_text})"
+        )
+        ax.fill_between(
+            steps, returns.min(axis=0), returns.max(axis=0), color=line.get_color(), alpha=0.2
+        )
     ax.axhline(475, color="0.4", ls="--", label="solved (475)")
-    ax.set(xlabel="environment steps", ylabel="greedy return (10 episodes)", title=title, ylim=(0, 520))
+    ax.set(
+        xlabel="environment steps", ylabel="greedy return (10 episodes)", title=title, ylim=(0, 520)
+    )
     ax.legend(loc="lower right")
 
 
 fig, axes = plt.subplots(1, 2, figsize=(13, 3.8))
 plot_evaluations({"DQN": dqn_runs}, axes[0], "DQN on CartPole-v1: greedy evaluations")
 for seed, (agent, history) in zip(seeds, dqn_runs):
-    axes[1].plot(np.cumsum(history.lengths), moving_average(history.returns, 10), label=f"seed {seed}")
-axes[1].set(xlabel="environment steps", ylabel="return (moving average of 10)",
-            title="Training episodes (epsilon-greedy)", ylim=(0, 520))
+    axes[1].plot(
+        np.cumsum(history.lengths), moving_average(history.returns, 10), label=f"seed {seed}"
+    )
+axes[1].set(
+    xlabel="environment steps",
+    ylabel="return (moving average of 10)",
+    title="Training episodes (epsilon-greedy)",
+    ylim=(0, 520),
+)
 axes[1].legend()
 plt.show()
 
@@ -260,23 +300,28 @@ plt.show()
 #   the default trains in bursts of `gradient_steps` between them, so this takes a two-line
 #   subclass that syncs inside `update`.)
 
+
 # %%
 class NoTargetDQN(DQN):
     """DQN whose target network is the online network at every gradient step."""
 
     def update(self):
-        self.sync_target()                                   # theta^- <- theta, then the step
+        self.sync_target()  # theta^- <- theta, then the step
         return super().update()
 
 
 ablation_seeds = seeds[:2]
-ablation_runs = {"no replay": [run(seed, buffer_size=64, batch_size=64) for seed in ablation_seeds],
-                 "no target network": [run(seed, agent_class=NoTargetDQN) for seed in ablation_seeds]}
+ablation_runs = {
+    "no replay": [run(seed, buffer_size=64, batch_size=64) for seed in ablation_seeds],
+    "no target network": [run(seed, agent_class=NoTargetDQN) for seed in ablation_seeds],
+}
 
 for name, runs in ablation_runs.items():
     for seed, (agent, history) in zip(ablation_seeds, runs):
-        print(f"{name:>17}, seed {seed}: best evaluation {history.eval_returns.max():3.0f}, "
-              f"last {history.eval_returns[-1]:3.0f}")
+        print(
+            f"{name:>17}, seed {seed}: best evaluation {history.eval_returns.max():3.0f}, "
+            f"last {history.eval_returns[-1]:3.0f}"
+        )
 
 fig, ax = plt.subplots(figsize=(10, 4))
 plot_evaluations({"DQN": dqn_runs, **ablation_runs}, ax, "Ablation on CartPole-v1")
@@ -301,8 +346,12 @@ plt.show()
 
 # %%
 best_agent = max(dqn_runs, key=lambda run: run[1].eval_returns[-1])[0]
-episode = record_episode(make("CartPole-v1", render_mode="rgb_array"), best_agent, seed=2_024,
-                         max_steps=50 if FAST else 500)
+episode = record_episode(
+    make("CartPole-v1", render_mode="rgb_array"),
+    best_agent,
+    seed=2_024,
+    max_steps=50 if FAST else 500,
+)
 print(episode)
 frame_strip(episode, n=6, title="DQN's greedy policy on CartPole-v1")
 plt.show()

@@ -2,6 +2,7 @@
 single-threaded BLAS (set before NumPy loads; notebook kernels and grader children inherit it:
 tinyrl's small matrices run faster on one thread, see ``tinyrl.use_single_threaded_blas``,
 which sets the same variables; importing tinyrl sets none)."""
+
 import os
 
 os.environ.setdefault("MPLBACKEND", "Agg")

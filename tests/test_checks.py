@@ -1,12 +1,19 @@
 """The shared argument checker: one message format, bools and strings never taken as numbers."""
+
 import doctest
 
 import numpy as np
 import pytest
 
 from tinyrl import _checks
-from tinyrl._checks import (ArgumentTypeError, check_choice, check_finite_array, check_gamma,
-                            check_int, check_number)
+from tinyrl._checks import (
+    ArgumentTypeError,
+    check_choice,
+    check_finite_array,
+    check_gamma,
+    check_int,
+    check_number,
+)
 
 
 def test_module_doctest():

@@ -1,4 +1,5 @@
 """The ``tinyrl`` command: one table of subcommands, and one BLAS thread for its runs."""
+
 import os
 import re
 import subprocess
@@ -11,7 +12,7 @@ from tinyrl.cli import SUBCOMMANDS, build_parser, main
 
 
 def test_every_subcommand_of_the_table_is_in_the_help_in_its_order(capsys):
-    assert main([]) == 2                                   # no command: the help, exit code 2
+    assert main([]) == 2  # no command: the help, exit code 2
     help_text = capsys.readouterr().out
     positions = [re.search(rf"^ +{c.name}\b", help_text, re.MULTILINE).start() for c in SUBCOMMANDS]
     assert positions == sorted(positions)
@@ -26,10 +27,15 @@ def test_every_subcommand_of_the_table_is_in_the_help_in_its_order(capsys):
 
 def test_each_subcommand_runs_its_own_function():
     parser = build_parser()
-    assert [parser.parse_args(argv).func for argv in (["digits"], ["grade", "x.py"],
-                                                      ["exercises", "check"],
-                                                      ["train", "dqn", "CartPole-v1"])] == \
-        [c.run for c in SUBCOMMANDS]
+    assert [
+        parser.parse_args(argv).func
+        for argv in (
+            ["digits"],
+            ["grade", "x.py"],
+            ["exercises", "check"],
+            ["train", "dqn", "CartPole-v1"],
+        )
+    ] == [c.run for c in SUBCOMMANDS]
 
 
 def _without_blas_variables():
@@ -37,14 +43,21 @@ def _without_blas_variables():
 
 
 def test_the_console_script_asks_for_one_blas_thread_before_numpy_loads():
-    code = ("import contextlib, io, os, sys\n"
-            "from tinyrl.cli import main\n"          # what the console script does first
-            "with contextlib.redirect_stdout(io.StringIO()):\n"
-            "    main([])\n"
-            "print('numpy' in sys.modules, [os.environ.get(v) for v in "
-            "('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS')])\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         env=_without_blas_variables(), check=True).stdout
+    code = (
+        "import contextlib, io, os, sys\n"
+        "from tinyrl.cli import main\n"  # what the console script does first
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    main([])\n"
+        "print('numpy' in sys.modules, [os.environ.get(v) for v in "
+        "('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS')])\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        env=_without_blas_variables(),
+        check=True,
+    ).stdout
     assert out.strip() == "False ['1', '1', '1']"
 
 
@@ -52,15 +65,22 @@ def test_the_console_script_asks_for_one_blas_thread_before_numpy_loads():
 def test_tinyrl_train_dqn_runs_blas_on_one_thread(tmp_path):
     # OpenBLAS starts its worker threads when NumPy loads: count the process's threads after
     # a short run, as the console script starts it, and with two BLAS threads asked for.
-    code = ("import os\n"
-            "from tinyrl.cli import main\n"
-            f"main(['train', 'dqn', 'CartPole-v1', '--steps', '40', '--quiet',\n"
-            f"      '--out', {str(tmp_path)!r}])\n"
-            "print(len(os.listdir('/proc/self/task')))\n")
+    code = (
+        "import os\n"
+        "from tinyrl.cli import main\n"
+        f"main(['train', 'dqn', 'CartPole-v1', '--steps', '40', '--quiet',\n"
+        f"      '--out', {str(tmp_path)!r}])\n"
+        "print(len(os.listdir('/proc/self/task')))\n"
+    )
 
     def threads(**env):
-        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                             env={**_without_blas_variables(), **env}, check=True).stdout
+        out = subprocess.run(
+            [sys.executable, "-c", code],
+            capture_output=True,
+            text=True,
+            env={**_without_blas_variables(), **env},
+            check=True,
+        ).stdout
         return int(out.splitlines()[-1])
 
     assert threads() == threads(OPENBLAS_NUM_THREADS="2", OMP_NUM_THREADS="2") - 1

@@ -3,6 +3,7 @@
 Each import runs in a fresh interpreter whose environment has no BLAS thread variable, so a
 module that set one, added an import hook or imported gymnasium would be seen.
 """
+
 import importlib.util
 import json
 import os
@@ -13,8 +14,17 @@ import pytest
 
 import tinyrl
 
-MODULES = ["tinyrl", "tinyrl.nn", "tinyrl.mdp", "tinyrl.envs", "tinyrl.envs.registry",
-           "tinyrl.agents", "tinyrl.plot", "tinyrl.grading", "tinyrl.cli"]
+MODULES = [
+    "tinyrl",
+    "tinyrl.nn",
+    "tinyrl.mdp",
+    "tinyrl.envs",
+    "tinyrl.envs.registry",
+    "tinyrl.agents",
+    "tinyrl.plot",
+    "tinyrl.grading",
+    "tinyrl.cli",
+]
 
 PROBE = """
 import json, os, sys
@@ -32,8 +42,13 @@ print(json.dumps({{"environ": changed,
 def _python(code, **env):
     """Run ``code`` in a fresh interpreter without BLAS variables (plus ``env``); its stdout."""
     base = {k: v for k, v in os.environ.items() if k not in tinyrl.BLAS_THREAD_VARIABLES}
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                            env={**base, **env}, check=True)
+    result = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        env={**base, **env},
+        check=True,
+    )
     return result.stdout
 
 
@@ -52,17 +67,21 @@ def test_import_tinyrl_and_tinyrl_cli_load_no_numpy():
 
 
 def test_use_single_threaded_blas_sets_the_variables_before_numpy_loads():
-    out = _python("import os, tinyrl\n"
-                  "print(tinyrl.use_single_threaded_blas())\n"
-                  "print([os.environ.get(v) for v in tinyrl.BLAS_THREAD_VARIABLES])")
+    out = _python(
+        "import os, tinyrl\n"
+        "print(tinyrl.use_single_threaded_blas())\n"
+        "print([os.environ.get(v) for v in tinyrl.BLAS_THREAD_VARIABLES])"
+    )
     assert out.splitlines() == ["environment", "['1', '1', '1']"]
 
 
 def test_use_single_threaded_blas_leaves_a_chosen_thread_count_alone():
-    out = _python("import os, tinyrl\n"
-                  "tinyrl.use_single_threaded_blas()\n"
-                  "print(os.environ['OPENBLAS_NUM_THREADS'], os.environ['OMP_NUM_THREADS'])",
-                  OPENBLAS_NUM_THREADS="3")
+    out = _python(
+        "import os, tinyrl\n"
+        "tinyrl.use_single_threaded_blas()\n"
+        "print(os.environ['OPENBLAS_NUM_THREADS'], os.environ['OMP_NUM_THREADS'])",
+        OPENBLAS_NUM_THREADS="3",
+    )
     assert out.split() == ["3", "1"]
 
 
@@ -71,8 +90,10 @@ def test_use_single_threaded_blas_after_numpy():
         with pytest.warns(RuntimeWarning, match="NumPy is already imported"):
             assert tinyrl.use_single_threaded_blas() == "unchanged"
     else:
-        out = _python("import numpy, tinyrl, threadpoolctl\n"
-                      "print(tinyrl.use_single_threaded_blas())\n"
-                      "print({i['num_threads'] for i in threadpoolctl.threadpool_info()"
-                      " if i['user_api'] == 'blas'})")
+        out = _python(
+            "import numpy, tinyrl, threadpoolctl\n"
+            "print(tinyrl.use_single_threaded_blas())\n"
+            "print({i['num_threads'] for i in threadpoolctl.threadpool_info()"
+            " if i['user_api'] == 'blas'})"
+        )
         assert out.splitlines() == ["threadpoolctl", "{1}"]

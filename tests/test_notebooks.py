@@ -12,6 +12,7 @@ what reviewers read in a diff. ``jupytext --sync notebooks/*.ipynb`` rewrites th
 of whichever file was edited last. Lecture notebooks are committed WITHOUT outputs (outputs
 go stale whenever the library changes; students run them), which a test below enforces.
 """
+
 import pathlib
 
 import pytest
@@ -34,17 +35,25 @@ def _execute(path, workdir):
     """Run the notebook at `path` in `workdir`; raise AssertionError naming the failing cell."""
     nb = nbformat.read(path, as_version=4)
     client = nbclient.NotebookClient(
-        nb, timeout=CELL_TIMEOUT, kernel_name="python3",
+        nb,
+        timeout=CELL_TIMEOUT,
+        kernel_name="python3",
         resources={"metadata": {"path": str(workdir)}},
     )
     try:
         client.execute()
     except nbclient.exceptions.CellExecutionError as err:
-        index = next((i for i, cell in enumerate(nb.cells)
-                      if any(o.get("output_type") == "error" for o in cell.get("outputs", []))),
-                     None)
-        raise AssertionError(f"{path.parent.name}/{path.name}: code cell {index} failed:\n"
-                             f"{err}") from None
+        index = next(
+            (
+                i
+                for i, cell in enumerate(nb.cells)
+                if any(o.get("output_type") == "error" for o in cell.get("outputs", []))
+            ),
+            None,
+        )
+        raise AssertionError(
+            f"{path.parent.name}/{path.name}: code cell {index} failed:\n{err}"
+        ) from None
     return nb
 
 
@@ -57,8 +66,11 @@ def test_notebook_runs_top_to_bottom(path, tmp_path, monkeypatch):
     n_code = sum(cell.cell_type == "code" for cell in nb.cells)
     assert n_code > 0, f"{path.name} has no code cells"
     if path.parent.name == "notebooks":
-        images = sum("image/png" in out.get("data", {})
-                     for cell in nb.cells for out in cell.get("outputs", []))
+        images = sum(
+            "image/png" in out.get("data", {})
+            for cell in nb.cells
+            for out in cell.get("outputs", [])
+        )
         assert images > 0, f"{path.name} ran but showed no figure inline"
 
 
@@ -69,8 +81,9 @@ def test_there_are_lecture_notebooks():
 @pytest.mark.parametrize("path", LECTURES, ids=_ids(LECTURES))
 def test_lecture_notebook_is_paired_with_its_percent_source(path):
     source = path.with_suffix(".py")
-    assert source.exists(), (f"{source.name} missing: run "
-                             f"`jupytext --set-formats ipynb,py:percent {path.name}`")
+    assert source.exists(), (
+        f"{source.name} missing: run `jupytext --set-formats ipynb,py:percent {path.name}`"
+    )
     from_py = jupytext.read(source)
     from_nb = nbformat.read(path, as_version=4)
 
@@ -78,28 +91,37 @@ def test_lecture_notebook_is_paired_with_its_percent_source(path):
         return [(c.cell_type, c.source.strip()) for c in nb.cells]
 
     assert cells(from_py) == cells(from_nb), (
-        f"{path.name} and {source.name} differ: run `jupytext --sync notebooks/{path.name}`")
+        f"{path.name} and {source.name} differ: run `jupytext --sync notebooks/{path.name}`"
+    )
 
 
 def test_every_percent_source_has_its_notebook():
-    orphans = [p.name for p in (ROOT / "notebooks").glob("*.py")
-               if not p.with_suffix(".ipynb").exists()]
+    orphans = [
+        p.name for p in (ROOT / "notebooks").glob("*.py") if not p.with_suffix(".ipynb").exists()
+    ]
     assert not orphans, f"percent sources without a notebook: {orphans}"
 
 
 @pytest.mark.parametrize("path", LECTURES, ids=_ids(LECTURES))
 def test_lecture_notebook_is_committed_without_outputs(path):
     nb = nbformat.read(path, as_version=4)
-    stale = [i for i, c in enumerate(nb.cells)
-             if c.cell_type == "code" and (c.outputs or c.execution_count is not None)]
-    assert not stale, (f"{path.name} has outputs in cells {stale}; lecture notebooks are committed "
-                       f"clean: `jupyter nbconvert --clear-output --inplace {path}`")
+    stale = [
+        i
+        for i, c in enumerate(nb.cells)
+        if c.cell_type == "code" and (c.outputs or c.execution_count is not None)
+    ]
+    assert not stale, (
+        f"{path.name} has outputs in cells {stale}; lecture notebooks are committed "
+        f"clean: `jupyter nbconvert --clear-output --inplace {path}`"
+    )
 
 
 @pytest.mark.parametrize("path", LECTURES, ids=_ids(LECTURES))
 def test_lecture_notebook_reads_fast_flag_once_at_the_top(path):
     code = [c.source for c in nbformat.read(path, as_version=4).cells if c.cell_type == "code"]
     assert 'FAST = os.environ.get("TINYRL_FAST") == "1"' in code[0], (
-        f"{path.name}: the first code cell must set FAST from the TINYRL_FAST environment variable")
+        f"{path.name}: the first code cell must set FAST from the TINYRL_FAST environment variable"
+    )
     assert sum("TINYRL_FAST" in c for c in code) == 1, (
-        f"{path.name} reads TINYRL_FAST more than once")
+        f"{path.name} reads TINYRL_FAST more than once"
+    )

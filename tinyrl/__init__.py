@@ -60,9 +60,13 @@ def use_single_threaded_blas() -> str:
     except ImportError:
         import warnings
 
-        warnings.warn("use_single_threaded_blas: NumPy is already imported, so its BLAS keeps "
-                      "its threads; call it before importing numpy (or matplotlib), or "
-                      "pip install threadpoolctl", RuntimeWarning, stacklevel=2)
+        warnings.warn(
+            "use_single_threaded_blas: NumPy is already imported, so its BLAS keeps "
+            "its threads; call it before importing numpy (or matplotlib), or "
+            "pip install threadpoolctl",
+            RuntimeWarning,
+            stacklevel=2,
+        )
         return "unchanged"
     threadpool_limits(limits=1, user_api="blas")
     return "threadpoolctl"

@@ -84,12 +84,21 @@ def _interval(low, high, low_open=False, high_open=False) -> str:
 
 
 def check_int(name: str, value, *, low=None, high=None, allow_none: bool = False):
-    """``value`` as a Python ``int`` in ``[low, high]`` (either bound optional), or None if allowed."""
+    """``value`` as a Python ``int`` in ``[low, high]`` (either bound optional), or None."""
     if value is None and allow_none:
         return None
     bounds = _interval(low, high)
-    expected = "an int" + (f" in {bounds}" if low is not None and high is not None else
-                           f" {bounds}" if bounds else "") + (" or None" if allow_none else "")
+    expected = (
+        "an int"
+        + (
+            f" in {bounds}"
+            if low is not None and high is not None
+            else f" {bounds}"
+            if bounds
+            else ""
+        )
+        + (" or None" if allow_none else "")
+    )
     if not _is_int(value):
         fail(name, expected, value, error=ArgumentTypeError)
     if (low is not None and value < low) or (high is not None and value > high):
@@ -97,15 +106,27 @@ def check_int(name: str, value, *, low=None, high=None, allow_none: bool = False
     return int(value)
 
 
-def check_number(name: str, value, *, low=None, high=None, low_open: bool = False,
-                 high_open: bool = False, allow_none: bool = False):
+def check_number(
+    name: str,
+    value,
+    *,
+    low=None,
+    high=None,
+    low_open: bool = False,
+    high_open: bool = False,
+    allow_none: bool = False,
+):
     """``value`` as a finite Python ``float`` in the interval, or None if allowed."""
     if value is None and allow_none:
         return None
     bounds = _interval(low, high, low_open, high_open)
-    expected = ("a finite number" if not bounds else
-                f"a number in {bounds}" if low is not None and high is not None else
-                f"a number {bounds}") + (" or None" if allow_none else "")
+    expected = (
+        "a finite number"
+        if not bounds
+        else f"a number in {bounds}"
+        if low is not None and high is not None
+        else f"a number {bounds}"
+    ) + (" or None" if allow_none else "")
     if not _is_real(value):
         fail(name, expected, value, error=ArgumentTypeError)
     value = float(value)
@@ -129,7 +150,7 @@ def check_probability(name: str, value) -> float:
 
 
 def check_choice(name: str, value, options):
-    """``value`` if it is one of ``options`` (compared with ``==``), else a ValueError listing them."""
+    """``value`` if it is one of ``options`` (compared with ``==``), else a ValueError."""
     options = tuple(options)
     if not isinstance(value, (str, int, float, type(None))) or value not in options:
         fail(name, "one of " + ", ".join(repr(o) for o in options), value)
@@ -149,15 +170,20 @@ def check_finite_array(name: str, array, *, shape=None, dtype=float) -> np.ndarr
     if shape is not None:
         ok = out.ndim == len(shape) and all(s is None or s == n for s, n in zip(shape, out.shape))
         if not ok:
-            wanted = "(" + ", ".join("any" if s is None else str(s) for s in shape) + \
-                (",)" if len(shape) == 1 else ")")
+            wanted = (
+                "("
+                + ", ".join("any" if s is None else str(s) for s in shape)
+                + (",)" if len(shape) == 1 else ")")
+            )
             raise ValueError(f"{name}: expected an array of shape {wanted}, got shape {out.shape}")
     if out.dtype.kind in "fc":
         bad = ~np.isfinite(out)
         if bad.any():
             index = tuple(int(i) for i in np.argwhere(bad)[0])
-            raise ValueError(f"{name}: expected finite values, got {out[index]} at index "
-                             f"{index if out.ndim != 1 else index[0]}")
+            raise ValueError(
+                f"{name}: expected finite values, got {out[index]} at index "
+                f"{index if out.ndim != 1 else index[0]}"
+            )
     return out
 
 

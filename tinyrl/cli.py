@@ -9,6 +9,7 @@ NumPy is imported only inside the functions that run a subcommand, after :func:`
 asked for single-threaded BLAS (:func:`tinyrl.use_single_threaded_blas`): tinyrl's small
 matrices run fastest on one thread, and BLAS reads its thread count once, when NumPy loads.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -30,8 +31,9 @@ def _positive_int(text: str) -> int:
 
 # -- tinyrl digits -------------------------------------------------------------------------
 def _digits_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--epochs", type=_positive_int, default=30,
-                   help="passes over the data (default 30)")
+    p.add_argument(
+        "--epochs", type=_positive_int, default=30, help="passes over the data (default 30)"
+    )
     p.add_argument("--seed", type=int, default=0, help="seed of split, weights, order (0)")
     p.add_argument("--hidden", type=_positive_int, default=30, help="hidden units (default 30)")
 
@@ -41,9 +43,11 @@ def _run_digits(args) -> int:
 
     result = train_digits(epochs=args.epochs, hidden=args.hidden, seed=args.seed)
     correct = round(result.test_accuracy * result.n_test)
-    print(f"64-{args.hidden}-10 sigmoid MLP, {result.history.epochs} epochs of SGD on "
-          f"{result.n_train} images: test accuracy {result.test_accuracy:.1%} "
-          f"({correct}/{result.n_test})")
+    print(
+        f"64-{args.hidden}-10 sigmoid MLP, {result.history.epochs} epochs of SGD on "
+        f"{result.n_train} images: test accuracy {result.test_accuracy:.1%} "
+        f"({correct}/{result.n_test})"
+    )
     return 0
 
 
@@ -52,8 +56,12 @@ def _grade_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("path", help="a .ipynb or .py submission, or a folder of them")
     p.add_argument("--exercise", help="exercise id, e.g. 01 (default: from the notebook)")
     p.add_argument("--timeout", type=float, help="seconds per case (default: the exercise's)")
-    p.add_argument("--gradescope", metavar="JSON", help="write Gradescope's results.json here "
-                   "(for a folder: a directory of one JSON per submission)")
+    p.add_argument(
+        "--gradescope",
+        metavar="JSON",
+        help="write Gradescope's results.json here "
+        "(for a folder: a directory of one JSON per submission)",
+    )
     p.add_argument("--csv", metavar="CSV", help="write a CSV summary, one row per submission")
     p.add_argument("--jobs", type=int, default=1, help="submissions graded at once (default 1)")
     p.add_argument("--student-id", help="seeds the inputs (default: the file name)")
@@ -64,9 +72,15 @@ def _run_grade(args) -> int:
 
     if args.jobs < 1:
         raise SystemExit(f"tinyrl grade: --jobs must be >= 1; got {args.jobs}")
-    return grade_command(args.path, exercise=args.exercise, timeout=args.timeout,
-                         gradescope_path=args.gradescope, csv_path=args.csv, jobs=args.jobs,
-                         student_id=args.student_id)
+    return grade_command(
+        args.path,
+        exercise=args.exercise,
+        timeout=args.timeout,
+        gradescope_path=args.gradescope,
+        csv_path=args.csv,
+        jobs=args.jobs,
+        student_id=args.student_id,
+    )
 
 
 # -- tinyrl exercises ----------------------------------------------------------------------
@@ -83,8 +97,13 @@ def _run_exercises(args) -> int:
 
     if args.action == "export" and not (args.tool and args.out):
         raise SystemExit("tinyrl exercises export: needs --tool nbgrader|otter and --out DIR")
-    return exercises_command(args.action, solutions=args.solutions, exercises=args.exercises,
-                             tool=args.tool, out=args.out)
+    return exercises_command(
+        args.action,
+        solutions=args.solutions,
+        exercises=args.exercises,
+        tool=args.tool,
+        out=args.out,
+    )
 
 
 # -- tinyrl train --------------------------------------------------------------------------
@@ -104,10 +123,12 @@ def _run_train(args) -> int:
     if args.steps < 1:
         raise SystemExit(f"tinyrl train: --steps must be >= 1; got {args.steps}")
     out = args.out or os.path.join("runs", f"{args.algorithm}-{args.env_id}-seed{args.seed}")
-    run = train_dqn(args.env_id, steps=args.steps, seed=args.seed, out=out,
-                    verbose=0 if args.quiet else 1)
-    curve = save_learning_curve(run.history, os.path.join(out, "learning_curve.png"),
-                                title=f"DQN on {args.env_id}")
+    run = train_dqn(
+        args.env_id, steps=args.steps, seed=args.seed, out=out, verbose=0 if args.quiet else 1
+    )
+    curve = save_learning_curve(
+        run.history, os.path.join(out, "learning_curve.png"), title=f"DQN on {args.env_id}"
+    )
     print(run.summary(args.env_id))
     print(f"saved {run.model_path} and {curve}")
     return 0
@@ -118,34 +139,50 @@ class Subcommand:
     """One row of the table: ``tinyrl NAME ...``."""
 
     name: str
-    help: str                                       # the line in ``tinyrl --help``
-    description: str                                # the paragraph in ``tinyrl NAME --help``
+    help: str  # the line in ``tinyrl --help``
+    description: str  # the paragraph in ``tinyrl NAME --help``
     arguments: Callable[[argparse.ArgumentParser], None]
-    run: Callable[[argparse.Namespace], int]        # returns the exit code
+    run: Callable[[argparse.Namespace], int]  # returns the exit code
 
 
 # Every subcommand, in the order `tinyrl --help` lists them.
 SUBCOMMANDS = (
-    Subcommand("digits", "train a 64-30-10 sigmoid MLP on the digits by SGD",
-               "Train the lecture's sigmoid MLP (squared error, SGD, lr 3.0, minibatches of "
-               "10) on the shipped 8x8 digits and print its accuracy on the 397 test images.",
-               _digits_arguments, _run_digits),
-    Subcommand("grade", "grade exercise submissions (isolated, with feedback)",
-               "Run each submission's functions in a separate process with time and memory "
-               "limits, on inputs seeded per student, and compare them with tinyrl's own "
-               "implementation.",
-               _grade_arguments, _run_grade),
-    Subcommand("exercises", "generate exercises/ from solutions/",
-               "build: write exercises/NN_*.ipynb from solutions/ (solution regions become "
-               "stubs); check: exit 1 if exercises/ is not what build writes; export: the "
-               "solutions with nbgrader's or otter-grader's metadata.",
-               _exercises_arguments, _run_exercises),
-    Subcommand("train", "train a DQN on an environment, save model and curve",
-               "Train a DQN (tinyrl.agents.DQN, default hyper-parameters) with a progress "
-               "bar, stop once an evaluation reaches the environment's reward threshold, "
-               "evaluate 100 greedy episodes, and write DIR/model.npz and "
-               "DIR/learning_curve.png.",
-               _train_arguments, _run_train),
+    Subcommand(
+        "digits",
+        "train a 64-30-10 sigmoid MLP on the digits by SGD",
+        "Train the lecture's sigmoid MLP (squared error, SGD, lr 3.0, minibatches of "
+        "10) on the shipped 8x8 digits and print its accuracy on the 397 test images.",
+        _digits_arguments,
+        _run_digits,
+    ),
+    Subcommand(
+        "grade",
+        "grade exercise submissions (isolated, with feedback)",
+        "Run each submission's functions in a separate process with time and memory "
+        "limits, on inputs seeded per student, and compare them with tinyrl's own "
+        "implementation.",
+        _grade_arguments,
+        _run_grade,
+    ),
+    Subcommand(
+        "exercises",
+        "generate exercises/ from solutions/",
+        "build: write exercises/NN_*.ipynb from solutions/ (solution regions become "
+        "stubs); check: exit 1 if exercises/ is not what build writes; export: the "
+        "solutions with nbgrader's or otter-grader's metadata.",
+        _exercises_arguments,
+        _run_exercises,
+    ),
+    Subcommand(
+        "train",
+        "train a DQN on an environment, save model and curve",
+        "Train a DQN (tinyrl.agents.DQN, default hyper-parameters) with a progress "
+        "bar, stop once an evaluation reaches the environment's reward threshold, "
+        "evaluate 100 greedy episodes, and write DIR/model.npz and "
+        "DIR/learning_curve.png.",
+        _train_arguments,
+        _run_train,
+    ),
 )
 
 
@@ -155,8 +192,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"tinyrl {tinyrl.__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for command in SUBCOMMANDS:
-        p = subparsers.add_parser(command.name, help=command.help,
-                                  description=command.description)
+        p = subparsers.add_parser(command.name, help=command.help, description=command.description)
         command.arguments(p)
         p.set_defaults(func=command.run)
     return parser
@@ -164,7 +200,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the process exit code."""
-    if "numpy" not in sys.modules:   # the console script; a Python caller chose its threads
+    if "numpy" not in sys.modules:  # the console script; a Python caller chose its threads
         tinyrl.use_single_threaded_blas()
     parser = build_parser()
     args = parser.parse_args(argv)

@@ -25,6 +25,7 @@ An env registered with :func:`tinyrl.envs.register` after this import is added b
 :func:`register_gymnasium_envs` again. The adapter itself is
 :class:`tinyrl.envs.interop.GymnasiumEnv`.
 """
+
 from tinyrl.envs.interop import (
     GymnasiumEnv,
     make_gymnasium_env,
@@ -34,4 +35,4 @@ from tinyrl.envs.interop import (
 
 __all__ = ["GymnasiumEnv", "make_gymnasium_env", "register_gymnasium_envs", "to_gymnasium_space"]
 
-register_gymnasium_envs()       # the plugin's one job; idempotent
+register_gymnasium_envs()  # the plugin's one job; idempotent

@@ -1,4 +1,5 @@
 """DQN: the TD target and its gradient, the target network, errors, files, and learning CartPole."""
+
 import doctest
 import json
 
@@ -18,17 +19,29 @@ ACTIONS = Discrete(4)
 
 def small_agent(**kw):
     """A float64 agent on a 3-feature, 4-action problem (float64 for finite differences)."""
-    kw = {"hidden": (8,), "dtype": "float64", "loss": "mse", "seed": 0, "double": False,
-          "train_freq": 1, "gradient_steps": 1, **kw}
+    kw = {
+        "hidden": (8,),
+        "dtype": "float64",
+        "loss": "mse",
+        "seed": 0,
+        "double": False,
+        "train_freq": 1,
+        "gradient_steps": 1,
+        **kw,
+    }
     return DQN(OBS, ACTIONS, **kw)
 
 
 def random_batch(n=6, seed=1, terminated=None, truncated=None):
     rng = np.random.default_rng(seed)
-    return Batch(obs=rng.normal(size=(n, 3)), actions=rng.integers(0, 4, size=n),
-                 rewards=rng.normal(size=n), next_obs=rng.normal(size=(n, 3)),
-                 terminated=np.zeros(n, bool) if terminated is None else np.asarray(terminated),
-                 truncated=np.zeros(n, bool) if truncated is None else np.asarray(truncated))
+    return Batch(
+        obs=rng.normal(size=(n, 3)),
+        actions=rng.integers(0, 4, size=n),
+        rewards=rng.normal(size=n),
+        next_obs=rng.normal(size=(n, 3)),
+        terminated=np.zeros(n, bool) if terminated is None else np.asarray(terminated),
+        truncated=np.zeros(n, bool) if truncated is None else np.asarray(truncated),
+    )
 
 
 def perturb_weights(net, seed=5, scale=0.5):
@@ -53,15 +66,16 @@ def test_td_target_matches_a_loop_over_transitions():
     b = random_batch(terminated=[True, False, False, True, False, False])
     y = agent.td_targets(b.rewards, b.next_obs, b.terminated)
     for i in range(len(b)):
-        q_next = agent.target_network.forward(b.next_obs[i:i + 1])[0]  # (A,)
+        q_next = agent.target_network.forward(b.next_obs[i : i + 1])[0]  # (A,)
         expected = b.rewards[i] + (0.0 if b.terminated[i] else 0.9 * q_next.max())
         assert y[i] == pytest.approx(expected, abs=1e-12)
 
 
 def test_terminated_does_not_bootstrap_but_truncated_does():
     agent = small_agent(gamma=0.99)
-    b = random_batch(n=4, terminated=[True, True, False, False],
-                     truncated=[False, False, True, True])
+    b = random_batch(
+        n=4, terminated=[True, True, False, False], truncated=[False, False, True, True]
+    )
     y = agent.td_targets(b.rewards, b.next_obs, b.terminated)
     np.testing.assert_array_equal(y[:2], b.rewards[:2])  # terminal: y = r exactly
     v_next = agent.target_network.forward(b.next_obs[2:]).max(axis=1)
@@ -182,8 +196,14 @@ def test_an_update_lowers_the_loss_on_its_batch():
 def fill(agent, n, seed=0):
     rng = np.random.default_rng(seed)
     for _ in range(n):
-        logs = agent.observe(rng.normal(size=3), int(rng.integers(4)), float(rng.normal()),
-                             rng.normal(size=3), bool(rng.random() < 0.1), False)
+        logs = agent.observe(
+            rng.normal(size=3),
+            int(rng.integers(4)),
+            float(rng.normal()),
+            rng.normal(size=3),
+            bool(rng.random() < 0.1),
+            False,
+        )
     return logs
 
 
@@ -193,14 +213,14 @@ def params_of(net):
 
 def test_target_network_is_frozen_between_hard_syncs():
     agent = small_agent(batch_size=4, learning_starts=4, target_update_interval=25)
-    fill(agent, 26)                                      # first sync at step 25
+    fill(agent, 26)  # first sync at step 25
     frozen, online = params_of(agent.target_network), params_of(agent.q_network)
-    fill(agent, 23, seed=1)                              # steps 27..49: no sync
+    fill(agent, 23, seed=1)  # steps 27..49: no sync
     assert agent.updates == 49 - 4 + 1
     for name, p in agent.target_network.parameters().items():
         np.testing.assert_array_equal(p, frozen[name])
         assert not np.allclose(agent.q_network.parameters()[name], online[name])
-    fill(agent, 1, seed=2)                               # step 50: theta^- <- theta
+    fill(agent, 1, seed=2)  # step 50: theta^- <- theta
     for name, p in agent.target_network.parameters().items():
         np.testing.assert_array_equal(p, agent.q_network.parameters()[name])
 
@@ -209,7 +229,7 @@ def test_soft_target_update():
     agent = small_agent(batch_size=4, learning_starts=4, target_update_interval=10, tau=0.1)
     fill(agent, 9)
     before = params_of(agent.target_network)
-    fill(agent, 1, seed=1)                               # step 10: Polyak averaging
+    fill(agent, 1, seed=1)  # step 10: Polyak averaging
     for name, p in agent.target_network.parameters().items():
         expected = 0.1 * agent.q_network.parameters()[name] + 0.9 * before[name]
         np.testing.assert_allclose(p, expected)
@@ -224,8 +244,9 @@ def test_learning_starts_and_train_freq():
 
 # -- acting and exploration ---------------------------------------------------------------
 def test_epsilon_decays_linearly_and_greedy_acts_by_argmax():
-    agent = small_agent(epsilon_start=1.0, epsilon_end=0.1, exploration_steps=100,
-                        learning_starts=10**6)
+    agent = small_agent(
+        epsilon_start=1.0, epsilon_end=0.1, exploration_steps=100, learning_starts=10**6
+    )
     fill(agent, 50)
     assert agent.epsilon == pytest.approx(0.55)
     fill(agent, 100)
@@ -265,20 +286,25 @@ def test_image_observations_are_rejected():
         DQN(Box(0, 255, shape=(8, 8)), ACTIONS)
 
 
-@pytest.mark.parametrize("kw, message", [
-    ({"lr": 0}, r"^lr: expected a number > 0, got 0.0$"),
-    ({"gamma": 1.5}, r"^gamma: expected a number in \[0, 1\], got 1.5$"),
-    ({"gamma": "0.9"}, r"^gamma: expected a number in \[0, 1\], got str '0.9'$"),
-    ({"tau": 0.0}, r"^tau: expected a number in \(0, 1\], got 0.0$"),
-    ({"batch_size": 0}, r"^batch_size: expected an int >= 1, got 0$"),
-    ({"hidden": (64, -1)}, r"^hidden: expected a tuple of ints >= 1, got tuple \(64, -1\)$"),
-    ({"loss": "l1"}, r"^loss: expected one of 'mse', 'huber', got str 'l1'$"),
-    ({"optimizer": "sgd"}, r"^optimizer: expected one of 'adam', 'rmsprop', got str 'sgd'$"),
-    ({"dtype": "float16"}, r"^dtype: expected one of 'float32', 'float64', got str 'float16'$"),
-    ({"learning_starts": -1}, r"^learning_starts: expected an int >= 0, got -1$"),
-    ({"buffer_size": 10, "batch_size": 64},
-     r"^batch_size: expected an int <= buffer_size = 10, got 64$"),
-])
+@pytest.mark.parametrize(
+    "kw, message",
+    [
+        ({"lr": 0}, r"^lr: expected a number > 0, got 0.0$"),
+        ({"gamma": 1.5}, r"^gamma: expected a number in \[0, 1\], got 1.5$"),
+        ({"gamma": "0.9"}, r"^gamma: expected a number in \[0, 1\], got str '0.9'$"),
+        ({"tau": 0.0}, r"^tau: expected a number in \(0, 1\], got 0.0$"),
+        ({"batch_size": 0}, r"^batch_size: expected an int >= 1, got 0$"),
+        ({"hidden": (64, -1)}, r"^hidden: expected a tuple of ints >= 1, got tuple \(64, -1\)$"),
+        ({"loss": "l1"}, r"^loss: expected one of 'mse', 'huber', got str 'l1'$"),
+        ({"optimizer": "sgd"}, r"^optimizer: expected one of 'adam', 'rmsprop', got str 'sgd'$"),
+        ({"dtype": "float16"}, r"^dtype: expected one of 'float32', 'float64', got str 'float16'$"),
+        ({"learning_starts": -1}, r"^learning_starts: expected an int >= 0, got -1$"),
+        (
+            {"buffer_size": 10, "batch_size": 64},
+            r"^batch_size: expected an int <= buffer_size = 10, got 64$",
+        ),
+    ],
+)
 def test_bad_hyperparameters(kw, message):
     with pytest.raises(ValueError, match=message):
         DQN(OBS, ACTIONS, **kw)
@@ -291,8 +317,11 @@ def test_unknown_hyperparameter():
 
 def test_wrong_observation_shape():
     agent = small_agent(epsilon_start=0.0, epsilon_end=0.0)
-    with pytest.raises(ValueError, match=r"^obs: expected an array of shape \(3,\), got shape "
-                                         r"\(4,\)$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^obs: expected an array of shape \(3,\), got shape "
+        r"\(4,\)$",
+    ):
         agent.act(np.zeros(4))
 
 
@@ -306,8 +335,10 @@ def test_save_and_load(tmp_path):
     assert loaded.epsilon == agent.epsilon
     obs = np.random.default_rng(0).normal(size=(10, 3))
     np.testing.assert_array_equal(loaded.q_values(obs), agent.q_values(obs))
-    np.testing.assert_array_equal(loaded.target_network.forward(obs.astype(np.float32)),
-                                  agent.target_network.forward(obs.astype(np.float32)))
+    np.testing.assert_array_equal(
+        loaded.target_network.forward(obs.astype(np.float32)),
+        agent.target_network.forward(obs.astype(np.float32)),
+    )
 
 
 # -- learning -----------------------------------------------------------------------------
@@ -336,8 +367,15 @@ def test_learns_cartpole():
 def test_trains_on_gymnasium_cartpole():
     gym = pytest.importorskip("gymnasium")
     env = gym.make("CartPole-v1")
-    agent = DQN(env.observation_space, env.action_space, seed=0, hidden=(32,), learning_starts=200,
-                train_freq=4, gradient_steps=2)
+    agent = DQN(
+        env.observation_space,
+        env.action_space,
+        seed=0,
+        hidden=(32,),
+        learning_starts=200,
+        train_freq=4,
+        gradient_steps=2,
+    )
     history = train(env, agent, total_steps=2_000, seed=0, verbose=0)
     assert agent.updates == 2 * ((2_000 - 200) // 4 + 1)  # a round at every 4th step from 200
     assert_losses_finite(history)
@@ -348,8 +386,17 @@ def test_trains_on_gymnasium_cartpole():
 def test_train_dqn_saves_a_model_that_acts_the_same(tmp_path):
     from tinyrl.agents.run import train_dqn
 
-    run = train_dqn("CartPole-v1", steps=600, seed=0, out=tmp_path, verbose=0, eval_every=300,
-                    final_episodes=5, hidden=(16,), learning_starts=300)
+    run = train_dqn(
+        "CartPole-v1",
+        steps=600,
+        seed=0,
+        out=tmp_path,
+        verbose=0,
+        eval_every=300,
+        final_episodes=5,
+        hidden=(16,),
+        learning_starts=300,
+    )
     assert run.model_path == tmp_path / "model.npz" and run.model_path.exists()
     assert run.history.total_steps == 600 and len(run.history.eval_returns) == 2  # every 300
     assert run.threshold == 475 and run.solved == (run.evaluation.mean >= 475)
@@ -362,8 +409,10 @@ def test_train_dqn_saves_a_model_that_acts_the_same(tmp_path):
 def test_cli_train_writes_model_and_curve(tmp_path, capsys):
     from tinyrl.cli import main
 
-    assert main(["train", "dqn", "CartPole-v1", "--steps", "300", "--out", str(tmp_path),
-                 "--quiet"]) == 0
+    assert (
+        main(["train", "dqn", "CartPole-v1", "--steps", "300", "--out", str(tmp_path), "--quiet"])
+        == 0
+    )
     assert (tmp_path / "model.npz").exists() and (tmp_path / "learning_curve.png").exists()
     assert "greedy episodes after 300 steps" in capsys.readouterr().out
 
@@ -372,16 +421,17 @@ def test_cli_train_writes_model_and_curve(tmp_path, capsys):
 def test_td_target_formula_and_its_double_variant():
     r = np.array([1.0, 2.0, -1.0])
     q_next = np.array([[0.0, 3.0], [1.0, -2.0], [5.0, 4.0]])
-    online = np.array([[9.0, 0.0], [0.0, 9.0], [0.0, 1.0]])       # picks a' = 0, 1, 1
-    done = np.array([False, False, True])                           # truncated is not done
+    online = np.array([[9.0, 0.0], [0.0, 9.0], [0.0, 1.0]])  # picks a' = 0, 1, 1
+    done = np.array([False, False, True])  # truncated is not done
     np.testing.assert_array_equal(dqn_module.td_target(r, q_next, done, 0.5), [2.5, 2.5, -1.0])
-    np.testing.assert_array_equal(dqn_module.double_td_target(r, q_next, online, done, 0.5),
-                                  [1.0, 1.0, -1.0])
+    np.testing.assert_array_equal(
+        dqn_module.double_td_target(r, q_next, online, done, 0.5), [1.0, 1.0, -1.0]
+    )
 
 
 def test_q_loss_gradient_formulas():
     q = np.array([[1.0, 5.0], [0.0, -3.0]])
-    actions, y = np.array([1, 0]), np.array([2.0, 0.5])            # delta = 3, -0.5
+    actions, y = np.array([1, 0]), np.array([2.0, 0.5])  # delta = 3, -0.5
     loss, grad = dqn_module.q_loss_gradient(q, actions, y)
     assert loss == pytest.approx((9 + 0.25) / 4)
     np.testing.assert_allclose(grad, [[0.0, 1.5], [-0.25, 0.0]])
@@ -396,8 +446,13 @@ def test_the_class_calls_the_plain_functions():
     agent = small_agent(double=True, loss="huber", gamma=0.9)
     perturb_weights(agent.target_network)
     b = random_batch(n=8)
-    y = dqn_module.double_td_target(b.rewards, agent.target_network.forward(b.next_obs),
-                                    agent.q_network.forward(b.next_obs), b.terminated, 0.9)
+    y = dqn_module.double_td_target(
+        b.rewards,
+        agent.target_network.forward(b.next_obs),
+        agent.q_network.forward(b.next_obs),
+        b.terminated,
+        0.9,
+    )
     np.testing.assert_array_equal(agent.td_targets(b.rewards, b.next_obs, b.terminated), y)
     loss, grad = dqn_module.q_loss_gradient(agent.q_network.forward(b.obs), b.actions, y, "huber")
     got = agent.loss_gradient(b)
@@ -407,40 +462,53 @@ def test_the_class_calls_the_plain_functions():
 
 def test_lecture_preset_is_one_update_per_step_and_a_hard_copy_every_c_steps():
     c = DQNConfig.lecture(target_update_interval=20)
-    assert (c.train_freq, c.gradient_steps, c.tau, c.double, c.loss, c.max_grad_norm) == \
-        (1, 1, 1.0, False, "mse", None)
-    assert DQNConfig() != DQNConfig.lecture() and DQNConfig().double   # defaults stay tuned
+    assert (c.train_freq, c.gradient_steps, c.tau, c.double, c.loss, c.max_grad_norm) == (
+        1,
+        1,
+        1.0,
+        False,
+        "mse",
+        None,
+    )
+    assert DQNConfig() != DQNConfig.lecture() and DQNConfig().double  # defaults stay tuned
     agent = DQN(OBS, ACTIONS, config=c, hidden=(8,), batch_size=4, learning_starts=4, seed=0)
     fill(agent, 19)
     assert agent.updates == 16
-    assert not np.array_equal(agent.target_network.parameters()["dense0.W"],
-                              agent.q_network.parameters()["dense0.W"])
-    fill(agent, 1, seed=1)                               # step 20: theta^- <- theta
+    assert not np.array_equal(
+        agent.target_network.parameters()["dense0.W"], agent.q_network.parameters()["dense0.W"]
+    )
+    fill(agent, 1, seed=1)  # step 20: theta^- <- theta
     for name, p in agent.target_network.parameters().items():
         np.testing.assert_array_equal(p, agent.q_network.parameters()[name])
 
 
 # -- bad transitions --------------------------------------------------------------------
-@pytest.mark.parametrize("action, match", [
-    (-1, r"^action: expected an int in \[0, 3\], got -1$"),      # used to train action 3
-    (4, r"^action: expected an int in \[0, 3\], got 4$"),        # used to crash later
-    (2.7, r"^action: expected an int in \[0, 3\], got float 2.7$"),
-    (True, "got bool True"),
-])
+@pytest.mark.parametrize(
+    "action, match",
+    [
+        (-1, r"^action: expected an int in \[0, 3\], got -1$"),  # used to train action 3
+        (4, r"^action: expected an int in \[0, 3\], got 4$"),  # used to crash later
+        (2.7, r"^action: expected an int in \[0, 3\], got float 2.7$"),
+        (True, "got bool True"),
+    ],
+)
 def test_actions_outside_the_space_are_refused_at_observe(action, match):
     agent = small_agent()
     with pytest.raises(ValueError, match=match):
         agent.observe(np.zeros(3), action, 0.0, np.zeros(3), False, False)
     assert len(agent.buffer) == 0 and agent.steps == 0
-    agent.observe(np.zeros(3), np.int64(3), 0.0, np.zeros(3), False, False)   # numpy ints pass
+    agent.observe(np.zeros(3), np.int64(3), 0.0, np.zeros(3), False, False)  # numpy ints pass
     assert agent.buffer.actions[0] == 3
 
 
-@pytest.mark.parametrize("where, match", [
-    ("obs", r"^obs: expected finite values, got nan at index 1$"),
-    ("next_obs", r"^next_obs: expected finite values, got inf at index 1$"),
-    ("reward", r"^reward: expected a finite number, got nan$"),
-])
+@pytest.mark.parametrize(
+    "where, match",
+    [
+        ("obs", r"^obs: expected finite values, got nan at index 1$"),
+        ("next_obs", r"^next_obs: expected finite values, got inf at index 1$"),
+        ("reward", r"^reward: expected a finite number, got nan$"),
+    ],
+)
 def test_non_finite_transitions_are_refused_before_they_reach_the_weights(where, match):
     agent = small_agent(batch_size=2, learning_starts=2)
     fill(agent, 3)
@@ -486,8 +554,11 @@ def test_load_refuses_bad_files_with_one_clear_error(tmp_path):
         with pytest.raises(ValueError) as info:
             DQN.load(path)
         assert str(path) in str(info.value), (name, str(info.value))
-    with pytest.raises(ValueError, match=r"nan.npz\['q/dense0.W'\]: expected finite values, got "
-                                         r"nan at index \(0, 0\)$"):
+    with pytest.raises(
+        ValueError,
+        match=r"nan.npz\['q/dense0.W'\]: expected finite values, got "
+        r"nan at index \(0, 0\)$",
+    ):
         DQN.load(tmp_path / "nan.npz")
     with pytest.raises(FileNotFoundError):
         DQN.load(tmp_path / "missing.npz")

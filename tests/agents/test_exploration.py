@@ -1,14 +1,22 @@
 """Schedules and exploration strategies: formulas, vectorised-vs-scalar, tie breaking, errors."""
+
 import doctest
 import math
 
 import numpy as np
 import pytest
 
-from tinyrl.agents import (Boltzmann, Constant, EpsilonGreedy, Exponential, Linear, LogDecay,
-                           Polynomial)
-from tinyrl.agents import exploration as exploration_module
-from tinyrl.agents import schedules as schedules_module
+from tinyrl.agents import (
+    Boltzmann,
+    Constant,
+    EpsilonGreedy,
+    Exponential,
+    Linear,
+    LogDecay,
+    Polynomial,
+    exploration as exploration_module,
+    schedules as schedules_module,
+)
 from tinyrl.agents.exploration import greedy_action
 from tinyrl.agents.schedules import as_schedule
 
@@ -16,14 +24,21 @@ from tinyrl.agents.schedules import as_schedule
 def test_log_decay_is_the_tutorials_formula():
     schedule = LogDecay(min_value=0.1, decay=25)
     for t in range(0, 1000, 7):  # get_explore_rate / get_lr of the GameDev Academy tutorial
-        expected = max(0.1, min(1., 1. - math.log10((t + 1) / 25)))
+        expected = max(0.1, min(1.0, 1.0 - math.log10((t + 1) / 25)))
         assert schedule(t) == pytest.approx(expected, abs=1e-15)
     assert schedule(0) == 1.0 and schedule(24) == 1.0 and schedule(10_000) == 0.1
 
 
-@pytest.mark.parametrize("schedule", [Constant(0.3), Linear(1.0, 0.1, 50),
-                                      Exponential(1.0, 0.05, 0.9), LogDecay(0.01, 10),
-                                      Polynomial(0.5, 0.8)])
+@pytest.mark.parametrize(
+    "schedule",
+    [
+        Constant(0.3),
+        Linear(1.0, 0.1, 50),
+        Exponential(1.0, 0.05, 0.9),
+        LogDecay(0.01, 10),
+        Polynomial(0.5, 0.8),
+    ],
+)
 def test_array_of_times_equals_scalar_calls(schedule):
     t = np.arange(200)
     values = schedule(t)
@@ -43,18 +58,26 @@ def test_linear_and_exponential_endpoints():
     assert Polynomial(1.0, 1.0)(3) == 0.25 and Polynomial(2.0, 0.5)(0) == 2.0
 
 
-@pytest.mark.parametrize("make, match", [
-    (lambda: Linear(1.0, 0.0, 0), r"^duration: expected a number > 0, got 0.0$"),
-    (lambda: Exponential(1.0, 0.0, 1.5), r"^rate: expected a number in \(0, 1\], got 1.5$"),
-    (lambda: LogDecay(min_value=2.0), r"^min_value: expected a number <= 1, got 2.0$"),
-    (lambda: Constant(float("nan")), r"^value: expected a finite number, got nan$"),
-    (lambda: as_schedule(1.5, "alpha", 0, 1), r"^alpha: expected a number in \[0, 1\], got 1.5$"),
-    (lambda: EpsilonGreedy(-0.1), r"^epsilon: expected a number in \[0, 1\], got -0.1$"),
-    (lambda: EpsilonGreedy(Linear(1.5, 0.1, 10)),
-     r"^epsilon: expected a schedule with values in \[0, 1\], got Linear\(.*\) with values "
-     r"in \[0.1, 1.5\]$"),
-    (lambda: Boltzmann(0.0), r"^temperature: expected a number > 0, got 0.0$"),
-])
+@pytest.mark.parametrize(
+    "make, match",
+    [
+        (lambda: Linear(1.0, 0.0, 0), r"^duration: expected a number > 0, got 0.0$"),
+        (lambda: Exponential(1.0, 0.0, 1.5), r"^rate: expected a number in \(0, 1\], got 1.5$"),
+        (lambda: LogDecay(min_value=2.0), r"^min_value: expected a number <= 1, got 2.0$"),
+        (lambda: Constant(float("nan")), r"^value: expected a finite number, got nan$"),
+        (
+            lambda: as_schedule(1.5, "alpha", 0, 1),
+            r"^alpha: expected a number in \[0, 1\], got 1.5$",
+        ),
+        (lambda: EpsilonGreedy(-0.1), r"^epsilon: expected a number in \[0, 1\], got -0.1$"),
+        (
+            lambda: EpsilonGreedy(Linear(1.5, 0.1, 10)),
+            r"^epsilon: expected a schedule with values in \[0, 1\], got Linear\(.*\) with values "
+            r"in \[0.1, 1.5\]$",
+        ),
+        (lambda: Boltzmann(0.0), r"^temperature: expected a number > 0, got 0.0$"),
+    ],
+)
 def test_bad_schedules_raise_value_error(make, match):
     with pytest.raises(ValueError, match=match):
         make()
@@ -101,8 +124,8 @@ def test_boltzmann_is_a_stable_softmax_batched():
     p = Boltzmann(1.0).probabilities(q)
     assert np.all(np.isfinite(p))
     assert np.allclose(p, [[1 / (1 + math.e), math.e / (1 + math.e)], [0.5, 0.5], [0.25, 0.75]])
-    assert np.allclose(Boltzmann(1e6).probabilities(q[0]), 0.5, atol=1e-3)   # hot: uniform
-    assert Boltzmann(1e-3).select(q[0], np.random.default_rng(0)) == 1        # cold: greedy
+    assert np.allclose(Boltzmann(1e6).probabilities(q[0]), 0.5, atol=1e-3)  # hot: uniform
+    assert Boltzmann(1e-3).select(q[0], np.random.default_rng(0)) == 1  # cold: greedy
 
 
 def test_rate_follows_the_schedule():
@@ -114,8 +137,11 @@ def test_rate_follows_the_schedule():
 
 
 def test_bad_q_values():
-    with pytest.raises(ValueError, match=r"^q_values: expected an array of shape \(n_actions,\) "
-                                         r"or \(batch, n_actions\), got shape"):
+    with pytest.raises(
+        ValueError,
+        match=r"^q_values: expected an array of shape \(n_actions,\) "
+        r"or \(batch, n_actions\), got shape",
+    ):
         EpsilonGreedy(0.1).probabilities(np.zeros((2, 2, 2)))
     with pytest.raises(ValueError, match="select takes the q_values of one state"):
         Boltzmann(1.0).select(np.zeros((3, 2)), np.random.default_rng(0))

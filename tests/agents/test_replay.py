@@ -1,4 +1,5 @@
 """ReplayBuffer: ring-buffer order, memory, seeded uniform sampling, errors."""
+
 import doctest
 
 import numpy as np
@@ -12,8 +13,14 @@ def filled(capacity, n, obs_dim=3, seed=0):
     """A buffer holding transitions t = 0..n-1 whose every field encodes t."""
     buf = ReplayBuffer(capacity, obs_shape=(obs_dim,), seed=seed)
     for t in range(n):
-        buf.add(np.full(obs_dim, t), action=t, reward=10.0 * t, next_obs=np.full(obs_dim, t + 1),
-                terminated=t % 3 == 0, truncated=t % 5 == 0)
+        buf.add(
+            np.full(obs_dim, t),
+            action=t,
+            reward=10.0 * t,
+            next_obs=np.full(obs_dim, t + 1),
+            terminated=t % 3 == 0,
+            truncated=t % 5 == 0,
+        )
     return buf
 
 
@@ -117,11 +124,17 @@ def test_bad_rng():
 
 def test_wrong_observation_shape():
     buf = ReplayBuffer(4, obs_shape=(4,))
-    with pytest.raises(ValueError, match=r"^obs: expected an array of shape \(4,\), got shape "
-                                         r"\(3,\)$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^obs: expected an array of shape \(4,\), got shape "
+        r"\(3,\)$",
+    ):
         buf.add(np.zeros(3), 0, 0.0, np.zeros(4), False)
-    with pytest.raises(ValueError, match=r"^next_obs: expected an array of shape \(4,\), got "
-                                         r"shape \(\)$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^next_obs: expected an array of shape \(4,\), got "
+        r"shape \(\)$",
+    ):
         buf.add(np.zeros(4), 0, 0.0, 0.0, False)
 
 
@@ -142,12 +155,15 @@ def test_bad_obs_shape_is_named(obs_shape):
         ReplayBuffer(4, obs_shape=obs_shape)
 
 
-@pytest.mark.parametrize("action, n_actions, match", [
-    (2.7, None, r"^action: expected an int >= 0, got float 2.7$"),   # used to store 2
-    (-1, None, r"^action: expected an int >= 0, got -1$"),
-    (3, 3, r"^action: expected an int in \[0, 2\], got 3$"),
-    (np.bool_(True), 3, "got bool True$"),
-])
+@pytest.mark.parametrize(
+    "action, n_actions, match",
+    [
+        (2.7, None, r"^action: expected an int >= 0, got float 2.7$"),  # used to store 2
+        (-1, None, r"^action: expected an int >= 0, got -1$"),
+        (3, 3, r"^action: expected an int in \[0, 2\], got 3$"),
+        (np.bool_(True), 3, "got bool True$"),
+    ],
+)
 def test_actions_must_be_indices_in_the_space(action, n_actions, match):
     buf = ReplayBuffer(4, obs_shape=(2,), n_actions=n_actions)
     with pytest.raises(ValueError, match=match):
@@ -157,12 +173,20 @@ def test_actions_must_be_indices_in_the_space(action, n_actions, match):
     assert buf.actions[0] == 2
 
 
-@pytest.mark.parametrize("obs, reward, next_obs, match", [
-    ([0.0, np.nan], 0.0, [0.0, 0.0], r"^obs: expected finite values, got nan at index 1$"),
-    ([0.0, 0.0], 0.0, [-np.inf, 0.0], r"^next_obs: expected finite values, got -inf at index 0$"),
-    ([0.0, 0.0], np.inf, [0.0, 0.0], r"^reward: expected a finite number, got inf$"),
-    ([0.0, 0.0], "1", [0.0, 0.0], r"^reward: expected a finite number, got str '1'$"),
-])
+@pytest.mark.parametrize(
+    "obs, reward, next_obs, match",
+    [
+        ([0.0, np.nan], 0.0, [0.0, 0.0], r"^obs: expected finite values, got nan at index 1$"),
+        (
+            [0.0, 0.0],
+            0.0,
+            [-np.inf, 0.0],
+            r"^next_obs: expected finite values, got -inf at index 0$",
+        ),
+        ([0.0, 0.0], np.inf, [0.0, 0.0], r"^reward: expected a finite number, got inf$"),
+        ([0.0, 0.0], "1", [0.0, 0.0], r"^reward: expected a finite number, got str '1'$"),
+    ],
+)
 def test_non_finite_transitions_are_refused(obs, reward, next_obs, match):
     buf = ReplayBuffer(4, obs_shape=(2,))
     with pytest.raises(ValueError, match=match):

@@ -1,13 +1,21 @@
 """Q-learning, SARSA, Expected SARSA: the update by hand, terminated vs truncated, errors."""
+
 import doctest
 
 import gymnasium as gym
 import numpy as np
 import pytest
 
-from tinyrl.agents import (Boltzmann, EpsilonGreedy, ExpectedSarsa, LogDecay, Polynomial, QLearning,
-                           Sarsa)
-from tinyrl.agents import tabular as tabular_module
+from tinyrl.agents import (
+    Boltzmann,
+    EpsilonGreedy,
+    ExpectedSarsa,
+    LogDecay,
+    Polynomial,
+    QLearning,
+    Sarsa,
+    tabular as tabular_module,
+)
 
 DISCRETE_3 = gym.spaces.Discrete(3)
 DISCRETE_2 = gym.spaces.Discrete(2)
@@ -118,15 +126,21 @@ def test_box_observations_say_to_discretize():
         QLearning(gym.spaces.MultiDiscrete([2, 3]), DISCRETE_2)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"alpha": 1.5}, r"^alpha: expected a number in \[0, 1\], got 1.5$"),
-    ({"alpha": -0.1}, r"^alpha: expected a number in \[0, 1\], got -0.1$"),
-    ({"epsilon": 1.01}, r"^epsilon: expected a number in \[0, 1\], got 1.01$"),
-    ({"gamma": 1.2}, r"^gamma: expected a number in \[0, 1\], got 1.2$"),
-    ({"gamma": True}, r"^gamma: expected a number in \[0, 1\], got bool True$"),
-    ({"decay_per": "epoch"}, r"^decay_per: expected one of 'episode', 'step', 'visit', got str"),
-    ({"epsilon": 0.1, "exploration": Boltzmann(1.0)}, "give epsilon or exploration, not both"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"alpha": 1.5}, r"^alpha: expected a number in \[0, 1\], got 1.5$"),
+        ({"alpha": -0.1}, r"^alpha: expected a number in \[0, 1\], got -0.1$"),
+        ({"epsilon": 1.01}, r"^epsilon: expected a number in \[0, 1\], got 1.01$"),
+        ({"gamma": 1.2}, r"^gamma: expected a number in \[0, 1\], got 1.2$"),
+        ({"gamma": True}, r"^gamma: expected a number in \[0, 1\], got bool True$"),
+        (
+            {"decay_per": "epoch"},
+            r"^decay_per: expected one of 'episode', 'step', 'visit', got str",
+        ),
+        ({"epsilon": 0.1, "exploration": Boltzmann(1.0)}, "give epsilon or exploration, not both"),
+    ],
+)
 def test_bad_hyper_parameters(kwargs, match):
     with pytest.raises(ValueError, match=match):
         QLearning(DISCRETE_3, DISCRETE_2, **kwargs)
@@ -160,19 +174,21 @@ def test_schedule_lookup_agrees_with_the_schedule_for_long_runs():
 def test_the_three_update_functions_by_hand():
     Q = np.array([[0.0, 1.0], [2.0, 4.0]])
     delta = tabular_module.q_learning_update(Q, 0, 0, 1.0, 1, False, 0.5, 0.9)
-    assert delta == 1.0 + 0.9 * 4.0 and Q[0, 0] == 0.5 * delta        # max_a' Q(s', a') = 4
+    assert delta == 1.0 + 0.9 * 4.0 and Q[0, 0] == 0.5 * delta  # max_a' Q(s', a') = 4
     Q = np.array([[0.0, 1.0], [2.0, 4.0]])
     tabular_module.sarsa_update(Q, 0, 0, 1.0, 1, 0, False, 0.5, 0.9)
-    assert Q[0, 0] == 0.5 * (1.0 + 0.9 * 2.0)                          # Q(s', a' = 0) = 2
+    assert Q[0, 0] == 0.5 * (1.0 + 0.9 * 2.0)  # Q(s', a' = 0) = 2
     Q = np.array([[0.0, 1.0], [2.0, 4.0]])
     tabular_module.expected_sarsa_update(Q, 0, 0, 1.0, 1, np.array([0.25, 0.75]), False, 0.5, 0.9)
-    assert Q[0, 0] == 0.5 * (1.0 + 0.9 * 3.5)                          # 0.25 * 2 + 0.75 * 4
-    for update, extra in ((tabular_module.q_learning_update, ()),
-                          (tabular_module.sarsa_update, (1,)),
-                          (tabular_module.expected_sarsa_update, (np.array([0.5, 0.5]),))):
+    assert Q[0, 0] == 0.5 * (1.0 + 0.9 * 3.5)  # 0.25 * 2 + 0.75 * 4
+    for update, extra in (
+        (tabular_module.q_learning_update, ()),
+        (tabular_module.sarsa_update, (1,)),
+        (tabular_module.expected_sarsa_update, (np.array([0.5, 0.5]),)),
+    ):
         Q = np.array([[0.0, 1.0], [2.0, 4.0]])
         update(Q, 0, 1, 2.0, 1, *extra, True, 0.5, 0.9)
-        assert Q[0, 1] == 1.0 + 0.5 * (2.0 - 1.0)                      # terminated: target = r
+        assert Q[0, 1] == 1.0 + 0.5 * (2.0 - 1.0)  # terminated: target = r
 
 
 def test_q_learning_agent_is_the_function_step_by_step():
@@ -187,24 +203,37 @@ def test_q_learning_agent_is_the_function_step_by_step():
         np.testing.assert_array_equal(agent.Q, Q)
 
 
-@pytest.mark.parametrize("call, match", [
-    (lambda agent: agent.observe(0, -1, 1.0, 1, False, False),       # used to update Q[0, 1]
-     r"^action: expected an int in \[0, 1\], got -1$"),
-    (lambda agent: agent.observe(0, 2, 1.0, 1, False, False),
-     r"^action: expected an int in \[0, 1\], got 2$"),
-    (lambda agent: agent.observe(0, 1.0, 1.0, 1, False, False),
-     r"^action: expected an int in \[0, 1\], got float 1.0$"),
-    (lambda agent: agent.observe(-1, 0, 1.0, 1, False, False),       # used to update Q[2, 0]
-     r"^obs: expected an int in \[0, 2\], got -1$"),
-    (lambda agent: agent.observe(0, 0, 1.0, 2.5, False, False),
-     r"^next_obs: expected an int in \[0, 2\], got float 2.5$"),
-    (lambda agent: agent.act(1.7), r"^obs: expected an int in \[0, 2\], got float 1.7$"),
-    (lambda agent: agent.act(True), r"got bool True$"),
-])
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (
+            lambda agent: agent.observe(0, -1, 1.0, 1, False, False),  # used to update Q[0, 1]
+            r"^action: expected an int in \[0, 1\], got -1$",
+        ),
+        (
+            lambda agent: agent.observe(0, 2, 1.0, 1, False, False),
+            r"^action: expected an int in \[0, 1\], got 2$",
+        ),
+        (
+            lambda agent: agent.observe(0, 1.0, 1.0, 1, False, False),
+            r"^action: expected an int in \[0, 1\], got float 1.0$",
+        ),
+        (
+            lambda agent: agent.observe(-1, 0, 1.0, 1, False, False),  # used to update Q[2, 0]
+            r"^obs: expected an int in \[0, 2\], got -1$",
+        ),
+        (
+            lambda agent: agent.observe(0, 0, 1.0, 2.5, False, False),
+            r"^next_obs: expected an int in \[0, 2\], got float 2.5$",
+        ),
+        (lambda agent: agent.act(1.7), r"^obs: expected an int in \[0, 2\], got float 1.7$"),
+        (lambda agent: agent.act(True), r"got bool True$"),
+    ],
+)
 def test_states_and_actions_outside_their_spaces_are_refused(call, match):
     agent = _agent()
     before = agent.Q.copy()
     with pytest.raises(ValueError, match=match):
         call(agent)
     np.testing.assert_array_equal(agent.Q, before)
-    assert agent.act(np.int64(1), explore=False) == 1                 # numpy ints are fine
+    assert agent.act(np.int64(1), explore=False) == 1  # numpy ints are fine

@@ -7,6 +7,7 @@
 - Tabular Q-learning on CartPole-v1 with the GameDev Academy tutorial's settings reaches a
   mean greedy return >= 195 over 100 evaluation episodes after 1000 training episodes.
 """
+
 import math
 
 import numpy as np
@@ -24,8 +25,15 @@ def test_q_learning_finds_value_iterations_policy_on_the_4x3_room():
     # Off-policy: half of the moves random, so every cell is tried often; per-pair step size
     # 1 / n**0.8 (sum alpha = inf, sum alpha**2 < inf) lets the noisy targets average out.
     # Gaps between the best and second-best Q* are down to 0.018, so Q must be accurate.
-    agent = QLearning(env.observation_space, env.action_space, alpha=Polynomial(power=0.8),
-                      decay_per="visit", epsilon=0.5, gamma=1.0, seed=0)
+    agent = QLearning(
+        env.observation_space,
+        env.action_space,
+        alpha=Polynomial(power=0.8),
+        decay_per="visit",
+        epsilon=0.5,
+        gamma=1.0,
+        seed=0,
+    )
     train(env, agent, total_steps=200_000, seed=0, verbose=0)
     live = ~env.unwrapped.terminal
     assert agent.visits[live].min() > 50  # every action tried in every cell
@@ -56,8 +64,14 @@ def cliff_runs():
     for cls in (QLearning, Sarsa):
         for seed in CLIFF_SEEDS:
             env = make("GridWorld-v0", layout="cliff")
-            agent = cls(env.observation_space, env.action_space, alpha=0.5, epsilon=0.1,
-                        gamma=1.0, seed=seed)
+            agent = cls(
+                env.observation_space,
+                env.action_space,
+                alpha=0.5,
+                epsilon=0.1,
+                gamma=1.0,
+                seed=seed,
+            )
             history = train(env, agent, episodes=500, seed=seed, verbose=0)
             runs[cls.__name__, seed] = (_greedy_path(env, agent), history)
     return runs
@@ -86,8 +100,9 @@ def test_sarsa_keeps_away_from_the_cliff(cliff_runs, seed):
 
 def test_expected_sarsa_also_keeps_away_from_the_cliff():
     env = make("GridWorld-v0", layout="cliff")
-    agent = ExpectedSarsa(env.observation_space, env.action_space, alpha=0.5, epsilon=0.1,
-                          gamma=1.0, seed=0)
+    agent = ExpectedSarsa(
+        env.observation_space, env.action_space, alpha=0.5, epsilon=0.1, gamma=1.0, seed=0
+    )
     train(env, agent, episodes=300, seed=0, verbose=0)
     path = _greedy_path(env, agent)
     assert path[-1] == (3, 11) and _cells_on_the_edge(path) <= 1
@@ -108,16 +123,24 @@ def tutorial_cartpole():
     Bounds: the env's for x and theta, +-0.5 m/s and +-50 degrees/s for the velocities.
     """
     env = make("CartPole-v1")
-    high = np.array([env.observation_space.high[0], 0.5, env.observation_space.high[2],
-                     math.radians(50)])
+    high = np.array(
+        [env.observation_space.high[0], 0.5, env.observation_space.high[2], math.radians(50)]
+    )
     return DiscretizeObservation(env, buckets=(1, 1, 6, 12), low=-high, high=high, rule="round")
 
 
 def test_tabular_q_learning_balances_cartpole_v1():
     env = tutorial_cartpole()
     rate = LogDecay(min_value=0.1, decay=25)  # the tutorial's get_lr and get_explore_rate
-    agent = QLearning(env.observation_space, env.action_space, alpha=rate, epsilon=rate,
-                      gamma=1.0, decay_per="episode", seed=0)
+    agent = QLearning(
+        env.observation_space,
+        env.action_space,
+        alpha=rate,
+        epsilon=rate,
+        gamma=1.0,
+        decay_per="episode",
+        seed=0,
+    )
     history = train(env, agent, episodes=1000, seed=0, verbose=0)
     assert history.episodes == 1000
     assert history.returns[-100:].mean() > 2 * history.returns[:100].mean()

@@ -1,13 +1,22 @@
 """train / evaluate: the shared loop, its History, seeding, callbacks, evaluation, errors."""
+
 import doctest
 
 import gymnasium as gym
 import numpy as np
 import pytest
 
-from tinyrl.agents import history as history_module
-from tinyrl.agents import training as training_module
-from tinyrl.agents import EpisodeEnd, Evaluation, History, QLearning, Sarsa, evaluate, train
+from tinyrl.agents import (
+    EpisodeEnd,
+    Evaluation,
+    History,
+    QLearning,
+    Sarsa,
+    evaluate,
+    history as history_module,
+    train,
+    training as training_module,
+)
 
 
 class Discrete:
@@ -67,8 +76,9 @@ class Scripted:
 
 
 def _agent(env, cls=QLearning, seed=0):
-    return cls(env.observation_space, env.action_space, alpha=0.5, gamma=0.9, epsilon=0.3,
-               seed=seed)
+    return cls(
+        env.observation_space, env.action_space, alpha=0.5, gamma=0.9, epsilon=0.3, seed=seed
+    )
 
 
 def test_history_records_every_episode_and_learns_the_chain():
@@ -148,8 +158,14 @@ def test_callback_gets_episode_end_and_can_stop_training():
         return event.episode == 4
 
     env = Chain()
-    history = train(env, _agent(env), episodes=100, seed=0, verbose=0,
-                    callbacks=[stop_after_five, lambda e: None])
+    history = train(
+        env,
+        _agent(env),
+        episodes=100,
+        seed=0,
+        verbose=0,
+        callbacks=[stop_after_five, lambda e: None],
+    )
     assert history.episodes == 5
     assert [e.episode for e in events] == list(range(5))
     last = events[-1]
@@ -160,8 +176,16 @@ def test_callback_gets_episode_end_and_can_stop_training():
 
 def test_periodic_evaluation_on_a_separate_env():
     env, eval_env = Chain(), Chain()
-    history = train(env, _agent(env), total_steps=600, seed=0, verbose=0, eval_env=eval_env,
-                    eval_every=200, eval_episodes=5)
+    history = train(
+        env,
+        _agent(env),
+        total_steps=600,
+        seed=0,
+        verbose=0,
+        eval_env=eval_env,
+        eval_every=200,
+        eval_episodes=5,
+    )
     assert history.eval_steps.tolist() == [200, 400, 600]
     assert history.eval_returns.shape == (3,) and history.eval_stds.shape == (3,)
     assert history.eval_returns[-1] == 1.0  # the greedy policy walks right to the goal
@@ -183,8 +207,9 @@ def test_evaluate_an_agent_or_a_callable():
 
 def test_trains_on_a_plain_gymnasium_env_with_a_progress_bar(capsys):
     env = gym.make("FrozenLake-v1", is_slippery=False)
-    agent = QLearning(env.observation_space, env.action_space, alpha=0.5, gamma=0.95,
-                      epsilon=0.2, seed=0)
+    agent = QLearning(
+        env.observation_space, env.action_space, alpha=0.5, gamma=0.95, epsilon=0.2, seed=0
+    )
     history = train(env, agent, episodes=300, seed=0, verbose=1)
     assert "return=" in capsys.readouterr().err
     assert evaluate(env, agent, n_episodes=5).mean == 1.0
@@ -197,14 +222,17 @@ def test_verbose_0_writes_nothing(capsys):
     assert captured.err == "" and captured.out == ""
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({}, "episodes=... or total_steps"),
-    ({"episodes": 0}, r"^episodes: expected an int >= 1 or None, got 0$"),
-    ({"total_steps": 2.5}, r"^total_steps: expected an int >= 1 or None, got float 2.5$"),
-    ({"episodes": 1, "eval_every": 10}, "eval_every needs eval_env"),
-    ({"episodes": 1, "eval_episodes": 0}, r"^eval_episodes: expected an int >= 1, got 0$"),
-    ({"episodes": 1, "verbose": 3}, r"^verbose: expected one of 0, 1, got 3$"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({}, "episodes=... or total_steps"),
+        ({"episodes": 0}, r"^episodes: expected an int >= 1 or None, got 0$"),
+        ({"total_steps": 2.5}, r"^total_steps: expected an int >= 1 or None, got float 2.5$"),
+        ({"episodes": 1, "eval_every": 10}, "eval_every needs eval_env"),
+        ({"episodes": 1, "eval_episodes": 0}, r"^eval_episodes: expected an int >= 1, got 0$"),
+        ({"episodes": 1, "verbose": 3}, r"^verbose: expected one of 0, 1, got 3$"),
+    ],
+)
 def test_bad_arguments(kwargs, match):
     env = Chain()
     with pytest.raises(ValueError, match=match):
@@ -241,7 +269,8 @@ def test_same_run_through_gymnasiums_make_of_a_tinyrl_env():
     returns = []
     envs = make("GridWorld-v0", layout="cliff"), gym.make("tinyrl/GridWorld-v0", layout="cliff")
     for env in envs:
-        agent = Sarsa(env.observation_space, env.action_space, alpha=0.5, epsilon=0.1, gamma=1.0,
-                      seed=0)
+        agent = Sarsa(
+            env.observation_space, env.action_space, alpha=0.5, epsilon=0.1, gamma=1.0, seed=0
+        )
         returns.append(train(env, agent, episodes=30, seed=0, verbose=0).returns)
     assert np.array_equal(returns[0], returns[1])

@@ -1,4 +1,5 @@
 """CartPole against gymnasium's CartPole-v1 (the reference), plus its own rules and errors."""
+
 import numpy as np
 import pytest
 
@@ -31,7 +32,7 @@ def test_matches_gymnasium_cartpole_v1_over_many_seeds(policy):
         for (o, r, te, tr), (go, gr, gte, gtr) in zip(ours[1:], theirs[1:]):
             assert np.array_equal(o, go) and (r, te, tr) == (gr, gte, gtr), f"seed {seed}"
         ends.add(end)
-    assert len(ends) > 5                  # the episodes really differ from seed to seed
+    assert len(ends) > 5  # the episodes really differ from seed to seed
 
 
 def test_reset_draws_like_gymnasium_and_options_bounds():
@@ -48,7 +49,7 @@ def test_time_limit_500_and_reward_threshold():
     env = make("CartPole-v1")
     assert env.spec.max_episode_steps == 500 and env.spec.reward_threshold == 475.0
     obs, _ = env.reset(seed=0)
-    for t in range(500):                             # a hand-made controller keeps the pole up
+    for t in range(500):  # a hand-made controller keeps the pole up
         action = int(obs[2] + 0.5 * obs[3] + 0.01 * obs[0] + 0.1 * obs[1] > 0)
         obs, _, terminated, truncated, _ = env.step(action)
         assert not terminated
@@ -77,11 +78,13 @@ def test_bad_actions_and_steps_outside_an_episode():
         env.step(0)
     env.reset(seed=0)
     for bad in (2, -1, 0.5, "left", np.array([1])):
-        with pytest.raises(ValueError,
-                           match=r"action: expected an action in the action space "
-                                 r"Discrete\(2\), got"):
+        with pytest.raises(
+            ValueError,
+            match=r"action: expected an action in the action space "
+            r"Discrete\(2\), got",
+        ):
             env.step(bad)
-    env.step(np.int64(1))                            # NumPy integers are fine
+    env.step(np.int64(1))  # NumPy integers are fine
     while not env.step(1)[2]:
         pass
     with pytest.raises(ResetNeeded, match="episode has ended"):
@@ -99,6 +102,6 @@ def test_rgb_frame_shows_the_pole_leaning():
     pole = np.array([202, 152, 101])
     cols_up = np.nonzero((upright == pole).all(-1))[1]
     cols_lean = np.nonzero((leaning == pole).all(-1))[1]
-    assert abs(cols_up.mean() - 300) < 2            # centred above the cart
-    assert cols_lean.mean() > cols_up.mean() + 5     # positive theta leans right
+    assert abs(cols_up.mean() - 300) < 2  # centred above the cart
+    assert cols_lean.mean() > cols_up.mean() + 5  # positive theta leans right
     assert CartPole().render() is None

@@ -1,4 +1,5 @@
 """GridWorld: the lecture's 4x3 room and S&B's cliff, the exact model, sampling, maps, errors."""
+
 import numpy as np
 import pytest
 
@@ -44,16 +45,22 @@ def test_room_is_the_lectures_4x3_world():
     assert env.shape == (3, 4) and env.n_states == 11
     assert (env.living_reward, env.slip) == (-0.04, 0.8)
     # R&N's (x, y), 1-based from the bottom left, is (row, col) = (3 - y, x - 1) here
-    assert env.cell_of(env.start_state) == (2, 0)                    # (1, 1)
-    assert env.grid.is_wall[1, 1] and env.state_index[1, 1] == -1    # wall at (2, 2)
+    assert env.cell_of(env.start_state) == (2, 0)  # (1, 1)
+    assert env.grid.is_wall[1, 1] and env.state_index[1, 1] == -1  # wall at (2, 2)
     assert env.grid.exit_reward[0, 3] == 1.0 and env.grid.exit_reward[1, 3] == -1.0
     assert env.terminal.sum() == 2
     assert env.action_labels == ("up", "right", "down", "left")
 
 
-@pytest.mark.parametrize("kwargs", [dict(layout="4x3"), dict(layout="cliff"),
-                                    dict(layout="cliff", slip=0.7),
-                                    dict(layout=["S.#.", ".C.+", "..-G"], slip=0.6, living_reward=0.3)])
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        dict(layout="4x3"),
+        dict(layout="cliff"),
+        dict(layout="cliff", slip=0.7),
+        dict(layout=["S.#.", ".C.+", "..-G"], slip=0.6, living_reward=0.3),
+    ],
+)
 def test_model_matches_the_slip_model_cell_by_cell(kwargs):
     env = GridWorld(**kwargs)
     P_ref, expected_ref = reference_model(env)
@@ -71,9 +78,9 @@ def test_model_matches_the_slip_model_cell_by_cell(kwargs):
 def test_room_from_the_start_moving_up():
     env = GridWorld(layout="4x3")
     P = env.mdp().transitions[env.start_state, 0]
-    assert P[env.state_of((1, 0))] == pytest.approx(0.8)            # up
-    assert P[env.state_of((2, 1))] == pytest.approx(0.1)            # slips right
-    assert P[env.start_state] == pytest.approx(0.1)                  # slips left into the border
+    assert P[env.state_of((1, 0))] == pytest.approx(0.8)  # up
+    assert P[env.state_of((2, 1))] == pytest.approx(0.1)  # slips right
+    assert P[env.start_state] == pytest.approx(0.1)  # slips left into the border
     R = env.mdp().rewards
     assert R[env.state_of((0, 2)), 1, env.state_of((0, 3))] == pytest.approx(-0.04 + 1.0)
 
@@ -82,8 +89,17 @@ def test_values_are_russell_and_norvigs_utilities():
     mdp = GridWorld(layout="4x3").mdp()
     V = value_iteration(mdp.transitions, mdp.rewards)
     env = GridWorld(layout="4x3")
-    published = {(0, 0): 0.812, (0, 1): 0.868, (0, 2): 0.918, (1, 0): 0.762, (1, 2): 0.660,
-                 (2, 0): 0.705, (2, 1): 0.655, (2, 2): 0.611, (2, 3): 0.388}   # R&N Fig. 17.3
+    published = {
+        (0, 0): 0.812,
+        (0, 1): 0.868,
+        (0, 2): 0.918,
+        (1, 0): 0.762,
+        (1, 2): 0.660,
+        (2, 0): 0.705,
+        (2, 1): 0.655,
+        (2, 2): 0.611,
+        (2, 3): 0.388,
+    }  # R&N Fig. 17.3
     for cell, u in published.items():
         assert V[env.state_of(cell)] == pytest.approx(u, abs=5e-4), cell
 
@@ -93,9 +109,9 @@ def test_cliff_is_sutton_and_bartos_example_6_6():
     assert env.shape == (4, 12) and env.slip == 1.0 and env.n_states == 4 * 12 - 10
     mdp = env.mdp()
     V = value_iteration(mdp.transitions, mdp.rewards, sweeps=200)
-    assert V[env.start_state] == pytest.approx(-13.0)     # up, 11 x right, down
+    assert V[env.start_state] == pytest.approx(-13.0)  # up, 11 x right, down
     obs, _ = env.reset(seed=0)
-    obs, reward, terminated, _, _ = env.step(1)           # right: into the cliff
+    obs, reward, terminated, _, _ = env.step(1)  # right: into the cliff
     assert (obs, reward, terminated) == (env.start_state, -100.0, False)
     env.step(0)
     for _ in range(11):
@@ -129,6 +145,7 @@ def test_same_seed_same_episode_different_seed_different():
             trace += [obs, reward]
             done = terminated or truncated
         return trace
+
     assert episode(3) == episode(3)
     assert len({tuple(episode(seed)) for seed in range(6)}) > 1
 
@@ -142,14 +159,19 @@ def test_malformed_maps_name_the_row_and_column():
         GridWorld(layout=["...+"])
     with pytest.raises(ValueError, match=r"found 2 at \(row, column\) \[\(0, 0\), \(0, 2\)\]"):
         GridWorld(layout=["S.S+"])
-    with pytest.raises(ValueError, match=r"layout: expected a layout name \('4x3', 'cliff'\) "
-                                         r"or a list of strings, got str 'room'"):
+    with pytest.raises(
+        ValueError,
+        match=r"layout: expected a layout name \('4x3', 'cliff'\) "
+        r"or a list of strings, got str 'room'",
+    ):
         GridWorld(layout="room")
     with pytest.raises(ValueError, match=r"slip: expected a number in \[0, 1\], got 1.5"):
         GridWorld(slip=1.5)
     with pytest.raises(ValueError, match="exit_rewards: expected keys that are single characters"):
         GridWorld(layout=["S.+"], exit_rewards={"#": 1.0})
-    assert GridWorld(layout=["S.T"], exit_rewards={"T": 10.0}).mdp().rewards[1, 1, 2] == pytest.approx(9.96)
+    assert GridWorld(layout=["S.T"], exit_rewards={"T": 10.0}).mdp().rewards[
+        1, 1, 2
+    ] == pytest.approx(9.96)
 
 
 def test_errors_on_bad_actions_cells_and_finished_episodes():
@@ -157,9 +179,11 @@ def test_errors_on_bad_actions_cells_and_finished_episodes():
     with pytest.raises(ResetNeeded, match="reset"):
         env.step(0)
     env.reset(seed=0)
-    with pytest.raises(ValueError,
-                       match=r"action: expected an action in the action space "
-                             r"Discrete\(4\), got 4"):
+    with pytest.raises(
+        ValueError,
+        match=r"action: expected an action in the action space "
+        r"Discrete\(4\), got 4",
+    ):
         env.step(4)
     with pytest.raises(ValueError, match=r"cell \(1, 1\) is not a state"):
         env.state_of((1, 1))
@@ -191,5 +215,5 @@ def test_renders():
     image.reset(seed=0)
     frame = image.render()
     assert frame.shape == (3 * 48, 4 * 48, 3) and frame.dtype == np.uint8
-    assert tuple(frame[48 + 24, 48 + 24]) == (90, 90, 90)            # the wall
-    assert tuple(frame[2 * 48 + 24, 24]) == (40, 80, 200)             # the agent at the start
+    assert tuple(frame[48 + 24, 48 + 24]) == (90, 90, 90)  # the wall
+    assert tuple(frame[2 * 48 + 24, 24]) == (40, 80, 200)  # the agent at the start

@@ -1,4 +1,5 @@
 """make / register and the spaces."""
+
 import numpy as np
 import pytest
 
@@ -22,7 +23,7 @@ def test_make_applies_the_registered_time_limit():
     assert make("CartPole-v0").max_episode_steps == 200
     assert make("CartPole-v1", max_episode_steps=20).max_episode_steps == 20
     grid = make("GridWorld-v0", layout="cliff")
-    assert isinstance(grid, GridWorld) and grid.shape == (4, 12)      # no limit registered
+    assert isinstance(grid, GridWorld) and grid.shape == (4, 12)  # no limit registered
     assert make("tinyrl/GridWorld-v0").spec.kwargs == {"layout": "4x3"}
 
 
@@ -34,7 +35,9 @@ def test_register_and_unknown_ids():
         assert env.step(1)[1:3] == (pytest.approx(0.96), True)
     finally:
         del registry["TinyRoom-v0"]
-    with pytest.raises(ValueError, match=r"no environment registered with id='Pong-v9'; known ids: \["):
+    with pytest.raises(
+        ValueError, match=r"no environment registered with id='Pong-v9'; known ids: \["
+    ):
         make("Pong-v9")
     with pytest.raises(ValueError, match="gymnasium.make"):
         make("ALE/Pong-v5")
@@ -64,9 +67,10 @@ def test_box_and_multidiscrete():
     assert not box.contains(np.zeros(3, dtype=np.float32)) and not box.is_bounded()
     with pytest.raises(ValueError, match="low <= high"):
         Box(1.0, -1.0, shape=(2,))
-    with pytest.raises(ValueError,
-                       match=r"low, high: expected finite bounds for an integer dtype \(int64\)"):
-        Box(0, np.inf, shape=(2,), dtype=np.int64)       # inf cannot be stored in an int
+    with pytest.raises(
+        ValueError, match=r"low, high: expected finite bounds for an integer dtype \(int64\)"
+    ):
+        Box(0, np.inf, shape=(2,), dtype=np.int64)  # inf cannot be stored in an int
     with pytest.raises(ValueError, match="low, high: expected bounds that are not NaN"):
         Box(np.nan, 1.0, shape=(2,))
     pixels = Box(0, 255, shape=(2, 2), dtype=np.uint8, seed=0)

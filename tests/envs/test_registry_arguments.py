@@ -1,4 +1,5 @@
 """Bad arguments of register and make fail there, in the checker's format."""
+
 import pytest
 
 from tinyrl.envs import CartPole, make, register, registry
@@ -15,14 +16,20 @@ def clean_registry():
 LIMIT = "max_episode_steps: expected an int >= 1 or None, got "
 
 
-@pytest.mark.parametrize("kwargs, error, message", [
-    ({"max_episode_steps": True}, TypeError, LIMIT + "bool True"),
-    ({"max_episode_steps": 2.5}, TypeError, LIMIT + "float 2.5"),
-    ({"max_episode_steps": 0}, ValueError, LIMIT + "0"),
-    ({"reward_threshold": "475"}, TypeError,
-     "reward_threshold: expected a finite number or None, got str '475'"),
-    ({"kwargs": "layout"}, TypeError, "kwargs: expected a dict or None, got str 'layout'"),
-])
+@pytest.mark.parametrize(
+    "kwargs, error, message",
+    [
+        ({"max_episode_steps": True}, TypeError, LIMIT + "bool True"),
+        ({"max_episode_steps": 2.5}, TypeError, LIMIT + "float 2.5"),
+        ({"max_episode_steps": 0}, ValueError, LIMIT + "0"),
+        (
+            {"reward_threshold": "475"},
+            TypeError,
+            "reward_threshold: expected a finite number or None, got str '475'",
+        ),
+        ({"kwargs": "layout"}, TypeError, "kwargs: expected a dict or None, got str 'layout'"),
+    ],
+)
 def test_register_refuses(clean_registry, kwargs, error, message):
     # max_episode_steps=True used to register a 1-step limit, "475" a string threshold
     with pytest.raises(error, match=message):
@@ -33,8 +40,10 @@ def test_register_refuses(clean_registry, kwargs, error, message):
 def test_register_names_the_argument(clean_registry):
     with pytest.raises(ValueError, match="id: expected a string 'Name-vN', got str 'NoVersion'"):
         register("NoVersion", CartPole)
-    with pytest.raises(ValueError, match="entry_point: expected a callable or a string "
-                                         "'module:Name', got str 'CartPole'"):
+    with pytest.raises(
+        ValueError,
+        match="entry_point: expected a callable or a string 'module:Name', got str 'CartPole'",
+    ):
         register("Bad-v0", "CartPole")
 
 

@@ -1,4 +1,5 @@
 """Wrappers: episode and reward wrappers, and the observation wrappers."""
+
 import math
 
 import numpy as np
@@ -23,7 +24,7 @@ from tinyrl.envs import (
 def test_time_limit_truncates_and_then_refuses_to_step():
     env = TimeLimit(GridWorld(layout="4x3"), 3)
     env.reset(seed=0)
-    flags = [env.step(3)[3] for _ in range(3)]          # left into the border: never terminal
+    flags = [env.step(3)[3] for _ in range(3)]  # left into the border: never terminal
     assert flags == [False, False, True]
     with pytest.raises(ResetNeeded, match="truncated after 3 steps"):
         env.step(3)
@@ -48,7 +49,7 @@ def test_record_episode_statistics():
 def test_clip_reward():
     env = ClipReward(GridWorld(layout="cliff"), -1.0, 1.0)
     env.reset(seed=0)
-    assert env.step(1)[1] == -1.0                          # -100 from the cliff, clipped
+    assert env.step(1)[1] == -1.0  # -100 from the cliff, clipped
     with pytest.raises(ValueError, match="max_reward: expected a number >= 1.0, got -1.0"):
         ClipReward(CartPole(), 1.0, -1.0)
 
@@ -68,9 +69,13 @@ def test_discretize_observation_buckets():
     env = DiscretizeObservation(base, buckets=(1, 1, 6, 12), low=[-h for h in high], high=high)
     assert env.observation_space.n == 72
     # equal-width buckets: theta in [-0.419, 0.419] cut in 6, theta_dot in [-0.873, 0.873] in 12
-    cases = {(0.0, 0.0, 0.0, 0.0): (0, 0, 3, 6), (0.0, 0.0, -0.01, -0.01): (0, 0, 2, 5),
-             (9.0, 9.0, 9.0, 9.0): (0, 0, 5, 11), (-9.0, -9.0, -9.0, -9.0): (0, 0, 0, 0),
-             (0.0, 0.0, 0.15, -0.5): (0, 0, 4, 2)}
+    cases = {
+        (0.0, 0.0, 0.0, 0.0): (0, 0, 3, 6),
+        (0.0, 0.0, -0.01, -0.01): (0, 0, 2, 5),
+        (9.0, 9.0, 9.0, 9.0): (0, 0, 5, 11),
+        (-9.0, -9.0, -9.0, -9.0): (0, 0, 0, 0),
+        (0.0, 0.0, 0.15, -0.5): (0, 0, 4, 2),
+    }
     for obs, bucket in cases.items():
         index = env.observation(np.array(obs, dtype=np.float32))
         assert env.bucket_of(index) == bucket, obs
@@ -82,9 +87,11 @@ def test_discretize_observation_buckets():
     with pytest.raises(TypeError, match="Box observation space"):
         DiscretizeObservation(GridWorld(), buckets=2)
     for bad in ((1, 6, 12), 2.5, (1, 1, 0, 3)):
-        with pytest.raises(ValueError,
-                           match=r"buckets: expected an int or 4 ints \(one per coordinate\), "
-                                 r"each >= 1"):
+        with pytest.raises(
+            ValueError,
+            match=r"buckets: expected an int or 4 ints \(one per coordinate\), "
+            r"each >= 1",
+        ):
             DiscretizeObservation(base, buckets=bad, low=-1.0, high=1.0)
 
 
@@ -97,19 +104,25 @@ def _tutorial_discretize_state(obs, buckets, low, high):
 
 def test_discretize_round_rule_is_the_tutorials_and_floor_over_widened_bounds():
     base = make("CartPole-v1")
-    high = np.array([base.observation_space.high[0], 0.5, base.observation_space.high[2],
-                     math.radians(50)])
+    high = np.array(
+        [base.observation_space.high[0], 0.5, base.observation_space.high[2], math.radians(50)]
+    )
     buckets = np.array([1, 1, 6, 12])
-    rounded = DiscretizeObservation(base, buckets=tuple(buckets), low=-high, high=high, rule="round")
-    half = np.where(buckets > 1, high / np.maximum(buckets - 1, 1), 0.0)      # half a bucket
-    widened = DiscretizeObservation(base, buckets=tuple(buckets), low=-high - half, high=high + half)
+    rounded = DiscretizeObservation(
+        base, buckets=tuple(buckets), low=-high, high=high, rule="round"
+    )
+    half = np.where(buckets > 1, high / np.maximum(buckets - 1, 1), 0.0)  # half a bucket
+    widened = DiscretizeObservation(
+        base, buckets=tuple(buckets), low=-high - half, high=high + half
+    )
     points = np.random.default_rng(0).uniform(-1.2 * high, 1.2 * high, size=(5000, 4))
     for p in points:
         bucket = rounded.bucket_of(rounded.observation(p))
         assert bucket == _tutorial_discretize_state(p, buckets, -high, high)
         assert bucket == widened.bucket_of(widened.observation(p))
-    with pytest.raises(ValueError,
-                       match="rule: expected one of 'floor', 'round', got str 'nearest'"):
+    with pytest.raises(
+        ValueError, match="rule: expected one of 'floor', 'round', got str 'nearest'"
+    ):
         DiscretizeObservation(base, buckets=2, low=-1.0, high=1.0, rule="nearest")
 
 
@@ -121,8 +134,10 @@ def test_discretize_agrees_with_gymnasiums_rule():
     gym_env = gymnasium.make("CartPole-v1")
     gym_env = gymnasium.wrappers.TransformObservation(gym_env, lambda o: o[:3], space)
     theirs = GymDiscretize(gym_env, bins=(2, 3, 5))
-    ours = DiscretizeObservation(TransformObservation(CartPole(), lambda o: o[:3], Box(-1.0, 2.0, shape=(3,))),
-                                 buckets=(2, 3, 5))
+    ours = DiscretizeObservation(
+        TransformObservation(CartPole(), lambda o: o[:3], Box(-1.0, 2.0, shape=(3,))),
+        buckets=(2, 3, 5),
+    )
     points = np.random.default_rng(0).uniform(-1.5, 2.5, size=(500, 3)).astype(np.float32)
     assert [ours.observation(p) for p in points] == [theirs.observation(p) for p in points]
 

@@ -1,5 +1,6 @@
 """Shared fixtures of the grader tests: the exercises, their solutions, and submissions
 made by appending a few functions to a solution's code."""
+
 import glob
 import os
 
@@ -29,6 +30,7 @@ def solution_path():
 def submit(tmp_path):
     """``submit(name, code, exercise="01", base=True)``: write a .py submission whose source is
     the exercise's solution (if ``base``) followed by ``code``; returns its path."""
+
     def write(name, code, exercise="01", base=True):
         text = f"# tinyrl-exercise: {exercise}\n"
         if base:
@@ -37,4 +39,5 @@ def submit(tmp_path):
         path = tmp_path / f"{name}.py"
         path.write_text(text)
         return str(path)
+
     return write

@@ -1,5 +1,6 @@
 """exercises/ is what ``tinyrl exercises build`` writes; the stub rule is nbgrader's; the same
 cells work under nbgrader (ClearSolutions gives our stubs) and otter-grader (otter assign)."""
+
 import glob
 import json
 import os
@@ -34,7 +35,7 @@ def test_build_then_check_round_trip(tmp_path, capsys):
     source = SOLUTIONS[0]
     (solutions / os.path.basename(source)).write_text(pathlib.Path(source).read_text())
     args = ["--solutions", str(solutions), "--exercises", str(exercises)]
-    assert main(["exercises", "check", *args]) == 1                  # missing
+    assert main(["exercises", "check", *args]) == 1  # missing
     assert main(["exercises", "build", *args]) == 0
     assert main(["exercises", "check", *args]) == 0
     target = exercises / os.path.basename(source)
@@ -74,9 +75,16 @@ def test_strip_solutions_errors_name_the_line():
 
 
 def test_markers_in_markdown_are_refused():
-    notebook = {"cells": [{"cell_type": "markdown", "metadata": {},
-                           "source": "write it between `# BEGIN SOLUTION` and the end"}],
-                "metadata": {}}
+    notebook = {
+        "cells": [
+            {
+                "cell_type": "markdown",
+                "metadata": {},
+                "source": "write it between `# BEGIN SOLUTION` and the end",
+            }
+        ],
+        "metadata": {},
+    }
     with pytest.raises(ValueError, match="cell 0 \\(markdown\\).*code cells only"):
         pipeline.exercise_notebook(notebook)
 
@@ -86,38 +94,65 @@ def test_nbgrader_clear_solutions_gives_our_stubs(path):
     pytest.importorskip("nbgrader")
     import nbformat
     from nbgrader.preprocessors import ClearSolutions
+
     marked = pipeline.to_nbgrader(read_notebook(path))
-    cleared, _ = ClearSolutions().preprocess(nbformat.reads(pipeline.dumps(marked), as_version=4),
-                                             {})
+    cleared, _ = ClearSolutions().preprocess(
+        nbformat.reads(pipeline.dumps(marked), as_version=4), {}
+    )
     ours = pipeline.exercise_notebook(read_notebook(path))
     assert [c.source for c in cleared.cells] == [cell_source(c) for c in ours["cells"]]
-    graded = [c["metadata"]["nbgrader"] for c in marked["cells"]
-              if c["metadata"].get("nbgrader", {}).get("grade")]
-    assert sum(m["points"] for m in graded) == get(os.path.basename(path)[:2]).max_score, \
+    graded = [
+        c["metadata"]["nbgrader"]
+        for c in marked["cells"]
+        if c["metadata"].get("nbgrader", {}).get("grade")
+    ]
+    assert sum(m["points"] for m in graded) == get(os.path.basename(path)[:2]).max_score, (
         "every graded function needs a check cell named def check_<function>()"
+    )
 
 
 @pytest.mark.parametrize("path", SOLUTIONS, ids=IDS)
 def test_otter_parses_the_markers(path):
     pytest.importorskip("otter")
     from otter.assign.solutions import replace_solutions
+
     for cell in read_notebook(path)["cells"]:
         text = cell_source(cell)
         if "# BEGIN SOLUTION" in text:
             stripped = "\n".join(replace_solutions(text.split("\n"), "python"))
             ours = strip_solutions(text)
-            outside = [line for line in ours.split("\n") if "YOUR CODE HERE" not in line
-                       and "NotImplementedError" not in line]
+            outside = [
+                line
+                for line in ours.split("\n")
+                if "YOUR CODE HERE" not in line and "NotImplementedError" not in line
+            ]
             assert [line for line in stripped.split("\n") if line.strip() != "..."] == outside
 
 
 def test_otter_assign_builds_the_student_notebook(tmp_path):
     pytest.importorskip("otter")
-    assert main(["exercises", "export", "--tool", "otter", "--out", str(tmp_path),
-                 "--solutions", os.path.join(ROOT, "solutions")]) == 0
+    assert (
+        main(
+            [
+                "exercises",
+                "export",
+                "--tool",
+                "otter",
+                "--out",
+                str(tmp_path),
+                "--solutions",
+                os.path.join(ROOT, "solutions"),
+            ]
+        )
+        == 0
+    )
     master = tmp_path / os.path.basename(SOLUTIONS[0])
-    result = subprocess.run([sys.executable, "-m", "otter", "assign", str(master),
-                             str(tmp_path / "dist")], capture_output=True, text=True, timeout=300)
+    result = subprocess.run(
+        [sys.executable, "-m", "otter", "assign", str(master), str(tmp_path / "dist")],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert result.returncode == 0, result.stderr[-2000:]
     student = json.loads((tmp_path / "dist" / "student" / master.name).read_text())
     sources = [cell_source(c) for c in student["cells"]]
@@ -130,14 +165,19 @@ def test_otter_assign_builds_the_student_notebook(tmp_path):
 
 
 @pytest.mark.parametrize("path", SOLUTIONS, ids=IDS)
-def test_check_cells_pass_on_the_solution_and_write_nothing_to_stderr(path, tmp_path,
-                                                                      monkeypatch, capfd):
+def test_check_cells_pass_on_the_solution_and_write_nothing_to_stderr(
+    path, tmp_path, monkeypatch, capfd
+):
     """nbgrader scores a cell that writes to stderr as failed; the check cells must be quiet."""
     from tinyrl.grading.source import is_check_cell, python_lines
+
     monkeypatch.chdir(tmp_path)
     namespace = {"__name__": "__main__"}
-    cells = [c for c in read_notebook(path)["cells"] if c["cell_type"] == "code"
-             and "tinyrl.grading" not in cell_source(c)]
+    cells = [
+        c
+        for c in read_notebook(path)["cells"]
+        if c["cell_type"] == "code" and "tinyrl.grading" not in cell_source(c)
+    ]
     assert any(is_check_cell(c) for c in cells)
     for index, cell in enumerate(cells):
         code = "\n".join(python_lines(cell_source(cell)))

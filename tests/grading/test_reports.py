@@ -1,5 +1,6 @@
 """Reports: Gradescope's results.json fields, the table, and a folder of 20 mixed
 submissions graded two at a time whose CSV equals the single-submission scores."""
+
 import csv
 import glob
 import json
@@ -14,11 +15,32 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 MUTANTS = os.path.join(ROOT, "tests", "grading", "mutants")
 
 # Gradescope's autograder specification: the keys of results.json and of each test
-TOP_KEYS = {"score", "execution_time", "output", "output_format", "test_output_format",
-            "test_name_format", "visibility", "stdout_visibility", "extra_data", "tests",
-            "leaderboard"}
-TEST_KEYS = {"score", "max_score", "status", "name", "name_format", "number", "output",
-             "output_format", "tags", "visibility", "extra_data"}
+TOP_KEYS = {
+    "score",
+    "execution_time",
+    "output",
+    "output_format",
+    "test_output_format",
+    "test_name_format",
+    "visibility",
+    "stdout_visibility",
+    "extra_data",
+    "tests",
+    "leaderboard",
+}
+TEST_KEYS = {
+    "score",
+    "max_score",
+    "status",
+    "name",
+    "name_format",
+    "number",
+    "output",
+    "output_format",
+    "tags",
+    "visibility",
+    "extra_data",
+}
 VISIBILITY = {"hidden", "after_due_date", "after_published", "visible"}
 
 
@@ -38,8 +60,9 @@ def _validate_gradescope(results):
 
 def test_gradescope_results_json_from_the_cli(tmp_path, capsys):
     mutant = tmp_path / "sigmoid_prime_at_z.py"
-    mutant.write_text("# tinyrl-exercise: 02\nimport numpy as np\n"
-                      "def sigmoid_prime(Z):\n    return Z * (1 - Z)\n")
+    mutant.write_text(
+        "# tinyrl-exercise: 02\nimport numpy as np\ndef sigmoid_prime(Z):\n    return Z * (1 - Z)\n"
+    )
     out = tmp_path / "results.json"
     assert main(["grade", str(mutant), "--gradescope", str(out)]) == 0
     results = json.loads(out.read_text())
@@ -67,7 +90,7 @@ def _mixed_folder(folder):
             src = glob.glob(os.path.join(ROOT, kind, f"{ex}_*.ipynb"))[0]
             shutil.copy(src, folder / f"{kind}_{os.path.basename(src)}")
     mutants = sorted(glob.glob(os.path.join(MUTANTS, "0[12]_*.py")))[::3][:10]
-    for path in mutants:                           # a mutant alone: other functions missing
+    for path in mutants:  # a mutant alone: other functions missing
         shutil.copy(path, folder / os.path.basename(path))
     hostile = {
         "loop": "def nand(X):\n    while True:\n        pass\n",
@@ -88,8 +111,7 @@ def test_folder_csv_equals_single_submission_scores(tmp_path, capsys):
     folder.mkdir()
     _mixed_folder(folder)
     summary = tmp_path / "summary.csv"
-    assert main(["grade", str(folder), "--jobs", "2", "--timeout", "1",
-                 "--csv", str(summary)]) == 0
+    assert main(["grade", str(folder), "--jobs", "2", "--timeout", "1", "--csv", str(summary)]) == 0
     assert "20 submissions graded" in capsys.readouterr().out
     rows = list(csv.DictReader(summary.open()))
     assert len(rows) == 20
@@ -102,9 +124,9 @@ def test_folder_csv_equals_single_submission_scores(tmp_path, capsys):
     by_name = {r["submission"]: r for r in rows}
     assert float(by_name["solutions_01_perceptrons.ipynb"]["score"]) == 10
     assert float(by_name["solutions_02_backprop.ipynb"]["score"]) == 8
-    assert float(by_name["fake_score.py"]["score"]) == 1             # its nand is right
+    assert float(by_name["fake_score.py"]["score"]) == 1  # its nand is right
     assert "SyntaxError" in by_name["broken.py"]["import_error"]
-    assert csv_summary([]) .startswith("submission,student_id,exercise,seed,score")
+    assert csv_summary([]).startswith("submission,student_id,exercise,seed,score")
 
 
 def test_every_check_status_has_a_mark_and_prints_as_its_value():

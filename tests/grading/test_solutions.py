@@ -1,6 +1,7 @@
 """Every solution grades 100 %, every generated exercise 0 with each function reported as
 not implemented, and every mutant loses points on exactly the checks its header names,
 with its mistake named. Parametrised over every exercise and mutant found."""
+
 import glob
 import os
 import pathlib
@@ -29,6 +30,7 @@ def reports(tmp_path_factory):
     ``{("solution" | "stub" | "mutant", key): Report}``."""
     from tinyrl.grading import source
     from tinyrl.grading.batch import grade_one
+
     folder = tmp_path_factory.mktemp("mutants")
     jobs = {}
     for exercise_id in EXERCISES:
@@ -41,8 +43,12 @@ def reports(tmp_path_factory):
             continue
         solution = jobs[("solution", exercise_id)]
         target = folder / os.path.basename(path)
-        target.write_text(f"# tinyrl-exercise: {exercise_id}\n" + source.load(solution).source
-                          + "\n" + pathlib.Path(path).read_text())
+        target.write_text(
+            f"# tinyrl-exercise: {exercise_id}\n"
+            + source.load(solution).source
+            + "\n"
+            + pathlib.Path(path).read_text()
+        )
         jobs[("mutant", os.path.basename(path))] = str(target)
     with ThreadPoolExecutor(max_workers=2) as pool:
         graded = dict(zip(jobs, pool.map(grade_one, jobs.values())))
@@ -69,6 +75,7 @@ def test_exercise_stub_grades_zero_cleanly(exercise_id, reports):
 @pytest.mark.parametrize("exercise_id", sorted(EXERCISES))
 def test_notebook_metadata_matches_the_exercise(exercise_id, solution_path):
     from tinyrl.grading.source import read_notebook
+
     meta = read_notebook(solution_path(exercise_id))["metadata"]["tinyrl"]
     assert meta["exercise"] == exercise_id
     assert float(meta["points"]) == get(exercise_id).max_score
@@ -85,15 +92,20 @@ def test_mutant_loses_exactly_its_checks_and_is_named(path, reports):
     assert lost == set(header.group(1).split(",")), report.table()
     named = {c.name: c.mistake for c in report.checks if c.name in lost}
     assert header.group(2) in named.values(), report.table()
-    mistake = next(m for c in get(exercise_id).checks for m in c.mistakes
-                   if m.id == header.group(2))
+    mistake = next(
+        m for c in get(exercise_id).checks for m in c.mistakes if m.id == header.group(2)
+    )
     assert any(mistake.message in c.feedback for c in report.checks)
 
 
 @pytest.mark.parametrize("exercise_id", sorted(EXERCISES))
 def test_every_known_mistake_has_a_mutant(exercise_id):
     declared = {m.id for c in get(exercise_id).checks for m in c.mistakes}
-    covered = {HEADER.search(pathlib.Path(p).read_text()).group(2) for p in MUTANT_FILES
-               if os.path.basename(p).startswith(exercise_id)}
-    assert declared <= covered, f"mistakes without a mutant in tests/grading/mutants: " \
-                                f"{sorted(declared - covered)}"
+    covered = {
+        HEADER.search(pathlib.Path(p).read_text()).group(2)
+        for p in MUTANT_FILES
+        if os.path.basename(p).startswith(exercise_id)
+    }
+    assert declared <= covered, (
+        f"mistakes without a mutant in tests/grading/mutants: {sorted(declared - covered)}"
+    )

@@ -1,6 +1,7 @@
 """The pieces: checks validate their arguments, seeds are per student, comparisons explain
 without revealing, the exercise is inferred, check() grades like ``tinyrl grade``, and
 exercise 02's reference passes tinyrl's gradient check."""
+
 import copy
 import os
 
@@ -47,8 +48,10 @@ def test_allclose_explains_without_revealing_the_answer():
     assert compare("0.25", expected) == "the output should be numeric (got str)"
     assert compare(np.array([np.nan, 0.5]), expected) == "the output contains NaN or inf"
     assert compare((1.0,), (1.0, 2.0)) == "the output should be a tuple of 2 values (got 1)"
-    assert compare({"w": np.ones(2)}, {"w": np.zeros(2)}) == \
-        "the output['w'] has the right shape but wrong values"
+    assert (
+        compare({"w": np.ones(2)}, {"w": np.zeros(2)})
+        == "the output['w'] has the right shape but wrong values"
+    )
 
 
 def test_inputs_depend_on_the_student_and_repeat_for_the_same_one():
@@ -57,12 +60,19 @@ def test_inputs_depend_on_the_student_and_repeat_for_the_same_one():
     assert derive_seed("01", "alice") != derive_seed("02", "alice")
     for exercise in discover().values():
         for i, c in enumerate(exercise.checks):
-            draws = [c.inputs(np.random.default_rng([derive_seed(exercise.id, s), i]))
-                     for s in ("alice", "bob")]
-            flat = [np.concatenate([np.ravel(np.asarray(a, dtype=object)).astype(str)
-                                    for a in _leaves(d)]) for d in draws]
-            assert flat[0].shape != flat[1].shape or (flat[0] != flat[1]).any(), \
+            draws = [
+                c.inputs(np.random.default_rng([derive_seed(exercise.id, s), i]))
+                for s in ("alice", "bob")
+            ]
+            flat = [
+                np.concatenate(
+                    [np.ravel(np.asarray(a, dtype=object)).astype(str) for a in _leaves(d)]
+                )
+                for d in draws
+            ]
+            assert flat[0].shape != flat[1].shape or (flat[0] != flat[1]).any(), (
                 f"exercise {exercise.id} check {c.name}: inputs do not depend on the student"
+            )
 
 
 def _leaves(value):
@@ -87,11 +97,13 @@ def test_exercise_is_inferred_from_the_names_defined():
 
 
 def test_check_cells_and_the_grader_call_are_skipped():
-    cells = [{"cell_type": "code", "source": "import numpy as np"},
-             {"cell_type": "code", "source": "def check_f():\n    assert False\n\ncheck_f()"},
-             {"cell_type": "code", "source": "from tinyrl.grading import check\ncheck()"},
-             {"cell_type": "code", "source": "%matplotlib inline\nx = 1"},
-             {"cell_type": "markdown", "source": "text"}]
+    cells = [
+        {"cell_type": "code", "source": "import numpy as np"},
+        {"cell_type": "code", "source": "def check_f():\n    assert False\n\ncheck_f()"},
+        {"cell_type": "code", "source": "from tinyrl.grading import check\ncheck()"},
+        {"cell_type": "code", "source": "%matplotlib inline\nx = 1"},
+        {"cell_type": "markdown", "source": "text"},
+    ]
     assert [is_check_cell(c) for c in cells[:4]] == [False, True, True, False]
     sub = from_cells(cells, "nb")
     assert "check_f" not in sub.source and "# %matplotlib inline" in sub.source
@@ -107,8 +119,13 @@ def test_local_check_prints_the_same_score(capsys):
 
 def test_local_check_grades_the_cells_a_kernel_ran(monkeypatch, capsys):
     from tinyrl.grading import local
-    history = ["", "import numpy as np", "def sigmoid(Z):\n    return 1 / (1 + np.exp(-Z))",
-               "from tinyrl.grading import check\ncheck()"]
+
+    history = [
+        "",
+        "import numpy as np",
+        "def sigmoid(Z):\n    return 1 / (1 + np.exp(-Z))",
+        "from tinyrl.grading import check\ncheck()",
+    ]
 
     class Shell:
         user_ns = {"In": history}
@@ -116,7 +133,7 @@ def test_local_check_grades_the_cells_a_kernel_ran(monkeypatch, capsys):
     monkeypatch.delenv("JPY_SESSION_NAME", raising=False)
     monkeypatch.setattr(local, "_ipython", lambda: Shell())
     report = check()
-    assert report.exercise == "02" and report.score == 1       # sigmoid only
+    assert report.exercise == "02" and report.score == 1  # sigmoid only
     assert "Grading the cells this kernel ran, as exercise 02" in capsys.readouterr().out
 
 
@@ -132,6 +149,7 @@ def test_cli_errors(tmp_path, capsys):
 def test_backprop_reference_passes_the_gradient_check():
     from tinyrl.grading.exercises.ex02_backprop import BACKPROP, network
     from tinyrl.nn import gradcheck
+
     for seed in range(3):
         X, Y, W1, b1, W2, b2 = BACKPROP.inputs(np.random.default_rng(seed))
         errors = gradcheck(network(W1, b1, W2, b2), X, Y, "quadratic")
@@ -155,16 +173,19 @@ def test_every_mistake_differs_from_its_reference(exercise_id):
                     continue
                 expected = c.run(c.reference, copy.deepcopy(args))
                 differs.append(c.compare(mistaken, expected) is not None)
-            assert any(differs), f"{c.name}: mistake {m.id} raises or gives the reference's " \
-                                 f"answer on every case"
+            assert any(differs), (
+                f"{c.name}: mistake {m.id} raises or gives the reference's answer on every case"
+            )
 
 
 def test_partial_credit_per_case(submit):
-    code = ("_update, _calls = perceptron_update, []\n"
-            "def perceptron_update(w, b, x, y, lr):\n"
-            "    _calls.append(1)\n"
-            "    w_new, b_new = _update(w, b, x, y, lr)\n"
-            "    return (w_new, b_new) if len(_calls) <= 2 else (w, b)   # right twice\n")
+    code = (
+        "_update, _calls = perceptron_update, []\n"
+        "def perceptron_update(w, b, x, y, lr):\n"
+        "    _calls.append(1)\n"
+        "    w_new, b_new = _update(w, b, x, y, lr)\n"
+        "    return (w_new, b_new) if len(_calls) <= 2 else (w, b)   # right twice\n"
+    )
     report = grade(submit("partial", code))
     update = next(c for c in report.checks if c.name == "perceptron_update")
     assert (update.passed, update.cases, update.score, update.status) == (2, 4, 1.0, "partial")
@@ -173,8 +194,12 @@ def test_partial_credit_per_case(submit):
 
 
 def test_feedback_points_to_a_failing_helper(submit):
-    report = grade(submit("bad_nand", "def nand(X):\n    return 1 - perceptron_output("
-                                      "X, np.array([-2.0, -2.0]), 3.0)\n"))
+    report = grade(
+        submit(
+            "bad_nand",
+            "def nand(X):\n    return 1 - perceptron_output(X, np.array([-2.0, -2.0]), 3.0)\n",
+        )
+    )
     xor = next(c for c in report.checks if c.name == "xor")
     assert xor.feedback.endswith("It calls your nand, which fails its own check: fix that first.")
     nand = next(c for c in report.checks if c.name == "nand")

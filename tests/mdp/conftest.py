@@ -12,7 +12,7 @@ from tinyrl.mdp import TabularMDP
 
 CELLS = [(x, y) for y in (3, 2, 1) for x in (1, 2, 3, 4) if (x, y) != (2, 2)]
 EXITS = {(4, 3): 1.0, (4, 2): -1.0}
-MOVES = [(0, 1), (1, 0), (0, -1), (-1, 0)]          # up, right, down, left
+MOVES = [(0, 1), (1, 0), (0, -1), (-1, 0)]  # up, right, down, left
 
 
 def build_room(living_reward, discount=1.0):
@@ -23,7 +23,7 @@ def build_room(living_reward, discount=1.0):
         for a in range(4):
             for move, p in [(a, 0.8), ((a + 1) % 4, 0.1), ((a + 3) % 4, 0.1)]:
                 target = (cell[0] + MOVES[move][0], cell[1] + MOVES[move][1])
-                s2 = index.get(target, s)                 # wall or outside: bump, stay
+                s2 = index.get(target, s)  # wall or outside: bump, stay
                 P[s, a, s2] += p
                 R[s, a, s2] = living_reward + EXITS.get(CELLS[s2], 0.0) * (s2 != s)
     terminal = np.array([cell in EXITS for cell in CELLS])

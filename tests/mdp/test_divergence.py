@@ -9,7 +9,7 @@ from tinyrl.mdp.divergence import closed_subset, never_terminating, unbounded_st
 
 def reaches_terminal(mdp, policy):
     """For each state: can the policy reach a terminal state? (breadth-first, by loops)"""
-    P = mdp.transitions[np.arange(mdp.n_states), policy]                 # (S, S)
+    P = mdp.transitions[np.arange(mdp.n_states), policy]  # (S, S)
     reach = set(np.flatnonzero(mdp.terminal).tolist())
     grew = True
     while grew:
@@ -40,10 +40,14 @@ def test_closed_subset_under_every_action_and_its_round_limit():
     mdp = TabularMDP(P, np.zeros((S, 2)))
     everything = np.ones(S, dtype=bool)
     assert closed_subset(mdp, everything).all()
-    assert closed_subset(mdp, np.arange(S) < 3).tolist() == [False] * 4      # peels 2, 1, 0
-    assert closed_subset(mdp, np.arange(S) < 3, max_rounds=2) is None       # not settled yet
-    assert closed_subset(mdp, np.arange(S) < 3, policy=np.ones(S, dtype=int)).tolist() == \
-        [True, True, True, False]
+    assert closed_subset(mdp, np.arange(S) < 3).tolist() == [False] * 4  # peels 2, 1, 0
+    assert closed_subset(mdp, np.arange(S) < 3, max_rounds=2) is None  # not settled yet
+    assert closed_subset(mdp, np.arange(S) < 3, policy=np.ones(S, dtype=int)).tolist() == [
+        True,
+        True,
+        True,
+        False,
+    ]
 
 
 def test_the_proof_and_the_evaluation_refusal_agree_on_a_room_that_pays_to_stay(room):

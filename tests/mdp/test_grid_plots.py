@@ -3,12 +3,12 @@
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
 
-from tinyrl.mdp import value_iteration  # noqa: E402
-from tinyrl.plot import plot_policy_panel, plot_residuals, plot_values  # noqa: E402
+from tinyrl.mdp import value_iteration
+from tinyrl.plot import plot_policy_panel, plot_residuals, plot_values
 
 envs = pytest.importorskip("tinyrl.envs")
 
@@ -26,8 +26,8 @@ def test_values_show_numbers_arrows_and_exits(room, tmp_path):
     texts = [t.get_text() for t in ax.texts]
     assert "0.81" in texts and "0.39" in texts and "+1" in texts and "-1" in texts
     quiver = [c for c in ax.collections if isinstance(c, matplotlib.quiver.Quiver)][0]
-    assert quiver.N == 9                                   # one arrow per non-terminal state
-    assert len(ax.patches) == 3                            # two exits and one wall
+    assert quiver.N == 9  # one arrow per non-terminal state
+    assert len(ax.patches) == 3  # two exits and one wall
     fig.savefig(tmp_path / "values.png")
     plt.close(fig)
 

@@ -16,7 +16,9 @@ def chain(n=3):
 def test_dense_rejects_rows_that_do_not_sum_to_one_and_names_s_a():
     P, R, _ = chain()
     P[1, 0, 0] = 0.5
-    with pytest.raises(ValueError, match=r"transitions: expected each row to sum to 1.*1\.5.*\(1, 0\)"):
+    with pytest.raises(
+        ValueError, match=r"transitions: expected each row to sum to 1.*1\.5.*\(1, 0\)"
+    ):
         TabularMDP(P, R)
 
 
@@ -27,20 +29,45 @@ def test_dense_rejects_negative_probabilities_and_names_s_a():
         TabularMDP(P, R)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(transitions=np.ones((2, 1, 3)) / 3, rewards=np.zeros((2, 1))), r"transitions: expected shape \(S, A, S\)"),
-    (dict(transitions=np.ones((2, 1, 2)) / 2, rewards=np.zeros((2, 2))), r"rewards: expected shape \(2, 1\) or \(2, 1, 2\), got \(2, 2\)"),
-    (dict(transitions=np.ones((2, 1, 2)) / 2, rewards=np.zeros((2, 1)), discount=1.5), r"discount: expected a number in \[0, 1\], got 1.5"),
-    (dict(transitions=np.ones((2, 1, 2)) / 2, rewards=np.zeros((2, 1)), terminal=[0, 1]), r"terminal: expected a bool array of shape \(2,\)"),
-    (dict(transitions=np.ones((2, 1, 2)) / 2, rewards=np.zeros((2, 1)), action_labels=["a", "b"]), r"action_labels: expected 1 labels, got 2"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (
+            dict(transitions=np.ones((2, 1, 3)) / 3, rewards=np.zeros((2, 1))),
+            r"transitions: expected shape \(S, A, S\)",
+        ),
+        (
+            dict(transitions=np.ones((2, 1, 2)) / 2, rewards=np.zeros((2, 2))),
+            r"rewards: expected shape \(2, 1\) or \(2, 1, 2\), got \(2, 2\)",
+        ),
+        (
+            dict(transitions=np.ones((2, 1, 2)) / 2, rewards=np.zeros((2, 1)), discount=1.5),
+            r"discount: expected a number in \[0, 1\], got 1.5",
+        ),
+        (
+            dict(transitions=np.ones((2, 1, 2)) / 2, rewards=np.zeros((2, 1)), terminal=[0, 1]),
+            r"terminal: expected a bool array of shape \(2,\)",
+        ),
+        (
+            dict(
+                transitions=np.ones((2, 1, 2)) / 2,
+                rewards=np.zeros((2, 1)),
+                action_labels=["a", "b"],
+            ),
+            r"action_labels: expected 1 labels, got 2",
+        ),
+    ],
+)
 def test_dense_shape_errors(kwargs, match):
     with pytest.raises(ValueError, match=match):
         TabularMDP(kwargs.pop("transitions"), kwargs.pop("rewards"), **kwargs)
 
 
 def test_sparse_errors_name_the_argument_and_s_a():
-    with pytest.raises(ValueError, match=r"successors: expected states in \[0, 2\), got \[0, 5\] at \(s, a\) = \(1, 0\)"):
+    with pytest.raises(
+        ValueError,
+        match=r"successors: expected states in \[0, 2\), got \[0, 5\] at \(s, a\) = \(1, 0\)",
+    ):
         SparseMDP([[[0, 1]], [[0, 5]]], [[[0.5, 0.5]], [[0.5, 0.5]]], np.zeros((2, 1)))
     with pytest.raises(ValueError, match=r"probabilities: expected each row to sum to 1.*\(0, 0\)"):
         SparseMDP([[[0, 1]], [[0, 1]]], [[[0.5, 0.6]], [[0.5, 0.5]]], np.zeros((2, 1)))
@@ -52,15 +79,16 @@ def test_sparse_errors_name_the_argument_and_s_a():
 
 def test_terminal_rows_are_made_absorbing_with_zero_reward_and_inputs_are_not_modified():
     P, R, terminal = chain()
-    P[2] = 0.0                                     # terminal rows may be left empty
+    P[2] = 0.0  # terminal rows may be left empty
     R[2] = 5.0
     P_before, R_before = P.copy(), R.copy()
     mdp = TabularMDP(P, R, terminal=terminal)
     assert mdp.transitions[2, 0].tolist() == [0.0, 0.0, 1.0]
     assert mdp.expected_rewards[2, 0] == 0.0
     assert np.array_equal(P, P_before) and np.array_equal(R, R_before)
-    sparse = SparseMDP(np.zeros((3, 1, 2), dtype=int), np.full((3, 1, 2), 0.5), R,
-                       terminal=terminal)
+    sparse = SparseMDP(
+        np.zeros((3, 1, 2), dtype=int), np.full((3, 1, 2), 0.5), R, terminal=terminal
+    )
     assert sparse.successors[2, 0, 0] == 2 and sparse.probabilities[2, 0].tolist() == [1.0, 0.0]
     assert sparse.expected_rewards[2, 0] == 0.0
 
@@ -100,9 +128,16 @@ def test_dense_sparse_round_trip_and_same_backups(n_successors):
 def test_q_values_equal_a_loop_over_states_actions_and_successors():
     mdp = random_mdp(6, 2, seed=3)
     V = np.arange(6.0)
-    loop = np.array([[mdp.expected_rewards[s, a] + 0.9 * sum(mdp.transitions[s, a, t] * V[t]
-                                                             for t in range(6))
-                      for a in range(2)] for s in range(6)])
+    loop = np.array(
+        [
+            [
+                mdp.expected_rewards[s, a]
+                + 0.9 * sum(mdp.transitions[s, a, t] * V[t] for t in range(6))
+                for a in range(2)
+            ]
+            for s in range(6)
+        ]
+    )
     assert np.allclose(mdp.q_values(V, 0.9), loop)
 
 

@@ -12,8 +12,8 @@ def brute_force_policies(room, rewards, sweeps=3000):
     """Optimal policies for many living rewards at once: plain value iteration written here,
     vectorised over the rewards, gamma = 1, ties to the lowest action within 1e-9."""
     base = room(0.0)
-    P, X, live = base.transitions, base.expected_rewards, ~base.terminal     # (S,A,S), (S,A)
-    R = X[None] + rewards[:, None, None] * live[None, :, None]               # (n, S, A)
+    P, X, live = base.transitions, base.expected_rewards, ~base.terminal  # (S,A,S), (S,A)
+    R = X[None] + rewards[:, None, None] * live[None, :, None]  # (n, S, A)
     V = np.zeros((len(rewards), base.n_states))
     for _ in range(sweeps):
         Q = R + np.einsum("sat,nt->nsa", P, V)
@@ -22,7 +22,7 @@ def brute_force_policies(room, rewards, sweeps=3000):
             break
         V = V_new
     assert np.abs(V_new - V).max() < 1e-13, "brute force did not converge"
-    return np.argmax(Q >= Q.max(-1, keepdims=True) - 1e-9, axis=-1)        # (n, S)
+    return np.argmax(Q >= Q.max(-1, keepdims=True) - 1e-9, axis=-1)  # (n, S)
 
 
 @pytest.fixture(scope="module")
@@ -32,11 +32,11 @@ def room_regimes(room):
 
 def test_change_points_agree_with_a_brute_force_sweep(room_regimes):
     room, regimes = room_regimes
-    rewards = np.linspace(-3.0, -0.002, 3000)                   # spacing 1e-3
+    rewards = np.linspace(-3.0, -0.002, 3000)  # spacing 1e-3
     policies = brute_force_policies(room, rewards)
     changed = np.flatnonzero((policies[1:] != policies[:-1]).any(-1))
-    brute = [(rewards[i], rewards[i + 1]) for i in changed]     # brackets of each change
-    found = [r.high for r in regimes[:-1]]                       # change points, ascending
+    brute = [(rewards[i], rewards[i + 1]) for i in changed]  # brackets of each change
+    found = [r.high for r in regimes[:-1]]  # change points, ascending
     inside = [c for c in found if c < -0.002]
     assert len(inside) == len(brute), (inside, brute)
     for c, (a, b) in zip(inside, brute):
@@ -76,7 +76,7 @@ def test_the_lectures_four_regimes(room_regimes):
 
 def test_the_change_points_are_where_two_policies_have_equal_value(room_regimes):
     room, regimes = room_regimes
-    for left, right in zip(regimes[:-2], regimes[1:-1]):       # finite-valued neighbours
+    for left, right in zip(regimes[:-2], regimes[1:-1]):  # finite-valued neighbours
         c = left.high
         mdp = room(c)
         v_left, v_right = (policy_evaluation(mdp, reg.policy).V for reg in (left, right))
@@ -88,12 +88,14 @@ def test_regimes_on_a_parameter_of_a_random_mdp_and_errors():
 
     def mdp_for(x):
         return TabularMDP(base.transitions, base.expected_rewards + [0.0, x], discount=0.9)
+
     regimes = policy_regimes(mdp_for, -5.0, 5.0, n_grid=9)
     assert [r.low for r in regimes[1:]] == [r.high for r in regimes[:-1]]
     assert regimes[0].low == -5.0 and regimes[-1].high == 5.0
-    for reg in regimes:          # each regime's policy is optimal in its middle
-        assert np.array_equal(value_iteration(mdp_for((reg.low + reg.high) / 2), tol=1e-12).policy,
-                              reg.policy)
+    for reg in regimes:  # each regime's policy is optimal in its middle
+        assert np.array_equal(
+            value_iteration(mdp_for((reg.low + reg.high) / 2), tol=1e-12).policy, reg.policy
+        )
     with pytest.raises(ValueError, match="low, high: expected low < high"):
         policy_regimes(mdp_for, 1.0, 1.0)
     with pytest.raises(ValueError, match="n_grid: expected an int >= 2, got 1"):
@@ -103,5 +105,10 @@ def test_regimes_on_a_parameter_of_a_random_mdp_and_errors():
 def test_a_solver_that_does_not_settle_is_an_error_not_a_regime():
     def budget_solver(mdp):
         return value_iteration(mdp, max_iterations=2)
-    with pytest.raises(RuntimeError, match="policy_regimes: no solution at parameter .*not converged"):
-        policy_regimes(lambda x: random_mdp(4, 2, seed=0, discount=0.9), 0.0, 1.0, solve=budget_solver)
+
+    with pytest.raises(
+        RuntimeError, match="policy_regimes: no solution at parameter .*not converged"
+    ):
+        policy_regimes(
+            lambda x: random_mdp(4, 2, seed=0, discount=0.9), 0.0, 1.0, solve=budget_solver
+        )

@@ -10,14 +10,30 @@ import pytest
 from tinyrl.mdp import TabularMDP, policy_iteration, q_value_iteration, value_iteration
 
 # R&N Fig. 17.3, (x, y) 1-based from the bottom left, published to 3 decimals
-PUBLISHED_UTILITIES = {(1, 3): 0.812, (2, 3): 0.868, (3, 3): 0.918,
-                       (1, 2): 0.762, (3, 2): 0.660,
-                       (1, 1): 0.705, (2, 1): 0.655, (3, 1): 0.611, (4, 1): 0.388}
+PUBLISHED_UTILITIES = {
+    (1, 3): 0.812,
+    (2, 3): 0.868,
+    (3, 3): 0.918,
+    (1, 2): 0.762,
+    (3, 2): 0.660,
+    (1, 1): 0.705,
+    (2, 1): 0.655,
+    (3, 1): 0.611,
+    (4, 1): 0.388,
+}
 UP, RIGHT, DOWN, LEFT = range(4)
 # R&N Fig. 17.2(a): the optimal policy for R = -0.04 (the long, safe way round)
-PUBLISHED_POLICY = {(1, 3): RIGHT, (2, 3): RIGHT, (3, 3): RIGHT,
-                    (1, 2): UP, (3, 2): UP,
-                    (1, 1): UP, (2, 1): LEFT, (3, 1): LEFT, (4, 1): LEFT}
+PUBLISHED_POLICY = {
+    (1, 3): RIGHT,
+    (2, 3): RIGHT,
+    (3, 3): RIGHT,
+    (1, 2): UP,
+    (3, 2): UP,
+    (1, 1): UP,
+    (2, 1): LEFT,
+    (3, 1): LEFT,
+    (4, 1): LEFT,
+}
 
 
 def gridworld_models(living_reward):
@@ -25,8 +41,9 @@ def gridworld_models(living_reward):
     envs = pytest.importorskip("tinyrl.envs")
     env = envs.make("GridWorld-v0", layout="4x3", living_reward=living_reward).unwrapped
 
-    def state_of(xy):                 # R&N (x, y) -> GridWorld (row, col), row 0 on top
+    def state_of(xy):  # R&N (x, y) -> GridWorld (row, col), row 0 on top
         return env.state_of((3 - xy[1], xy[0] - 1))
+
     return [(env.mdp(), state_of), (env.mdp(sparse=True), state_of)]
 
 
@@ -51,7 +68,7 @@ def test_utilities_and_policy_equal_the_published_ones(models, solver):
 def test_gridworld_model_equals_the_independent_room(room):
     own = room(-0.04)
     for mdp, state_of in gridworld_models(-0.04):
-        order = [state_of(xy) for xy in own.state_labels]   # our state i is GridWorld's order[i]
+        order = [state_of(xy) for xy in own.state_labels]  # our state i is GridWorld's order[i]
         dense = mdp.to_dense()
         assert np.allclose(dense.transitions[np.ix_(order, range(4), order)], own.transitions)
         assert np.allclose(dense.expected_rewards[order], own.expected_rewards)
@@ -63,7 +80,7 @@ def test_positive_living_reward_with_gamma_1_is_reported_as_diverging(room):
             sol = solver(mdp, gamma=1.0)
             assert sol.diverged and not sol.converged
             assert "diverged" in sol.message and "+inf" in sol.message
-            assert sol.iterations <= 64                     # proved early, not by the budget
+            assert sol.iterations <= 64  # proved early, not by the budget
             assert (sol.V[~mdp.terminal] > 0.05).all()
 
 

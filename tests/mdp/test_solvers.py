@@ -20,9 +20,14 @@ def random_cases(n=100):
     for seed in range(n):
         S, A = int(rng.integers(2, 25)), int(rng.integers(1, 5))
         episodic = seed % 4 == 0
-        yield random_mdp(S, A, seed=seed, n_successors=None if episodic else int(rng.integers(1, S + 1)),
-                         n_terminal=1 if episodic else 0,
-                         discount=1.0 if episodic else float(rng.uniform(0.5, 0.95)))
+        yield random_mdp(
+            S,
+            A,
+            seed=seed,
+            n_successors=None if episodic else int(rng.integers(1, S + 1)),
+            n_terminal=1 if episodic else 0,
+            discount=1.0 if episodic else float(rng.uniform(0.5, 0.95)),
+        )
 
 
 def test_value_and_policy_iteration_agree_on_100_random_mdps():
@@ -77,12 +82,16 @@ def test_q_value_iteration_matches_value_iteration():
 def test_bellman_backup_equals_a_loop_and_the_policy_backup():
     mdp = random_mdp(5, 3, seed=7, discount=0.6)
     V = np.linspace(-1, 1, 5)
-    loop = [max(mdp.expected_rewards[s, a] + 0.6 * mdp.transitions[s, a] @ V for a in range(3))
-            for s in range(5)]
+    loop = [
+        max(mdp.expected_rewards[s, a] + 0.6 * mdp.transitions[s, a] @ V for a in range(3))
+        for s in range(5)
+    ]
     assert np.allclose(bellman_backup(mdp, V), loop)
     policy = np.array([0, 1, 2, 0, 1])
-    loop_pi = [mdp.expected_rewards[s, policy[s]] + 0.6 * mdp.transitions[s, policy[s]] @ V
-               for s in range(5)]
+    loop_pi = [
+        mdp.expected_rewards[s, policy[s]] + 0.6 * mdp.transitions[s, policy[s]] @ V
+        for s in range(5)
+    ]
     assert np.allclose(bellman_backup(mdp, V, policy=policy), loop_pi)
 
 
@@ -90,7 +99,7 @@ def test_residuals_record_each_sweep_and_shrink_by_gamma():
     mdp = random_mdp(8, 2, seed=0, discount=0.5)
     sol = value_iteration(mdp, tol=1e-9)
     assert len(sol.residuals) == sol.iterations and sol.residuals[-1] < 1e-9 <= sol.residuals[-2]
-    assert (sol.residuals[1:] <= 0.5 * sol.residuals[:-1] + 1e-15).all()   # a gamma-contraction
+    assert (sol.residuals[1:] <= 0.5 * sol.residuals[:-1] + 1e-15).all()  # a gamma-contraction
 
 
 def test_budget_exhausted_is_reported_not_hidden():
@@ -106,22 +115,48 @@ def test_greedy_policy_breaks_ties_towards_the_lowest_action():
 
 
 def test_undiscounted_values_of_a_policy_that_never_ends_are_refused():
-    mdp = random_mdp(4, 1, seed=0, n_successors=1, discount=1.0)       # no terminal state
+    mdp = random_mdp(4, 1, seed=0, n_successors=1, discount=1.0)  # no terminal state
     with pytest.raises(ValueError, match="policy: with gamma = 1 its value is not finite"):
         policy_evaluation(mdp, np.zeros(4, dtype=int))
 
 
-@pytest.mark.parametrize("call, error, match", [
-    (lambda m: value_iteration(m, tol=0), ValueError, "tol: expected a number > 0, got 0"),
-    (lambda m: value_iteration(m, criterion="max"), ValueError, "criterion: expected one of"),
-    (lambda m: value_iteration(m, gamma=2), ValueError, r"gamma: expected a number in \[0, 1\], got 2"),
-    (lambda m: value_iteration("mdp"), TypeError, "mdp: expected a TabularMDP or SparseMDP, got str"),
-    (lambda m: value_iteration(m, V0=np.zeros(3)), ValueError,
-     r"V0: expected an array of shape \(4,\), got shape \(3,\)"),
-    (lambda m: policy_evaluation(m, [0, 1, 2, 0]), ValueError, "policy: expected actions in \\[0, 2\\), got 2 at state 2"),
-    (lambda m: policy_evaluation(m, np.zeros(4, dtype=int), method="lu"), ValueError, "method: expected one of"),
-    (lambda m: bellman_backup(m, np.zeros(5)), ValueError, r"V: expected an array of shape \(4,\)"),
-])
+@pytest.mark.parametrize(
+    "call, error, match",
+    [
+        (lambda m: value_iteration(m, tol=0), ValueError, "tol: expected a number > 0, got 0"),
+        (lambda m: value_iteration(m, criterion="max"), ValueError, "criterion: expected one of"),
+        (
+            lambda m: value_iteration(m, gamma=2),
+            ValueError,
+            r"gamma: expected a number in \[0, 1\], got 2",
+        ),
+        (
+            lambda m: value_iteration("mdp"),
+            TypeError,
+            "mdp: expected a TabularMDP or SparseMDP, got str",
+        ),
+        (
+            lambda m: value_iteration(m, V0=np.zeros(3)),
+            ValueError,
+            r"V0: expected an array of shape \(4,\), got shape \(3,\)",
+        ),
+        (
+            lambda m: policy_evaluation(m, [0, 1, 2, 0]),
+            ValueError,
+            "policy: expected actions in \\[0, 2\\), got 2 at state 2",
+        ),
+        (
+            lambda m: policy_evaluation(m, np.zeros(4, dtype=int), method="lu"),
+            ValueError,
+            "method: expected one of",
+        ),
+        (
+            lambda m: bellman_backup(m, np.zeros(5)),
+            ValueError,
+            r"V: expected an array of shape \(4,\)",
+        ),
+    ],
+)
 def test_solver_errors_name_the_argument(call, error, match):
     with pytest.raises(error, match=match):
         call(random_mdp(4, 2, seed=0))
@@ -131,8 +166,9 @@ def test_span_rule_matches_pymdptoolbox_value_iteration():
     mdptoolbox = pytest.importorskip("mdptoolbox.mdp")
     for seed in range(5):
         mdp = random_mdp(30, 3, seed=seed, n_successors=5, discount=0.9)
-        ref = mdptoolbox.ValueIteration(mdp.transitions.transpose(1, 0, 2), mdp.expected_rewards,
-                                        0.9, epsilon=0.01)
+        ref = mdptoolbox.ValueIteration(
+            mdp.transitions.transpose(1, 0, 2), mdp.expected_rewards, 0.9, epsilon=0.01
+        )
         ref.run()
         ours = value_iteration(mdp, tol=0.01 * (1 - 0.9) / 0.9, criterion="span")
         assert ours.iterations == ref.iter

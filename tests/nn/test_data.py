@@ -1,4 +1,5 @@
 """Data sets and utilities: digits, IDX/MNIST files, one-hot, splits, minibatches, scaling."""
+
 import gzip
 
 import numpy as np
@@ -47,30 +48,45 @@ def test_read_idx_and_load_mnist(tmp_path, compress):
     assert np.array_equal(read_idx(tmp_path / "floats.idx"), floats)
     with pytest.raises(FileNotFoundError, match="train-images-idx3-ubyte"):
         load_mnist(tmp_path, kind="train")
-    with pytest.raises(ValueError, match=r"^kind: expected one of 'train', 'test', got str "
-                                         r"'validation'$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^kind: expected one of 'train', 'test', got str "
+        r"'validation'$",
+    ):
         load_mnist(tmp_path, kind="validation")
 
 
 def test_read_idx_rejects_other_and_truncated_files(tmp_path):
     (tmp_path / "bad").write_bytes(b"PK\x03\x04rest")
-    with pytest.raises(ValueError, match=r"bad: expected an IDX file \(magic bytes 00 00 "
-                                         r"<type> <ndim>\), got b'PK\\x03\\x04'$"):
+    with pytest.raises(
+        ValueError,
+        match=r"bad: expected an IDX file \(magic bytes 00 00 "
+        r"<type> <ndim>\), got b'PK\\x03\\x04'$",
+    ):
         read_idx(tmp_path / "bad")
     _write_idx(tmp_path / "short", np.zeros((4, 2), np.uint8), 0x08, False)
     (tmp_path / "short").write_bytes((tmp_path / "short").read_bytes()[:-3])
-    with pytest.raises(ValueError, match=r"short: expected 20 bytes for the shape \(4, 2\) "
-                                         r"its header announces, got 17 bytes$"):
+    with pytest.raises(
+        ValueError,
+        match=r"short: expected 20 bytes for the shape \(4, 2\) "
+        r"its header announces, got 17 bytes$",
+    ):
         read_idx(tmp_path / "short")
 
 
 def test_one_hot():
     np.testing.assert_array_equal(one_hot([1, 0, 2]), np.eye(3)[[1, 0, 2]])
-    with pytest.raises(ValueError, match=r"^labels: expected labels in \[0, 3\) \(one per "
-                                         r"output unit\), got values from 0 to 3$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^labels: expected labels in \[0, 3\) \(one per "
+        r"output unit\), got values from 0 to 3$",
+    ):
         one_hot([0, 3], 3)
-    with pytest.raises(ValueError, match=r"^labels: expected a 1-D array of integer class "
-                                         r"labels, got shape \(2,\) and dtype float64$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^labels: expected a 1-D array of integer class "
+        r"labels, got shape \(2,\) and dtype float64$",
+    ):
         one_hot([0.5, 1.0])
 
 
@@ -82,11 +98,14 @@ def test_split_is_seeded_disjoint_and_complete():
     assert sizes == [35, 10, 5]
     ids = np.concatenate([parts.train[1], parts.val[1], parts.test[1]])
     assert sorted(ids.tolist()) == list(range(50))
-    assert np.array_equal(parts.train[0][:, 0] // 2, parts.train[1])     # rows stay paired
+    assert np.array_equal(parts.train[0][:, 0] // 2, parts.train[1])  # rows stay paired
     again = train_val_test_split(X, y, val=0.2, test=5, seed=0)
     assert np.array_equal(again.test[1], parts.test[1])
-    with pytest.raises(ValueError, match=r"^val \+ test: expected at most the 50 samples, "
-                                         r"got 30 \+ 30 = 60$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^val \+ test: expected at most the 50 samples, "
+        r"got 30 \+ 30 = 60$",
+    ):
         train_val_test_split(X, y, val=30, test=30)
     with pytest.raises(ValueError, match=r"^test: expected an int in \[0, 50\], got 51$"):
         train_val_test_split(X, y, test=51)
@@ -121,7 +140,7 @@ def test_standardiser_uses_training_statistics():
     s = Standardiser().fit(X_train)
     Z = s.transform(X_train)
     np.testing.assert_allclose(Z.mean(axis=0), 0.0)
-    np.testing.assert_allclose(Z.std(axis=0), [1.0, 1.0, 0.0])      # constant column: scale 1
+    np.testing.assert_allclose(Z.std(axis=0), [1.0, 1.0, 0.0])  # constant column: scale 1
     np.testing.assert_allclose(s.transform([[4.0, 1.0, 8.0]]), [[3.0, -1.0, 1.0]])
     with pytest.raises(RuntimeError, match="fit"):
         Standardiser().transform(X_train)

@@ -1,12 +1,28 @@
 """The examples in tinyrl.nn's docstrings run and give what they show."""
+
 import doctest
 import importlib
 
 import pytest
 
-MODULES = ["tinyrl.nn"] + [f"tinyrl.nn.{name}" for name in (
-    "activations", "data", "dropout", "gradient_check", "layers", "losses", "network", "optim",
-    "_inplace", "perceptron", "serialization", "training", "demo")]
+MODULES = ["tinyrl.nn"] + [
+    f"tinyrl.nn.{name}"
+    for name in (
+        "activations",
+        "data",
+        "dropout",
+        "gradient_check",
+        "layers",
+        "losses",
+        "network",
+        "optim",
+        "_inplace",
+        "perceptron",
+        "serialization",
+        "training",
+        "demo",
+    )
+]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -1,4 +1,5 @@
 """Backprop against central finite differences: every layer, activation, loss, dropout, L1/L2."""
+
 import numpy as np
 import pytest
 
@@ -30,12 +31,13 @@ def test_each_activation_between_dense_layers(activation):
     assert max(errors.values()) < 1e-6, errors
 
 
-@pytest.mark.parametrize("loss", ["quadratic", "cross_entropy", "binary_cross_entropy",
-                                  losses.Huber(delta=0.5)])
+@pytest.mark.parametrize(
+    "loss", ["quadratic", "cross_entropy", "binary_cross_entropy", losses.Huber(delta=0.5)]
+)
 def test_each_loss(loss):
     net = MLP([4, 6, 3], activation="tanh", seed=3)
     targets = {"cross_entropy": rng.integers(0, 3, 7), "binary_cross_entropy": rng.random((7, 3))}
-    y = targets.get(loss, 2.0 * Y)                    # Huber: residuals on both sides of delta
+    y = targets.get(loss, 2.0 * Y)  # Huber: residuals on both sides of delta
     assert max(gradcheck(net, X, y, loss).values()) < 1e-6
 
 
@@ -67,12 +69,12 @@ def test_l1_and_l2_penalties(penalty):
 def test_gradcheck_catches_a_wrong_backward():
     class BadTanh(Tanh):
         def backward(self, grad_out):
-            return grad_out * (1.0 - self._t)          # forgot the square
+            return grad_out * (1.0 - self._t)  # forgot the square
 
     net = Sequential([Dense(4, 5, seed=1), BadTanh(), Dense(5, 3, seed=2)])
     errors = gradcheck(net, X, Y)
     assert errors["dense0.W"] > 1e-2 and errors["input"] > 1e-2
-    assert errors["dense1.W"] < 1e-6                   # layers after the bug are still right
+    assert errors["dense1.W"] < 1e-6  # layers after the bug are still right
 
 
 def test_gradcheck_needs_float64():

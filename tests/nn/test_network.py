@@ -1,4 +1,5 @@
 """Sequential/MLP: names, copies, parameter transfer, save/load, seeding."""
+
 import numpy as np
 import pytest
 
@@ -27,8 +28,7 @@ def test_backward_returns_the_input_gradient_and_can_skip_it():
 def test_copy_shares_no_arrays():
     net = MLP([4, 5, 3], dropout=0.5, seed=0)
     twin = net.copy()
-    for (name, a), b in zip(net.parameters().items(), twin.parameters().values(),
-                            strict=True):
+    for (name, a), b in zip(net.parameters().items(), twin.parameters().values(), strict=True):
         assert np.array_equal(a, b) and not np.shares_memory(a, b), name
     for a, b in zip(net.gradients().values(), twin.gradients().values(), strict=True):
         assert not np.shares_memory(a, b)
@@ -43,27 +43,40 @@ def test_set_parameters_copies_in_place_and_blends_with_tau():
     target.set_parameters(online.parameters(), tau=0.25)
     np.testing.assert_allclose(W, 0.25 * online.parameters()["dense0.W"] + 0.75 * old)
     target.load_parameters_from(online)
-    assert target.parameters()["dense0.W"] is W           # same array, new values
+    assert target.parameters()["dense0.W"] is W  # same array, new values
     np.testing.assert_array_equal(target.predict(X), online.predict(X))
     online.parameters()["dense0.W"][0, 0] += 1.0
     assert target.parameters()["dense0.W"][0, 0] != online.parameters()["dense0.W"][0, 0]
-    with pytest.raises(ValueError, match=r"^params\['dense0.W'\]: expected shape \(4, 5\), got "
-                                         r"shape \(4, 6\)$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^params\['dense0.W'\]: expected shape \(4, 5\), got "
+        r"shape \(4, 6\)$",
+    ):
         target.set_parameters(MLP([4, 6, 3]).parameters())
-    with pytest.raises(ValueError, match=r"^params: expected the keys \['dense0.W', 'dense0.b', "
-                                         r"'dense1.W', 'dense1.b'\], got no \['dense0.W', "):
+    with pytest.raises(
+        ValueError,
+        match=r"^params: expected the keys \['dense0.W', 'dense0.b', "
+        r"'dense1.W', 'dense1.b'\], got no \['dense0.W', ",
+    ):
         target.set_parameters({})
     with pytest.raises(ValueError, match=r"^tau: expected a number in \(0, 1\], got 0.0$"):
         target.set_parameters(online.parameters(), tau=0)
 
 
 def test_save_then_load_gives_identical_predictions(tmp_path):
-    net = MLP([4, 7, 3], activation="tanh", output_activation="sigmoid", dropout=0.3,
-              l2=1e-3, seed=0, dtype=np.float32)
+    net = MLP(
+        [4, 7, 3],
+        activation="tanh",
+        output_activation="sigmoid",
+        dropout=0.3,
+        l2=1e-3,
+        seed=0,
+        dtype=np.float32,
+    )
     net.fit(X, np.arange(6) % 3, epochs=2, batch_size=2, loss="quadratic", verbose=0, seed=0)
     path = tmp_path / "net.npz"
     net.save(path)
-    with np.load(path, allow_pickle=False) as data:     # no pickled objects inside
+    with np.load(path, allow_pickle=False) as data:  # no pickled objects inside
         assert "__architecture__" in data and data["dense0.W"].dtype == np.float32
     loaded = MLP.load(path)
     assert type(loaded) is MLP and repr(loaded) == repr(net)
@@ -71,8 +84,9 @@ def test_save_then_load_gives_identical_predictions(tmp_path):
     assert isinstance(loaded.layers[2], Dropout) and loaded.layers[0].l2 == 1e-3
     plain = Sequential([Dense(4, 2, seed=3), Sigmoid()])
     plain.save(tmp_path / "plain.npz")
-    np.testing.assert_array_equal(Sequential.load(tmp_path / "plain.npz").forward(X),
-                                  plain.forward(X))
+    np.testing.assert_array_equal(
+        Sequential.load(tmp_path / "plain.npz").forward(X), plain.forward(X)
+    )
 
 
 def test_same_seed_same_weights_and_history_bit_for_bit():
@@ -81,8 +95,9 @@ def test_same_seed_same_weights_and_history_bit_for_bit():
 
     def run(seed):
         net = MLP([4, 8, 3], dropout=0.2, seed=seed)
-        history = net.fit(Xs, ys, epochs=3, batch_size=8, optimizer=optim.Adam(lr=0.01),
-                          verbose=0, seed=seed)
+        history = net.fit(
+            Xs, ys, epochs=3, batch_size=8, optimizer=optim.Adam(lr=0.01), verbose=0, seed=seed
+        )
         return net, history
 
     (a, ha), (b, hb), (_, hc) = run(0), run(0), run(1)

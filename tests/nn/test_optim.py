@@ -1,4 +1,5 @@
 """Optimisers against torch.optim, step by step, and gradient clipping."""
+
 import numpy as np
 import pytest
 
@@ -17,25 +18,36 @@ def test_closed_form_first_steps_without_torch():
     # Momentum with a constant gradient: v1 = -lr g, v2 = -(1 + mu) lr g, w2 = -(2 + mu) lr g.
     np.testing.assert_allclose(run(optim.SGD(lr=0.1, momentum=0.5), 2), -(2.5 * 0.1) * g)
     # Nesterov's first step looks ahead: w1 = mu v1 - lr g = -(1 + mu) lr g.
-    np.testing.assert_allclose(run(optim.SGD(lr=0.1, momentum=0.5, nesterov=True), 1),
-                               -1.5 * 0.1 * g)
+    np.testing.assert_allclose(
+        run(optim.SGD(lr=0.1, momentum=0.5, nesterov=True), 1), -1.5 * 0.1 * g
+    )
     # Adam's bias-corrected first step is lr * sign(g), whatever the gradient's size.
     np.testing.assert_allclose(run(optim.Adam(lr=0.01, eps=1e-12), 1), -0.01 * np.sign(g))
     # RMSprop's first step: s = (1 - rho) g^2, so the step is lr / sqrt(1 - rho) * sign(g).
-    np.testing.assert_allclose(run(optim.RMSprop(lr=0.01, rho=0.9, eps=1e-12), 1),
-                               -0.01 / np.sqrt(0.1) * np.sign(g))
+    np.testing.assert_allclose(
+        run(optim.RMSprop(lr=0.01, rho=0.9, eps=1e-12), 1), -0.01 / np.sqrt(0.1) * np.sign(g)
+    )
 
 
-@pytest.mark.parametrize("ours, theirs", [
-    (lambda: optim.SGD(lr=0.1), lambda torch, p: torch.optim.SGD(p, lr=0.1)),
-    (lambda: optim.SGD(lr=0.1, momentum=0.9),
-     lambda torch, p: torch.optim.SGD(p, lr=0.1, momentum=0.9)),
-    (lambda: optim.SGD(lr=0.1, momentum=0.8, nesterov=True),
-     lambda torch, p: torch.optim.SGD(p, lr=0.1, momentum=0.8, nesterov=True)),
-    (lambda: optim.RMSprop(lr=0.01, rho=0.9, eps=1e-8),
-     lambda torch, p: torch.optim.RMSprop(p, lr=0.01, alpha=0.9, eps=1e-8)),
-    (lambda: optim.Adam(lr=0.01), lambda torch, p: torch.optim.Adam(p, lr=0.01)),
-])
+@pytest.mark.parametrize(
+    "ours, theirs",
+    [
+        (lambda: optim.SGD(lr=0.1), lambda torch, p: torch.optim.SGD(p, lr=0.1)),
+        (
+            lambda: optim.SGD(lr=0.1, momentum=0.9),
+            lambda torch, p: torch.optim.SGD(p, lr=0.1, momentum=0.9),
+        ),
+        (
+            lambda: optim.SGD(lr=0.1, momentum=0.8, nesterov=True),
+            lambda torch, p: torch.optim.SGD(p, lr=0.1, momentum=0.8, nesterov=True),
+        ),
+        (
+            lambda: optim.RMSprop(lr=0.01, rho=0.9, eps=1e-8),
+            lambda torch, p: torch.optim.RMSprop(p, lr=0.01, alpha=0.9, eps=1e-8),
+        ),
+        (lambda: optim.Adam(lr=0.01), lambda torch, p: torch.optim.Adam(p, lr=0.01)),
+    ],
+)
 def test_matches_torch_over_several_steps(ours, theirs):
     torch = pytest.importorskip("torch")
     rng = np.random.default_rng(0)
@@ -67,7 +79,7 @@ def test_updates_in_place_the_networks_own_arrays():
 def test_clip_grad_norm():
     grads = {"a": np.array([3.0, 0.0]), "b": np.array([[4.0]])}
     assert optim.clip_grad_norm(grads, 1.0) == pytest.approx(5.0)
-    assert np.sqrt(sum((g ** 2).sum() for g in grads.values())) == pytest.approx(1.0)
+    assert np.sqrt(sum((g**2).sum() for g in grads.values())) == pytest.approx(1.0)
     np.testing.assert_allclose(grads["a"], [0.6, 0.0])
     small = {"a": np.array([0.1])}
     optim.clip_grad_norm(small, 1.0)
@@ -79,8 +91,11 @@ def test_hyper_parameters_are_validated():
         optim.SGD(lr=-1)
     with pytest.raises(ValueError, match=r"^momentum: expected a number in \[0, 1\), got 1.5$"):
         optim.SGD(lr=0.1, momentum=1.5)
-    with pytest.raises(ValueError, match=r"^momentum: expected a number in \(0, 1\) when "
-                                         r"nesterov=True, got 0.0$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^momentum: expected a number in \(0, 1\) when "
+        r"nesterov=True, got 0.0$",
+    ):
         optim.SGD(lr=0.1, nesterov=True)
     with pytest.raises(ValueError, match=r"^beta2: expected a number in \[0, 1\), got 1.0$"):
         optim.Adam(beta2=1.0)

@@ -1,5 +1,6 @@
 """The optimisers' in-place fast path against the plain update rules of ``optim``, bit for
 bit; pinned results; dtypes; allocations; subnormal state."""
+
 import tracemalloc
 
 import numpy as np
@@ -10,7 +11,7 @@ from tinyrl.nn import optim
 
 def plain_run(rule, theta, grads, lr, **h):
     """``theta`` and the rule's state after the plain rule took each gradient in turn."""
-    a, b = np.zeros_like(theta), np.zeros_like(theta)      # velocity / first, second moments
+    a, b = np.zeros_like(theta), np.zeros_like(theta)  # velocity / first, second moments
     for t, g in enumerate(grads, start=1):
         if rule == "sgd":
             theta = optim.sgd_update(theta, g, lr)
@@ -30,8 +31,11 @@ CASES = [
     ("momentum", lambda: optim.SGD(lr=0.1, momentum=0.9), {"mu": 0.9}),
     ("nesterov", lambda: optim.SGD(lr=0.1, momentum=0.8, nesterov=True), {"mu": 0.8}),
     ("rmsprop", lambda: optim.RMSprop(lr=0.01, rho=0.9, eps=1e-8), {"rho": 0.9, "eps": 1e-8}),
-    ("adam", lambda: optim.Adam(lr=0.01, beta1=0.8, beta2=0.99, eps=1e-8),
-     {"beta1": 0.8, "beta2": 0.99, "eps": 1e-8}),
+    (
+        "adam",
+        lambda: optim.Adam(lr=0.01, beta1=0.8, beta2=0.99, eps=1e-8),
+        {"beta1": 0.8, "beta2": 0.99, "eps": 1e-8},
+    ),
     ("adam", lambda: optim.Adam(lr=3e-4), {"beta1": 0.9, "beta2": 0.999, "eps": 1e-8}),
 ]
 IDS = [c[0] for c in CASES[:-1]] + ["adam-defaults"]
@@ -40,8 +44,9 @@ IDS = [c[0] for c in CASES[:-1]] + ["adam-defaults"]
 def run(make, dtype, steps=20, seed=3):
     rng = np.random.default_rng(seed)
     start = {"W": rng.normal(size=(5, 7)).astype(dtype), "b": rng.normal(size=7).astype(dtype)}
-    grads = [{k: rng.normal(size=v.shape).astype(dtype) for k, v in start.items()}
-             for _ in range(steps)]
+    grads = [
+        {k: rng.normal(size=v.shape).astype(dtype) for k, v in start.items()} for _ in range(steps)
+    ]
     params = {k: v.copy() for k, v in start.items()}
     opt = make()
     for g in grads:
@@ -73,8 +78,9 @@ PINNED = {
 }
 
 
-@pytest.mark.parametrize("case, make", [(i, c[1]) for i, c in zip(IDS, CASES, strict=True)],
-                         ids=IDS)
+@pytest.mark.parametrize(
+    "case, make", [(i, c[1]) for i, c in zip(IDS, CASES, strict=True)], ids=IDS
+)
 def test_results_are_pinned_to_the_last_bit(case, make):
     params = {"w": np.array([0.5, -1.5])}
     opt = make()
@@ -101,18 +107,19 @@ def test_float32_parameters_and_state_stay_float32(rule, make, h):
     for k in start:
         assert params[k].dtype == np.float32
         assert all(s.dtype == np.float32 for s in opt.state.get(k, {}).values())
-        expected, _ = plain_run(rule, start[k].astype(np.float64),
-                                [g[k].astype(np.float64) for g in grads], opt.lr, **h)
+        expected, _ = plain_run(
+            rule, start[k].astype(np.float64), [g[k].astype(np.float64) for g in grads], opt.lr, **h
+        )
         np.testing.assert_allclose(params[k], expected, rtol=1e-4, atol=1e-5)
 
 
 @pytest.mark.parametrize("rule, make, h", CASES, ids=IDS)
 def test_a_step_after_the_first_allocates_no_parameter_sized_array(rule, make, h):
     rng = np.random.default_rng(0)
-    params = {"W": rng.normal(size=(256, 256))}             # 512 KB per array
+    params = {"W": rng.normal(size=(256, 256))}  # 512 KB per array
     grads = {"W": rng.normal(size=(256, 256))}
     opt = make()
-    opt.step(params, grads)                                # creates state and scratch
+    opt.step(params, grads)  # creates state and scratch
     tracemalloc.start()
     try:
         opt.step(params, grads)
@@ -128,13 +135,13 @@ def test_repr_shows_hyper_parameters_only():
     assert repr(opt) == "Adam(lr=0.01, beta1=0.9, beta2=0.999, eps=1e-08)"
 
 
-@pytest.mark.parametrize("rule, make, h", CASES[1:-1], ids=IDS[1:-1])   # states that decay
+@pytest.mark.parametrize("rule, make, h", CASES[1:-1], ids=IDS[1:-1])  # states that decay
 def test_state_without_gradient_decays_to_zero_not_to_subnormals(rule, make, h):
     params = {"w": np.ones(4, dtype=np.float32)}
     opt = make()
     opt.step(params, {"w": np.full(4, 1e-3, dtype=np.float32)})
     subnormal_steps = 0
-    for _ in range(9000):                                  # a dead unit: zero gradient
+    for _ in range(9000):  # a dead unit: zero gradient
         opt.step(params, {"w": np.zeros(4, dtype=np.float32)})
         state = np.concatenate(list(opt.state["w"].values()))
         subnormal_steps += np.any((state != 0) & (np.abs(state) < np.finfo(np.float32).tiny))

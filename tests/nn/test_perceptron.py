@@ -1,4 +1,5 @@
 """The perceptron, the perceptron rule and NAND circuits (lecture: perceptron and NAND gate)."""
+
 import numpy as np
 import pytest
 
@@ -46,16 +47,25 @@ def test_nand_circuit_computes_xor_and_a_half_adder():
 
 
 def test_errors_name_the_argument():
-    with pytest.raises(ValueError, match=r"^X: expected an array of shape \(batch, 2\), got "
-                                         r"shape \(4, 3\)$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^X: expected an array of shape \(batch, 2\), got "
+        r"shape \(4, 3\)$",
+    ):
         nand_perceptron().predict(np.zeros((4, 3)))
     with pytest.raises(ValueError, match=r"^y: expected 2 labels 0 or 1, got array\(\[0, 2\]\)$"):
         Perceptron([0.0, 0.0]).fit(np.zeros((2, 2)), [0, 2])
-    with pytest.raises(ValueError, match=r"^gate: expected one of 'AND', 'NAND', 'OR', 'XOR', got "
-                                         r"str 'NOR'$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^gate: expected one of 'AND', 'NAND', 'OR', 'XOR', got "
+        r"str 'NOR'$",
+    ):
         truth_table("NOR")
-    with pytest.raises(ValueError, match=r"^weights: expected a non-empty 1-D array, got shape "
-                                         r"\(0,\)$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^weights: expected a non-empty 1-D array, got shape "
+        r"\(0,\)$",
+    ):
         Perceptron([])
     with pytest.raises(ValueError, match=r"^lr: expected a number > 0, got 0.0$"):
         Perceptron([0.0, 0.0]).fit(np.zeros((2, 2)), [0, 1], lr=0)

@@ -1,4 +1,5 @@
 """Saved networks: every way a file can be wrong is one ValueError naming the file."""
+
 import json
 import pickle
 import re
@@ -28,15 +29,21 @@ def rewrite(path, arrays, architecture=None, *, raw_architecture=None):
 
 
 def raises_naming(path, expected_then_got):
-    return pytest.raises(ValueError, match="^" + re.escape(f"{path}: expected ") +
-                         expected_then_got)
+    return pytest.raises(
+        ValueError, match="^" + re.escape(f"{path}: expected ") + expected_then_got
+    )
 
 
 def test_a_truncated_file(saved):
     path, _, _ = saved
     path.write_bytes(path.read_bytes()[:200])
-    with raises_naming(path, re.escape("an .npz file (a zip archive), got a truncated or "
-                                       "damaged file (File is not a zip file)") + "$"):
+    with raises_naming(
+        path,
+        re.escape(
+            "an .npz file (a zip archive), got a truncated or damaged file (File is not a zip file)"
+        )
+        + "$",
+    ):
         MLP.load(path)
 
 
@@ -51,26 +58,42 @@ def test_garbage_a_pickle_or_an_empty_file(saved, content):
 def test_a_lone_npy_array(tmp_path):
     path = tmp_path / "w.npy"
     np.save(path, np.ones((2, 3)))
-    with raises_naming(path, re.escape("an .npz file (a zip archive), got a single .npy array "
-                                       "of shape (2, 3)") + "$"):
+    with raises_naming(
+        path,
+        re.escape("an .npz file (a zip archive), got a single .npy array of shape (2, 3)") + "$",
+    ):
         MLP.load(path)
 
 
 def test_a_pickled_object_inside(saved):
     path, architecture, arrays = saved
     rewrite(path, {**arrays, "dense0.W": np.array([{"evil": 1}], dtype=object)}, architecture)
-    with raises_naming(path, re.escape("arrays of numbers, got 'dense0.W' that is not one "
-                                       "(Object arrays cannot be loaded when allow_pickle=False)")):
+    with raises_naming(
+        path,
+        re.escape(
+            "arrays of numbers, got 'dense0.W' that is not one "
+            "(Object arrays cannot be loaded when allow_pickle=False)"
+        ),
+    ):
         MLP.load(path)
 
 
-@pytest.mark.parametrize("raw, got", [
-    ("[{'type': 'Dense'}]", r"JSON in '__architecture__', got \"\[\{'type': 'Dense'\}\]\" "
-                            r"\(Expecting property name enclosed in double quotes"),
-    ('{"type": "Dense"}', r"a list of layers \[\{'type': \.\.\.\}, \.\.\.\] in '__architecture__', "
-                          r"got \{'type': 'Dense'\}$"),
-    ('[{"type": "Conv2d"}]', r"layer types among \['Dense', 'Dropout', .*\], got 'Conv2d'$"),
-])
+@pytest.mark.parametrize(
+    "raw, got",
+    [
+        (
+            "[{'type': 'Dense'}]",
+            r"JSON in '__architecture__', got \"\[\{'type': 'Dense'\}\]\" "
+            r"\(Expecting property name enclosed in double quotes",
+        ),
+        (
+            '{"type": "Dense"}',
+            r"a list of layers \[\{'type': \.\.\.\}, \.\.\.\] in '__architecture__', "
+            r"got \{'type': 'Dense'\}$",
+        ),
+        ('[{"type": "Conv2d"}]', r"layer types among \['Dense', 'Dropout', .*\], got 'Conv2d'$"),
+    ],
+)
 def test_bad_architecture_metadata(saved, raw, got):
     path, _, arrays = saved
     rewrite(path, arrays, raw_architecture=raw)
@@ -81,8 +104,12 @@ def test_bad_architecture_metadata(saved, raw, got):
 def test_no_architecture_at_all(saved):
     path, _, arrays = saved
     np.savez(path, **arrays)
-    with raises_naming(path, re.escape("an .npz file saved with its '__architecture__' entry, "
-                                       "got the entries ['dense0.W', ")):
+    with raises_naming(
+        path,
+        re.escape(
+            "an .npz file saved with its '__architecture__' entry, got the entries ['dense0.W', "
+        ),
+    ):
         MLP.load(path)
 
 
@@ -90,14 +117,20 @@ def test_an_unknown_layer_keyword_or_a_bad_layer_argument(saved):
     path, architecture, arrays = saved
     architecture[0]["units"] = architecture[0].pop("n_out")
     rewrite(path, arrays, architecture)
-    with raises_naming(path, r"arguments that make a Dense, got \{.*'units': 4\} \(.*unexpected "
-                             r"keyword argument 'units'\)$"):
+    with raises_naming(
+        path,
+        r"arguments that make a Dense, got \{.*'units': 4\} \(.*unexpected "
+        r"keyword argument 'units'\)$",
+    ):
         MLP.load(path)
     architecture[0]["n_out"] = -4
     del architecture[0]["units"]
     rewrite(path, arrays, architecture)
-    with raises_naming(path, r"arguments that make a Dense, got .* \(n_out: expected an int >= 1, "
-                             r"got -4\)$"):
+    with raises_naming(
+        path,
+        r"arguments that make a Dense, got .* \(n_out: expected an int >= 1, "
+        r"got -4\)$",
+    ):
         MLP.load(path)
 
 
@@ -105,8 +138,14 @@ def test_layers_that_do_not_fit_together(saved):
     path, architecture, arrays = saved
     architecture[2]["n_in"] = 5
     rewrite(path, arrays, architecture)
-    with raises_naming(path, re.escape("layers that fit together, got layers: expected dense1 "
-                                       "to take the 4 outputs of dense0, got n_in=5") + "$"):
+    with raises_naming(
+        path,
+        re.escape(
+            "layers that fit together, got layers: expected dense1 "
+            "to take the 4 outputs of dense0, got n_in=5"
+        )
+        + "$",
+    ):
         MLP.load(path)
 
 
@@ -115,16 +154,25 @@ def test_non_finite_weights(saved, bad):
     path, architecture, arrays = saved
     arrays["dense1.b"][1] = bad
     rewrite(path, arrays, architecture)
-    with pytest.raises(ValueError, match="^" + re.escape(f"{path}['dense1.b']: expected finite "
-                                                         f"values, got {bad} at index 1") + "$"):
+    with pytest.raises(
+        ValueError,
+        match="^"
+        + re.escape(f"{path}['dense1.b']: expected finite values, got {bad} at index 1")
+        + "$",
+    ):
         MLP.load(path)
 
 
 def test_missing_or_misshapen_weights(saved):
     path, architecture, arrays = saved
     rewrite(path, {k: v for k, v in arrays.items() if k != "dense1.W"}, architecture)
-    with raises_naming(path, re.escape("the arrays ['dense0.W', 'dense0.b', 'dense1.W', "
-                                       "'dense1.b'], got no ['dense1.W']") + "$"):
+    with raises_naming(
+        path,
+        re.escape(
+            "the arrays ['dense0.W', 'dense0.b', 'dense1.W', 'dense1.b'], got no ['dense1.W']"
+        )
+        + "$",
+    ):
         MLP.load(path)
     rewrite(path, {**arrays, "dense1.W": np.zeros((4, 3))}, architecture)
     with raises_naming(path, re.escape("'dense1.W' of shape (4, 2), got shape (4, 3)") + "$"):
@@ -139,8 +187,12 @@ def test_a_missing_file_is_still_file_not_found(tmp_path):
 def test_the_helpers_for_other_models(tmp_path):
     """What a model other than a network (a DQN) uses: metadata, non-finite bounds, prefixes."""
     path = tmp_path / "agent.npz"
-    save_npz(path, {"q/w": np.ones((2, 3)), "low": np.array([-np.inf, 0.0])}, {"steps": 7},
-             key="__agent__")
+    save_npz(
+        path,
+        {"q/w": np.ones((2, 3)), "low": np.array([-np.inf, 0.0])},
+        {"steps": 7},
+        key="__agent__",
+    )
     arrays, meta = load_npz(path, key="__agent__", allow_nonfinite=("low",))
     assert meta == {"steps": 7} and sorted(arrays) == ["low", "q/w"]
     with pytest.raises(ValueError, match=re.escape(f"{path}['low']: expected finite values")):

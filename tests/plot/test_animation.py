@@ -1,4 +1,5 @@
 """tinyrl.plot.animation: recording follows the episode; players stay small."""
+
 import matplotlib
 import numpy as np
 import pytest
@@ -25,7 +26,7 @@ class Corridor:
 
     def render(self):
         frame = np.zeros((4, 10, 3), dtype=np.uint8)
-        frame[:, 2 * self.x: 2 * self.x + 2] = 255
+        frame[:, 2 * self.x : 2 * self.x + 2] = 255
         return frame
 
 
@@ -58,8 +59,8 @@ def test_animate_subsamples_to_max_frames_and_keeps_real_time():
     frames = np.zeros((250, 4, 6, 3), dtype=np.uint8)
     anim = animate(frames, fps=50, max_frames=50, width=1.0, dpi=20)
     html = anim.to_jshtml()
-    assert "frames[49]" in html and "frames[50]" not in html   # 50 of 250 frames kept
-    assert "slider_id, 100.0," in html                         # 5 steps of 20 ms per frame
+    assert "frames[49]" in html and "frames[50]" not in html  # 50 of 250 frames kept
+    assert "slider_id, 100.0," in html  # 5 steps of 20 ms per frame
     player = show_animation(frames[:10], max_frames=10)
     assert "<script" in getattr(player, "data", player)
     plt.close("all")

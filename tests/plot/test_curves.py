@@ -1,4 +1,5 @@
 """Learning curves (moving average, band over seeds); Q-learning beside value iteration."""
+
 import doctest
 
 import matplotlib
@@ -26,8 +27,9 @@ from tinyrl.plot import (
 def test_moving_average_matches_a_loop():
     x = np.random.default_rng(0).normal(size=(3, 50))
     for window in (1, 4, 50, 80):
-        loop = np.array([[row[max(0, i - window + 1): i + 1].mean() for i in range(50)]
-                         for row in x])
+        loop = np.array(
+            [[row[max(0, i - window + 1) : i + 1].mean() for i in range(50)] for row in x]
+        )
         assert np.allclose(moving_average(x, window), loop)
     assert np.allclose(moving_average(x[0], 7), moving_average(x, 7)[0])
 
@@ -73,8 +75,9 @@ def test_band_over_seeds_is_mean_plus_minus_std(histories):
     assert labels == ["Q-learning (3 seeds)", "one seed"]
     assert len(ax.get_lines()) == 3  # mean, single run smoothed, single run raw
     plt.close(ax.figure)
-    with pytest.raises(ValueError,
-                       match="band: expected one of 'std', 'minmax', None, got str 'iqr'"):
+    with pytest.raises(
+        ValueError, match="band: expected one of 'std', 'minmax', None, got str 'iqr'"
+    ):
         plot_learning_curves(histories, band="iqr")
 
 
@@ -105,8 +108,9 @@ def test_steps_axis_interpolates_seeds_onto_one_grid(histories):
     grid = mean.get_xdata()
     assert grid[0] == max(h.lengths[0] for h in histories)
     assert grid[-1] == min(h.lengths.sum() for h in histories)
-    curves = [np.interp(grid, np.cumsum(h.lengths), moving_average(h.returns, 5))
-              for h in histories]
+    curves = [
+        np.interp(grid, np.cumsum(h.lengths), moving_average(h.returns, 5)) for h in histories
+    ]
     assert np.allclose(mean.get_ydata(), np.mean(curves, axis=0))
     assert ax.get_xlabel() == "environment steps"
     plt.close(ax.figure)
@@ -119,26 +123,35 @@ def test_steps_axis_interpolates_seeds_onto_one_grid(histories):
         plot_learning_curves(histories, x="time")
 
 
-
 @pytest.fixture(scope="module")
 def evaluated_run():
     env = make("GridWorld-v0", layout="4x3")
     agent = QLearning(env.observation_space, env.action_space, epsilon=0.2, seed=0)
-    return train(env, agent, total_steps=300, seed=0, verbose=0, eval_env=make("GridWorld-v0"),
-                 eval_every=100, eval_episodes=3)
+    return train(
+        env,
+        agent,
+        total_steps=300,
+        seed=0,
+        verbose=0,
+        eval_env=make("GridWorld-v0"),
+        eval_every=100,
+        eval_episodes=3,
+    )
 
 
 def test_training_run_shows_the_evaluations_at_the_episode_they_followed(evaluated_run):
     history = evaluated_run
     ax = plot_training_run(history, window=5, eval_episodes=3, title="Q on 4x3")
     assert [t.get_text() for t in ax.get_legend().get_texts()] == [
-        "training episodes (epsilon-greedy)", "greedy evaluation (3 episodes)"]
+        "training episodes (epsilon-greedy)",
+        "greedy evaluation (3 episodes)",
+    ]
     smoothed, raw, evaluations = ax.get_lines()
     assert np.allclose(smoothed.get_ydata(), moving_average(history.returns, 5))
     assert np.array_equal(raw.get_ydata(), history.returns)
     assert len(history.eval_steps) == 3
     assert np.array_equal(evaluations.get_ydata(), history.eval_returns)
-    ends = np.cumsum(history.lengths)                             # step at each episode's end
+    ends = np.cumsum(history.lengths)  # step at each episode's end
     # at 1 + the number of episodes finished before the evaluation's step (one past the last
     # episode for an evaluation in the unfinished one at the end)
     expected = [1 + sum(end < step for end in ends) for step in history.eval_steps]

@@ -1,4 +1,5 @@
 """tinyrl.plot.images: mosaics put each tile where it belongs; figures validate their input."""
+
 import matplotlib
 import numpy as np
 import pytest
@@ -15,7 +16,9 @@ def test_tile_mosaic_places_tile_k_at_row_k_div_cols_and_col_k_mod_cols():
     assert mosaic.shape == (2 * 3 - 1, 3 * 4 - 1)
     for k in range(5):  # loop-versus-vectorised reference
         row, col = divmod(k, 3)
-        np.testing.assert_array_equal(mosaic[row * 3: row * 3 + 2, col * 4: col * 4 + 3], tiles[k])
+        np.testing.assert_array_equal(
+            mosaic[row * 3 : row * 3 + 2, col * 4 : col * 4 + 3], tiles[k]
+        )
     assert np.isnan(mosaic[3:, 8:]).all()  # the missing sixth tile is background
 
 
@@ -34,8 +37,9 @@ def test_weight_images_explains_a_shape_that_is_not_an_image():
         weight_images(np.zeros((10, 2)))
     with pytest.raises(ValueError, match=r"image_shape \(3, 3\) has 9 pixels, the data has 10"):
         weight_images(np.zeros((10, 2)), image_shape=(3, 3))
-    with pytest.raises(ValueError,
-                       match="scale: expected one of 'tile', 'global', got str 'local'"):
+    with pytest.raises(
+        ValueError, match="scale: expected one of 'tile', 'global', got str 'local'"
+    ):
         weight_images(np.zeros((4, 2)), scale="local")
 
 

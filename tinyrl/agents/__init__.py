@@ -13,18 +13,38 @@
 - ``dqn_files``    ``DQN.save`` / ``DQN.load``'s ``.npz`` format
 - ``run``          ``train_dqn``: the job of ``tinyrl train dqn CartPole-v1``
 """
+
+from tinyrl.agents.dqn import DQN, DQNConfig
 from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy
+from tinyrl.agents.replay import Batch, ReplayBuffer
+from tinyrl.agents.run import DQNRun, train_dqn
 from tinyrl.agents.schedules import Constant, Exponential, Linear, LogDecay, Polynomial, Schedule
 from tinyrl.agents.tabular import ExpectedSarsa, QLearning, Sarsa, TabularAgent
 from tinyrl.agents.training import EpisodeEnd, Evaluation, History, as_policy, evaluate, train
-from tinyrl.agents.replay import Batch, ReplayBuffer
-from tinyrl.agents.dqn import DQN, DQNConfig
-from tinyrl.agents.run import DQNRun, train_dqn
 
 __all__ = [
-    "Boltzmann", "EpsilonGreedy",
-    "Constant", "Exponential", "Linear", "LogDecay", "Polynomial", "Schedule",
-    "ExpectedSarsa", "QLearning", "Sarsa", "TabularAgent",
-    "EpisodeEnd", "Evaluation", "History", "as_policy", "evaluate", "train",
-    "Batch", "ReplayBuffer", "DQN", "DQNConfig", "DQNRun", "train_dqn",
+    "Boltzmann",
+    "EpsilonGreedy",
+    "Constant",
+    "Exponential",
+    "Linear",
+    "LogDecay",
+    "Polynomial",
+    "Schedule",
+    "ExpectedSarsa",
+    "QLearning",
+    "Sarsa",
+    "TabularAgent",
+    "EpisodeEnd",
+    "Evaluation",
+    "History",
+    "as_policy",
+    "evaluate",
+    "train",
+    "Batch",
+    "ReplayBuffer",
+    "DQN",
+    "DQNConfig",
+    "DQNRun",
+    "train_dqn",
 ]

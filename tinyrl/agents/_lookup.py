@@ -4,6 +4,7 @@
 every step; ``ScheduleLookup(schedule)(t)`` gives ``schedule(t)`` (to the last bit or two)
 from precomputed values. ``tests/agents/test_tabular.py`` holds it to the schedule.
 """
+
 from __future__ import annotations
 
 import numpy as np

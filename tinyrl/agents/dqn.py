@@ -17,6 +17,7 @@ output Q(s, a) of the action taken gets a gradient. ``terminated`` (the pole fel
 (:class:`DQNConfig`): rounds of several gradient steps, double DQN, the Huber loss, reward
 and gradient-norm clipping, soft target updates, Adam or RMSprop (the default is Adam).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -51,7 +52,7 @@ def td_target(r, q_next, terminated, gamma):
     -------
     ndarray of shape (batch,)
     """
-    not_terminal = ~np.asarray(terminated, dtype=bool)              # (1 - terminated), (B,)
+    not_terminal = ~np.asarray(terminated, dtype=bool)  # (1 - terminated), (B,)
     return r + gamma * q_next.max(axis=1) * not_terminal
 
 
@@ -61,8 +62,8 @@ def double_td_target(r, q_next, q_next_online, terminated, gamma):
     (van Hasselt et al., 2016), which removes the upward bias of max. Shapes as
     :func:`td_target`; ``q_next_online`` is Q_theta(s', .), of shape (batch, n_actions).
     """
-    best = q_next_online.argmax(axis=1)                             # a*, (B,)
-    not_terminal = ~np.asarray(terminated, dtype=bool)              # (1 - terminated), (B,)
+    best = q_next_online.argmax(axis=1)  # a*, (B,)
+    not_terminal = ~np.asarray(terminated, dtype=bool)  # (1 - terminated), (B,)
     return r + gamma * q_next[np.arange(len(best)), best] * not_terminal
 
 
@@ -94,14 +95,14 @@ def q_loss_gradient(q, actions, y, loss="mse", *, out=None):
     """
     B = len(y)
     rows = np.arange(B)
-    delta = q[rows, actions] - y                                    # (B,)
+    delta = q[rows, actions] - y  # (B,)
     if check_choice("loss", loss, LOSSES) == "mse":
         value, slope = 0.5 * float(np.vdot(delta, delta)) / B, delta
     else:
         abs_delta = np.abs(delta)
         value = float(np.where(abs_delta <= 1.0, 0.5 * delta * delta, abs_delta - 0.5).sum()) / B
         slope = np.clip(delta, -1.0, 1.0)
-    grad_q = np.zeros_like(q) if out is None else out              # (B, A)
+    grad_q = np.zeros_like(q) if out is None else out  # (B, A)
     grad_q.fill(0.0)
     grad_q[rows, actions] = slope / B
     return value, grad_q
@@ -111,14 +112,20 @@ def _check_spaces(observation_space, action_space):
     """(obs_shape, n_actions, first action) of a Box observation / Discrete action space."""
     n = getattr(action_space, "n", None)
     if n is None or getattr(action_space, "shape", ()) != ():
-        raise TypeError(f"DQN needs a Discrete action space (one Q-value per action), got "
-                        f"{action_space!r}; for continuous actions use a policy-gradient agent")
+        raise TypeError(
+            f"DQN needs a Discrete action space (one Q-value per action), got "
+            f"{action_space!r}; for continuous actions use a policy-gradient agent"
+        )
     shape = getattr(observation_space, "shape", None)
     if shape is None or len(shape) != 1 or not hasattr(observation_space, "low"):
-        raise TypeError(f"DQN needs a Box observation space of shape (n_features,), got "
-                        f"{observation_space!r}")
-    return tuple(shape), check_int("action_space.n", n, low=1), \
-        check_int("action_space.start", getattr(action_space, "start", 0))
+        raise TypeError(
+            f"DQN needs a Box observation space of shape (n_features,), got {observation_space!r}"
+        )
+    return (
+        tuple(shape),
+        check_int("action_space.n", n, low=1),
+        check_int("action_space.start", getattr(action_space, "start", 0)),
+    )
 
 
 class DQN:
@@ -158,29 +165,50 @@ class DQN:
     (True, 1.0)
     """
 
-    def __init__(self, observation_space, action_space, *, config: DQNConfig | None = None,
-                 seed=None, **hyperparameters):
+    def __init__(
+        self,
+        observation_space,
+        action_space,
+        *,
+        config: DQNConfig | None = None,
+        seed=None,
+        **hyperparameters,
+    ):
         if config is not None and not isinstance(config, DQNConfig):
             fail("config", "a DQNConfig or None", config, error=ArgumentTypeError)
         unknown = set(hyperparameters) - {f.name for f in dataclasses.fields(DQNConfig)}
         if unknown:
-            raise TypeError(f"unknown DQN hyper-parameter(s) {sorted(unknown)}; the fields of "
-                            f"DQNConfig are {[f.name for f in dataclasses.fields(DQNConfig)]}")
+            raise TypeError(
+                f"unknown DQN hyper-parameter(s) {sorted(unknown)}; the fields of "
+                f"DQNConfig are {[f.name for f in dataclasses.fields(DQNConfig)]}"
+            )
         self.config = c = dataclasses.replace(config or DQNConfig(), **hyperparameters)
         self.observation_space, self.action_space = observation_space, action_space
-        self.obs_shape, self.n_actions, self._first_action = _check_spaces(observation_space,
-                                                                           action_space)
+        self.obs_shape, self.n_actions, self._first_action = _check_spaces(
+            observation_space, action_space
+        )
         self.seed = seed
         net_seed, buffer_seed, act_seed = np.random.SeedSequence(seed).spawn(3)
         self.rng = np.random.default_rng(act_seed)
-        self.q_network = MLP([self.obs_shape[0], *c.hidden, self.n_actions], activation="relu",
-                             init=c.init, seed=net_seed.generate_state(1)[0], dtype=c.dtype)
-        self.target_network = self.q_network.copy()       # theta^- <- theta
-        self.buffer = ReplayBuffer(c.buffer_size, self.obs_shape, dtype=c.dtype,
-                                   n_actions=self.n_actions, rng=np.random.default_rng(buffer_seed))
+        self.q_network = MLP(
+            [self.obs_shape[0], *c.hidden, self.n_actions],
+            activation="relu",
+            init=c.init,
+            seed=net_seed.generate_state(1)[0],
+            dtype=c.dtype,
+        )
+        self.target_network = self.q_network.copy()  # theta^- <- theta
+        self.buffer = ReplayBuffer(
+            c.buffer_size,
+            self.obs_shape,
+            dtype=c.dtype,
+            n_actions=self.n_actions,
+            rng=np.random.default_rng(buffer_seed),
+        )
         self.optimizer = OPTIMIZERS[c.optimizer](lr=c.lr)
-        self.exploration = EpsilonGreedy(Linear(start=c.epsilon_start, end=c.epsilon_end,
-                                                duration=c.exploration_steps))
+        self.exploration = EpsilonGreedy(
+            Linear(start=c.epsilon_start, end=c.epsilon_end, duration=c.exploration_steps)
+        )
         self.steps = 0
         self.updates = 0
         self.epsilon = self.exploration.rate(0)
@@ -192,8 +220,10 @@ class DQN:
         self._obs_row = np.zeros((1, *self.obs_shape), dtype=c.dtype)  # (1, n_features)
 
     def __repr__(self):
-        return (f"DQN(obs_shape={self.obs_shape}, n_actions={self.n_actions}, steps={self.steps}, "
-                f"updates={self.updates}, epsilon={self.epsilon:.3g}, config={self.config})")
+        return (
+            f"DQN(obs_shape={self.obs_shape}, n_actions={self.n_actions}, steps={self.steps}, "
+            f"updates={self.updates}, epsilon={self.epsilon:.3g}, config={self.config})"
+        )
 
     # -- acting -------------------------------------------------------------------------
     def q_values(self, obs) -> np.ndarray:
@@ -205,8 +235,10 @@ class DQN:
         if obs.shape == self.obs_shape:
             return self.q_network.forward(obs[None])[0]
         if obs.ndim != 2 or obs.shape[1:] != self.obs_shape:
-            raise ValueError(f"obs: expected an array of shape {self.obs_shape} or (batch, "
-                             f"{self.obs_shape[0]}), got shape {obs.shape}")
+            raise ValueError(
+                f"obs: expected an array of shape {self.obs_shape} or (batch, "
+                f"{self.obs_shape[0]}), got shape {obs.shape}"
+            )
         return self.q_network.forward(obs)
 
     def act(self, obs, explore: bool = True) -> int:
@@ -220,12 +252,16 @@ class DQN:
         obs : ndarray of shape (n_features,)
         explore : bool
         """
-        a = self.exploration.random_action(self.rng, self.epsilon, self.n_actions) \
-            if explore else None
+        a = (
+            self.exploration.random_action(self.rng, self.epsilon, self.n_actions)
+            if explore
+            else None
+        )
         if a is None:
             if np.shape(obs) != self.obs_shape:
-                raise ValueError(f"obs: expected an array of shape {self.obs_shape}, got shape "
-                                 f"{np.shape(obs)}")
+                raise ValueError(
+                    f"obs: expected an array of shape {self.obs_shape}, got shape {np.shape(obs)}"
+                )
             self._obs_row[0] = obs
             a = int(self.q_network.forward(self._obs_row).argmax())  # (1, n_actions) -> index
         return self._first_action + a
@@ -249,8 +285,11 @@ class DQN:
         self.steps += 1
         self.epsilon = self.exploration.rate(self.steps)
         logs = {}
-        if (self.steps >= c.learning_starts and self.steps % c.train_freq == 0
-                and len(self.buffer) >= c.batch_size):
+        if (
+            self.steps >= c.learning_starts
+            and self.steps % c.train_freq == 0
+            and len(self.buffer) >= c.batch_size
+        ):
             for _ in range(c.gradient_steps):
                 logs = self.update()
         if self.steps % c.target_update_interval == 0:
@@ -261,8 +300,8 @@ class DQN:
         """One gradient step on a mini-batch from the replay memory; returns its logs."""
         c = self.config
         batch = self.buffer.sample(c.batch_size, out=self._batch)
-        loss, grad_q, info = self.loss_gradient(batch)      # y, L and dL/dQ(s, .)
-        self.q_network.backward(grad_q, input_grad=False)   # dL/dtheta
+        loss, grad_q, info = self.loss_gradient(batch)  # y, L and dL/dQ(s, .)
+        self.q_network.backward(grad_q, input_grad=False)  # dL/dtheta
         if c.max_grad_norm is not None:
             clip_grad_norm(self._grads, c.max_grad_norm)
         self.optimizer.step(self._params, self._grads)
@@ -276,10 +315,11 @@ class DQN:
         c = self.config
         if c.reward_clip is not None:
             rewards = np.clip(rewards, -c.reward_clip, c.reward_clip)  # the lecture's clipping
-        q_next = self.target_network.forward(next_obs)                 # (B, A), frozen theta^-
+        q_next = self.target_network.forward(next_obs)  # (B, A), frozen theta^-
         if c.double:
-            return double_td_target(rewards, q_next, self.q_network.forward(next_obs),
-                                    terminated, c.gamma)
+            return double_td_target(
+                rewards, q_next, self.q_network.forward(next_obs), terminated, c.gamma
+            )
         return td_target(rewards, q_next, terminated, c.gamma)
 
     def loss_gradient(self, batch):
@@ -288,12 +328,15 @@ class DQN:
         (``backward`` it right away); ``info`` holds ``td_error`` (mean |y - Q(s, a)|) and
         ``q`` (mean Q(s, a))."""
         y = self.td_targets(batch.rewards, batch.next_obs, batch.terminated)  # (B,)
-        q = self.q_network.forward(batch.obs)       # (B, A); the forward backward differentiates
+        q = self.q_network.forward(batch.obs)  # (B, A); the forward backward differentiates
         out = self._grad_q if len(batch) == len(self._grad_q) else None
         loss, grad_q = q_loss_gradient(q, batch.actions, y, self.config.loss, out=out)
-        q_taken = q[np.arange(len(batch)), batch.actions]             # Q_theta(s_i, a_i), (B,)
-        return loss, grad_q, {"td_error": float(np.abs(y - q_taken).mean()),
-                              "q": float(q_taken.mean())}
+        q_taken = q[np.arange(len(batch)), batch.actions]  # Q_theta(s_i, a_i), (B,)
+        return (
+            loss,
+            grad_q,
+            {"td_error": float(np.abs(y - q_taken).mean()), "q": float(q_taken.mean())},
+        )
 
     def sync_target(self) -> None:
         """theta^- <- tau theta + (1 - tau) theta^- (a hard copy when tau = 1)."""

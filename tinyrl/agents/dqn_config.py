@@ -14,6 +14,7 @@ Traceback (most recent call last):
 ...
 ValueError: gamma: expected a number in [0, 1], got 1.5
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -34,11 +35,17 @@ from tinyrl.nn.layers import INITIALISERS
 __all__ = ["DQNConfig", "OPTIMIZERS", "LOSSES", "INITS"]
 
 OPTIMIZERS = {"adam": optim.Adam, "rmsprop": optim.RMSprop}
-LOSSES = ("mse", "huber")   # the names dqn.q_loss_gradient knows
+LOSSES = ("mse", "huber")  # the names dqn.q_loss_gradient knows
 INITS = INITIALISERS  # Dense initialisers by name
 
-_COUNTS = ("buffer_size", "batch_size", "train_freq", "gradient_steps", "target_update_interval",
-           "exploration_steps")
+_COUNTS = (
+    "buffer_size",
+    "batch_size",
+    "train_freq",
+    "gradient_steps",
+    "target_update_interval",
+    "exploration_steps",
+)
 
 
 @dataclass(frozen=True)
@@ -51,26 +58,26 @@ class DQNConfig:
     :meth:`lecture` gives the lecture's algorithm instead.
     """
 
-    hidden: tuple = (128, 128)      # widths of the Q-network's hidden ReLU layers
-    init: str = "glorot"            # Dense initialiser: "glorot", "he", "normal" or "pytorch"
-    lr: float = 1e-3                # learning rate of the optimiser
-    optimizer: str = "adam"         # "adam" or "rmsprop"
-    gamma: float = 0.99             # discount factor of the TD target
-    buffer_size: int = 100_000      # capacity of the replay memory, in transitions
-    batch_size: int = 64            # transitions per gradient step (at most buffer_size)
-    learning_starts: int = 1_000    # environment steps before the first gradient step
-    train_freq: int = 256           # environment steps between two rounds of training
-    gradient_steps: int = 128       # gradient steps per round of training
+    hidden: tuple = (128, 128)  # widths of the Q-network's hidden ReLU layers
+    init: str = "glorot"  # Dense initialiser: "glorot", "he", "normal" or "pytorch"
+    lr: float = 1e-3  # learning rate of the optimiser
+    optimizer: str = "adam"  # "adam" or "rmsprop"
+    gamma: float = 0.99  # discount factor of the TD target
+    buffer_size: int = 100_000  # capacity of the replay memory, in transitions
+    batch_size: int = 64  # transitions per gradient step (at most buffer_size)
+    learning_starts: int = 1_000  # environment steps before the first gradient step
+    train_freq: int = 256  # environment steps between two rounds of training
+    gradient_steps: int = 128  # gradient steps per round of training
     target_update_interval: int = 10  # environment steps between target-network updates (C)
-    tau: float = 1.0                # 1: hard copy theta^- <- theta; < 1: soft (Polyak) update
-    loss: str = "mse"               # "mse" (the lecture's (1/2)(y - Q)^2) or "huber"
-    double: bool = True             # double DQN: online net picks a', target net evaluates it
+    tau: float = 1.0  # 1: hard copy theta^- <- theta; < 1: soft (Polyak) update
+    loss: str = "mse"  # "mse" (the lecture's (1/2)(y - Q)^2) or "huber"
+    double: bool = True  # double DQN: online net picks a', target net evaluates it
     reward_clip: float | None = None  # clip rewards to [-c, c] in the target (c=1: the lecture's)
     max_grad_norm: float | None = 10.0  # clip the global gradient norm (None: no clipping)
-    epsilon_start: float = 1.0      # exploration rate at step 0
-    epsilon_end: float = 0.04       # exploration rate after the decay
+    epsilon_start: float = 1.0  # exploration rate at step 0
+    epsilon_end: float = 0.04  # exploration rate after the decay
     exploration_steps: int = 8_000  # environment steps of the linear decay of epsilon
-    dtype: str = "float32"          # "float32" (fast) or "float64" (for gradient checks)
+    dtype: str = "float32"  # "float32" (fast) or "float64" (for gradient checks)
 
     @classmethod
     def lecture(cls, **overrides) -> DQNConfig:
@@ -79,13 +86,20 @@ class DQNConfig:
         double DQN, no gradient clipping. ``overrides`` change any field, e.g. ``C``:
         ``DQNConfig.lecture(target_update_interval=1000)``.
         """
-        lecture = dict(train_freq=1, gradient_steps=1, target_update_interval=500, tau=1.0,
-                       double=False, loss="mse", max_grad_norm=None)
+        lecture = dict(
+            train_freq=1,
+            gradient_steps=1,
+            target_update_interval=500,
+            tau=1.0,
+            double=False,
+            loss="mse",
+            max_grad_norm=None,
+        )
         return cls(**{**lecture, **overrides})
 
     def __post_init__(self):
         def set_(name, value):
-            object.__setattr__(self, name, value)    # the dataclass is frozen
+            object.__setattr__(self, name, value)  # the dataclass is frozen
 
         hidden = self.hidden if isinstance(self.hidden, (tuple, list)) else (self.hidden,)
         try:
@@ -95,7 +109,7 @@ class DQNConfig:
         for name in _COUNTS:
             set_(name, check_int(name, getattr(self, name), low=1))
         set_("learning_starts", check_int("learning_starts", self.learning_starts, low=0))
-        if self.batch_size > self.buffer_size:   # else no batch is ever drawn: no learning
+        if self.batch_size > self.buffer_size:  # else no batch is ever drawn: no learning
             fail("batch_size", f"an int <= buffer_size = {self.buffer_size}", self.batch_size)
         set_("lr", check_number("lr", self.lr, low=0, low_open=True))
         set_("gamma", check_gamma(self.gamma))
@@ -103,8 +117,9 @@ class DQNConfig:
         set_("epsilon_start", check_probability("epsilon_start", self.epsilon_start))
         set_("epsilon_end", check_probability("epsilon_end", self.epsilon_end))
         for name in ("reward_clip", "max_grad_norm"):
-            set_(name, check_number(name, getattr(self, name), low=0, low_open=True,
-                                    allow_none=True))
+            set_(
+                name, check_number(name, getattr(self, name), low=0, low_open=True, allow_none=True)
+            )
         check_choice("optimizer", self.optimizer, OPTIMIZERS)
         check_choice("loss", self.loss, LOSSES)
         check_choice("init", self.init, INITS)

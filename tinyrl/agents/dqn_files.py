@@ -7,6 +7,7 @@ JSON), ``obs_low`` / ``obs_high`` (the observation space) and both networks' wei
 an ``.npz`` (truncated, garbage, pickled, bad JSON, NaN weights) is one ``ValueError`` that
 names it: the checks of :func:`tinyrl.nn.serialization.load_npz`, shared with the networks.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -20,9 +21,14 @@ __all__ = ["save", "load"]
 def save(agent, path) -> None:
     """Write ``agent`` (a DQN) to ``path`` (see the module docstring)."""
     space = agent.observation_space
-    meta = {"config": dataclasses.asdict(agent.config), "n_actions": agent.n_actions,
-            "first_action": agent._first_action, "steps": agent.steps,
-            "updates": agent.updates, "seed": agent.seed}
+    meta = {
+        "config": dataclasses.asdict(agent.config),
+        "n_actions": agent.n_actions,
+        "first_action": agent._first_action,
+        "steps": agent.steps,
+        "updates": agent.updates,
+        "seed": agent.seed,
+    }
     arrays = {f"q/{k}": v for k, v in agent.q_network.parameters().items()}
     arrays.update({f"target/{k}": v for k, v in agent.target_network.parameters().items()})
     save_npz(path, {"obs_low": space.low, "obs_high": space.high, **arrays}, meta, key="__dqn__")
@@ -35,16 +41,20 @@ def load(cls, path):
     data, meta = load_npz(path, key="__dqn__", allow_nonfinite=("obs_low", "obs_high"))
     try:
         config = DQNConfig(**{**meta["config"], "hidden": tuple(meta["config"]["hidden"])})
-        agent = cls(Box(data["obs_low"], data["obs_high"], dtype=data["obs_low"].dtype),
-                    Discrete(meta["n_actions"], start=meta["first_action"]),
-                    config=config, seed=meta["seed"])
+        agent = cls(
+            Box(data["obs_low"], data["obs_high"], dtype=data["obs_low"].dtype),
+            Discrete(meta["n_actions"], start=meta["first_action"]),
+            config=config,
+            seed=meta["seed"],
+        )
         for prefix, net in (("q/", agent.q_network), ("target/", agent.target_network)):
-            net.set_parameters({k[len(prefix):]: v for k, v in data.items()
-                                if k.startswith(prefix)})
+            net.set_parameters(
+                {k[len(prefix) :]: v for k, v in data.items() if k.startswith(prefix)}
+            )
         agent.steps, agent.updates = meta["steps"], meta["updates"]
     except (KeyError, TypeError, ValueError) as error:
-        raise ValueError(f"{path}: expected a DQN saved by DQN.save, got {type(error).__name__}: "
-                         f"{error}") from error
+        raise ValueError(
+            f"{path}: expected a DQN saved by DQN.save, got {type(error).__name__}: {error}"
+        ) from error
     agent.epsilon = agent.exploration.rate(agent.steps)
     return agent
-

@@ -18,6 +18,7 @@ Q-table full of zeros ``argmax`` would otherwise always pick action 0.
 >>> EpsilonGreedy(epsilon=0.5).probabilities(np.array([0.0, 2.0, 1.0]))
 array([0.16666667, 0.66666667, 0.16666667])
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -30,8 +31,10 @@ __all__ = ["EpsilonGreedy", "Boltzmann", "greedy_action"]
 def _check_q(q_values) -> np.ndarray:
     q = np.asarray(q_values, dtype=np.float64)
     if q.ndim not in (1, 2) or q.shape[-1] == 0:
-        raise ValueError(f"q_values: expected an array of shape (n_actions,) or (batch, "
-                         f"n_actions), got shape {q.shape}")
+        raise ValueError(
+            f"q_values: expected an array of shape (n_actions,) or (batch, "
+            f"n_actions), got shape {q.shape}"
+        )
     return q
 
 
@@ -82,8 +85,9 @@ class _Exploration:
         """
         q = _check_q(q_values)
         if q.ndim != 1:
-            raise ValueError(f"select takes the q_values of one state, shape (n_actions,), "
-                             f"got shape {q.shape}")
+            raise ValueError(
+                f"select takes the q_values of one state, shape (n_actions,), got shape {q.shape}"
+            )
         return self.sample(q, rng, self.rate(t))
 
     def probabilities(self, q_values, t: int = 0) -> np.ndarray:
@@ -152,8 +156,9 @@ class Boltzmann(_Exploration):
     """
 
     def __init__(self, temperature=1.0):
-        self.temperature = self.schedule = as_schedule(temperature, "temperature", low=0,
-                                                        low_open=True)
+        self.temperature = self.schedule = as_schedule(
+            temperature, "temperature", low=0, low_open=True
+        )
 
     def __repr__(self):
         return f"Boltzmann(temperature={self.temperature!r})"

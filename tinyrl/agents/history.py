@@ -4,6 +4,7 @@
 :class:`EpisodeEnd` to every callback; :func:`tinyrl.agents.evaluate` returns an
 :class:`Evaluation`. Plots read them (``tinyrl.plot.plot_learning_curves``).
 """
+
 from __future__ import annotations
 
 import math
@@ -92,9 +93,11 @@ class History:
         return float(np.mean(last)) if last else math.nan
 
     def __repr__(self):
-        return (f"History(episodes={self.episodes}, total_steps={self.total_steps}, "
-                f"recent_return={self.recent_return():.4g}, metrics={sorted(self._metrics)}, "
-                f"evaluations={len(self._evals['eval_steps'])}, wall_time={self.wall_time:.3g}s)")
+        return (
+            f"History(episodes={self.episodes}, total_steps={self.total_steps}, "
+            f"recent_return={self.recent_return():.4g}, metrics={sorted(self._metrics)}, "
+            f"evaluations={len(self._evals['eval_steps'])}, wall_time={self.wall_time:.3g}s)"
+        )
 
     def _add_episode(self, ret: float, length: int, epsilon: float, means: dict[str, float]):
         n = self.episodes
@@ -120,10 +123,10 @@ class EpisodeEnd:
     stops after this episode (e.g. once ``event.history.recent_return(100) >= 195``).
     """
 
-    episode: int          # index of the episode that just ended, from 0
+    episode: int  # index of the episode that just ended, from 0
     episode_return: float
     length: int
-    total_steps: int      # environment steps so far
-    history: History      # everything recorded so far, this episode included
+    total_steps: int  # environment steps so far
+    history: History  # everything recorded so far, this episode included
     agent: Any
     env: Any

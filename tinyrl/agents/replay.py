@@ -21,6 +21,7 @@ around, so adding a transition is O(1) and, once full, overwrites the oldest one
 >>> batch.obs.shape, batch.actions.shape, batch.terminated.dtype
 ((5, 2), (5,), dtype('bool'))
 """
+
 from __future__ import annotations
 
 import math
@@ -99,8 +100,9 @@ class ReplayBuffer:
         order until the buffer wraps around).
     """
 
-    def __init__(self, capacity, obs_shape, *, dtype=np.float32, seed=None, rng=None,
-                 n_actions=None):
+    def __init__(
+        self, capacity, obs_shape, *, dtype=np.float32, seed=None, rng=None, n_actions=None
+    ):
         capacity = check_int("capacity", capacity, low=1)
         try:
             dims = np.atleast_1d(obs_shape).tolist() if np.ndim(obs_shape) <= 1 else None
@@ -131,13 +133,21 @@ class ReplayBuffer:
     @property
     def nbytes(self) -> int:
         """Memory held by the storage arrays, in bytes (the whole capacity, filled or not)."""
-        fields = (self.obs, self.next_obs, self.actions, self.rewards, self.terminated,
-                  self.truncated)
+        fields = (
+            self.obs,
+            self.next_obs,
+            self.actions,
+            self.rewards,
+            self.terminated,
+            self.truncated,
+        )
         return sum(a.nbytes for a in fields)
 
     def __repr__(self) -> str:
-        return (f"ReplayBuffer(capacity={self.capacity}, obs_shape={self.obs_shape}, "
-                f"len={self._size}, nbytes={self.nbytes})")
+        return (
+            f"ReplayBuffer(capacity={self.capacity}, obs_shape={self.obs_shape}, "
+            f"len={self._size}, nbytes={self.nbytes})"
+        )
 
     def add(self, obs, action, reward, next_obs, terminated, truncated=False) -> None:
         """Store one transition ``(s, a, r, s', terminated, truncated)``; O(1).
@@ -156,8 +166,9 @@ class ReplayBuffer:
         obs, next_obs = np.asarray(obs), np.asarray(next_obs)
         if obs.shape != self.obs_shape or next_obs.shape != self.obs_shape:
             bad, name = (obs, "obs") if obs.shape != self.obs_shape else (next_obs, "next_obs")
-            raise ValueError(f"{name}: expected an array of shape {self.obs_shape}, got shape "
-                             f"{bad.shape}")
+            raise ValueError(
+                f"{name}: expected an array of shape {self.obs_shape}, got shape {bad.shape}"
+            )
         action = check_index("action", action, self.n_actions)
         try:  # one cheap test: a NaN or inf anywhere makes the dot product NaN or inf
             finite = math.isfinite(reward) and math.isfinite(np.vdot(obs, next_obs))

@@ -8,6 +8,7 @@ the model. DQN's learning curve is not monotone, so stopping when solved keeps a
 that is known to solve the task. The command line only parses its arguments and draws the
 curve.
 """
+
 from __future__ import annotations
 
 import pathlib
@@ -54,11 +55,16 @@ class DQNRun:
     def summary(self, env_id: str) -> str:
         """The one-line result the command prints."""
         e = self.evaluation
-        verdict = ("" if self.threshold is None else
-                   f" -> {'SOLVED' if self.solved else 'not solved'} (threshold {self.threshold:g})")
-        return (f"{env_id}: mean return {e.mean:.1f} +- {e.std:.1f} over {len(e.returns)} greedy "
-                f"episodes after {self.history.total_steps:,} steps "
-                f"({self.agent.updates:,} gradient steps, {self.train_time:.0f} s){verdict}")
+        verdict = (
+            ""
+            if self.threshold is None
+            else f" -> {'SOLVED' if self.solved else 'not solved'} (threshold {self.threshold:g})"
+        )
+        return (
+            f"{env_id}: mean return {e.mean:.1f} +- {e.std:.1f} over {len(e.returns)} greedy "
+            f"episodes after {self.history.total_steps:,} steps "
+            f"({self.agent.updates:,} gradient steps, {self.train_time:.0f} s){verdict}"
+        )
 
 
 def _make(env_id, env_kwargs):
@@ -67,10 +73,20 @@ def _make(env_id, env_kwargs):
     return make(env_id, **(env_kwargs or {}))
 
 
-def train_dqn(env_id: str = "CartPole-v1", *, steps: int = DEFAULT_STEPS, seed: int = 0,
-              out=None, verbose: int = 1, eval_every: int = 1_000, eval_episodes: int = 10,
-              final_episodes: int = 100, stop_at_threshold: bool = True, env_kwargs=None,
-              **hyperparameters) -> DQNRun:
+def train_dqn(
+    env_id: str = "CartPole-v1",
+    *,
+    steps: int = DEFAULT_STEPS,
+    seed: int = 0,
+    out=None,
+    verbose: int = 1,
+    eval_every: int = 1_000,
+    eval_episodes: int = 10,
+    final_episodes: int = 100,
+    stop_at_threshold: bool = True,
+    env_kwargs=None,
+    **hyperparameters,
+) -> DQNRun:
     """Train a DQN on a registered tinyrl environment, evaluate it and save it.
 
     Parameters
@@ -120,11 +136,21 @@ def train_dqn(env_id: str = "CartPole-v1", *, steps: int = DEFAULT_STEPS, seed: 
         return state["final"] is not None
 
     start = time.perf_counter()
-    history = train(env, agent, total_steps=steps, seed=seed, verbose=verbose, callbacks=solved,
-                    eval_env=eval_env, eval_every=eval_every, eval_episodes=eval_episodes)
+    history = train(
+        env,
+        agent,
+        total_steps=steps,
+        seed=seed,
+        verbose=verbose,
+        callbacks=solved,
+        eval_env=eval_env,
+        eval_every=eval_every,
+        eval_episodes=eval_episodes,
+    )
     train_time = time.perf_counter() - start
-    evaluation = state["final"] or evaluate(eval_env, agent, n_episodes=final_episodes,
-                                            seed=seed + 1000)
+    evaluation = state["final"] or evaluate(
+        eval_env, agent, n_episodes=final_episodes, seed=seed + 1000
+    )
     model_path = None
     if out is not None:
         model_path = pathlib.Path(out) / "model.npz"

@@ -14,6 +14,7 @@ array([1.        , 1.        , 0.39361863, 0.1       ])
 >>> Linear(start=1.0, end=0.1, duration=10)(5)
 0.55
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -74,8 +75,9 @@ class Linear(Schedule):
     def __post_init__(self):
         object.__setattr__(self, "start", check_number("start", self.start))
         object.__setattr__(self, "end", check_number("end", self.end))
-        object.__setattr__(self, "duration", check_number("duration", self.duration, low=0,
-                                                          low_open=True))
+        object.__setattr__(
+            self, "duration", check_number("duration", self.duration, low=0, low_open=True)
+        )
 
     def _value(self, t):
         return self.start + (self.end - self.start) * np.minimum(t / self.duration, 1.0)
@@ -98,8 +100,9 @@ class Exponential(Schedule):
     def __post_init__(self):
         object.__setattr__(self, "start", check_number("start", self.start))
         object.__setattr__(self, "end", check_number("end", self.end))
-        object.__setattr__(self, "rate", check_number("rate", self.rate, low=0, high=1,
-                                                      low_open=True))
+        object.__setattr__(
+            self, "rate", check_number("rate", self.rate, low=0, high=1, low_open=True)
+        )
 
     def _value(self, t):
         return self.end + (self.start - self.end) * self.rate**t
@@ -156,8 +159,14 @@ class LogDecay(Schedule):
         return self.min_value, 1.0
 
 
-def as_schedule(value, name: str = "value", low: float | None = None,
-                high: float | None = None, *, low_open: bool = False) -> Schedule:
+def as_schedule(
+    value,
+    name: str = "value",
+    low: float | None = None,
+    high: float | None = None,
+    *,
+    low_open: bool = False,
+) -> Schedule:
     """A :class:`Schedule` from a number (made :class:`Constant`) or a schedule.
 
     With ``low``/``high``, every value the schedule can take must lie in [low, high] (in
@@ -167,14 +176,22 @@ def as_schedule(value, name: str = "value", low: float | None = None,
     if isinstance(value, Schedule):
         schedule = value
     elif callable(value):
-        fail(name, "a number or a tinyrl.agents.schedules.Schedule (wrap your own decay in a "
-             "Schedule subclass)", value, error=ArgumentTypeError)
+        fail(
+            name,
+            "a number or a tinyrl.agents.schedules.Schedule (wrap your own decay in a "
+            "Schedule subclass)",
+            value,
+            error=ArgumentTypeError,
+        )
     else:
         return Constant(check_number(name, value, low=low, high=high, low_open=low_open))
     lo, hi = schedule.bounds()
-    if (low is not None and (lo <= low if low_open else lo < low)) or \
-            (high is not None and hi > high):
+    if (low is not None and (lo <= low if low_open else lo < low)) or (
+        high is not None and hi > high
+    ):
         bounds = f"{'(' if low_open else '['}{low}, {'inf)' if high is None else f'{high}]'}"
-        raise ValueError(f"{name}: expected a schedule with values in {bounds}, got {schedule!r} "
-                         f"with values in [{lo}, {hi}]")
+        raise ValueError(
+            f"{name}: expected a schedule with values in {bounds}, got {schedule!r} "
+            f"with values in [{lo}, {hi}]"
+        )
     return schedule

@@ -27,6 +27,7 @@ in ``tinyrl.envs.DiscretizeObservation`` first.
 >>> float(agent.Q[0, 1])                                             # 0 + 0.5 * (1 - 0)
 0.5
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -43,8 +44,15 @@ from tinyrl.agents._lookup import ScheduleLookup
 from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy, greedy_action
 from tinyrl.agents.schedules import as_schedule
 
-__all__ = ["TabularAgent", "QLearning", "Sarsa", "ExpectedSarsa", "q_learning_update",
-           "sarsa_update", "expected_sarsa_update"]
+__all__ = [
+    "TabularAgent",
+    "QLearning",
+    "Sarsa",
+    "ExpectedSarsa",
+    "q_learning_update",
+    "sarsa_update",
+    "expected_sarsa_update",
+]
 
 
 def q_learning_update(Q, s, a, r, s_next, terminated, alpha, gamma) -> float:
@@ -89,10 +97,12 @@ def _discrete_size(space, name: str) -> tuple[int, int]:
     if n is not None and tuple(getattr(space, "shape", ()) or ()) == ():
         return int(n), int(getattr(space, "start", 0))
     if name == "observation_space" and hasattr(space, "low") and hasattr(space, "high"):
-        raise TypeError(f"a tabular agent needs a Discrete observation_space, got the continuous "
-                        f"{space!r}; wrap the env in tinyrl.envs.DiscretizeObservation (e.g. "
-                        f"DiscretizeObservation(env, buckets=(1, 1, 6, 12), low=..., high=...) "
-                        f"for CartPole), which observes one bucket index, and pass its spaces")
+        raise TypeError(
+            f"a tabular agent needs a Discrete observation_space, got the continuous "
+            f"{space!r}; wrap the env in tinyrl.envs.DiscretizeObservation (e.g. "
+            f"DiscretizeObservation(env, buckets=(1, 1, 6, 12), low=..., high=...) "
+            f"for CartPole), which observes one bucket index, and pass its spaces"
+        )
     raise TypeError(f"a tabular agent needs a Discrete {name} (with n and shape ()), got {space!r}")
 
 
@@ -130,8 +140,19 @@ class TabularAgent:
         Transitions observed and episodes finished so far.
     """
 
-    def __init__(self, observation_space, action_space, *, alpha=0.1, gamma=0.99, epsilon=None,
-                 exploration=None, decay_per="episode", initial_q=0.0, seed=None):
+    def __init__(
+        self,
+        observation_space,
+        action_space,
+        *,
+        alpha=0.1,
+        gamma=0.99,
+        epsilon=None,
+        exploration=None,
+        decay_per="episode",
+        initial_q=0.0,
+        seed=None,
+    ):
         self.n_states, self._s0 = _discrete_size(observation_space, "observation_space")
         self.n_actions, self._a0 = _discrete_size(action_space, "action_space")
         self.alpha = as_schedule(alpha, "alpha", low=0, high=1)
@@ -139,15 +160,17 @@ class TabularAgent:
         if exploration is None:
             exploration = EpsilonGreedy(0.1 if epsilon is None else epsilon)
         elif epsilon is not None:
-            raise ValueError(f"give epsilon or exploration, not both; got epsilon={epsilon!r} "
-                             f"and exploration={exploration!r}")
+            raise ValueError(
+                f"give epsilon or exploration, not both; got epsilon={epsilon!r} "
+                f"and exploration={exploration!r}"
+            )
         if not isinstance(exploration, (EpsilonGreedy, Boltzmann)):
             fail("exploration", "EpsilonGreedy or Boltzmann", exploration, error=ArgumentTypeError)
         self.exploration = exploration
         self.decay_per = check_choice("decay_per", decay_per, ("episode", "step", "visit"))
         self.Q = np.full((self.n_states, self.n_actions), check_number("initial_q", initial_q))
         self.visits = np.zeros((self.n_states, self.n_actions), dtype=np.int64)
-        self._alpha_at = ScheduleLookup(self.alpha)      # alpha(t), read from a table
+        self._alpha_at = ScheduleLookup(self.alpha)  # alpha(t), read from a table
         self._rate_at = ScheduleLookup(self.exploration.schedule)
         self.rng = np.random.default_rng(seed)
         self.steps = 0
@@ -223,9 +246,11 @@ class TabularAgent:
         return self.Q.max(axis=1)
 
     def __repr__(self):
-        return (f"{type(self).__name__}(n_states={self.n_states}, n_actions={self.n_actions}, "
-                f"alpha={self.alpha!r}, gamma={self.gamma}, exploration={self.exploration!r}, "
-                f"decay_per={self.decay_per!r})")
+        return (
+            f"{type(self).__name__}(n_states={self.n_states}, n_actions={self.n_actions}, "
+            f"alpha={self.alpha!r}, gamma={self.gamma}, exploration={self.exploration!r}, "
+            f"decay_per={self.decay_per!r})"
+        )
 
 
 class QLearning(TabularAgent):
@@ -273,7 +298,11 @@ class ExpectedSarsa(TabularAgent):
     """
 
     def _update(self, s, a, r, s_next, terminated, truncated):
-        pi = None if terminated else \
-            self.exploration.probabilities(self.Q[s_next], self._time(s_next))  # (n_actions,)
-        return expected_sarsa_update(self.Q, s, a, r, s_next, pi, terminated, self._alpha,
-                                     self.gamma)
+        pi = (
+            None
+            if terminated
+            else self.exploration.probabilities(self.Q[s_next], self._time(s_next))
+        )  # (n_actions,)
+        return expected_sarsa_update(
+            self.Q, s, a, r, s_next, pi, terminated, self._alpha, self.gamma
+        )

@@ -41,6 +41,7 @@ every time, so all evaluation points see the same start states.
 >>> evaluate(env, agent, n_episodes=5, seed=0, max_steps=100).returns.shape
 (5,)
 """
+
 from __future__ import annotations
 
 import math
@@ -63,12 +64,15 @@ def as_policy(policy) -> Callable:
     if callable(policy):
         return policy
     # kept as it was: tests/plot/test_animation.py (tinyrl.plot's) matches this wording
-    raise ArgumentTypeError(f"policy must be an agent with act(obs, explore=False) or a callable "
-                            f"obs -> action, got {type(policy).__name__}")
+    raise ArgumentTypeError(
+        f"policy must be an agent with act(obs, explore=False) or a callable "
+        f"obs -> action, got {type(policy).__name__}"
+    )
 
 
-def evaluate(env, policy, n_episodes: int = 100, seed: int | None = 0,
-             max_steps: int | None = 10_000) -> Evaluation:
+def evaluate(
+    env, policy, n_episodes: int = 100, seed: int | None = 0, max_steps: int | None = 10_000
+) -> Evaluation:
     """Run a greedy policy for ``n_episodes`` episodes and collect the returns. Nothing learns.
 
     Parameters
@@ -109,10 +113,12 @@ def evaluate(env, policy, n_episodes: int = 100, seed: int | None = 0,
 def _check_agent(agent):
     missing = [name for name in ("act", "observe") if not callable(getattr(agent, name, None))]
     if missing or not hasattr(agent, "epsilon"):
-        raise ArgumentTypeError(f"agent: expected an object with act(obs, explore), observe(obs, "
-                                f"action, reward, next_obs, terminated, truncated) and epsilon, "
-                                f"got {type(agent).__name__}, which lacks "
-                                f"{missing or ['epsilon']}")
+        raise ArgumentTypeError(
+            f"agent: expected an object with act(obs, explore), observe(obs, "
+            f"action, reward, next_obs, terminated, truncated) and epsilon, "
+            f"got {type(agent).__name__}, which lacks "
+            f"{missing or ['epsilon']}"
+        )
 
 
 def _postfix(history: History, epsilon: float, means: dict[str, float]) -> dict[str, str]:
@@ -121,9 +127,19 @@ def _postfix(history: History, epsilon: float, means: dict[str, float]) -> dict[
     return shown
 
 
-def train(env, agent, *, episodes: int | None = None, total_steps: int | None = None,
-          seed: int | None = None, callbacks=(), verbose: int = 1, eval_env=None,
-          eval_every: int | None = None, eval_episodes: int = 10) -> History:
+def train(
+    env,
+    agent,
+    *,
+    episodes: int | None = None,
+    total_steps: int | None = None,
+    seed: int | None = None,
+    callbacks=(),
+    verbose: int = 1,
+    eval_env=None,
+    eval_every: int | None = None,
+    eval_episodes: int = 10,
+) -> History:
     """Let ``agent`` learn on ``env`` for a number of episodes or of environment steps.
 
     Parameters
@@ -163,8 +179,10 @@ def train(env, agent, *, episodes: int | None = None, total_steps: int | None = 
     eval_every = check_int("eval_every", eval_every, low=1, allow_none=True)
     eval_episodes = check_int("eval_episodes", eval_episodes, low=1)
     if eval_every is not None and eval_env is None:
-        raise ValueError("eval_every needs eval_env: a separate environment to evaluate on "
-                         "(evaluating on env itself would reseed its episodes); got eval_env=None")
+        raise ValueError(
+            "eval_every needs eval_env: a separate environment to evaluate on "
+            "(evaluating on env itself would reseed its episodes); got eval_env=None"
+        )
     callbacks = (callbacks,) if callable(callbacks) else tuple(callbacks)
     for cb in callbacks:
         if not callable(cb):
@@ -181,8 +199,12 @@ def train(env, agent, *, episodes: int | None = None, total_steps: int | None = 
             history._add_evaluation(step, evaluate(eval_env, agent, eval_episodes, eval_seed))
 
     start = last_shown = time.perf_counter()
-    bar = tqdm(total=episodes if episodes is not None else total_steps, disable=not verbose,
-               unit="episode" if episodes is not None else "step", dynamic_ncols=True)
+    bar = tqdm(
+        total=episodes if episodes is not None else total_steps,
+        disable=not verbose,
+        unit="episode" if episodes is not None else "step",
+        dynamic_ncols=True,
+    )
     steps, reset_seed, stop = 0, seed, False
     try:  # a KeyboardInterrupt in a notebook still closes the bar
         while not stop:
@@ -190,8 +212,9 @@ def train(env, agent, *, episodes: int | None = None, total_steps: int | None = 
             reset_seed = None
             epsilon = float(agent.epsilon)
             budget = math.inf if total_steps is None else total_steps - steps
-            ep_return, length, means, finished = _play_episode(env, agent, obs, steps, budget,
-                                                               maybe_evaluate)
+            ep_return, length, means, finished = _play_episode(
+                env, agent, obs, steps, budget, maybe_evaluate
+            )
             steps += length
             if episodes is None:
                 bar.update(length)

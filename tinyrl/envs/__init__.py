@@ -10,6 +10,7 @@ limit, solved at 475) and ``CartPole-v0`` (200 steps, solved at 195, as in the t
 Importing this package registers them in tinyrl's registry only; with gymnasium installed,
 ``import tinyrl.gym`` registers them in gymnasium's too, as ``tinyrl/<id>``.
 """
+
 from tinyrl.envs import spaces
 from tinyrl.envs.cartpole import CartPole
 from tinyrl.envs.checker import EnvCheckError, check_env
@@ -28,14 +29,39 @@ from tinyrl.envs.vector_cartpole import VectorCartPole
 from tinyrl.envs.wrappers import ClipReward, RecordEpisodeStatistics, TimeLimit
 
 register("GridWorld-v0", "tinyrl.envs.gridworld:GridWorld", kwargs={"layout": "4x3"})
-register("CartPole-v1", "tinyrl.envs.cartpole:CartPole", max_episode_steps=500,
-         reward_threshold=475.0)
-register("CartPole-v0", "tinyrl.envs.cartpole:CartPole", max_episode_steps=200,
-         reward_threshold=195.0)
+register(
+    "CartPole-v1", "tinyrl.envs.cartpole:CartPole", max_episode_steps=500, reward_threshold=475.0
+)
+register(
+    "CartPole-v0", "tinyrl.envs.cartpole:CartPole", max_episode_steps=200, reward_threshold=195.0
+)
 
-__all__ = ["make", "register", "registry", "spec", "EnvSpec", "Env", "Wrapper", "ResetNeeded",
-           "spaces", "Discrete", "Box", "MultiDiscrete", "GridWorld", "CartPole",
-           "TimeLimit", "RecordEpisodeStatistics", "ClipReward", "TransformObservation",
-           "DiscretizeObservation", "FrameStack", "FrameDifference",
-           "VectorEnv", "SyncVectorEnv", "VectorCartPole", "AutoresetMode",
-           "check_env", "EnvCheckError"]
+__all__ = [
+    "make",
+    "register",
+    "registry",
+    "spec",
+    "EnvSpec",
+    "Env",
+    "Wrapper",
+    "ResetNeeded",
+    "spaces",
+    "Discrete",
+    "Box",
+    "MultiDiscrete",
+    "GridWorld",
+    "CartPole",
+    "TimeLimit",
+    "RecordEpisodeStatistics",
+    "ClipReward",
+    "TransformObservation",
+    "DiscretizeObservation",
+    "FrameStack",
+    "FrameDifference",
+    "VectorEnv",
+    "SyncVectorEnv",
+    "VectorCartPole",
+    "AutoresetMode",
+    "check_env",
+    "EnvCheckError",
+]

@@ -12,6 +12,7 @@ return the same observations, rewards and termination step (``tests/envs`` check
 >>> reward, terminated, truncated
 (1.0, False, False)
 """
+
 from __future__ import annotations
 
 import math
@@ -19,10 +20,9 @@ import math
 import numpy as np
 
 from tinyrl._checks import check_number
-
-from .core import Env, ResetNeeded
-from .rendering import cartpole_frame
-from .spaces import Box, Discrete
+from tinyrl.envs.core import Env, ResetNeeded
+from tinyrl.envs.rendering import cartpole_frame
+from tinyrl.envs.spaces import Box, Discrete
 
 __all__ = ["CartPole"]
 
@@ -67,27 +67,29 @@ class CartPole(Env):
     masscart = 1.0
     masspole = 0.1
     total_mass = masspole + masscart
-    length = 0.5                                   # half the pole's length
+    length = 0.5  # half the pole's length
     polemass_length = masspole * length
     force_mag = 10.0
-    tau = 0.02                                     # seconds between state updates
+    tau = 0.02  # seconds between state updates
     theta_threshold_radians = 12 * 2 * math.pi / 360
     x_threshold = 2.4
 
     def __init__(self, *, sutton_barto_reward: bool = False, render_mode=None):
         self._check_render_mode(render_mode)
         self.sutton_barto_reward = bool(sutton_barto_reward)
-        high = np.array([self.x_threshold * 2, np.inf, self.theta_threshold_radians * 2, np.inf],
-                        dtype=np.float32)
+        high = np.array(
+            [self.x_threshold * 2, np.inf, self.theta_threshold_radians * 2, np.inf],
+            dtype=np.float32,
+        )
         self.action_space = Discrete(2)
         self.observation_space = Box(-high, high, dtype=np.float32)
-        self.state = None                          # (x, x_dot, theta, theta_dot), float64
+        self.state = None  # (x, x_dot, theta, theta_dot), float64
         self._done = True
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
         low, high = _reset_bounds(options, -0.05, 0.05)
-        self.state = self.np_random.uniform(low=low, high=high, size=(4,))   # (4,) float64
+        self.state = self.np_random.uniform(low=low, high=high, size=(4,))  # (4,) float64
         self._done = False
         return np.array(self.state, dtype=np.float32), {}
 
@@ -101,15 +103,18 @@ class CartPole(Env):
         else:
             self._refuse_action(action)
         if self._done:
-            raise ResetNeeded("CartPole.step: the episode has ended (or reset() was never "
-                              "called); call reset() before step()")
+            raise ResetNeeded(
+                "CartPole.step: the episode has ended (or reset() was never "
+                "called); call reset() before step()"
+            )
         x, x_dot, theta, theta_dot = self.state.tolist()
         costheta, sintheta = math.cos(theta), math.sin(theta)
         # Equations of motion (Florian 2007, eqs. 23-24, the frictionless case); the
         # operations are in Gymnasium's order so that the floats agree bit for bit.
         temp = (force + self.polemass_length * (theta_dot * theta_dot) * sintheta) / self.total_mass
         thetaacc = (self.gravity * sintheta - costheta * temp) / (
-            self.length * (4.0 / 3.0 - self.masspole * (costheta * costheta) / self.total_mass))
+            self.length * (4.0 / 3.0 - self.masspole * (costheta * costheta) / self.total_mass)
+        )
         xacc = temp - self.polemass_length * thetaacc * costheta / self.total_mass
         # Explicit Euler step: positions use the old velocities.
         x = x + self.tau * x_dot
@@ -117,8 +122,12 @@ class CartPole(Env):
         theta = theta + self.tau * theta_dot
         theta_dot = theta_dot + self.tau * thetaacc
         self.state = np.array((x, x_dot, theta, theta_dot))
-        terminated = (x < -self.x_threshold or x > self.x_threshold
-                      or theta < -self.theta_threshold_radians or theta > self.theta_threshold_radians)
+        terminated = (
+            x < -self.x_threshold
+            or x > self.x_threshold
+            or theta < -self.theta_threshold_radians
+            or theta > self.theta_threshold_radians
+        )
         self._done = terminated
         if self.sutton_barto_reward:
             reward = -1.0 if terminated else 0.0
@@ -131,8 +140,9 @@ class CartPole(Env):
             return None
         if self.state is None:
             raise ResetNeeded("CartPole.render: call reset() before render()")
-        return cartpole_frame(self.state[0], self.state[2], x_threshold=self.x_threshold,
-                              pole_half_length=self.length)
+        return cartpole_frame(
+            self.state[0], self.state[2], x_threshold=self.x_threshold, pole_half_length=self.length
+        )
 
 
 def _reset_bounds(options, default_low, default_high):

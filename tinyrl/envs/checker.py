@@ -3,6 +3,7 @@
 >>> from tinyrl.envs import make
 >>> check_env(make("GridWorld-v0"))          # returns None, or raises EnvCheckError
 """
+
 from __future__ import annotations
 
 import numbers
@@ -30,7 +31,9 @@ def _require_value_error(step, action, what):
     except ValueError:
         return
     except Exception as error:
-        raise EnvCheckError(f"{what} must raise ValueError, got {type(error).__name__}: {error}") from error
+        raise EnvCheckError(
+            f"{what} must raise ValueError, got {type(error).__name__}: {error}"
+        ) from error
     raise EnvCheckError(f"{what} must raise ValueError, but the step went through")
 
 
@@ -79,47 +82,72 @@ def check_env(env, *, seed: int = 0, n_steps: int = 50, strict: bool = True) -> 
     seed, n_steps = check_int("seed", seed, low=0), check_int("n_steps", n_steps, low=1)
     for name in ("action_space", "observation_space"):
         space = getattr(env, name, None)
-        _require(space is not None and hasattr(space, "sample") and hasattr(space, "contains"),
-                 f"env.{name} must be a space with sample() and contains(), got {space!r}")
+        _require(
+            space is not None and hasattr(space, "sample") and hasattr(space, "contains"),
+            f"env.{name} must be a space with sample() and contains(), got {space!r}",
+        )
     env.action_space.seed(seed)
     actions = [env.action_space.sample() for _ in range(n_steps)]
 
     result = env.reset(seed=seed)
-    _require(isinstance(result, tuple) and len(result) == 2 and isinstance(result[1], dict),
-             f"reset() must return (obs, info) with info a dict, got {result!r:.200}")
+    _require(
+        isinstance(result, tuple) and len(result) == 2 and isinstance(result[1], dict),
+        f"reset() must return (obs, info) with info a dict, got {result!r:.200}",
+    )
     first = result[0]
-    _require(env.observation_space.contains(first),
-             f"reset() returned {first!r:.200}, not in observation_space {env.observation_space}")
+    _require(
+        env.observation_space.contains(first),
+        f"reset() returned {first!r:.200}, not in observation_space {env.observation_space}",
+    )
 
     previous = first
     for t, action in enumerate(actions):
         result = env.step(action)
-        _require(isinstance(result, tuple) and len(result) == 5,
-                 f"step() must return (obs, reward, terminated, truncated, info), got {result!r:.200}")
+        _require(
+            isinstance(result, tuple) and len(result) == 5,
+            f"step() must return (obs, reward, terminated, truncated, info), got {result!r:.200}",
+        )
         obs, reward, terminated, truncated, info = result
-        _require(env.observation_space.contains(obs),
-                 f"step {t}: observation {obs!r:.200} is not in observation_space {env.observation_space}")
-        _require(isinstance(reward, numbers.Real) and not isinstance(reward, bool),
-                 f"step {t}: reward must be a real number, got {reward!r} ({type(reward).__name__})")
+        _require(
+            env.observation_space.contains(obs),
+            f"step {t}: observation {obs!r:.200} is not in observation_space "
+            f"{env.observation_space}",
+        )
+        _require(
+            isinstance(reward, numbers.Real) and not isinstance(reward, bool),
+            f"step {t}: reward must be a real number, got {reward!r} ({type(reward).__name__})",
+        )
         for name, flag in (("terminated", terminated), ("truncated", truncated)):
-            _require(isinstance(flag, (bool, np.bool_)), f"step {t}: {name} must be a bool, got {flag!r}")
-        _require(isinstance(info, dict), f"step {t}: info must be a dict, got {type(info).__name__}")
-        _require(not isinstance(obs, np.ndarray) or obs is not previous,
-                 f"step {t}: returned the same observation array object as the call before "
-                 "(return a fresh array each call)")
+            _require(
+                isinstance(flag, (bool, np.bool_)), f"step {t}: {name} must be a bool, got {flag!r}"
+            )
+        _require(
+            isinstance(info, dict), f"step {t}: info must be a dict, got {type(info).__name__}"
+        )
+        _require(
+            not isinstance(obs, np.ndarray) or obs is not previous,
+            f"step {t}: returned the same observation array object as the call before "
+            "(return a fresh array each call)",
+        )
         previous = obs
         if terminated or truncated:
             if strict:
-                _require_value_error(env.step, action, "a step after the episode ended (ResetNeeded)")
+                _require_value_error(
+                    env.step, action, "a step after the episode ended (ResetNeeded)"
+                )
             break
 
-    _require(_same(_rollout(env, seed, actions), _rollout(env, seed, actions)),
-             f"two episodes with reset(seed={seed}) and the same actions differ")
+    _require(
+        _same(_rollout(env, seed, actions), _rollout(env, seed, actions)),
+        f"two episodes with reset(seed={seed}) and the same actions differ",
+    )
     env.reset(seed=seed)
     state = env.unwrapped.np_random.bit_generator.state
     env.reset(seed=seed + 1)
-    _require(env.unwrapped.np_random.bit_generator.state != state,
-             "reset(seed=s) must reseed np_random: seeds s and s + 1 gave the same generator state")
+    _require(
+        env.unwrapped.np_random.bit_generator.state != state,
+        "reset(seed=s) must reseed np_random: seeds s and s + 1 gave the same generator state",
+    )
 
     if strict and hasattr(env.action_space, "n"):
         env.reset(seed=seed)
@@ -131,8 +159,16 @@ def check_env(env, *, seed: int = 0, n_steps: int = 50, strict: bool = True) -> 
         env.reset(seed=seed)
         frame = env.render()
         if mode == "ansi":
-            _require(isinstance(frame, str), f"render() in mode 'ansi' must return a str, got {type(frame).__name__}")
+            _require(
+                isinstance(frame, str),
+                f"render() in mode 'ansi' must return a str, got {type(frame).__name__}",
+            )
         elif mode == "rgb_array":
-            _require(isinstance(frame, np.ndarray) and frame.dtype == np.uint8 and frame.ndim == 3
-                     and frame.shape[2] == 3,
-                     f"render() in mode 'rgb_array' must return an (H, W, 3) uint8 array, got {frame!r:.100}")
+            _require(
+                isinstance(frame, np.ndarray)
+                and frame.dtype == np.uint8
+                and frame.ndim == 3
+                and frame.shape[2] == 3,
+                f"render() in mode 'rgb_array' must return an (H, W, 3) uint8 array, "
+                f"got {frame!r:.100}",
+            )

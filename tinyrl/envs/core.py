@@ -16,6 +16,7 @@ Differences from Gymnasium, all stricter: an action outside ``action_space`` rai
 ``ValueError`` (Gymnasium asserts), and stepping before ``reset`` or after the episode ended
 raises :class:`ResetNeeded` (Gymnasium only warns, and the step is undefined behaviour).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -68,12 +69,12 @@ class Env:
     @np_random.setter
     def np_random(self, generator: np.random.Generator):
         self._np_random = generator
-        self._np_random_seed = -1          # Gymnasium's marker for "set by hand"
+        self._np_random_seed = -1  # Gymnasium's marker for "set by hand"
 
     @property
     def np_random_seed(self) -> int:
         """The seed of ``np_random`` (-1 if the generator was assigned directly)."""
-        self.np_random
+        _ = self.np_random  # the property seeds a generator on first use, as Gymnasium's does
         return self._np_random_seed
 
     def reset(self, *, seed=None, options=None):
@@ -95,7 +96,7 @@ class Env:
         """Release resources (nothing to release for the NumPy-drawn tinyrl envs)."""
 
     @property
-    def unwrapped(self) -> "Env":
+    def unwrapped(self) -> Env:
         """The innermost environment, below all wrappers."""
         return self
 
@@ -104,8 +105,9 @@ class Env:
         return getattr(self, name)
 
     def _check_render_mode(self, render_mode):
-        self.render_mode = check_choice("render_mode", render_mode,
-                                        [None, *self.metadata["render_modes"]])
+        self.render_mode = check_choice(
+            "render_mode", render_mode, [None, *self.metadata["render_modes"]]
+        )
 
     def _refuse_action(self, action):
         """Raise the ValueError of a step with an action outside ``action_space``."""
@@ -153,7 +155,11 @@ class Wrapper(Env):
 
     @property
     def observation_space(self):
-        return self.env.observation_space if self._observation_space is None else self._observation_space
+        return (
+            self.env.observation_space
+            if self._observation_space is None
+            else self._observation_space
+        )
 
     @observation_space.setter
     def observation_space(self, space):

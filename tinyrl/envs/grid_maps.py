@@ -29,6 +29,7 @@ Named layouts (``layout="4x3"``):
 >>> grid.shape, grid.start, bool(grid.is_wall[1, 1]), float(grid.exit_reward[1, 3])
 ((3, 4), (2, 0), True, -1.0)
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -43,15 +44,13 @@ DEFAULT_EXIT_REWARDS = {"+": 1.0, "-": -1.0, "G": 0.0}
 BASIC_CELLS = "S.#C"
 
 LAYOUTS = {
-    "4x3": {"layout": ["...+",
-                       ".#.-",
-                       "S..."],
-            "living_reward": -0.04, "slip": 0.8},
-    "cliff": {"layout": ["............",
-                         "............",
-                         "............",
-                         "SCCCCCCCCCCG"],
-              "living_reward": -1.0, "slip": 1.0, "cliff_reward": -100.0},
+    "4x3": {"layout": ["...+", ".#.-", "S..."], "living_reward": -0.04, "slip": 0.8},
+    "cliff": {
+        "layout": ["............", "............", "............", "SCCCCCCCCCCG"],
+        "living_reward": -1.0,
+        "slip": 1.0,
+        "cliff_reward": -100.0,
+    },
 }
 
 
@@ -101,35 +100,48 @@ def parse_map(layout, exit_rewards=None) -> GridMap:
     rewards = {**DEFAULT_EXIT_REWARDS, **(exit_rewards or {})}
     for char in rewards:
         if not isinstance(char, str) or len(char) != 1 or char in BASIC_CELLS:
-            fail("exit_rewards", f"keys that are single characters other than {BASIC_CELLS!r}",
-                 char)
+            fail(
+                "exit_rewards", f"keys that are single characters other than {BASIC_CELLS!r}", char
+            )
     if isinstance(layout, str) or not len(layout) or not all(isinstance(r, str) for r in layout):
         fail("layout", "a layout name or a non-empty list of strings", layout)
     width = len(layout[0])
     for i, row in enumerate(layout):
         if len(row) != width or width == 0:
-            raise ValueError(f"GridWorld: ragged map: row {i} has {len(row)} characters, "
-                             f"row 0 has {width} (all rows need the same non-zero length)")
-    chars = np.array(layout).view("<U1").reshape(len(layout), width)    # (rows, cols)
-    codes = chars.view(np.uint32)                  # code points: fast comparisons on big maps
+            raise ValueError(
+                f"GridWorld: ragged map: row {i} has {len(row)} characters, "
+                f"row 0 has {width} (all rows need the same non-zero length)"
+            )
+    chars = np.array(layout).view("<U1").reshape(len(layout), width)  # (rows, cols)
+    codes = chars.view(np.uint32)  # code points: fast comparisons on big maps
     terminal_codes = np.array([ord(c) for c in rewards], dtype=np.uint32)
-    known = np.isin(codes, np.array([ord(c) for c in BASIC_CELLS], dtype=np.uint32)) \
-        | np.isin(codes, terminal_codes)
+    known = np.isin(codes, np.array([ord(c) for c in BASIC_CELLS], dtype=np.uint32)) | np.isin(
+        codes, terminal_codes
+    )
     if not known.all():
         i, j = np.argwhere(~known)[0]
-        raise ValueError(f"GridWorld: unknown character {str(chars[i, j])!r} at row {i}, column "
-                         f"{j}; expected one of {BASIC_CELLS + ''.join(rewards)!r}")
+        raise ValueError(
+            f"GridWorld: unknown character {str(chars[i, j])!r} at row {i}, column "
+            f"{j}; expected one of {BASIC_CELLS + ''.join(rewards)!r}"
+        )
     starts = np.argwhere(codes == ord("S"))
     if len(starts) != 1:
         where = [tuple(int(v) for v in s) for s in starts]
-        raise ValueError(f"GridWorld: the map needs exactly one start 'S', found {len(starts)}"
-                         + (f" at (row, column) {where}" if where else ""))
+        raise ValueError(
+            f"GridWorld: the map needs exactly one start 'S', found {len(starts)}"
+            + (f" at (row, column) {where}" if where else "")
+        )
     exit_reward = np.zeros(chars.shape)
-    for char, value in rewards.items():        # a few characters, not a loop over cells
+    for char, value in rewards.items():  # a few characters, not a loop over cells
         exit_reward[codes == ord(char)] = value
-    return GridMap(chars=chars, is_wall=codes == ord("#"), is_cliff=codes == ord("C"),
-                   is_terminal=np.isin(codes, terminal_codes), exit_reward=exit_reward,
-                   start=tuple(int(v) for v in starts[0]))
+    return GridMap(
+        chars=chars,
+        is_wall=codes == ord("#"),
+        is_cliff=codes == ord("C"),
+        is_terminal=np.isin(codes, terminal_codes),
+        exit_reward=exit_reward,
+        start=tuple(int(v) for v in starts[0]),
+    )
 
 
 def open_grid_layout(n: int, m: int | None = None) -> list:

@@ -12,29 +12,35 @@
 >>> mdp.transitions.shape
 (11, 4, 11)
 """
+
 from __future__ import annotations
 
 import numpy as np
 
 from tinyrl._checks import check_int, check_number, check_probability, fail
-
-from .core import Env, ResetNeeded
-from .grid_maps import LAYOUTS, open_grid_layout, parse_map
-from .rendering import fill_circle
-from .spaces import Discrete
+from tinyrl.envs.core import Env, ResetNeeded
+from tinyrl.envs.grid_maps import LAYOUTS, open_grid_layout, parse_map
+from tinyrl.envs.rendering import fill_circle
+from tinyrl.envs.spaces import Discrete
 
 __all__ = ["GridWorld"]
 
 # (row, col) step of each action: 0 = up, 1 = right, 2 = down, 3 = left (clockwise, so the
 # two perpendicular directions of action a are (a + 1) % 4 and (a + 3) % 4)
 MOVES = np.array([[-1, 0], [0, 1], [1, 0], [0, -1]])
-LABEL_LIMIT = 100_000          # states; above it the models carry no state_labels (memory)
+LABEL_LIMIT = 100_000  # states; above it the models carry no state_labels (memory)
 LAYOUT_DEFAULTS = {"living_reward": -0.04, "slip": 0.8, "cliff_reward": -100.0}  # of a map
-DENSE_LIMIT = 2000             # states; one (S, A, S) float64 array is 128 MB at 2000 states
+DENSE_LIMIT = 2000  # states; one (S, A, S) float64 array is 128 MB at 2000 states
 
 # rgb_array colours
 FREE, WALL, CLIFF, START = (245, 245, 245), (90, 90, 90), (120, 40, 40), (205, 220, 250)
-EXIT_GOOD, EXIT_BAD, EXIT_ZERO, AGENT, LINE = (90, 185, 90), (215, 80, 80), (230, 195, 70), (40, 80, 200), (160, 160, 160)
+EXIT_GOOD, EXIT_BAD, EXIT_ZERO, AGENT, LINE = (
+    (90, 185, 90),
+    (215, 80, 80),
+    (230, 195, 70),
+    (40, 80, 200),
+    (160, 160, 160),
+)
 
 
 def slip_model(slip):
@@ -102,27 +108,41 @@ class GridWorld(Env):
     action_labels = ("up", "right", "down", "left")
     action_arrows = ("\u2191", "\u2192", "\u2193", "\u2190")
 
-    def __init__(self, layout="4x3", *, living_reward=None, slip=None, cliff_reward=None,
-                 exit_rewards=None, render_mode=None):
+    def __init__(
+        self,
+        layout="4x3",
+        *,
+        living_reward=None,
+        slip=None,
+        cliff_reward=None,
+        exit_rewards=None,
+        render_mode=None,
+    ):
         self._check_render_mode(render_mode)
         if isinstance(layout, str):
             if layout not in LAYOUTS:
-                fail("layout", f"a layout name ({', '.join(map(repr, LAYOUTS))}) or a list of "
-                     f"strings", layout)
+                fail(
+                    "layout",
+                    f"a layout name ({', '.join(map(repr, LAYOUTS))}) or a list of strings",
+                    layout,
+                )
             defaults = LAYOUTS[layout]
         else:
             defaults = {"layout": list(layout)}
         self.layout = list(defaults["layout"])
         given = {"living_reward": living_reward, "slip": slip, "cliff_reward": cliff_reward}
-        settings = {**LAYOUT_DEFAULTS, **defaults,
-                    **{name: value for name, value in given.items() if value is not None}}
+        settings = {
+            **LAYOUT_DEFAULTS,
+            **defaults,
+            **{name: value for name, value in given.items() if value is not None},
+        }
         self.living_reward = check_number("living_reward", settings["living_reward"])
         self.slip = check_probability("slip", settings["slip"])
         self.cliff_reward = check_number("cliff_reward", settings["cliff_reward"])
         self.grid = parse_map(self.layout, exit_rewards)
         self.shape = self.grid.shape
         self._build_tables()
-        turns, probabilities = slip_model(self.slip)                   # (K,), (K,)
+        turns, probabilities = slip_model(self.slip)  # (K,), (K,)
         # (turn, c_k) with c_k the cumulative probability: step() takes the first turn with
         # u < c_k; the last c_k is inf, so round-off in the sum cannot leave u unmatched
         below = np.cumsum(probabilities).tolist()[:-1] + [np.inf]
@@ -133,7 +153,7 @@ class GridWorld(Env):
         self._done = True
 
     @classmethod
-    def open_grid(cls, n: int, m: int | None = None, **kwargs) -> "GridWorld":
+    def open_grid(cls, n: int, m: int | None = None, **kwargs) -> GridWorld:
         """An open ``n x m`` grid (default square): start bottom left, +1 exit top right.
 
         ``GridWorld.open_grid(1000)`` has a million states; use ``mdp(sparse=True)``.
@@ -144,27 +164,27 @@ class GridWorld(Env):
     # --- the state <-> cell maps and the move tables, built with array operations ----------
     def _build_tables(self):
         g = self.grid
-        is_state = ~(g.is_wall | g.is_cliff)                          # (rows, cols)
-        self.state_cells = np.argwhere(is_state)                      # (S, 2), row-major
+        is_state = ~(g.is_wall | g.is_cliff)  # (rows, cols)
+        self.state_cells = np.argwhere(is_state)  # (S, 2), row-major
         self.n_states = len(self.state_cells)
-        self.state_index = np.full(self.shape, -1, dtype=np.int64)    # (rows, cols), -1: no state
+        self.state_index = np.full(self.shape, -1, dtype=np.int64)  # (rows, cols), -1: no state
         self.state_index[is_state] = np.arange(self.n_states)
         self.start_state = int(self.state_index[g.start])
-        self.terminal = g.is_terminal[is_state]                       # (S,) bool
+        self.terminal = g.is_terminal[is_state]  # (S,) bool
         # Where each of the 4 moves leads from each state: target cell (S, 4, 2)
         target = self.state_cells[:, None, :] + MOVES[None, :, :]
-        rows, cols = target[..., 0], target[..., 1]                   # (S, 4) each
+        rows, cols = target[..., 0], target[..., 1]  # (S, 4) each
         inside = (rows >= 0) & (rows < self.shape[0]) & (cols >= 0) & (cols < self.shape[1])
         rows, cols = np.where(inside, rows, 0), np.where(inside, cols, 0)
-        blocked = ~inside | g.is_wall[rows, cols]                     # bump: stay put
-        cliff = ~blocked & g.is_cliff[rows, cols]                     # fall: back to start
-        here = np.arange(self.n_states)[:, None]                      # (S, 1)
+        blocked = ~inside | g.is_wall[rows, cols]  # bump: stay put
+        cliff = ~blocked & g.is_cliff[rows, cols]  # fall: back to start
+        here = np.arange(self.n_states)[:, None]  # (S, 1)
         next_state = np.where(blocked, here, self.state_index[rows, cols])
         next_state[cliff] = self.start_state
         # R(s, a, s') = living reward + exit reward of s' if s' is terminal (R&N)
         reward = self.living_reward + np.where(blocked, 0.0, g.exit_reward[rows, cols])
         reward[cliff] = self.cliff_reward
-        self.move_next, self.move_reward = next_state, reward         # (S, 4) each
+        self.move_next, self.move_reward = next_state, reward  # (S, 4) each
 
     def cell_of(self, state) -> tuple:
         """``(row, col)`` of state index ``state``."""
@@ -175,9 +195,14 @@ class GridWorld(Env):
     def state_of(self, cell) -> int:
         """State index of ``cell = (row, col)``; walls and cliff cells are not states."""
         row, col = cell
-        if not (0 <= row < self.shape[0] and 0 <= col < self.shape[1]) or self.state_index[row, col] < 0:
-            raise ValueError(f"GridWorld.state_of: cell {tuple(cell)!r} is not a state of this "
-                             f"{self.shape[0]}x{self.shape[1]} grid (outside, a wall or a cliff)")
+        if (
+            not (0 <= row < self.shape[0] and 0 <= col < self.shape[1])
+            or self.state_index[row, col] < 0
+        ):
+            raise ValueError(
+                f"GridWorld.state_of: cell {tuple(cell)!r} is not a state of this "
+                f"{self.shape[0]}x{self.shape[1]} grid (outside, a wall or a cliff)"
+            )
         return int(self.state_index[row, col])
 
     # --- the exact model ----------------------------------------------------------------------
@@ -204,17 +229,25 @@ class GridWorld(Env):
         """
         from tinyrl.mdp import SparseMDP
 
-        turns, probabilities = slip_model(self.slip)                       # (K,), (K,)
-        directions = (np.arange(4)[:, None] + turns) % 4                   # (A, K)
-        successors = self.move_next[:, directions]                         # (S, A, K)
-        rewards = self.move_reward[:, directions]                          # (S, A, K)
+        turns, probabilities = slip_model(self.slip)  # (K,), (K,)
+        directions = (np.arange(4)[:, None] + turns) % 4  # (A, K)
+        successors = self.move_next[:, directions]  # (S, A, K)
+        rewards = self.move_reward[:, directions]  # (S, A, K)
         probabilities = np.broadcast_to(probabilities, successors.shape)
         if not sparse and self.n_states > DENSE_LIMIT:
-            raise ValueError(f"GridWorld.mdp: {self.n_states} states is too many for the dense "
-                             f"(S, A, S) model (limit {DENSE_LIMIT}); use mdp(sparse=True)")
-        model = SparseMDP(successors, probabilities, rewards, terminal=self.terminal,
-                          discount=1.0, action_labels=self.action_labels,
-                          state_labels=self._state_labels())
+            raise ValueError(
+                f"GridWorld.mdp: {self.n_states} states is too many for the dense "
+                f"(S, A, S) model (limit {DENSE_LIMIT}); use mdp(sparse=True)"
+            )
+        model = SparseMDP(
+            successors,
+            probabilities,
+            rewards,
+            terminal=self.terminal,
+            discount=1.0,
+            action_labels=self.action_labels,
+            state_labels=self._state_labels(),
+        )
         return model if sparse else model.to_dense()
 
     def _state_labels(self):
@@ -234,9 +267,11 @@ class GridWorld(Env):
         if not self.action_space.contains(action):
             self._refuse_action(action)
         if self._done:
-            raise ResetNeeded("GridWorld.step: the episode has ended (or reset() was never "
-                              "called); call reset() before step()")
-        u = self.np_random.random()                   # slip_model's outcome k when u < c_k
+            raise ResetNeeded(
+                "GridWorld.step: the episode has ended (or reset() was never "
+                "called); call reset() before step()"
+            )
+        u = self.np_random.random()  # slip_model's outcome k when u < c_k
         move = (int(action) + next(turn for turn, below in self._slip_table if u < below)) % 4
         s = self.state
         self.state = int(self.move_next[s, move])
@@ -262,7 +297,7 @@ class GridWorld(Env):
     def render_rgb(self, cell_size: int = 48) -> np.ndarray:
         """The grid as an image of shape (rows * cell_size, cols * cell_size, 3), uint8."""
         g = self.grid
-        colours = np.empty(self.shape + (3,), dtype=np.uint8)         # (rows, cols, 3)
+        colours = np.empty(self.shape + (3,), dtype=np.uint8)  # (rows, cols, 3)
         colours[:] = FREE
         colours[g.chars == "S"] = START
         colours[g.is_terminal & (g.exit_reward > 0)] = EXIT_GOOD
@@ -275,5 +310,7 @@ class GridWorld(Env):
         image[:, ::cell_size] = LINE
         if self.state is not None:
             row, col = self.cell_of(self.state)
-            fill_circle(image, (row + 0.5) * cell_size, (col + 0.5) * cell_size, cell_size / 3, AGENT)
+            fill_circle(
+                image, (row + 0.5) * cell_size, (col + 0.5) * cell_size, cell_size / 3, AGENT
+            )
         return image

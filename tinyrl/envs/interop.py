@@ -23,11 +23,12 @@ The other direction needs no adapter: tinyrl's wrappers, vector envs and agents 
 the Gymnasium API and duck-typed spaces (``.n``, ``.shape``, ``.low``, ``.high``), so a
 gymnasium env can be passed to them as it is.
 """
+
 from __future__ import annotations
 
 try:
     import gymnasium
-except ImportError as error:                     # pragma: no cover - depends on the install
+except ImportError as error:  # pragma: no cover - depends on the install
     raise ImportError("tinyrl.envs.interop needs gymnasium: pip install 'tinyrl[gym]'") from error
 
 from tinyrl.envs import spaces
@@ -48,8 +49,9 @@ def to_gymnasium_space(space):
         return gymnasium.spaces.MultiDiscrete(space.nvec)
     if isinstance(space, gymnasium.spaces.Space):
         return space
-    raise TypeError(f"to_gymnasium_space: expected a tinyrl Discrete, Box or MultiDiscrete "
-                    f"space, got {space!r}")
+    raise TypeError(
+        f"to_gymnasium_space: expected a tinyrl Discrete, Box or MultiDiscrete space, got {space!r}"
+    )
 
 
 class GymnasiumEnv(gymnasium.Env):
@@ -85,7 +87,7 @@ class GymnasiumEnv(gymnasium.Env):
 
     @_np_random_seed.setter
     def _np_random_seed(self, seed):
-        pass                                     # kept by the tinyrl env itself
+        pass  # kept by the tinyrl env itself
 
     def reset(self, *, seed=None, options=None):
         return self.env.reset(seed=seed, options=options)
@@ -117,10 +119,12 @@ def register_gymnasium_envs() -> list:
     for env_id, env_spec in registry.items():
         if PREFIX + env_id in gymnasium.registry:
             continue
-        gymnasium.register(id=PREFIX + env_id, entry_point=make_gymnasium_env,
-                           max_episode_steps=env_spec.max_episode_steps,
-                           reward_threshold=env_spec.reward_threshold,
-                           kwargs={"tinyrl_id": env_id})
+        gymnasium.register(
+            id=PREFIX + env_id,
+            entry_point=make_gymnasium_env,
+            max_episode_steps=env_spec.max_episode_steps,
+            reward_threshold=env_spec.reward_threshold,
+            kwargs={"tinyrl_id": env_id},
+        )
         added.append(PREFIX + env_id)
     return added
-

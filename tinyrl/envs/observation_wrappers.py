@@ -7,6 +7,7 @@
 - :class:`FrameDifference`: the difference of two consecutive frames (Pong from pixels:
   the difference shows the ball's motion, which one frame cannot).
 """
+
 from __future__ import annotations
 
 from collections import deque
@@ -14,9 +15,8 @@ from collections import deque
 import numpy as np
 
 from tinyrl._checks import ArgumentTypeError, check_choice, check_int, fail
-
-from .core import Wrapper
-from .spaces import Box, Discrete
+from tinyrl.envs.core import Wrapper
+from tinyrl.envs.spaces import Box, Discrete
 
 __all__ = ["TransformObservation", "DiscretizeObservation", "FrameStack", "FrameDifference"]
 
@@ -118,24 +118,32 @@ class DiscretizeObservation(_ObservationWrapper):
         super().__init__(env)
         space = env.observation_space
         if not (hasattr(space, "low") and hasattr(space, "high")) or len(space.shape) != 1:
-            raise TypeError("DiscretizeObservation: env needs a Box observation space of shape "
-                            f"(d,), got {space}")
+            raise TypeError(
+                "DiscretizeObservation: env needs a Box observation space of shape "
+                f"(d,), got {space}"
+            )
         d = space.shape[0]
         given = np.asarray(buckets)
         if given.shape not in ((), (d,)) or given.dtype.kind not in "iu" or np.any(given < 1):
             fail("buckets", f"an int or {d} ints (one per coordinate), each >= 1", buckets)
         self.buckets = np.broadcast_to(given, (d,)).astype(np.int64)
-        self.low = np.broadcast_to(np.asarray(space.low if low is None else low, dtype=np.float64), (d,)).copy()
-        self.high = np.broadcast_to(np.asarray(space.high if high is None else high, dtype=np.float64), (d,)).copy()
+        self.low = np.broadcast_to(
+            np.asarray(space.low if low is None else low, dtype=np.float64), (d,)
+        ).copy()
+        self.high = np.broadcast_to(
+            np.asarray(space.high if high is None else high, dtype=np.float64), (d,)
+        ).copy()
         used = self.buckets > 1
         bounds = f"low={self.low.tolist()}, high={self.high.tolist()}"
         if not np.all(np.isfinite(self.low[used]) & np.isfinite(self.high[used])):
-            raise ValueError("low, high: expected finite bounds for every coordinate with more "
-                             f"than one bucket (pass low=..., high=...), got {bounds}")
+            raise ValueError(
+                "low, high: expected finite bounds for every coordinate with more "
+                f"than one bucket (pass low=..., high=...), got {bounds}"
+            )
         if np.any(self.low[used] >= self.high[used]):
             raise ValueError(f"low, high: expected low < high, got {bounds}")
-        self.low[~used], self.high[~used] = 0.0, 1.0                  # any finite interval
-        self._width = (self.high - self.low) / self.buckets           # (d,) bucket widths
+        self.low[~used], self.high[~used] = 0.0, 1.0  # any finite interval
+        self._width = (self.high - self.low) / self.buckets  # (d,) bucket widths
         self.observation_space = Discrete(int(np.prod(self.buckets)))
 
     def bucket_of(self, obs) -> tuple:
@@ -143,8 +151,8 @@ class DiscretizeObservation(_ObservationWrapper):
         return tuple(int(i) for i in np.unravel_index(int(obs), tuple(self.buckets)))
 
     def observation(self, obs) -> int:
-        x = np.clip(np.asarray(obs, dtype=np.float64), self.low, self.high)   # (d,)
-        if self.rule == "round":       # tutorial: round((b - 1) * scaling), scaling in [0, 1]
+        x = np.clip(np.asarray(obs, dtype=np.float64), self.low, self.high)  # (d,)
+        if self.rule == "round":  # tutorial: round((b - 1) * scaling), scaling in [0, 1]
             scaling = (x - self.low) / (self.high - self.low)
             index = np.rint((self.buckets - 1) * scaling).astype(np.int64)
         else:
@@ -180,7 +188,7 @@ class FrameStack(_ObservationWrapper):
         if not hasattr(space, "low"):
             raise TypeError(f"FrameStack: env needs a Box observation space, got {space}")
         self.stack_size, self.padding = int(stack_size), padding
-        low = np.repeat(space.low[None], self.stack_size, axis=0)    # (k, *obs_shape)
+        low = np.repeat(space.low[None], self.stack_size, axis=0)  # (k, *obs_shape)
         high = np.repeat(space.high[None], self.stack_size, axis=0)
         self.observation_space = Box(low, high, dtype=space.dtype)
         self._frames = deque(maxlen=self.stack_size)
@@ -193,7 +201,7 @@ class FrameStack(_ObservationWrapper):
 
     def observation(self, obs):
         self._frames.append(obs)
-        return np.stack(self._frames)                                 # fresh (k, *obs_shape)
+        return np.stack(self._frames)  # fresh (k, *obs_shape)
 
 
 class FrameDifference(_ObservationWrapper):

@@ -12,6 +12,7 @@
 Ids follow Gymnasium's ``Name-vN`` convention. With gymnasium installed, ``import tinyrl.gym``
 registers every id here as ``tinyrl/Name-vN`` in gymnasium's registry too (:mod:`tinyrl.gym`).
 """
+
 from __future__ import annotations
 
 import importlib
@@ -58,8 +59,9 @@ class EnvSpec:
 registry: dict[str, EnvSpec] = {}
 
 
-def register(id: str, entry_point, *, max_episode_steps=None, reward_threshold=None,
-             kwargs=None) -> EnvSpec:
+def register(
+    id: str, entry_point, *, max_episode_steps=None, reward_threshold=None, kwargs=None
+) -> EnvSpec:
     """Add an environment to the registry (replacing an earlier one with the same id).
 
     Parameters
@@ -91,10 +93,14 @@ def spec(id: str) -> EnvSpec:
     """The :class:`EnvSpec` registered under ``id`` (``"tinyrl/"`` prefix allowed)."""
     key = id.removeprefix("tinyrl/") if isinstance(id, str) else id
     if key not in registry:
-        hint = (" (Gymnasium's own environments are made with gymnasium.make)"
-                if isinstance(id, str) and "/" in id and not id.startswith("tinyrl/") else "")
-        raise ValueError(f"make: no environment registered with id={id!r}; "
-                         f"known ids: {sorted(registry)}{hint}")
+        hint = (
+            " (Gymnasium's own environments are made with gymnasium.make)"
+            if isinstance(id, str) and "/" in id and not id.startswith("tinyrl/")
+            else ""
+        )
+        raise ValueError(
+            f"make: no environment registered with id={id!r}; known ids: {sorted(registry)}{hint}"
+        )
     return registry[key]
 
 
@@ -125,8 +131,12 @@ def make(id: str, *, max_episode_steps=None, render_mode=None, **kwargs):
     if render_mode is not None:
         arguments["render_mode"] = render_mode
     env = env_spec.load()(**arguments)
-    env.unwrapped.spec = EnvSpec(env_spec.id, env_spec.entry_point,
-                                 max_episode_steps or env_spec.max_episode_steps,
-                                 env_spec.reward_threshold, arguments)
+    env.unwrapped.spec = EnvSpec(
+        env_spec.id,
+        env_spec.entry_point,
+        max_episode_steps or env_spec.max_episode_steps,
+        env_spec.reward_threshold,
+        arguments,
+    )
     limit = max_episode_steps or env_spec.max_episode_steps
     return TimeLimit(env, limit) if limit is not None else env

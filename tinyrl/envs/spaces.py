@@ -20,6 +20,7 @@ Box(-1.0, 1.0, (2,), float32)
 >>> box.contains(np.zeros(2, dtype=np.float32))
 True
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -96,7 +97,9 @@ class Discrete(Space):
         return self.start <= int(x) < self.start + self.n
 
     def __repr__(self) -> str:
-        return f"Discrete({self.n})" if self.start == 0 else f"Discrete({self.n}, start={self.start})"
+        return (
+            f"Discrete({self.n})" if self.start == 0 else f"Discrete({self.n}, start={self.start})"
+        )
 
     def __eq__(self, other) -> bool:
         return isinstance(other, Discrete) and (self.n, self.start) == (other.n, other.start)
@@ -132,14 +135,17 @@ class Box(Space):
             low64 = np.broadcast_to(np.asarray(low, dtype=np.float64), shape)
             high64 = np.broadcast_to(np.asarray(high, dtype=np.float64), shape)
         except ValueError:
-            raise ValueError(f"low, high: expected bounds that broadcast to shape={shape}, got "
-                             f"shapes {np.shape(low)} and {np.shape(high)}") from None
+            raise ValueError(
+                f"low, high: expected bounds that broadcast to shape={shape}, got "
+                f"shapes {np.shape(low)} and {np.shape(high)}"
+            ) from None
         bounds = f"low={low!r}, high={high!r}"
         if np.isnan(low64).any() or np.isnan(high64).any():
             raise ValueError(f"low, high: expected bounds that are not NaN, got {bounds}")
         if dtype.kind in "iub" and not (np.isfinite(low64).all() and np.isfinite(high64).all()):
-            raise ValueError(f"low, high: expected finite bounds for an integer dtype ({dtype}), "
-                             f"got {bounds}")
+            raise ValueError(
+                f"low, high: expected finite bounds for an integer dtype ({dtype}), got {bounds}"
+            )
         self.low, self.high = low64.astype(dtype), high64.astype(dtype)
         if np.any(self.low > self.high):
             raise ValueError(f"low, high: expected low <= high element-wise, got {bounds}")
@@ -153,7 +159,7 @@ class Box(Space):
         """A random member of shape ``shape`` (see Notes)."""
         low, high = self.low.astype(np.float64), self.high.astype(np.float64)
         below, above = np.isfinite(low), np.isfinite(high)
-        x = self.np_random.normal(size=self.shape)                        # unbounded
+        x = self.np_random.normal(size=self.shape)  # unbounded
         bounded = below & above
         x[bounded] = self.np_random.uniform(low[bounded], high[bounded])
         only_below = below & ~above
@@ -171,18 +177,27 @@ class Box(Space):
                 x = np.asarray(x, dtype=self.dtype)
             except (ValueError, TypeError):
                 return False
-        return bool(x.shape == self.shape and np.can_cast(x.dtype, self.dtype)
-                    and np.all(x >= self.low) and np.all(x <= self.high))
+        return bool(
+            x.shape == self.shape
+            and np.can_cast(x.dtype, self.dtype)
+            and np.all(x >= self.low)
+            and np.all(x <= self.high)
+        )
 
     def __repr__(self) -> str:
         def bound(a):
             return str(a.flat[0]) if a.size and np.all(a == a.flat[0]) else str(a)
+
         return f"Box({bound(self.low)}, {bound(self.high)}, {self.shape}, {self.dtype})"
 
     def __eq__(self, other) -> bool:
-        return (isinstance(other, Box) and self.shape == other.shape
-                and self.dtype == other.dtype and np.array_equal(self.low, other.low)
-                and np.array_equal(self.high, other.high))
+        return (
+            isinstance(other, Box)
+            and self.shape == other.shape
+            and self.dtype == other.dtype
+            and np.array_equal(self.low, other.low)
+            and np.array_equal(self.high, other.high)
+        )
 
 
 class MultiDiscrete(Space):
@@ -212,8 +227,12 @@ class MultiDiscrete(Space):
 
     def contains(self, x) -> bool:
         x = np.asarray(x)
-        return bool(x.shape == self.shape and np.issubdtype(x.dtype, np.integer)
-                    and np.all(x >= 0) and np.all(x < self.nvec))
+        return bool(
+            x.shape == self.shape
+            and np.issubdtype(x.dtype, np.integer)
+            and np.all(x >= 0)
+            and np.all(x < self.nvec)
+        )
 
     def __repr__(self) -> str:
         return f"MultiDiscrete({self.nvec.tolist()})"

@@ -23,6 +23,7 @@ t, which returns the first observation of the new episode and puts the last one 
 >>> reward.tolist(), terminated.tolist()
 ([1.0, 1.0, 1.0], [False, False, False])
 """
+
 from __future__ import annotations
 
 from enum import Enum
@@ -30,8 +31,7 @@ from enum import Enum
 import numpy as np
 
 from tinyrl._checks import check_choice, check_int, fail
-
-from .spaces import Box, Discrete, MultiDiscrete
+from tinyrl.envs.spaces import Box, Discrete, MultiDiscrete
 
 __all__ = ["AutoresetMode", "VectorEnv", "SyncVectorEnv", "batch_space"]
 
@@ -50,8 +50,11 @@ def batch_space(space, n: int):
             raise ValueError(f"batch_space: Discrete spaces must start at 0, got {space}")
         return MultiDiscrete([space.n] * n)
     if hasattr(space, "low"):
-        return Box(np.repeat(space.low[None], n, axis=0), np.repeat(space.high[None], n, axis=0),
-                   dtype=space.dtype)
+        return Box(
+            np.repeat(space.low[None], n, axis=0),
+            np.repeat(space.high[None], n, axis=0),
+            dtype=space.dtype,
+        )
     raise TypeError(f"batch_space: expected a Discrete or Box space, got {space}")
 
 
@@ -95,12 +98,16 @@ class VectorEnv:
 def _merge_info(infos) -> dict:
     """A list of per-copy info dicts as one dict of arrays with ``_key`` presence masks."""
     merged = {}
-    for key in dict.fromkeys(k for info in infos for k in info):   # keys in first-seen order
+    for key in dict.fromkeys(k for info in infos for k in info):  # keys in first-seen order
         present = np.array([key in info for info in infos])
         values = [info.get(key) for info in infos]
         if all(isinstance(v, dict) for v, p in zip(values, present) if p):
             merged[key] = _merge_info([v if p else {} for v, p in zip(values, present)])
-        elif all(isinstance(v, (bool, int, float, np.number, np.bool_)) for v, p in zip(values, present) if p):
+        elif all(
+            isinstance(v, (bool, int, float, np.number, np.bool_))
+            for v, p in zip(values, present)
+            if p
+        ):
             merged[key] = np.array([v if p else 0 for v, p in zip(values, present)])
         else:
             merged[key] = np.empty(len(infos), dtype=object)
@@ -124,17 +131,26 @@ class SyncVectorEnv(VectorEnv):
         if callable(env_fns) or not len(env_fns):
             fail("env_fns", "a non-empty list of functions that make an env", env_fns)
         self.autoreset_mode = AutoresetMode(
-            check_choice("autoreset_mode", autoreset_mode, [m.value for m in AutoresetMode]))
+            check_choice("autoreset_mode", autoreset_mode, [m.value for m in AutoresetMode])
+        )
         self.envs = [fn() for fn in env_fns]
         first = self.envs[0]
         for i, env in enumerate(self.envs):
-            if env.observation_space != first.observation_space or env.action_space != first.action_space:
-                raise ValueError(f"SyncVectorEnv: env {i} has spaces {env.observation_space}, "
-                                 f"{env.action_space}; env 0 has {first.observation_space}, "
-                                 f"{first.action_space}")
+            if (
+                env.observation_space != first.observation_space
+                or env.action_space != first.action_space
+            ):
+                raise ValueError(
+                    f"SyncVectorEnv: env {i} has spaces {env.observation_space}, "
+                    f"{env.action_space}; env 0 has {first.observation_space}, "
+                    f"{first.action_space}"
+                )
         self.num_envs = len(self.envs)
         self.metadata = {**first.metadata, "autoreset_mode": self.autoreset_mode}
-        self.single_observation_space, self.single_action_space = first.observation_space, first.action_space
+        self.single_observation_space, self.single_action_space = (
+            first.observation_space,
+            first.action_space,
+        )
         self.observation_space = batch_space(first.observation_space, self.num_envs)
         self.action_space = batch_space(first.action_space, self.num_envs)
         self._needs_reset = np.zeros(self.num_envs, dtype=bool)
@@ -147,7 +163,9 @@ class SyncVectorEnv(VectorEnv):
         else:
             seeds = list(seed)
             if len(seeds) != self.num_envs:
-                raise ValueError(f"SyncVectorEnv.reset: expected {self.num_envs} seeds, got {len(seeds)}")
+                raise ValueError(
+                    f"SyncVectorEnv.reset: expected {self.num_envs} seeds, got {len(seeds)}"
+                )
         results = [env.reset(seed=s, options=options) for env, s in zip(self.envs, seeds)]
         self._needs_reset[:] = False
         return np.stack([obs for obs, _ in results]), _merge_info([info for _, info in results])
@@ -155,12 +173,14 @@ class SyncVectorEnv(VectorEnv):
     def step(self, actions):
         actions = np.asarray(actions)
         if actions.shape[:1] != (self.num_envs,):
-            raise ValueError(f"actions: expected an array of shape ({self.num_envs}, ...), "
-                             f"got shape {actions.shape}")
+            raise ValueError(
+                f"actions: expected an array of shape ({self.num_envs}, ...), "
+                f"got shape {actions.shape}"
+            )
         observations, rewards, terminateds, truncateds, infos = [], [], [], [], []
-        for i, (env, action) in enumerate(zip(self.envs, actions)):   # one Python call per copy
+        for i, (env, action) in enumerate(zip(self.envs, actions)):  # one Python call per copy
             action = action.item() if action.ndim == 0 else action
-            if self._needs_reset[i]:                                   # NEXT_STEP autoreset
+            if self._needs_reset[i]:  # NEXT_STEP autoreset
                 obs, info = env.reset()
                 reward, terminated, truncated = 0.0, False, False
             else:
@@ -177,8 +197,13 @@ class SyncVectorEnv(VectorEnv):
         terminated, truncated = np.array(terminateds, dtype=bool), np.array(truncateds, dtype=bool)
         if self.autoreset_mode is AutoresetMode.NEXT_STEP:
             self._needs_reset = terminated | truncated
-        return (np.stack(observations), np.array(rewards, dtype=np.float64), terminated,
-                truncated, _merge_info(infos))
+        return (
+            np.stack(observations),
+            np.array(rewards, dtype=np.float64),
+            terminated,
+            truncated,
+            _merge_info(infos),
+        )
 
     def render(self):
         """A tuple with each copy's frame."""

@@ -14,20 +14,20 @@ for the same seed and actions both return identical arrays. Autoreset mode NEXT_
 >>> reward.shape, terminated.dtype
 ((8,), dtype('bool'))
 """
+
 from __future__ import annotations
 
 import numpy as np
 
 from tinyrl._checks import check_choice, check_int
-
-from .cartpole import CartPole, _reset_bounds
-from .rendering import cartpole_frame
-from .spaces import Discrete
-from .vector import AutoresetMode, VectorEnv, batch_space
+from tinyrl.envs.cartpole import CartPole, _reset_bounds
+from tinyrl.envs.rendering import cartpole_frame
+from tinyrl.envs.spaces import Discrete
+from tinyrl.envs.vector import AutoresetMode, VectorEnv, batch_space
 
 __all__ = ["VectorCartPole"]
 
-C = CartPole                                     # the physical constants
+C = CartPole  # the physical constants
 
 
 class VectorCartPole(VectorEnv):
@@ -50,20 +50,32 @@ class VectorCartPole(VectorEnv):
         Rows x, x_dot, theta, theta_dot (Gymnasium's layout).
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 50,
-                "autoreset_mode": AutoresetMode.NEXT_STEP}
+    metadata = {
+        "render_modes": ["rgb_array"],
+        "render_fps": 50,
+        "autoreset_mode": AutoresetMode.NEXT_STEP,
+    }
 
-    def __init__(self, num_envs: int = 1, *, max_episode_steps: int = 500,
-                 sutton_barto_reward: bool = False, render_mode=None):
+    def __init__(
+        self,
+        num_envs: int = 1,
+        *,
+        max_episode_steps: int = 500,
+        sutton_barto_reward: bool = False,
+        render_mode=None,
+    ):
         self.num_envs = check_int("num_envs", num_envs, low=1)
         self.max_episode_steps = check_int("max_episode_steps", max_episode_steps, low=1)
         self.render_mode = check_choice("render_mode", render_mode, [None, "rgb_array"])
         self.sutton_barto_reward = bool(sutton_barto_reward)
         single = CartPole()
-        self.single_observation_space, self.single_action_space = single.observation_space, Discrete(2)
+        self.single_observation_space, self.single_action_space = (
+            single.observation_space,
+            Discrete(2),
+        )
         self.observation_space = batch_space(single.observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
-        self._force = np.array([-C.force_mag, C.force_mag])          # indexed by the action
+        self._force = np.array([-C.force_mag, C.force_mag])  # indexed by the action
         self.state = None
         self.low, self.high = -0.05, 0.05
 
@@ -79,14 +91,20 @@ class VectorCartPole(VectorEnv):
         if self.state is None:
             raise ValueError("VectorCartPole.step: call reset() before step()")
         actions = np.asarray(actions)
-        if actions.shape != (self.num_envs,) or actions.dtype.kind not in "iub" \
-                or actions.min() < 0 or actions.max() > 1:
-            raise ValueError(f"actions: expected integers in {{0, 1}} of shape ({self.num_envs},), "
-                             f"got {actions.dtype} array of shape {actions.shape}"
-                             f"{'' if actions.size == 0 else f' with values {np.unique(actions)[:5]}'}")
-        state = self.state                                           # (4, N), updated in place
-        x, x_dot, theta, theta_dot = state                           # views, (N,) each
-        force = self._force[actions]                                 # (N,)
+        if (
+            actions.shape != (self.num_envs,)
+            or actions.dtype.kind not in "iub"
+            or actions.min() < 0
+            or actions.max() > 1
+        ):
+            raise ValueError(
+                f"actions: expected integers in {{0, 1}} of shape ({self.num_envs},), "
+                f"got {actions.dtype} array of shape {actions.shape}"
+                f"{'' if actions.size == 0 else f' with values {np.unique(actions)[:5]}'}"
+            )
+        state = self.state  # (4, N), updated in place
+        x, x_dot, theta, theta_dot = state  # views, (N,) each
+        force = self._force[actions]  # (N,)
         costheta, sintheta = np.cos(theta), np.sin(theta)
         # The equations of CartPole.step, computed in place to save temporaries, with each
         # product and sum in Gymnasium's order so that the floats agree bit for bit:
@@ -123,7 +141,7 @@ class VectorCartPole(VectorEnv):
         else:
             reward = np.ones(self.num_envs, dtype=np.float32)
         done = self.prev_done
-        if done.any():                       # NEXT_STEP autoreset of the copies done last step
+        if done.any():  # NEXT_STEP autoreset of the copies done last step
             state[:, done] = self.np_random.uniform(self.low, self.high, size=(4, int(done.sum())))
             self.steps[done] = 0
             reward[done] = 0.0
@@ -138,5 +156,7 @@ class VectorCartPole(VectorEnv):
             return None
         if self.state is None:
             raise ValueError("VectorCartPole.render: call reset() before render()")
-        return tuple(cartpole_frame(x, theta, x_threshold=C.x_threshold, pole_half_length=C.length)
-                     for x, theta in zip(self.state[0], self.state[2]))
+        return tuple(
+            cartpole_frame(x, theta, x_threshold=C.x_threshold, pole_half_length=C.length)
+            for x, theta in zip(self.state[0], self.state[2])
+        )

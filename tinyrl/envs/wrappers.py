@@ -13,14 +13,14 @@ observation are in :mod:`tinyrl.envs.observation_wrappers`.
 >>> info["episode"]["r"], info["episode"]["l"]
 (8.0, 8)
 """
+
 from __future__ import annotations
 
 import time
 from collections import deque
 
 from tinyrl._checks import check_int, check_number
-
-from .core import ResetNeeded, Wrapper
+from tinyrl.envs.core import ResetNeeded, Wrapper
 
 __all__ = ["TimeLimit", "RecordEpisodeStatistics", "ClipReward"]
 
@@ -39,7 +39,7 @@ class TimeLimit(Wrapper):
     def __init__(self, env, max_episode_steps: int):
         super().__init__(env)
         self.max_episode_steps = check_int("max_episode_steps", max_episode_steps, low=1)
-        self._elapsed_steps = None          # None until the first reset
+        self._elapsed_steps = None  # None until the first reset
 
     def reset(self, *, seed=None, options=None):
         self._elapsed_steps = 0
@@ -49,8 +49,10 @@ class TimeLimit(Wrapper):
         if self._elapsed_steps is None:
             raise ResetNeeded("TimeLimit.step: call reset() before step()")
         if self._elapsed_steps >= self.max_episode_steps:
-            raise ResetNeeded(f"TimeLimit.step: the episode was truncated after "
-                              f"{self.max_episode_steps} steps; call reset() to start a new one")
+            raise ResetNeeded(
+                f"TimeLimit.step: the episode was truncated after "
+                f"{self.max_episode_steps} steps; call reset() to start a new one"
+            )
         obs, reward, terminated, truncated, info = self.env.step(action)
         self._elapsed_steps += 1
         if self._elapsed_steps >= self.max_episode_steps:
@@ -59,7 +61,7 @@ class TimeLimit(Wrapper):
 
 
 class RecordEpisodeStatistics(Wrapper):
-    """At the end of each episode put ``info["episode"] = {"r": return, "l": length, "t": seconds}``.
+    """At each episode's end, ``info["episode"] = {"r": return, "l": length, "t": seconds}``.
 
     Parameters
     ----------
@@ -121,4 +123,10 @@ class ClipReward(Wrapper):
 
     def step(self, action):
         obs, reward, terminated, truncated, info = self.env.step(action)
-        return obs, min(max(float(reward), self.min_reward), self.max_reward), terminated, truncated, info
+        return (
+            obs,
+            min(max(float(reward), self.min_reward), self.max_reward),
+            terminated,
+            truncated,
+            info,
+        )

@@ -13,10 +13,10 @@ and ``_child`` (the isolated run), :mod:`~tinyrl.grading.grader` (scores and fee
 (a folder, in parallel), :mod:`~tinyrl.grading.pipeline` (``exercises/`` from ``solutions/``,
 nbgrader and otter-grader exports).
 """
+
 from tinyrl.grading.batch import grade_folder
 from tinyrl.grading.grader import Report, grade
 from tinyrl.grading.local import check
 from tinyrl.grading.spec import Check, Exercise, Mistake, allclose
 
-__all__ = ["Check", "Exercise", "Mistake", "Report", "allclose", "check", "grade",
-           "grade_folder"]
+__all__ = ["Check", "Exercise", "Mistake", "Report", "allclose", "check", "grade", "grade_folder"]

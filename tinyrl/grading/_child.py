@@ -18,6 +18,7 @@ Messages are JSON lines on RESPONSE_FD; arrays travel as base64 ``.npy`` which t
 reads with ``allow_pickle=False``, so nothing the student sends can run code in the grader.
 This is best effort isolation for coursework, not a security boundary against native code.
 """
+
 import base64
 import io
 import json
@@ -28,7 +29,7 @@ import traceback
 import numpy as np
 
 SUBMISSION = "<submission>"
-MAX_OUTPUT = 32 * 2**20                              # bytes of arrays one call may return
+MAX_OUTPUT = 32 * 2**20  # bytes of arrays one call may return
 
 
 # -- codec, shared with the grader (which imports this module for it) ----------------------
@@ -51,8 +52,10 @@ def encode(obj, _depth=0):
         return {"__tuple__": items} if isinstance(obj, tuple) else items
     if isinstance(obj, dict) and all(isinstance(k, str) for k in obj):
         return {"__dict__": {k: encode(v, _depth + 1) for k, v in obj.items()}}
-    raise TypeError(f"a {type(obj).__name__}; the grader accepts arrays, numbers, "
-                    f"tuples, lists and dicts of those")
+    raise TypeError(
+        f"a {type(obj).__name__}; the grader accepts arrays, numbers, "
+        f"tuples, lists and dicts of those"
+    )
 
 
 def _nbytes(obj, _depth=0):
@@ -85,20 +88,49 @@ def decode(obj):
 
 
 # -- the sandbox -------------------------------------------------------------------------
-_REFUSED = {"os.system", "os.exec", "os.posix_spawn", "os.spawn", "os.fork", "os.forkpty",
-            "subprocess.Popen", "pty.spawn", "os.kill", "os.killpg", "signal.pthread_kill",
-            "socket.__new__", "socket.connect", "socket.bind", "sys.settrace",
-            "sys.setprofile", "ctypes.dlsym"}                # dlsym: no libc kill() etc.
-_PATH_EVENTS = {"os.remove", "os.rename", "os.rmdir", "os.mkdir", "os.symlink", "os.link",
-                "os.chmod", "os.chown", "os.truncate", "os.utime", "shutil.rmtree",
-                "shutil.copyfile", "shutil.copymode", "shutil.copystat", "shutil.move"}
+_REFUSED = {
+    "os.system",
+    "os.exec",
+    "os.posix_spawn",
+    "os.spawn",
+    "os.fork",
+    "os.forkpty",
+    "subprocess.Popen",
+    "pty.spawn",
+    "os.kill",
+    "os.killpg",
+    "signal.pthread_kill",
+    "socket.__new__",
+    "socket.connect",
+    "socket.bind",
+    "sys.settrace",
+    "sys.setprofile",
+    "ctypes.dlsym",
+}  # dlsym: no libc kill() etc.
+_PATH_EVENTS = {
+    "os.remove",
+    "os.rename",
+    "os.rmdir",
+    "os.mkdir",
+    "os.symlink",
+    "os.link",
+    "os.chmod",
+    "os.chown",
+    "os.truncate",
+    "os.utime",
+    "shutil.rmtree",
+    "shutil.copyfile",
+    "shutil.copymode",
+    "shutil.copystat",
+    "shutil.move",
+}
 _LIST_EVENTS = {"os.listdir", "os.scandir", "glob.glob"}
 _WRITE_FLAGS = os.O_WRONLY | os.O_RDWR | os.O_CREAT | os.O_APPEND | os.O_TRUNC
 
 
 def _inside(path, roots):
     if isinstance(path, int):
-        return True                                  # an already open file descriptor
+        return True  # an already open file descriptor
     if isinstance(path, bytes):
         path = os.fsdecode(path)
     real = os.path.realpath(os.fspath(path))
@@ -118,8 +150,10 @@ def install_audit_hook(workdir, readable):
             write = any(c in (mode or "") for c in "wax+") or bool((flags or 0) & _WRITE_FLAGS)
             if not _inside(path, writable if write else readable):
                 what = "write" if write else "read"
-                raise PermissionError(f"the grader does not allow a submission to {what} "
-                                      f"{path!r}: use files in its working directory only")
+                raise PermissionError(
+                    f"the grader does not allow a submission to {what} "
+                    f"{path!r}: use files in its working directory only"
+                )
         elif event in _PATH_EVENTS or event in _LIST_EVENTS:
             roots = readable if event in _LIST_EVENTS else writable
             for path in args:
@@ -132,10 +166,11 @@ def install_audit_hook(workdir, readable):
 def set_limits(limits):
     """Lower each limit, soft and hard (so it stays); skip those the OS does not support."""
     import resource
+
     for name, value in limits.items():
         try:
             resource.setrlimit(getattr(resource, name), (value, value))
-        except (AttributeError, ValueError, OSError):   # e.g. RLIMIT_AS on some macOS
+        except (AttributeError, ValueError, OSError):  # e.g. RLIMIT_AS on some macOS
             pass
 
 
@@ -164,8 +199,9 @@ class Watch:
         if hit is None:
             # This file lies under tinyrl/ too: its own frames (report, the driver loop) are
             # the grader's, not a reference call, even when `references` is all of tinyrl.
-            hit = self._cache[filename] = (bool(self.roots) and filename != __file__
-                                           and _inside(filename, self.roots))
+            hit = self._cache[filename] = (
+                bool(self.roots) and filename != __file__ and _inside(filename, self.roots)
+            )
         if hit and len(self.seen) < 5:
             self.seen.append(f"{os.path.basename(filename)}:{frame.f_code.co_name}")
 
@@ -199,7 +235,8 @@ def _use_tinyrl_from(home):
     """Make ``import tinyrl`` find the grader's own copy in ``home``. Only when it would find
     another: ``home`` is usually site-packages, which must not go before the standard library."""
     import importlib.util
-    spec = importlib.util.find_spec("tinyrl")          # finds; runs none of tinyrl's code
+
+    spec = importlib.util.find_spec("tinyrl")  # finds; runs none of tinyrl's code
     found = spec and spec.origin and os.path.dirname(os.path.dirname(spec.origin))
     if not found or os.path.realpath(found) != os.path.realpath(home):
         sys.path.insert(0, home)
@@ -213,7 +250,7 @@ def main(jobdir, fd):
 
     with open(os.path.join(jobdir, "request.json")) as f:
         request = json.load(f)
-    _use_tinyrl_from(request["tinyrl_home"])          # before the drivers, which may import it
+    _use_tinyrl_from(request["tinyrl_home"])  # before the drivers, which may import it
     calls = [dict(c, args=decode(c["args"])) for c in request["calls"]]
     drivers = {}
     for c in calls:
@@ -226,13 +263,13 @@ def main(jobdir, fd):
     set_limits(request["limits"])
     os.chdir(request["workdir"])
     sys.path[:0] = [request["workdir"]]
-    sys.setprofile(watch.__call__)                    # bound now: patching Watch changes nothing
+    sys.setprofile(watch.__call__)  # bound now: patching Watch changes nothing
     install_audit_hook(request["workdir"], request["readable"])
 
     module = {"__name__": "submission", "__file__": os.path.join(request["workdir"], "sub.py")}
     try:
         exec(compile(request["source"], SUBMISSION, "exec"), module)
-    except BaseException as exc:                       # SystemExit too: report, do not die
+    except BaseException as exc:  # SystemExit too: report, do not die
         send(event="import_error", **_error_info(exc))
         return
     send(event="imported")
@@ -240,8 +277,14 @@ def main(jobdir, fd):
         send(event="start", k=c["k"])
         f = module.get(c["function"])
         if f is None:
-            send(event="result", k=c["k"], ok=False, type="Missing", lineno=None,
-                 message=f"your code defines no {c['function']!r}")
+            send(
+                event="result",
+                k=c["k"],
+                ok=False,
+                type="Missing",
+                lineno=None,
+                message=f"your code defines no {c['function']!r}",
+            )
             continue
         saved = {m: dict(vars(m)) for m in (np, np.linalg, np.random)}
         watch.start()
@@ -254,14 +297,21 @@ def main(jobdir, fd):
             send(event="result", k=c["k"], ok=False, **seen, **_error_info(exc))
             continue
         seen = watch.report()
-        _restore(saved)                                # a patch of numpy lasts one call only
+        _restore(saved)  # a patch of numpy lasts one call only
         try:
             if _nbytes(output) > MAX_OUTPUT:
                 raise ValueError(f"more than {MAX_OUTPUT >> 20} MB of arrays")
             payload = encode(output)
         except (TypeError, ValueError) as exc:
-            send(event="result", k=c["k"], ok=False, type="BadOutput", lineno=None,
-                 message=f"{c['function']} returned {exc}", **seen)
+            send(
+                event="result",
+                k=c["k"],
+                ok=False,
+                type="BadOutput",
+                lineno=None,
+                message=f"{c['function']} returned {exc}",
+                **seen,
+            )
             continue
         send(event="result", k=c["k"], ok=True, output=payload, **seen)
 
@@ -269,4 +319,4 @@ def main(jobdir, fd):
 if __name__ == "__main__":
     main(sys.argv[1], int(sys.argv[2]))
     sys.stdout.flush()
-    os._exit(0)                                        # skip atexit hooks the student added
+    os._exit(0)  # skip atexit hooks the student added

@@ -4,6 +4,7 @@ Threads only wait here: each grading runs its student's code in a separate proce
 :mod:`tinyrl.grading.sandbox`), so ``jobs`` is the number of student processes at once.
 A file that cannot be read still gets a row, with the reason and a score of 0.
 """
+
 from __future__ import annotations
 
 import os
@@ -22,8 +23,9 @@ from tinyrl.grading.grader import (
 
 def submissions_in(folder) -> list[str]:
     """The ``.ipynb`` and ``.py`` files directly in ``folder``, sorted by name."""
-    names = sorted(n for n in os.listdir(folder)
-                   if n.endswith((".ipynb", ".py")) and not n.startswith("."))
+    names = sorted(
+        n for n in os.listdir(folder) if n.endswith((".ipynb", ".py")) and not n.startswith(".")
+    )
     return [os.path.join(folder, n) for n in names]
 
 
@@ -31,15 +33,32 @@ def unreadable(path, exercise, reason) -> Report:
     """The report of a submission that could not be loaded at all: every check 0."""
     student = student_id_of(path)
     if exercise is None:
-        return Report("??", "unknown exercise", os.path.basename(path), student, 0,
-                      import_error=reason)
+        return Report(
+            "??", "unknown exercise", os.path.basename(path), student, 0, import_error=reason
+        )
     ex = get_exercise(exercise)
-    return Report(ex.id, ex.title, os.path.basename(path), student,
-                  derive_seed(ex.id, student), import_error=reason,
-                  checks=[CheckResult(c.name, c.function, c.description, c.points, 0.0, 0,
-                                      c.cases, CheckStatus.ERROR,
-                                      f"your file could not be read: {reason}")
-                          for c in ex.checks])
+    return Report(
+        ex.id,
+        ex.title,
+        os.path.basename(path),
+        student,
+        derive_seed(ex.id, student),
+        import_error=reason,
+        checks=[
+            CheckResult(
+                c.name,
+                c.function,
+                c.description,
+                c.points,
+                0.0,
+                0,
+                c.cases,
+                CheckStatus.ERROR,
+                f"your file could not be read: {reason}",
+            )
+            for c in ex.checks
+        ],
+    )
 
 
 def grade_one(path, *, exercise=None, student_id=None, timeout=None) -> Report:
@@ -67,5 +86,4 @@ def grade_folder(folder, *, exercise=None, timeout=None, jobs=1) -> list[Report]
         raise ValueError(f"jobs must be an integer >= 1; got {jobs!r}")
     paths = submissions_in(folder)
     with ThreadPoolExecutor(max_workers=jobs) as pool:
-        return list(pool.map(lambda p: grade_one(p, exercise=exercise, timeout=timeout),
-                             paths))
+        return list(pool.map(lambda p: grade_one(p, exercise=exercise, timeout=timeout), paths))

@@ -1,4 +1,5 @@
 """What ``tinyrl grade`` and ``tinyrl exercises`` do (``tinyrl/cli.py`` only parses)."""
+
 from __future__ import annotations
 
 import json
@@ -11,8 +12,16 @@ from tinyrl.grading.batch import grade_folder, grade_one
 from tinyrl.grading.report import csv_summary, gradescope, table
 
 
-def grade_command(path, *, exercise=None, timeout=None, gradescope_path=None, csv_path=None,
-                  jobs=1, student_id=None) -> int:
+def grade_command(
+    path,
+    *,
+    exercise=None,
+    timeout=None,
+    gradescope_path=None,
+    csv_path=None,
+    jobs=1,
+    student_id=None,
+) -> int:
     """Grade a notebook, a ``.py`` file or a folder; print tables; write JSON/CSV if asked.
 
     Returns the exit code: 0 when every submission was graded (whatever its score), 2 when
@@ -34,8 +43,10 @@ def grade_command(path, *, exercise=None, timeout=None, gradescope_path=None, cs
     if gradescope_path:
         if os.path.isdir(path):
             os.makedirs(gradescope_path, exist_ok=True)
-            targets = [os.path.join(gradescope_path, os.path.splitext(r.submission)[0] + ".json")
-                       for r in reports]
+            targets = [
+                os.path.join(gradescope_path, os.path.splitext(r.submission)[0] + ".json")
+                for r in reports
+            ]
         else:
             targets = [gradescope_path]
         for report, target in zip(reports, targets):
@@ -47,8 +58,9 @@ def grade_command(path, *, exercise=None, timeout=None, gradescope_path=None, cs
     return 0
 
 
-def exercises_command(action, *, solutions="solutions", exercises="exercises", tool=None,
-                      out=None) -> int:
+def exercises_command(
+    action, *, solutions="solutions", exercises="exercises", tool=None, out=None
+) -> int:
     """``build`` writes exercises/, ``check`` reports stale files (exit 1), ``export`` writes
     the solution notebooks with nbgrader's or otter-grader's metadata into ``out``."""
     if action == "build":

@@ -6,6 +6,7 @@ own code and, on a failing case, what each known mistake would have returned. Th
 process only ever receives the inputs. The score of a check is
 ``points * passed_cases / cases``; a check whose call ran tinyrl's reference scores 0.
 """
+
 from __future__ import annotations
 
 import copy
@@ -39,23 +40,25 @@ class CheckStatus(str, Enum):
     A ``str`` enum: ``CheckStatus.PASS == "pass"``, and it prints as its value.
     """
 
-    PASS = "pass"                      # every case passed
-    PARTIAL = "partial"                # some cases passed
-    FAIL = "fail"                      # no case passed: wrong outputs
-    UNIMPLEMENTED = "unimplemented"    # the first failing case raised NotImplementedError
-    ERROR = "error"                    # no case passed, one raised (or the code did not run)
-    TIMEOUT = "timeout"                # no case passed, one ran out of time
-    CRASH = "crash"                    # no case passed, one killed its process
-    FLAGGED = "flagged"                # a call ran tinyrl's own implementation: scores 0
+    PASS = "pass"  # every case passed
+    PARTIAL = "partial"  # some cases passed
+    FAIL = "fail"  # no case passed: wrong outputs
+    UNIMPLEMENTED = "unimplemented"  # the first failing case raised NotImplementedError
+    ERROR = "error"  # no case passed, one raised (or the code did not run)
+    TIMEOUT = "timeout"  # no case passed, one ran out of time
+    CRASH = "crash"  # no case passed, one killed its process
+    FLAGGED = "flagged"  # a call ran tinyrl's own implementation: scores 0
 
     def __str__(self):
         return self.value
 
 
 # A check that passes no case takes the status of the worst call among its failing cases.
-_WORST_CALL_FIRST = ((CallStatus.TIMEOUT, CheckStatus.TIMEOUT),
-                     (CallStatus.CRASH, CheckStatus.CRASH),
-                     (CallStatus.ERROR, CheckStatus.ERROR))
+_WORST_CALL_FIRST = (
+    (CallStatus.TIMEOUT, CheckStatus.TIMEOUT),
+    (CallStatus.CRASH, CheckStatus.CRASH),
+    (CallStatus.ERROR, CheckStatus.ERROR),
+)
 
 
 @dataclass
@@ -95,11 +98,14 @@ class Report:
         return round(sum(c.points for c in self.checks), 6)
 
     def __repr__(self):
-        return (f"<Report exercise {self.exercise} {self.submission}: "
-                f"{self.score:g}/{self.max_score:g}>")
+        return (
+            f"<Report exercise {self.exercise} {self.submission}: "
+            f"{self.score:g}/{self.max_score:g}>"
+        )
 
     def table(self) -> str:
         from tinyrl.grading.report import table
+
         return table(self)
 
 
@@ -118,7 +124,7 @@ def _matches(check, mistake, output, args) -> bool:
     """Whether ``output`` is what ``mistake`` returns on ``args``."""
     try:
         return check.compare(output, check.run(mistake.impl, copy.deepcopy(args))) is None
-    except Exception:                                  # a mistake may not apply to every input
+    except Exception:  # a mistake may not apply to every input
         return False
 
 
@@ -140,8 +146,10 @@ def _case_failure(check, outcome, args, expected, submission) -> CaseFailure | N
         return CaseFailure(text + (f" Expected: {_short(expected)}." if not check.hidden else ""))
     if outcome.status is CallStatus.ERROR:
         if outcome.type == "NotImplementedError":
-            return CaseFailure(f"{check.function} is not implemented yet (it raises "
-                               f"NotImplementedError)", unimplemented=True)
+            return CaseFailure(
+                f"{check.function} is not implemented yet (it raises NotImplementedError)",
+                unimplemented=True,
+            )
         if outcome.type == "Missing":
             return CaseFailure(f"{outcome.message} (a function or class of that name)")
         if outcome.type in ("GraderProtocol", "BadOutput"):
@@ -149,8 +157,11 @@ def _case_failure(check, outcome, args, expected, submission) -> CaseFailure | N
         where = submission.where(outcome.lineno)
         if outcome.type == "MemoryError":
             outcome.message = "over the grader's memory limit"
-        return CaseFailure(f"{check.function} raised {outcome.type}: {outcome.message}"
-                           + (f" ({where})" if where else "") + f". Input: {_short(args)}.")
+        return CaseFailure(
+            f"{check.function} raised {outcome.type}: {outcome.message}"
+            + (f" ({where})" if where else "")
+            + f". Input: {_short(args)}."
+        )
     where = submission.where(outcome.lineno)
     return CaseFailure(outcome.message + (f" (last at {where})" if where else ""))
 
@@ -165,7 +176,7 @@ def _mistake(check, failing):
 
 def _score(check, outcomes, cases, expected, submission):
     passed, first, failing, statuses = 0, None, [], set()
-    flagged = [o.flagged[0] for o in outcomes if o.flagged]     # the outermost tinyrl call
+    flagged = [o.flagged[0] for o in outcomes if o.flagged]  # the outermost tinyrl call
     for outcome, args, exp in zip(outcomes, cases, expected):
         failure = _case_failure(check, outcome, args, exp, submission)
         if failure is None:
@@ -177,10 +188,18 @@ def _score(check, outcomes, cases, expected, submission):
             failing.append((outcome, args))
     n = check.cases
     if flagged:
-        return CheckResult(check.name, check.function, check.description, check.points, 0.0,
-                           0, n, CheckStatus.FLAGGED,
-                           f"{check.function} runs tinyrl's own implementation "
-                           f"({flagged[0]}); write it yourself. This check scores 0.")
+        return CheckResult(
+            check.name,
+            check.function,
+            check.description,
+            check.points,
+            0.0,
+            0,
+            n,
+            CheckStatus.FLAGGED,
+            f"{check.function} runs tinyrl's own implementation "
+            f"({flagged[0]}); write it yourself. This check scores 0.",
+        )
     mistake = _mistake(check, failing)
     if passed == n:
         status = CheckStatus.PASS
@@ -189,48 +208,83 @@ def _score(check, outcomes, cases, expected, submission):
     elif passed:
         status = CheckStatus.PARTIAL
     else:
-        status = next((worst for call, worst in _WORST_CALL_FIRST if call in statuses),
-                      CheckStatus.FAIL)
+        status = next(
+            (worst for call, worst in _WORST_CALL_FIRST if call in statuses), CheckStatus.FAIL
+        )
     feedback = "" if passed == n else f"{n - passed} of {n} cases fail; first: {first.text}"
     if mistake:
         feedback += f" It looks like {mistake.message}."
-    return CheckResult(check.name, check.function, check.description, check.points,
-                       round(check.points * passed / n, 6), passed, n, status, feedback,
-                       mistake.id if mistake else None)
+    return CheckResult(
+        check.name,
+        check.function,
+        check.description,
+        check.points,
+        round(check.points * passed / n, 6),
+        passed,
+        n,
+        status,
+        feedback,
+        mistake.id if mistake else None,
+    )
 
 
-def grade_submission(sub: source.Submission, exercise: Exercise, *, student_id=None,
-                     timeout=None, import_timeout=30.0) -> Report:
+def grade_submission(
+    sub: source.Submission,
+    exercise: Exercise,
+    *,
+    student_id=None,
+    timeout=None,
+    import_timeout=30.0,
+) -> Report:
     """Grade a loaded :class:`~tinyrl.grading.source.Submission` against ``exercise``."""
     student_id = student_id or student_id_of(sub.name)
     seed = derive_seed(exercise.id, student_id)
     timeout = exercise.timeout if timeout is None else float(timeout)
     calls, plan = [], []
     for i, check in enumerate(exercise.checks):
-        rng = np.random.default_rng([seed, i])        # per check: adding one shifts no other
+        rng = np.random.default_rng([seed, i])  # per check: adding one shifts no other
         cases = [tuple(check.inputs(rng)) for _ in range(check.cases)]
         expected = [check.run(check.reference, copy.deepcopy(args)) for args in cases]
         ks = list(range(len(calls), len(calls) + len(cases)))
         driver = check.driver_source()
-        calls += [sandbox.Call(k, i, check.function, args, driver,
-                               check.call.__name__ if check.call else None)
-                  for k, args in zip(ks, cases)]
+        calls += [
+            sandbox.Call(
+                k, i, check.function, args, driver, check.call.__name__ if check.call else None
+            )
+            for k, args in zip(ks, cases)
+        ]
         plan.append((check, ks, cases, expected))
-    result = sandbox.run(sub.source, calls, timeout=timeout, import_timeout=import_timeout,
-                         memory_mb=exercise.memory_mb,
-                         references=sandbox.reference_roots(exercise.references))
+    result = sandbox.run(
+        sub.source,
+        calls,
+        timeout=timeout,
+        import_timeout=import_timeout,
+        memory_mb=exercise.memory_mb,
+        references=sandbox.reference_roots(exercise.references),
+    )
     report = Report(exercise.id, exercise.title, sub.name, student_id, seed)
     if result.import_failure is not None:
         f = result.import_failure
         where = sub.where(f.lineno)
-        report.import_error = (f"{f.type + ': ' if f.type else ''}{f.message}"
-                               + (f" ({where})" if where else ""))
+        report.import_error = f"{f.type + ': ' if f.type else ''}{f.message}" + (
+            f" ({where})" if where else ""
+        )
     used = {}
     for check, ks, cases, expected in plan:
         if result.import_failure is not None:
-            report.checks.append(CheckResult(
-                check.name, check.function, check.description, check.points, 0.0, 0,
-                check.cases, CheckStatus.ERROR, f"your code did not run: {report.import_error}"))
+            report.checks.append(
+                CheckResult(
+                    check.name,
+                    check.function,
+                    check.description,
+                    check.points,
+                    0.0,
+                    0,
+                    check.cases,
+                    CheckStatus.ERROR,
+                    f"your code did not run: {report.import_error}",
+                )
+            )
             continue
         outcomes = [result.outcomes[k] for k in ks]
         used[check.name] = {f for o in outcomes for f in o.used}
@@ -242,8 +296,9 @@ def grade_submission(sub: source.Submission, exercise: Exercise, *, student_id=N
 def _point_to_helpers(results, used):
     """Tell a failing check which of the student's functions it called fail their own
     checks (``xor`` calls ``nand``): that is usually the mistake to fix first."""
-    failing = {r.function for r in results
-               if r.score < r.points and r.status is not CheckStatus.FLAGGED}
+    failing = {
+        r.function for r in results if r.score < r.points and r.status is not CheckStatus.FLAGGED
+    }
     for r in results:
         helpers = sorted((used.get(r.name, set()) & failing) - {r.function})
         if r.score < r.points and helpers and r.status is not CheckStatus.UNIMPLEMENTED:
@@ -271,5 +326,10 @@ def grade(path, *, exercise=None, student_id=None, timeout=None, import_timeout=
     """
     sub = source.load(path)
     exercise_id = exercise or sub.exercise or infer_exercise(sub.source)
-    return grade_submission(sub, get_exercise(exercise_id), student_id=student_id,
-                            timeout=timeout, import_timeout=import_timeout)
+    return grade_submission(
+        sub,
+        get_exercise(exercise_id),
+        student_id=student_id,
+        timeout=timeout,
+        import_timeout=import_timeout,
+    )

@@ -4,6 +4,7 @@ It grades the saved notebook when it can find it (Jupyter sets ``JPY_SESSION_NAM
 ``__vsc_ipynb_file__``), which is the file you hand in, with the same seed as
 ``tinyrl grade``; otherwise the cells this kernel has run, in order.
 """
+
 from __future__ import annotations
 
 import os
@@ -20,7 +21,7 @@ def _ipython():
 
 
 def _saved_notebook():
-    path = os.environ.get("JPY_SESSION_NAME", "")     # absolute, or relative to the server
+    path = os.environ.get("JPY_SESSION_NAME", "")  # absolute, or relative to the server
     for candidate in (path, os.path.basename(path)):  # root: the kernel runs in its folder
         if candidate.endswith(".ipynb") and os.path.isfile(candidate):
             return candidate
@@ -50,13 +51,16 @@ def check(path=None, *, exercise=None, student_id=None, timeout=None):
     else:
         shell = _ipython()
         if shell is None:
-            raise ValueError("path: expected a notebook or .py file to grade when not "
-                             "running inside a notebook; got None")
+            raise ValueError(
+                "path: expected a notebook or .py file to grade when not "
+                "running inside a notebook; got None"
+            )
         cells = [{"cell_type": "code", "source": s} for s in shell.user_ns.get("In", [])[1:]]
         sub = source.from_cells(cells, "this notebook")
         exercise_id = exercise or infer(sub.source)
         print(f"Grading the cells this kernel ran, as exercise {exercise_id}.")
-        report = grade_submission(sub, get_exercise(exercise_id),
-                                  student_id=student_id or "local", timeout=timeout)
+        report = grade_submission(
+            sub, get_exercise(exercise_id), student_id=student_id or "local", timeout=timeout
+        )
     print(report.table())
     return report

@@ -10,6 +10,7 @@ metadata (solution cells, graded check cells with points) and :func:`to_otter` w
 function in otter-grader's raw ``# BEGIN QUESTION`` / ``# BEGIN TESTS`` cells. Neither
 changes a cell's source.
 """
+
 from __future__ import annotations
 
 import copy
@@ -21,8 +22,16 @@ import re
 from tinyrl.grading.exercises import get as get_exercise
 from tinyrl.grading.source import BEGIN, cell_source, read_notebook, strip_solutions
 
-__all__ = ["build", "stale", "exercise_notebook", "to_nbgrader", "to_otter", "dumps",
-           "pairs", "read_notebook"]
+__all__ = [
+    "build",
+    "stale",
+    "exercise_notebook",
+    "to_nbgrader",
+    "to_otter",
+    "dumps",
+    "pairs",
+    "read_notebook",
+]
 
 _CHECK_NAME = re.compile(r"^def check_(\w+)\s*\(", re.MULTILINE)
 
@@ -48,9 +57,11 @@ def exercise_notebook(solution: dict) -> dict:
                 raise ValueError(f"cell {index}: {exc}") from None
             cell["outputs"], cell["execution_count"] = [], None
         elif BEGIN in cell_source(cell):
-            raise ValueError(f"cell {index} ({cell.get('cell_type')}) contains {BEGIN!r}; "
-                             f"nbgrader and otter would take it for a solution region: "
-                             f"markers belong in code cells only")
+            raise ValueError(
+                f"cell {index} ({cell.get('cell_type')}) contains {BEGIN!r}; "
+                f"nbgrader and otter would take it for a solution region: "
+                f"markers belong in code cells only"
+            )
     return notebook
 
 
@@ -131,8 +142,14 @@ def to_nbgrader(solution: dict) -> dict:
         if role is None:
             continue
         grade_id = cell.get("id") or f"cell-{index}"
-        meta = {"grade": role == "check", "grade_id": grade_id, "locked": role == "check",
-                "schema_version": 3, "solution": role == "solution", "task": False}
+        meta = {
+            "grade": role == "check",
+            "grade_id": grade_id,
+            "locked": role == "check",
+            "schema_version": 3,
+            "solution": role == "solution",
+            "task": False,
+        }
         if role == "check":
             meta["points"] = _check_points(notebook, cell)
         cell.setdefault("metadata", {})["nbgrader"] = meta
@@ -152,8 +169,10 @@ def to_otter(solution: dict) -> dict:
     ``# BEGIN SOLUTION`` block, the check cells in its ``# BEGIN TESTS`` block.
     """
     notebook = copy.deepcopy(solution)
-    config = ("# ASSIGNMENT CONFIG\ninit_cell: false\ncheck_all_cell: false\n"
-              "export_cell: false\ngenerate: false\nrun_tests: false\n")
+    config = (
+        "# ASSIGNMENT CONFIG\ninit_cell: false\ncheck_all_cell: false\n"
+        "export_cell: false\ngenerate: false\nrun_tests: false\n"
+    )
     source, cells, i = notebook["cells"], [_raw(config, "otter-config")], 0
     while i < len(source):
         j = i + 1
@@ -163,11 +182,16 @@ def to_otter(solution: dict) -> dict:
             name = _CHECK_NAME.search(cell_source(source[i + 1])).group(1)
             points = _check_points(notebook, source[i + 1])
             key = f"otter-{name}"
-            cells += [_raw(f"# BEGIN QUESTION\nname: {name}\npoints: {points:g}", key + "-q"),
-                      _raw("# BEGIN SOLUTION", key + "-s"), source[i],
-                      _raw("# END SOLUTION", key + "-s-end"), _raw("# BEGIN TESTS", key + "-t"),
-                      *source[i + 1:j], _raw("# END TESTS", key + "-t-end"),
-                      _raw("# END QUESTION", key + "-q-end")]
+            cells += [
+                _raw(f"# BEGIN QUESTION\nname: {name}\npoints: {points:g}", key + "-q"),
+                _raw("# BEGIN SOLUTION", key + "-s"),
+                source[i],
+                _raw("# END SOLUTION", key + "-s-end"),
+                _raw("# BEGIN TESTS", key + "-t"),
+                *source[i + 1 : j],
+                _raw("# END TESTS", key + "-t-end"),
+                _raw("# END QUESTION", key + "-q-end"),
+            ]
             i = j
         else:
             cells.append(source[i])

@@ -6,6 +6,7 @@ answers each with a JSON line. A call that runs longer than ``timeout`` seconds,
 its process (``os._exit``, a segfault, the memory limit), costs only its own check: the
 grader kills the process group and starts a fresh child at the next check.
 """
+
 from __future__ import annotations
 
 import json
@@ -26,7 +27,7 @@ from typing import Any
 from tinyrl.grading._child import decode, encode
 
 CHILD = os.path.join(os.path.dirname(os.path.abspath(__file__)), "_child.py")
-MAX_LINE = 64 * 2**20                                  # bytes of one message from the child
+MAX_LINE = 64 * 2**20  # bytes of one message from the child
 
 
 @dataclass(frozen=True)
@@ -47,11 +48,11 @@ class CallStatus(str, Enum):
     A ``str`` enum: ``CallStatus.OK == "ok"``, and it prints as its value.
     """
 
-    OK = "ok"                # returned: ``Outcome.output`` holds the value
-    ERROR = "error"          # raised: ``Outcome.type``, ``message``, ``lineno``
-    TIMEOUT = "timeout"      # ran past its deadline and was killed
-    CRASH = "crash"          # its process died (os._exit, a signal, the memory limit)
-    SKIPPED = "skipped"      # not run: an earlier case of the same check timed out or crashed
+    OK = "ok"  # returned: ``Outcome.output`` holds the value
+    ERROR = "error"  # raised: ``Outcome.type``, ``message``, ``lineno``
+    TIMEOUT = "timeout"  # ran past its deadline and was killed
+    CRASH = "crash"  # its process died (os._exit, a signal, the memory limit)
+    SKIPPED = "skipped"  # not run: an earlier case of the same check timed out or crashed
 
     def __str__(self):
         return self.value
@@ -60,10 +61,10 @@ class CallStatus(str, Enum):
 class NoMessage(Enum):
     """What :meth:`_Child.message` returns when the child sent no (readable) message."""
 
-    TIMEOUT = "timeout"      # nothing before the deadline
-    EOF = "eof"              # the child closed its end of the pipe (usually: it died)
-    TOO_LONG = "too_long"    # a line longer than MAX_LINE
-    GARBLED = "garbled"      # a line that is not a JSON object
+    TIMEOUT = "timeout"  # nothing before the deadline
+    EOF = "eof"  # the child closed its end of the pipe (usually: it died)
+    TOO_LONG = "too_long"  # a line longer than MAX_LINE
+    GARBLED = "garbled"  # a line that is not a JSON object
 
 
 @dataclass
@@ -91,27 +92,40 @@ def tinyrl_package() -> str:
     """The folder of the grader's own ``tinyrl`` package; the child imports this copy, not
     another one installed elsewhere."""
     import tinyrl
+
     return os.path.dirname(os.path.abspath(tinyrl.__file__))
 
 
 def readable_roots() -> list[str]:
     """Directories a submission may read: Python's, its packages', tinyrl's, system data."""
-    roots = {sys.prefix, sys.base_prefix, sys.exec_prefix, *site.getsitepackages(),
-             tinyrl_package(), "/usr/lib", "/usr/share",
-             "/usr/local/lib", "/proc/self", "/dev/urandom", "/sys/devices/system/cpu"}
+    roots = {
+        sys.prefix,
+        sys.base_prefix,
+        sys.exec_prefix,
+        *site.getsitepackages(),
+        tinyrl_package(),
+        "/usr/lib",
+        "/usr/share",
+        "/usr/local/lib",
+        "/proc/self",
+        "/dev/urandom",
+        "/sys/devices/system/cpu",
+    }
     return sorted(roots)
 
 
 def reference_roots(modules) -> list[str]:
     """The files or package folders of ``modules`` (e.g. ``"tinyrl.nn"``)."""
     import importlib.util
+
     roots = []
     for name in modules:
         spec = importlib.util.find_spec(name)
         if spec is None or spec.origin is None:
             raise ValueError(f"references: no module named {name!r}")
-        roots.append(os.path.dirname(spec.origin) if spec.submodule_search_locations
-                     else spec.origin)
+        roots.append(
+            os.path.dirname(spec.origin) if spec.submodule_search_locations else spec.origin
+        )
     return roots
 
 
@@ -120,14 +134,26 @@ class _Child:
 
     def __init__(self, jobdir, workdir, log):
         read_fd, write_fd = os.pipe()
-        env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "HOME": workdir,
-               "TINYRL_FAST": "1", "MPLBACKEND": "Agg",
-               "MPLCONFIGDIR": os.path.join(workdir, ".matplotlib"),
-               "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+        env = {
+            "PATH": os.environ.get("PATH", "/usr/bin:/bin"),
+            "HOME": workdir,
+            "TINYRL_FAST": "1",
+            "MPLBACKEND": "Agg",
+            "MPLCONFIGDIR": os.path.join(workdir, ".matplotlib"),
+            "OPENBLAS_NUM_THREADS": "1",
+            "OMP_NUM_THREADS": "1",
+            "MKL_NUM_THREADS": "1",
+        }
         self.proc = subprocess.Popen(
             [sys.executable, "-I", "-B", "-X", "faulthandler", CHILD, jobdir, str(write_fd)],
-            stdin=subprocess.DEVNULL, stdout=log, stderr=log, env=env, cwd=workdir,
-            pass_fds=(write_fd,), start_new_session=True)
+            stdin=subprocess.DEVNULL,
+            stdout=log,
+            stderr=log,
+            env=env,
+            cwd=workdir,
+            pass_fds=(write_fd,),
+            start_new_session=True,
+        )
         os.close(write_fd)
         self.fd, self.chunks, self.size = read_fd, [b""], 0
 
@@ -143,7 +169,7 @@ class _Child:
             chunk = os.read(self.fd, 1 << 20)
             if not chunk:
                 return NoMessage.EOF
-            self.chunks.append(chunk)                 # a list: no quadratic re-copying
+            self.chunks.append(chunk)  # a list: no quadratic re-copying
             self.size += len(chunk)
             if self.size > MAX_LINE:
                 return NoMessage.TOO_LONG
@@ -179,16 +205,20 @@ def _death(child, log_path, what, received=NoMessage.EOF):
     """
     if received is NoMessage.EOF:
         try:
-            child.proc.wait(timeout=2.0)           # a dying process closes the pipe first
+            child.proc.wait(timeout=2.0)  # a dying process closes the pipe first
         except subprocess.TimeoutExpired:
             pass
-    alive = child.proc.poll() is None              # still running: we are the ones killing it
+    alive = child.proc.poll() is None  # still running: we are the ones killing it
     child.kill()
     code = child.proc.returncode
     if alive:
-        how = ("closed the grader's channel" if received is NoMessage.EOF
-               else "wrote to the grader's channel" if received is NoMessage.GARBLED
-               else f"sent more than {MAX_LINE >> 20} MB at once")
+        how = (
+            "closed the grader's channel"
+            if received is NoMessage.EOF
+            else "wrote to the grader's channel"
+            if received is NoMessage.GARBLED
+            else f"sent more than {MAX_LINE >> 20} MB at once"
+        )
         how += " and was stopped"
     elif code < 0:
         try:
@@ -228,8 +258,10 @@ def run(source, calls, *, references=(), timeout=10.0, import_timeout=60.0, memo
         Address-space limit of the child.
     """
     if os.name != "posix":
-        raise RuntimeError("tinyrl's grader needs Linux or macOS (process groups, resource "
-                           "limits); on Windows, run it in WSL or on the course's server")
+        raise RuntimeError(
+            "tinyrl's grader needs Linux or macOS (process groups, resource "
+            "limits); on Windows, run it in WSL or on the course's server"
+        )
     jobdir = tempfile.mkdtemp(prefix="tinyrl-job-")
     workdir = tempfile.mkdtemp(prefix="tinyrl-work-")
     log_path = os.path.join(jobdir, "child.log")
@@ -237,15 +269,29 @@ def run(source, calls, *, references=(), timeout=10.0, import_timeout=60.0, memo
     try:
         while pending:
             cpu = int(import_timeout + timeout * len(pending) + 10)
-            request = {"source": source, "workdir": workdir,
-                       "tinyrl_home": os.path.dirname(tinyrl_package()),
-                       "references": list(references),
-                       "readable": readable_roots(),
-                       "limits": {"RLIMIT_AS": memory_mb * 2**20, "RLIMIT_CPU": cpu,
-                                  "RLIMIT_FSIZE": 16 * 2**20, "RLIMIT_CORE": 0},
-                       "calls": [{"k": c.k, "function": c.function, "args": encode(c.args),
-                                  "driver": c.driver, "driver_name": c.driver_name}
-                                 for c in pending]}
+            request = {
+                "source": source,
+                "workdir": workdir,
+                "tinyrl_home": os.path.dirname(tinyrl_package()),
+                "references": list(references),
+                "readable": readable_roots(),
+                "limits": {
+                    "RLIMIT_AS": memory_mb * 2**20,
+                    "RLIMIT_CPU": cpu,
+                    "RLIMIT_FSIZE": 16 * 2**20,
+                    "RLIMIT_CORE": 0,
+                },
+                "calls": [
+                    {
+                        "k": c.k,
+                        "function": c.function,
+                        "args": encode(c.args),
+                        "driver": c.driver,
+                        "driver_name": c.driver_name,
+                    }
+                    for c in pending
+                ],
+            }
             with open(os.path.join(jobdir, "request.json"), "w") as f:
                 json.dump(request, f)
             with open(log_path, "wb") as log:
@@ -256,7 +302,7 @@ def run(source, calls, *, references=(), timeout=10.0, import_timeout=60.0, memo
             pending = _serve(child, pending, outcomes, log_path, timeout)
     finally:
         if child is not None:
-            child.kill()                               # idempotent; also on errors here
+            child.kill()  # idempotent; also on errors here
         shutil.rmtree(jobdir, ignore_errors=True)
         shutil.rmtree(workdir, ignore_errors=True)
     return RunResult(None, outcomes)
@@ -268,15 +314,26 @@ def _import(child, log_path, import_timeout):
         return None
     if isinstance(message, dict) and message.get("event") == "import_error":
         child.kill()
-        return Outcome(CallStatus.ERROR, type=str(message.get("type")),
-                       lineno=message.get("lineno"), message=str(message.get("message")))
+        return Outcome(
+            CallStatus.ERROR,
+            type=str(message.get("type")),
+            lineno=message.get("lineno"),
+            message=str(message.get("message")),
+        )
     if message is NoMessage.TIMEOUT:
         child.kill()
-        return Outcome(CallStatus.TIMEOUT, message=f"running your code took longer than "
-                                                   f"{import_timeout:g} s (an endless loop at "
-                                                   f"top level?)")
-    return _death(child, log_path, "running your code",
-                  message if isinstance(message, NoMessage) else NoMessage.GARBLED)
+        return Outcome(
+            CallStatus.TIMEOUT,
+            message=f"running your code took longer than "
+            f"{import_timeout:g} s (an endless loop at "
+            f"top level?)",
+        )
+    return _death(
+        child,
+        log_path,
+        "running your code",
+        message if isinstance(message, NoMessage) else NoMessage.GARBLED,
+    )
 
 
 def _serve(child, pending, outcomes, log_path, timeout):
@@ -285,27 +342,36 @@ def _serve(child, pending, outcomes, log_path, timeout):
         message = child.message(time.monotonic() + timeout)
         if message == {"event": "start", "k": call.k}:
             message = child.message(time.monotonic() + timeout)
-        if isinstance(message, dict) and message.get("event") == "result" \
-                and message.get("k") == call.k:
+        if (
+            isinstance(message, dict)
+            and message.get("event") == "result"
+            and message.get("k") == call.k
+        ):
             outcomes[call.k] = _outcome(message)
             continue
         if message is NoMessage.TIMEOUT:
             child.kill()
-            outcomes[call.k] = Outcome(CallStatus.TIMEOUT,
-                                       message=f"{call.function} ran longer than {timeout:g} s")
+            outcomes[call.k] = Outcome(
+                CallStatus.TIMEOUT, message=f"{call.function} ran longer than {timeout:g} s"
+            )
         elif message in (NoMessage.TOO_LONG, NoMessage.GARBLED) or isinstance(message, dict):
             child.kill()
-            what = (f"returned more than {MAX_LINE >> 20} MB" if message is NoMessage.TOO_LONG
-                    else "wrote to the grader's channel out of turn")
-            outcomes[call.k] = Outcome(CallStatus.ERROR, type="GraderProtocol",
-                                       message=f"{call.function} {what}")
+            what = (
+                f"returned more than {MAX_LINE >> 20} MB"
+                if message is NoMessage.TOO_LONG
+                else "wrote to the grader's channel out of turn"
+            )
+            outcomes[call.k] = Outcome(
+                CallStatus.ERROR, type="GraderProtocol", message=f"{call.function} {what}"
+            )
         else:
             outcomes[call.k] = _death(child, log_path, f"running {call.function}")
-        rest = pending[i + 1:]
+        rest = pending[i + 1 :]
         for c in rest:
             if c.group == call.group:
-                outcomes[c.k] = Outcome(CallStatus.SKIPPED,
-                                        message="an earlier case of this check did not finish")
+                outcomes[c.k] = Outcome(
+                    CallStatus.SKIPPED, message="an earlier case of this check did not finish"
+                )
         return [c for c in rest if c.group != call.group]
     return []
 
@@ -314,12 +380,20 @@ def _outcome(message):
     seen = {key: [str(x) for x in (message.get(key) or [])][:50] for key in ("flagged", "used")}
     if not message.get("ok"):
         lineno = message.get("lineno")
-        return Outcome(CallStatus.ERROR, type=str(message.get("type")),
-                       message=str(message.get("message")),
-                       lineno=lineno if isinstance(lineno, int) else None, **seen)
+        return Outcome(
+            CallStatus.ERROR,
+            type=str(message.get("type")),
+            message=str(message.get("message")),
+            lineno=lineno if isinstance(lineno, int) else None,
+            **seen,
+        )
     try:
         output = decode(message.get("output"))
-    except Exception as exc:                           # anything malformed is the student's
-        return Outcome(CallStatus.ERROR, type="BadOutput",
-                       message=f"the output could not be read: {exc}", **seen)
+    except Exception as exc:  # anything malformed is the student's
+        return Outcome(
+            CallStatus.ERROR,
+            type="BadOutput",
+            message=f"the output could not be read: {exc}",
+            **seen,
+        )
     return Outcome(CallStatus.OK, output=output, **seen)

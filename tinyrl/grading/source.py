@@ -9,6 +9,7 @@ grading, so a failing assert cannot stop the rest of the submission from loading
 The stub rule is nbgrader's ``ClearSolutions``: the marked region becomes
 ``# YOUR CODE HERE`` / ``raise NotImplementedError()`` at the marker's indentation.
 """
+
 from __future__ import annotations
 
 import json
@@ -63,14 +64,14 @@ def is_check_cell(cell) -> bool:
     """A cell the grader skips: tagged ``check``, a ``def check_*`` cell, or a grader call."""
     tags = cell.get("metadata", {}).get("tags", [])
     source = cell_source(cell)
-    return "check" in tags or bool(_CHECK_CELL.match(source)) or \
-        bool(_GRADER_CALL.search(source))
+    return "check" in tags or bool(_CHECK_CELL.match(source)) or bool(_GRADER_CALL.search(source))
 
 
 def python_lines(source):
     """The cell's lines with IPython magics (``%``, ``!``) commented out."""
-    return ["# " + line if line.lstrip().startswith(("%", "!")) else line
-            for line in source.split("\n")]
+    return [
+        "# " + line if line.lstrip().startswith(("%", "!")) else line for line in source.split("\n")
+    ]
 
 
 def read_notebook(path) -> dict:

@@ -8,6 +8,7 @@ A *case* is one set of arguments for the graded function, drawn from a seeded
 ``numpy.random.Generator``; a check runs ``cases`` of them and earns
 ``points * passed / cases``.
 """
+
 from __future__ import annotations
 
 import inspect
@@ -44,6 +45,7 @@ def allclose(rtol: float = 1e-6, atol: float = 1e-8):
     Returns a function ``compare(output, expected) -> str | None`` giving ``None`` when the
     output is right and otherwise a reason that does not reveal the expected values.
     """
+
     def compare(output, expected, where="the output"):
         if isinstance(expected, (tuple, list)):
             if not isinstance(output, (tuple, list)) or len(output) != len(expected):
@@ -77,6 +79,7 @@ def allclose(rtol: float = 1e-6, atol: float = 1e-8):
         if not np.allclose(out.astype(float), exp.astype(float), rtol=rtol, atol=atol):
             return f"{where} has the right shape but wrong values"
         return None
+
     return compare
 
 
@@ -134,10 +137,13 @@ class Check:
             raise ValueError(f"Check {self.name!r}: points must be > 0; got {self.points}")
         if self.cases < 1:
             raise ValueError(f"Check {self.name!r}: cases must be >= 1; got {self.cases}")
-        if self.call is not None and (self.call.__name__ == "<lambda>"
-                                      or self.call.__qualname__ != self.call.__name__):
-            raise ValueError(f"Check {self.name!r}: call must be a top-level def, so that its "
-                             f"source can be sent to the student's process")
+        if self.call is not None and (
+            self.call.__name__ == "<lambda>" or self.call.__qualname__ != self.call.__name__
+        ):
+            raise ValueError(
+                f"Check {self.name!r}: call must be a top-level def, so that its "
+                f"source can be sent to the student's process"
+            )
 
     def driver_source(self) -> str | None:
         """The driver's source code, as the student's process will run it."""

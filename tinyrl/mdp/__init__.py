@@ -18,19 +18,28 @@ Every solver accepts either form of model and returns a :class:`Solution`.
 True
 """
 
-from .bellman import Solution, bellman_backup, greedy_policy
-from .divergence import unbounded_states
-from .generators import random_mdp
-from .model import TabularMDP
-from .policy_iteration import policy_evaluation, policy_iteration
-from .regimes import Regime, policy_regimes, solve_exactly
-from .sparse import SparseMDP
-from .value_iteration import q_value_iteration, value_iteration
+from tinyrl.mdp.bellman import Solution, bellman_backup, greedy_policy
+from tinyrl.mdp.divergence import unbounded_states
+from tinyrl.mdp.generators import random_mdp
+from tinyrl.mdp.model import TabularMDP
+from tinyrl.mdp.policy_iteration import policy_evaluation, policy_iteration
+from tinyrl.mdp.regimes import Regime, policy_regimes, solve_exactly
+from tinyrl.mdp.sparse import SparseMDP
+from tinyrl.mdp.value_iteration import q_value_iteration, value_iteration
 
 __all__ = [
-    "TabularMDP", "SparseMDP", "random_mdp",
-    "Solution", "bellman_backup", "greedy_policy",
-    "value_iteration", "q_value_iteration", "unbounded_states",
-    "policy_evaluation", "policy_iteration",
-    "Regime", "policy_regimes", "solve_exactly",
+    "TabularMDP",
+    "SparseMDP",
+    "random_mdp",
+    "Solution",
+    "bellman_backup",
+    "greedy_policy",
+    "value_iteration",
+    "q_value_iteration",
+    "unbounded_states",
+    "policy_evaluation",
+    "policy_iteration",
+    "Regime",
+    "policy_regimes",
+    "solve_exactly",
 ]

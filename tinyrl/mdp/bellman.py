@@ -24,13 +24,12 @@ from tinyrl._checks import (
     check_number,
     fail,
 )
-
-from .model import TabularMDP
-from .sparse import SparseMDP
+from tinyrl.mdp.model import TabularMDP
+from tinyrl.mdp.sparse import SparseMDP
 
 __all__ = ["Solution", "bellman_backup", "greedy_policy", "optimality_backup", "policy_backup"]
 
-TIE_TOLERANCE = 1e-10   # Q values closer than this count as equal when choosing an action
+TIE_TOLERANCE = 1e-10  # Q values closer than this count as equal when choosing an action
 
 
 def optimality_backup(mdp, V, gamma):
@@ -38,7 +37,7 @@ def optimality_backup(mdp, V, gamma):
 
     Unchecked (see :func:`bellman_backup`): ``V`` of shape (S,), 0 at terminal states.
     """
-    Q = mdp.q_values(V, gamma)          # (S, A): R(s, a) + gamma sum_s' P(s' | s, a) V(s')
+    Q = mdp.q_values(V, gamma)  # (S, A): R(s, a) + gamma sum_s' P(s' | s, a) V(s')
     return Q.max(axis=1)
 
 
@@ -48,8 +47,8 @@ def policy_backup(mdp, V, gamma, policy):
     Unchecked (see :func:`bellman_backup`): ``V`` of shape (S,), 0 at terminal states,
     ``policy`` an int array of shape (S,).
     """
-    r_pi = mdp.expected_rewards[np.arange(mdp.n_states), policy]          # (S,)
-    return r_pi + gamma * mdp.expected_next(V, policy)    # sum_s' P(s' | s, pi(s)) V(s')
+    r_pi = mdp.expected_rewards[np.arange(mdp.n_states), policy]  # (S,)
+    return r_pi + gamma * mdp.expected_next(V, policy)  # sum_s' P(s' | s, pi(s)) V(s')
 
 
 def greedy_policy(mdp_or_Q, V=None, gamma=None, *, tie_tolerance=TIE_TOLERANCE):
@@ -86,9 +85,9 @@ def greedy_policy(mdp_or_Q, V=None, gamma=None, *, tie_tolerance=TIE_TOLERANCE):
         gamma = check_mdp(mdp_or_Q, gamma)
         Q = mdp_or_Q.q_values(check_values(V, mdp_or_Q), gamma)
     else:
-        Q = check_finite_array("mdp_or_Q", mdp_or_Q, shape=(None, None))     # (S, A)
-    best = Q.max(axis=1, keepdims=True)                               # (S, 1)
-    return np.argmax(Q >= best - tie_tolerance, axis=1)               # first action among the best
+        Q = check_finite_array("mdp_or_Q", mdp_or_Q, shape=(None, None))  # (S, A)
+    best = Q.max(axis=1, keepdims=True)  # (S, 1)
+    return np.argmax(Q >= best - tie_tolerance, axis=1)  # first action among the best
 
 
 def bellman_backup(mdp, V, gamma=None, policy=None):
@@ -120,7 +119,7 @@ def bellman_backup(mdp, V, gamma=None, policy=None):
     True
     """
     gamma = check_mdp(mdp, gamma)
-    V = np.where(mdp.terminal, 0.0, check_values(V, mdp))              # V(terminal) = 0
+    V = np.where(mdp.terminal, 0.0, check_values(V, mdp))  # V(terminal) = 0
     if policy is None:
         return optimality_backup(mdp, V, gamma)
     return policy_backup(mdp, V, gamma, check_policy(policy, mdp))
@@ -166,29 +165,40 @@ class Solution:
 class Stop(Enum):
     """Why an iterative solver stopped."""
 
-    CONVERGED = "converged"          # the stopping rule was met
-    DIVERGED = "diverged"            # the values were proved to grow without bound
-    BUDGET = "not converged"         # max_iterations sweeps were done first
+    CONVERGED = "converged"  # the stopping rule was met
+    DIVERGED = "diverged"  # the values were proved to grow without bound
+    BUDGET = "not converged"  # max_iterations sweeps were done first
 
 
 def sweep_solution(V, Q, policy, residuals, tol, gamma, divergence=None):
     """The :class:`Solution` of a solver that swept until ``residuals[-1] < tol``, until a
     proof of divergence (``divergence``, its message), or to the end of its budget."""
     k, last = len(residuals), residuals[-1]
-    stop = (Stop.CONVERGED if last < tol else
-            Stop.BUDGET if divergence is None else Stop.DIVERGED)
-    message = {Stop.CONVERGED: f"converged: residual {last:.3g} < tol {tol:g}",
-               Stop.DIVERGED: divergence,
-               Stop.BUDGET: f"not converged: residual {last:.3g} >= tol {tol:g} after {k} sweeps"}
-    return Solution(V=V, Q=Q, policy=policy, iterations=k, converged=stop is Stop.CONVERGED,
-                    residuals=np.array(residuals), diverged=stop is Stop.DIVERGED,
-                    message=message[stop], gamma=gamma)
+    stop = Stop.CONVERGED if last < tol else Stop.BUDGET if divergence is None else Stop.DIVERGED
+    message = {
+        Stop.CONVERGED: f"converged: residual {last:.3g} < tol {tol:g}",
+        Stop.DIVERGED: divergence,
+        Stop.BUDGET: f"not converged: residual {last:.3g} >= tol {tol:g} after {k} sweeps",
+    }
+    return Solution(
+        V=V,
+        Q=Q,
+        policy=policy,
+        iterations=k,
+        converged=stop is Stop.CONVERGED,
+        residuals=np.array(residuals),
+        diverged=stop is Stop.DIVERGED,
+        message=message[stop],
+        gamma=gamma,
+    )
 
 
 def check_loop(tol, max_iterations):
     """The stopping rule's arguments: ``tol > 0`` and ``max_iterations >= 1``, checked."""
-    return (check_number("tol", tol, low=0, low_open=True),
-            check_int("max_iterations", max_iterations, low=1))
+    return (
+        check_number("tol", tol, low=0, low_open=True),
+        check_int("max_iterations", max_iterations, low=1),
+    )
 
 
 def check_mdp(mdp, gamma=None):
@@ -207,11 +217,14 @@ def check_policy(policy, mdp):
     """Return ``policy`` as an int array of shape (S,) with actions in [0, A)."""
     policy = np.asarray(policy)
     if policy.shape != (mdp.n_states,) or not np.issubdtype(policy.dtype, np.integer):
-        raise ValueError(f"policy: expected an int array of shape ({mdp.n_states},), "
-                         f"got {policy.dtype} array of shape {policy.shape}")
+        raise ValueError(
+            f"policy: expected an int array of shape ({mdp.n_states},), "
+            f"got {policy.dtype} array of shape {policy.shape}"
+        )
     bad = (policy < 0) | (policy >= mdp.n_actions)
     if bad.any():
         s = int(np.argmax(bad))
-        raise ValueError(f"policy: expected actions in [0, {mdp.n_actions}), "
-                         f"got {int(policy[s])} at state {s}")
+        raise ValueError(
+            f"policy: expected actions in [0, {mdp.n_actions}), got {int(policy[s])} at state {s}"
+        )
     return policy

@@ -17,7 +17,7 @@ import numpy as np
 
 __all__ = ["closed_subset", "unbounded_states", "never_terminating", "DivergenceWatch"]
 
-MAX_PROOF_ROUNDS = 64       # peeling rounds tried by a proof before it gives up (cheap, retried)
+MAX_PROOF_ROUNDS = 64  # peeling rounds tried by a proof before it gives up (cheap, retried)
 
 
 def closed_subset(mdp, mask, policy=None, max_rounds=None):
@@ -42,7 +42,7 @@ def closed_subset(mdp, mask, policy=None, max_rounds=None):
     """
     rounds = 0
     while max_rounds is None or rounds < max_rounds:
-        inside = mdp.successors_within(mask, policy)                 # (S,) or (S, A)
+        inside = mdp.successors_within(mask, policy)  # (S,) or (S, A)
         keep = mask & (inside if policy is not None else inside.all(axis=1))
         if np.array_equal(keep, mask):
             return mask
@@ -78,8 +78,8 @@ def unbounded_states(mdp, V, *, threshold):
     up, down : bool ndarrays of shape (S,)
         States proved to go to +inf and to -inf (all False: nothing proved).
     """
-    Q = mdp.q_values(V, 1.0)                                          # (S, A)
-    change = Q.max(axis=1) - V                                        # (S,)
+    Q = mdp.q_values(V, 1.0)  # (S, A)
+    change = Q.max(axis=1) - V  # (S,)
     live = ~mdp.terminal
     up = closed_subset(mdp, live & (change >= threshold), Q.argmax(axis=1), MAX_PROOF_ROUNDS)
     down = closed_subset(mdp, live & (change <= -threshold), None, MAX_PROOF_ROUNDS)
@@ -92,10 +92,12 @@ def divergence_message(mdp, up, down):
     side, states = ("+inf", up) if up.any() else ("-inf", down)
     first = int(np.argmax(states))
     label = f" ({mdp.state_labels[first]})" if mdp.state_labels is not None else ""
-    return (f"diverged: with gamma = 1 the values of {int(states.sum())} state(s), e.g. state "
-            f"{first}{label}, go to {side}: they never reach a terminal state and every sweep "
-            f"changes them by at least the tolerance (use gamma < 1, or a living reward "
-            f"that makes leaving worthwhile)")
+    return (
+        f"diverged: with gamma = 1 the values of {int(states.sum())} state(s), e.g. state "
+        f"{first}{label}, go to {side}: they never reach a terminal state and every sweep "
+        f"changes them by at least the tolerance (use gamma < 1, or a living reward "
+        f"that makes leaving worthwhile)"
+    )
 
 
 class DivergenceWatch:
@@ -126,7 +128,7 @@ class DivergenceWatch:
 
     def proved(self, k, V):
         """After sweep k with values V: True if divergence is now proved."""
-        check_time = k >= 8 and (k & (k - 1)) == 0                   # a power of two
+        check_time = k >= 8 and (k & (k - 1)) == 0  # a power of two
         if not self.active or not (check_time or k == self.max_iterations):
             return False
         up, down = unbounded_states(self.mdp, V, threshold=self.tol)

@@ -25,8 +25,7 @@ Both forms expose the same attributes (``n_states``, ``n_actions``, ``discount``
 import numpy as np
 
 from tinyrl._checks import check_gamma
-
-from .validation import check_labels, check_probabilities, check_rewards, check_terminal
+from tinyrl.mdp.validation import check_labels, check_probabilities, check_rewards, check_terminal
 
 __all__ = ["TabularMDP"]
 
@@ -64,8 +63,16 @@ class TabularMDP:
     ([1.0, 0.0], [0.0, 1.0])
     """
 
-    def __init__(self, transitions, rewards, *, terminal=None, discount=1.0,
-                 state_labels=None, action_labels=None):
+    def __init__(
+        self,
+        transitions,
+        rewards,
+        *,
+        terminal=None,
+        discount=1.0,
+        state_labels=None,
+        action_labels=None,
+    ):
         P = np.array(transitions, dtype=np.float64)
         if P.ndim != 3 or P.shape[0] != P.shape[2] or 0 in P.shape:
             raise ValueError(f"transitions: expected shape (S, A, S) with S, A >= 1, got {P.shape}")
@@ -86,8 +93,10 @@ class TabularMDP:
         self.expected_rewards = R if R.ndim == 2 else np.einsum("sat,sat->sa", P, R)  # (S, A)
 
     def __repr__(self):
-        return (f"TabularMDP(n_states={self.n_states}, n_actions={self.n_actions}, "
-                f"terminal={int(self.terminal.sum())}, discount={self.discount})")
+        return (
+            f"TabularMDP(n_states={self.n_states}, n_actions={self.n_actions}, "
+            f"terminal={int(self.terminal.sum())}, discount={self.discount})"
+        )
 
     def expected_next(self, V, policy=None):
         """``sum_s2 P(s2 | s, a) V(s2)`` for every (s, a), or for every (s, policy[s]).
@@ -102,8 +111,8 @@ class TabularMDP:
         ndarray of shape (S, A), or (S,) when ``policy`` is given
         """
         if policy is None:
-            return self.transitions @ V                                 # (S, A, S) @ (S,) -> (S, A)
-        return self.transitions[np.arange(self.n_states), policy] @ V   # (S, S) @ (S,) -> (S,)
+            return self.transitions @ V  # (S, A, S) @ (S,) -> (S, A)
+        return self.transitions[np.arange(self.n_states), policy] @ V  # (S, S) @ (S,) -> (S,)
 
     def q_values(self, V, gamma):
         """One Bellman backup per (s, a): ``Q(s,a) = R(s,a) + gamma sum_s2 P(s2|s,a) V(s2)``.
@@ -141,17 +150,25 @@ class TabularMDP:
 
     def to_sparse(self):
         """The same MDP as a :class:`~tinyrl.mdp.sparse.SparseMDP`, K = the most successors."""
-        from .sparse import SparseMDP  # sparse.py builds on this module
+        from tinyrl.mdp.sparse import SparseMDP  # sparse.py builds on this module
+
         P = self.transitions
-        nonzero = P > 0                                                    # (S, A, S)
+        nonzero = P > 0  # (S, A, S)
         K = max(int(nonzero.sum(-1).max()), 1)
-        order = np.argsort(~nonzero, axis=-1, kind="stable")[..., :K]      # (S, A, K) successors first
+        order = np.argsort(~nonzero, axis=-1, kind="stable")[..., :K]  # (S, A, K) successors first
         probabilities = np.take_along_axis(P, order, -1)
-        rewards = (self.rewards if self.rewards.ndim == 2
-                   else np.take_along_axis(self.rewards, order, -1))
-        return SparseMDP(order, probabilities, rewards, terminal=self.terminal,
-                         discount=self.discount, state_labels=self.state_labels,
-                         action_labels=self.action_labels)
+        rewards = (
+            self.rewards if self.rewards.ndim == 2 else np.take_along_axis(self.rewards, order, -1)
+        )
+        return SparseMDP(
+            order,
+            probabilities,
+            rewards,
+            terminal=self.terminal,
+            discount=self.discount,
+            state_labels=self.state_labels,
+            action_labels=self.action_labels,
+        )
 
     def to_dense(self):
         """Return ``self`` (already dense); lets code call ``to_dense()`` on either form."""

@@ -3,7 +3,7 @@
 Policy evaluation computes the value of one fixed policy pi, the solution of the linear
 Bellman equation (lecture seed 002, "reward from the strategy" U^pi)::
 
-    V^pi(s) = R(s, pi(s)) + gamma sum_s' P(s' | s, pi(s)) V^pi(s')     i.e.  (I - gamma P_pi) V = r_pi
+    V^pi(s) = R(s, pi(s)) + gamma sum_s' P(s' | s, pi(s)) V^pi(s')   i.e. (I - gamma P_pi) V = r_pi
 
 either by solving the linear system (:func:`evaluate_exactly`) or by repeating the backup
 ``V_{k+1} = r_pi + gamma P_pi V_k`` from V_0 = 0 (:func:`evaluate_iteratively`). Policy
@@ -14,8 +14,7 @@ iteration alternates evaluation and greedy improvement
 import numpy as np
 
 from tinyrl._checks import check_choice, check_int
-
-from .bellman import (
+from tinyrl.mdp.bellman import (
     TIE_TOLERANCE,
     Solution,
     check_loop,
@@ -25,13 +24,13 @@ from .bellman import (
     policy_backup,
     sweep_solution,
 )
-from .divergence import never_terminating
-from .value_iteration import iterate_backups
+from tinyrl.mdp.divergence import never_terminating
+from tinyrl.mdp.value_iteration import iterate_backups
 
 __all__ = ["policy_evaluation", "policy_iteration", "evaluate_exactly", "evaluate_iteratively"]
 
 METHODS = ("exact", "iterative")
-MAX_EXACT_STATES = 20_000   # a dense (S, S) solve beyond this needs gigabytes
+MAX_EXACT_STATES = 20_000  # a dense (S, S) solve beyond this needs gigabytes
 
 
 def evaluate_exactly(P_pi, r_pi, gamma):
@@ -40,7 +39,7 @@ def evaluate_exactly(P_pi, r_pi, gamma):
     ``P_pi`` of shape (n, n) and ``r_pi`` of shape (n,) over the states whose value is
     unknown (terminal states, whose value is 0, left out). Returns V of shape (n,).
     """
-    A = np.eye(len(r_pi)) - gamma * P_pi                                # (n, n)
+    A = np.eye(len(r_pi)) - gamma * P_pi  # (n, n)
     return np.linalg.solve(A, r_pi)
 
 
@@ -50,15 +49,18 @@ def evaluate_iteratively(mdp, policy, gamma, *, tol, max_iterations):
     Until ``max_s |V_{k+1}(s) - V_k(s)| < tol``: the loop of value iteration with the
     policy's backup ``T_pi``. Returns the last V, shape (S,), and the list of residuals.
     """
+
     def backup(mdp, V, gamma):
-        return policy_backup(mdp, V, gamma, policy)                      # T_pi V
-    return iterate_backups(mdp, np.zeros(mdp.n_states), gamma, tol=tol,
-                           max_iterations=max_iterations, backup=backup)
+        return policy_backup(mdp, V, gamma, policy)  # T_pi V
+
+    return iterate_backups(
+        mdp, np.zeros(mdp.n_states), gamma, tol=tol, max_iterations=max_iterations, backup=backup
+    )
 
 
 def _solve_exact(mdp, policy, gamma):
     """:func:`evaluate_exactly` on the states whose value is not fixed at 0."""
-    P_pi, r_pi = mdp.policy_model(policy)                               # (S, S), (S,)
+    P_pi, r_pi = mdp.policy_model(policy)  # (S, S), (S,)
     zero = mdp.terminal.copy()
     if gamma == 1.0:
         # Undiscounted, a closed set that never terminates has a finite value only if it
@@ -69,7 +71,8 @@ def _solve_exact(mdp, policy, gamma):
             raise ValueError(
                 f"policy: with gamma = 1 its value is not finite: from state {s} it never "
                 f"reaches a terminal state but collects reward {r_pi[s]:g} per step "
-                f"(use gamma < 1, or start policy iteration from a policy that terminates)")
+                f"(use gamma < 1, or start policy iteration from a policy that terminates)"
+            )
         zero |= closed
     live = ~zero
     V = np.zeros(mdp.n_states)
@@ -77,8 +80,9 @@ def _solve_exact(mdp, policy, gamma):
     return V
 
 
-def policy_evaluation(mdp, policy, gamma=None, *, method="exact", tol=1e-10,
-                      max_iterations=100_000):
+def policy_evaluation(
+    mdp, policy, gamma=None, *, method="exact", tol=1e-10, max_iterations=100_000
+):
     """The value ``V^pi`` of a deterministic policy.
 
     - ``method="exact"``: solves ``(I - gamma P_pi) V = r_pi`` with ``V = 0`` at terminal
@@ -121,18 +125,28 @@ def policy_evaluation(mdp, policy, gamma=None, *, method="exact", tol=1e-10,
     tol, max_iterations = check_loop(tol, max_iterations)
     if method == "exact":
         if mdp.n_states > MAX_EXACT_STATES:
-            raise ValueError(f"method: 'exact' solves a dense system, at most "
-                             f"{MAX_EXACT_STATES} states, got {mdp.n_states}; use 'iterative'")
+            raise ValueError(
+                f"method: 'exact' solves a dense system, at most "
+                f"{MAX_EXACT_STATES} states, got {mdp.n_states}; use 'iterative'"
+            )
         V = _solve_exact(mdp, policy, gamma)
-        return Solution(V=V, Q=mdp.q_values(V, gamma), policy=policy, iterations=1,
-                        converged=True, residuals=np.zeros(0), message="solved exactly",
-                        gamma=gamma)
+        return Solution(
+            V=V,
+            Q=mdp.q_values(V, gamma),
+            policy=policy,
+            iterations=1,
+            converged=True,
+            residuals=np.zeros(0),
+            message="solved exactly",
+            gamma=gamma,
+        )
     V, residuals = evaluate_iteratively(mdp, policy, gamma, tol=tol, max_iterations=max_iterations)
     return sweep_solution(V, mdp.q_values(V, gamma), policy, residuals, tol, gamma)
 
 
-def policy_iteration(mdp, gamma=None, *, policy=None, evaluation="exact", tol=1e-10,
-                     max_iterations=1_000):
+def policy_iteration(
+    mdp, gamma=None, *, policy=None, evaluation="exact", tol=1e-10, max_iterations=1_000
+):
     """Solve an MDP by policy iteration.
 
     Each step evaluates the current policy and improves it greedily; a state keeps its
@@ -170,21 +184,33 @@ def policy_iteration(mdp, gamma=None, *, policy=None, evaluation="exact", tol=1e
     gamma = check_mdp(mdp, gamma)
     check_choice("evaluation", evaluation, METHODS)
     max_iterations = check_int("max_iterations", max_iterations, low=1)
-    current = (greedy_policy(mdp.expected_rewards) if policy is None
-               else check_policy(policy, mdp).copy())
+    current = (
+        greedy_policy(mdp.expected_rewards) if policy is None else check_policy(policy, mdp).copy()
+    )
     changes, converged = [], False
     for t in range(1, max_iterations + 1):
         sol = policy_evaluation(mdp, current, gamma, method=evaluation, tol=tol)
-        improved = greedy_policy(sol.Q)                                  # (S,)
+        improved = greedy_policy(sol.Q)  # (S,)
         s = np.arange(mdp.n_states)
-        keep = sol.Q[s, current] >= sol.Q[s, improved] - TIE_TOLERANCE   # no strict gain
+        keep = sol.Q[s, current] >= sol.Q[s, improved] - TIE_TOLERANCE  # no strict gain
         improved[keep] = current[keep]
         changes.append(int((improved != current).sum()))
         if changes[-1] == 0:
             converged = True
             break
         current = improved
-    message = (f"converged: policy stable after {t} improvement steps" if converged else
-               f"not converged: {changes[-1]} actions still changing after {t} steps")
-    return Solution(V=sol.V, Q=sol.Q, policy=current, iterations=t, converged=converged,
-                    residuals=np.array(changes), message=message, gamma=gamma)
+    message = (
+        f"converged: policy stable after {t} improvement steps"
+        if converged
+        else f"not converged: {changes[-1]} actions still changing after {t} steps"
+    )
+    return Solution(
+        V=sol.V,
+        Q=sol.Q,
+        policy=current,
+        iterations=t,
+        converged=converged,
+        residuals=np.array(changes),
+        message=message,
+        gamma=gamma,
+    )

@@ -12,9 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from tinyrl._checks import check_int, check_number
-
-from .policy_iteration import policy_iteration
-from .value_iteration import value_iteration
+from tinyrl.mdp.policy_iteration import policy_iteration
+from tinyrl.mdp.value_iteration import value_iteration
 
 __all__ = ["Regime", "policy_regimes", "solve_exactly"]
 
@@ -107,7 +106,7 @@ def policy_regimes(mdp_for, low, high, *, n_grid=33, xtol=1e-6, solve=solve_exac
     def at(x):
         if x not in solved:
             sol = solve(mdp_for(float(x)))
-            if not (sol.converged or sol.diverged):     # an unsettled policy is no regime
+            if not (sol.converged or sol.diverged):  # an unsettled policy is no regime
                 raise RuntimeError(f"policy_regimes: no solution at parameter {x!r}: {sol.message}")
             solved[x] = sol
         return solved[x]
@@ -129,7 +128,8 @@ def policy_regimes(mdp_for, low, high, *, n_grid=33, xtol=1e-6, solve=solve_exac
     for a, b in brackets + [(high, high)]:
         sol = at(a)
         end = float(high) if a == high else (a + b) / 2
-        regimes.append(Regime(low=start, high=end, policy=sol.policy.copy(),
-                              diverged=bool(sol.diverged)))
+        regimes.append(
+            Regime(low=start, high=end, policy=sol.policy.copy(), diverged=bool(sol.diverged))
+        )
         start = end
     return regimes

@@ -13,9 +13,8 @@ multiply-adds over whole contiguous arrays; the public (S, A, K) attributes are 
 import numpy as np
 
 from tinyrl._checks import ArgumentTypeError, check_gamma
-
-from .model import TabularMDP
-from .validation import (
+from tinyrl.mdp.model import TabularMDP
+from tinyrl.mdp.validation import (
     check_labels,
     check_probabilities,
     check_rewards,
@@ -60,26 +59,40 @@ class SparseMDP:
     [0.0, 1.0]
     """
 
-    def __init__(self, successors, probabilities, rewards, *, terminal=None, discount=1.0,
-                 state_labels=None, action_labels=None):
+    def __init__(
+        self,
+        successors,
+        probabilities,
+        rewards,
+        *,
+        terminal=None,
+        discount=1.0,
+        state_labels=None,
+        action_labels=None,
+    ):
         succ = np.asarray(successors)
         if succ.ndim != 3 or 0 in succ.shape:
-            raise ValueError(f"successors: expected shape (S, A, K) with S, A, K >= 1, "
-                             f"got {succ.shape}")
+            raise ValueError(
+                f"successors: expected shape (S, A, K) with S, A, K >= 1, got {succ.shape}"
+            )
         if not np.issubdtype(succ.dtype, np.integer):
-            raise ArgumentTypeError(f"successors: expected an integer array, got dtype "
-                                    f"{succ.dtype}")
+            raise ArgumentTypeError(
+                f"successors: expected an integer array, got dtype {succ.dtype}"
+            )
         S, A, K = succ.shape
         p = np.asarray(probabilities)
         if p.shape != succ.shape:
-            raise ValueError(f"probabilities: expected shape {succ.shape} (as successors), "
-                             f"got {p.shape}")
+            raise ValueError(
+                f"probabilities: expected shape {succ.shape} (as successors), got {p.shape}"
+            )
         self.terminal = check_terminal(terminal, S)
         outside = ((succ < 0) | (succ >= S)).any(-1) & ~self.terminal[:, None]
         if outside.any():
             s, a = first_bad(outside)
-            raise ValueError(f"successors: expected states in [0, {S}), got "
-                             f"{succ[s, a].tolist()} at (s, a) = ({s}, {a})")
+            raise ValueError(
+                f"successors: expected states in [0, {S}), got "
+                f"{succ[s, a].tolist()} at (s, a) = ({s}, {a})"
+            )
         # Own copies, stored slot-major (K, A, S): a sweep is then K gathers and multiply-adds
         # over whole contiguous arrays, and the max over actions runs along contiguous rows.
         # The public (S, A, K) attributes are transposed views of these copies.
@@ -93,18 +106,20 @@ class SparseMDP:
         p[t, :, 0] = 1.0
         R[t] = 0.0
         self.successors, self.probabilities, self.rewards = succ, p, R
-        self._scratch = None          # (A, S) work array of expected_next, made on first use
+        self._scratch = None  # (A, S) work array of expected_next, made on first use
         self.discount = check_gamma(discount, "discount")
         self.n_states, self.n_actions, self.n_successors = S, A, K
         self.state_labels = check_labels(state_labels, S, "state_labels")
         self.action_labels = check_labels(action_labels, A, "action_labels")
-        expected = R if R.ndim == 2 else (p * R).sum(-1)                 # (S, A)
-        self.expected_rewards = np.ascontiguousarray(expected.T).T        # (S, A), (A, S) in memory
+        expected = R if R.ndim == 2 else (p * R).sum(-1)  # (S, A)
+        self.expected_rewards = np.ascontiguousarray(expected.T).T  # (S, A), (A, S) in memory
 
     def __repr__(self):
-        return (f"SparseMDP(n_states={self.n_states}, n_actions={self.n_actions}, "
-                f"n_successors={self.n_successors}, terminal={int(self.terminal.sum())}, "
-                f"discount={self.discount})")
+        return (
+            f"SparseMDP(n_states={self.n_states}, n_actions={self.n_actions}, "
+            f"n_successors={self.n_successors}, terminal={int(self.terminal.sum())}, "
+            f"discount={self.discount})"
+        )
 
     def expected_next(self, V, policy=None):
         """``sum_k p_k V(s'_k)``, shape (S, A), or (S,) under ``policy``; see TabularMDP."""
@@ -112,19 +127,19 @@ class SparseMDP:
             s = np.arange(self.n_states)
             successors, p = self.successors[s, policy], self.probabilities[s, policy]  # (S, K)
             return np.einsum("sk,sk->s", p, V[successors])
-        succ, p = self.successors.T, self.probabilities.T                  # (K, A, S) views
+        succ, p = self.successors.T, self.probabilities.T  # (K, A, S) views
         # mode="clip": the indices were checked at construction, and take() buffers `out`
         # (several times slower) under its default mode="raise"
-        total = V.take(succ[0], mode="clip")                               # (A, S)
+        total = V.take(succ[0], mode="clip")  # (A, S)
         total *= p[0]
-        if self._scratch is None:     # reused across calls (fresh pages cost ~20% of a sweep)
+        if self._scratch is None:  # reused across calls (fresh pages cost ~20% of a sweep)
             self._scratch = np.empty_like(total)
-        scratch = self._scratch                                            # never returned
-        for k in range(1, self.n_successors):     # a few slots, each a whole-array step
+        scratch = self._scratch  # never returned
+        for k in range(1, self.n_successors):  # a few slots, each a whole-array step
             V.take(succ[k], out=scratch, mode="clip")
             scratch *= p[k]
             total += scratch
-        return total.T                                                     # (S, A)
+        return total.T  # (S, A)
 
     def q_values(self, V, gamma):
         """``Q(s,a) = R(s,a) + gamma sum_k p_k V(s'_k)``, shape (S, A); see TabularMDP."""
@@ -148,15 +163,15 @@ class SparseMDP:
         succ, p = self.successors, self.probabilities
         if policy is not None:
             s = np.arange(self.n_states)
-            succ, p = succ[s, policy], p[s, policy]                      # (S, K)
+            succ, p = succ[s, policy], p[s, policy]  # (S, K)
         return ~((p > 0) & ~mask[succ]).any(-1)
 
     def to_dense(self):
         """The same MDP as a :class:`TabularMDP` (memory S * A * S floats)."""
         S, A, K = self.successors.shape
         # Flat index of (s, a, s') for every slot; bincount adds duplicates up.
-        s, a = np.indices((S, A))                                          # (S, A) each
-        flat = ((s * A + a)[..., None] * S + self.successors).ravel()     # (S * A * K,)
+        s, a = np.indices((S, A))  # (S, A) each
+        flat = ((s * A + a)[..., None] * S + self.successors).ravel()  # (S * A * K,)
         p = self.probabilities.ravel()
         P = np.bincount(flat, weights=p, minlength=S * A * S).reshape(S, A, S)
         if self.rewards.ndim == 2:
@@ -166,9 +181,15 @@ class SparseMDP:
             # which keeps the expected reward sum_s2 P R unchanged.
             R = np.bincount(flat, weights=p * self.rewards.ravel(), minlength=S * A * S)
             R = R.reshape(S, A, S)
-            np.divide(R, P, out=R, where=P > 0)            # sum p r / sum p = E[r | s, a, s2]
-        return TabularMDP(P, R, terminal=self.terminal, discount=self.discount,
-                          state_labels=self.state_labels, action_labels=self.action_labels)
+            np.divide(R, P, out=R, where=P > 0)  # sum p r / sum p = E[r | s, a, s2]
+        return TabularMDP(
+            P,
+            R,
+            terminal=self.terminal,
+            discount=self.discount,
+            state_labels=self.state_labels,
+            action_labels=self.action_labels,
+        )
 
     def to_sparse(self):
         """Return ``self`` (already sparse); lets code call ``to_sparse()`` on either form."""

@@ -14,7 +14,7 @@ synchronous backup.
 
 import numpy as np
 
-from .model import TabularMDP
+from tinyrl.mdp.model import TabularMDP
 
 __all__ = ["gauss_seidel_sweep"]
 
@@ -35,13 +35,16 @@ def gauss_seidel_sweep(mdp, V, gamma):
     """
     V = V.copy()
     if isinstance(mdp, TabularMDP):
+
         def expected_next(s):
-            return mdp.transitions[s] @ V                                       # (A,)
+            return mdp.transitions[s] @ V  # (A,)
     else:
         probabilities, successors = mdp.probabilities, mdp.successors
+
         def expected_next(s):
-            return (probabilities[s] * V[successors[s]]).sum(-1)                # (A,)
-    rewards = mdp.expected_rewards                                              # (S, A)
+            return (probabilities[s] * V[successors[s]]).sum(-1)  # (A,)
+
+    rewards = mdp.expected_rewards  # (S, A)
     for s in range(mdp.n_states):
         V[s] = np.max(rewards[s] + gamma * expected_next(s))
     return V

@@ -19,8 +19,10 @@ def check_terminal(terminal, n_states):
         return np.zeros(n_states, dtype=bool)
     terminal = np.asarray(terminal)
     if terminal.shape != (n_states,) or terminal.dtype != bool:
-        raise ValueError(f"terminal: expected a bool array of shape ({n_states},), "
-                         f"got {terminal.dtype} array of shape {terminal.shape}")
+        raise ValueError(
+            f"terminal: expected a bool array of shape ({n_states},), "
+            f"got {terminal.dtype} array of shape {terminal.shape}"
+        )
     return terminal.copy()
 
 
@@ -39,18 +41,22 @@ def check_probabilities(probabilities, terminal, name):
         s, a = first_bad(~np.isfinite(probabilities).all(-1))
         bad = probabilities[s, a][~np.isfinite(probabilities[s, a])][0]
         raise ValueError(f"{name}: expected finite probabilities, got {bad} at (s, a) = ({s}, {a})")
-    live = ~terminal[:, None]                                   # (S, 1)
-    negative = (probabilities < 0).any(-1) & live               # (S, A)
+    live = ~terminal[:, None]  # (S, 1)
+    negative = (probabilities < 0).any(-1) & live  # (S, A)
     if negative.any():
         s, a = first_bad(negative)
-        raise ValueError(f"{name}: expected non-negative probabilities, got "
-                         f"min {probabilities[s, a].min():.3g} at (s, a) = ({s}, {a})")
-    sums = probabilities.sum(-1)                                # (S, A)
+        raise ValueError(
+            f"{name}: expected non-negative probabilities, got "
+            f"min {probabilities[s, a].min():.3g} at (s, a) = ({s}, {a})"
+        )
+    sums = probabilities.sum(-1)  # (S, A)
     off = (np.abs(sums - 1.0) > ROW_TOLERANCE) & live
     if off.any():
         s, a = first_bad(off)
-        raise ValueError(f"{name}: expected each row to sum to 1 (within {ROW_TOLERANCE:g}), "
-                         f"got {float(sums[s, a])!r} at (s, a) = ({s}, {a})")
+        raise ValueError(
+            f"{name}: expected each row to sum to 1 (within {ROW_TOLERANCE:g}), "
+            f"got {float(sums[s, a])!r} at (s, a) = ({s}, {a})"
+        )
 
 
 def slot_major(x, dtype):
@@ -59,13 +65,19 @@ def slot_major(x, dtype):
 
 
 def check_rewards(rewards, shapes, as_slots=False, name="rewards"):
-    """A float64 copy of ``rewards`` (slot-major if asked and 3-D), checked for shape and finiteness."""
+    """A float64 copy of ``rewards`` (slot-major if asked and 3-D), of checked shape, finite."""
     rewards = np.asarray(rewards)
     if rewards.shape not in shapes:
-        raise ValueError(f"{name}: expected shape {' or '.join(map(str, shapes))}, "
-                         f"got {rewards.shape}")
-    rewards = (slot_major(rewards, np.float64) if as_slots and rewards.ndim == 3
-               else np.array(rewards, dtype=np.float64))
+        raise ValueError(
+            f"{name}: expected shape {' or '.join(map(str, shapes))}, got {rewards.shape}"
+        )
+    rewards = (
+        slot_major(rewards, np.float64)
+        if as_slots and rewards.ndim == 3
+        else np.array(rewards, dtype=np.float64)
+    )
     if not np.all(np.isfinite(rewards)):
-        raise ValueError(f"{name}: expected finite rewards, got {rewards[~np.isfinite(rewards)][0]}")
+        raise ValueError(
+            f"{name}: expected finite rewards, got {rewards[~np.isfinite(rewards)][0]}"
+        )
     return rewards

@@ -13,8 +13,7 @@ the proof that the values diverge (:mod:`tinyrl.mdp.divergence`).
 import numpy as np
 
 from tinyrl._checks import check_choice
-
-from .bellman import (
+from tinyrl.mdp.bellman import (
     Solution,
     check_loop,
     check_mdp,
@@ -23,14 +22,15 @@ from .bellman import (
     optimality_backup,
     sweep_solution,
 )
-from .divergence import DivergenceWatch
-from .sweeps import gauss_seidel_sweep
+from tinyrl.mdp.divergence import DivergenceWatch
+from tinyrl.mdp.sweeps import gauss_seidel_sweep
 
 __all__ = ["value_iteration", "q_value_iteration", "iterate_backups", "sup_change", "span_change"]
 
 
-def iterate_backups(mdp, V, gamma, *, tol, max_iterations, backup=optimality_backup,
-                    residual=None, watch=None):
+def iterate_backups(
+    mdp, V, gamma, *, tol, max_iterations, backup=optimality_backup, residual=None, watch=None
+):
     """The loop of value iteration: ``V_k = backup(V_{k-1})`` until ``residual < tol``.
 
     ``V`` of shape (S,) is V_0 (0 at terminal states); ``backup(mdp, V, gamma)`` is one
@@ -42,8 +42,8 @@ def iterate_backups(mdp, V, gamma, *, tol, max_iterations, backup=optimality_bac
     residual = residual or sup_change
     residuals = []
     for k in range(1, max_iterations + 1):
-        V_new = backup(mdp, V, gamma)             # V_k(s) = max_a sum_s' P [R + gamma V_{k-1}(s')]
-        residuals.append(residual(V_new, V))      # max_s |V_k(s) - V_{k-1}(s)|
+        V_new = backup(mdp, V, gamma)  # V_k(s) = max_a sum_s' P [R + gamma V_{k-1}(s')]
+        residuals.append(residual(V_new, V))  # max_s |V_k(s) - V_{k-1}(s)|
         V = V_new
         if residuals[-1] < tol or (watch is not None and watch.proved(k, V)):
             break
@@ -61,8 +61,9 @@ def span_change(V_new, V):
     return float(d.max() - d.min())
 
 
-def value_iteration(mdp, gamma=None, *, tol=1e-8, max_iterations=100_000, in_place=False,
-                    criterion="sup", V0=None) -> Solution:
+def value_iteration(
+    mdp, gamma=None, *, tol=1e-8, max_iterations=100_000, in_place=False, criterion="sup", V0=None
+) -> Solution:
     """Solve an MDP by value iteration (the module docstring has the algorithm).
 
     :func:`iterate_backups` from ``V0``: stop at the first sweep k with
@@ -103,14 +104,23 @@ def value_iteration(mdp, gamma=None, *, tol=1e-8, max_iterations=100_000, in_pla
     """
     gamma = check_mdp(mdp, gamma)
     tol, max_iterations = check_loop(tol, max_iterations)
-    residual = {"sup": sup_change, "span": span_change}[check_choice("criterion", criterion,
-                                                                    ("sup", "span"))]
-    sweep = gauss_seidel_sweep if in_place else optimality_backup           # V_k = T V_{k-1}
+    residual = {"sup": sup_change, "span": span_change}[
+        check_choice("criterion", criterion, ("sup", "span"))
+    ]
+    sweep = gauss_seidel_sweep if in_place else optimality_backup  # V_k = T V_{k-1}
     V = np.zeros(mdp.n_states) if V0 is None else check_values(V0, mdp, "V0").copy()
-    V[mdp.terminal] = 0.0                       # terminal values are 0 and stay 0 (they absorb)
+    V[mdp.terminal] = 0.0  # terminal values are 0 and stay 0 (they absorb)
     watch = DivergenceWatch(mdp, gamma, tol, max_iterations)
-    V, residuals = iterate_backups(mdp, V, gamma, tol=tol, max_iterations=max_iterations,
-                                   backup=sweep, residual=residual, watch=watch)
+    V, residuals = iterate_backups(
+        mdp,
+        V,
+        gamma,
+        tol=tol,
+        max_iterations=max_iterations,
+        backup=sweep,
+        residual=residual,
+        watch=watch,
+    )
     Q = mdp.q_values(V, gamma)
     return sweep_solution(V, Q, greedy_policy(Q), residuals, tol, gamma, watch.message)
 
@@ -144,8 +154,8 @@ def q_value_iteration(mdp, gamma=None, *, tol=1e-8, max_iterations=100_000) -> S
     Q = np.zeros((mdp.n_states, mdp.n_actions))
     residuals = []
     for k in range(1, max_iterations + 1):
-        Q_new = mdp.q_values(Q.max(axis=1), gamma)          # (S, A): backup of V = max_a' Q
-        residuals.append(sup_change(Q_new, Q))               # max_{s,a} |Q_k - Q_{k-1}|
+        Q_new = mdp.q_values(Q.max(axis=1), gamma)  # (S, A): backup of V = max_a' Q
+        residuals.append(sup_change(Q_new, Q))  # max_{s,a} |Q_k - Q_{k-1}|
         Q = Q_new
         if residuals[-1] < tol or watch.proved(k, Q.max(axis=1)):
             break

@@ -21,6 +21,7 @@ Conventions: arrays are batch-first ``(batch, features)``, float64 unless ``dtyp
 >>> net.forward(X[:2]).shape
 (2, 10)
 """
+
 from tinyrl.nn import losses, optim, serialization
 from tinyrl.nn.activations import Identity, ReLU, Sigmoid, Softmax, Step, Tanh
 from tinyrl.nn.data import (
@@ -47,10 +48,34 @@ from tinyrl.nn.perceptron import (
 from tinyrl.nn.training import FitHistory
 
 __all__ = [
-    "Perceptron", "nand_perceptron", "GATES", "truth_table", "xor_circuit", "half_adder",
-    "Layer", "Dense", "Identity", "Step", "Sigmoid", "Tanh", "ReLU", "Softmax", "Dropout",
-    "Sequential", "MLP", "FitHistory", "losses", "optim", "serialization", "gradcheck",
+    "Perceptron",
+    "nand_perceptron",
+    "GATES",
+    "truth_table",
+    "xor_circuit",
+    "half_adder",
+    "Layer",
+    "Dense",
+    "Identity",
+    "Step",
+    "Sigmoid",
+    "Tanh",
+    "ReLU",
+    "Softmax",
+    "Dropout",
+    "Sequential",
+    "MLP",
+    "FitHistory",
+    "losses",
+    "optim",
+    "serialization",
+    "gradcheck",
     "numerical_gradient",
-    "load_digits", "load_mnist", "read_idx", "one_hot", "train_val_test_split",
-    "minibatches", "Standardiser",
+    "load_digits",
+    "load_mnist",
+    "read_idx",
+    "one_hot",
+    "train_val_test_split",
+    "minibatches",
+    "Standardiser",
 ]

@@ -4,6 +4,7 @@ All act elementwise on ``Z`` of shape ``(batch, n)`` except ``Softmax`` (per row
 caches what its derivative needs; ``backward(grad_out)`` returns ``grad_out * f'(z)``
 (for ``Softmax`` the Jacobian-vector product), of shape ``(batch, n)``.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -14,7 +15,7 @@ from tinyrl.nn.layers import Layer
 
 def sigmoid(Z):
     """``1 / (1 + exp(-z))`` as ``(1 + tanh(z/2)) / 2``: equal, and never overflows."""
-    S = np.multiply(Z, 0.5)                                   # same shape as Z; in place below
+    S = np.multiply(Z, 0.5)  # same shape as Z; in place below
     np.tanh(S, out=S)
     S += 1.0
     S *= 0.5
@@ -62,7 +63,7 @@ class Sigmoid(Layer):
         return self._s
 
     def backward(self, grad_out):
-        D = 1.0 - self._s                                     # sigma'(z) = sigma (1 - sigma)
+        D = 1.0 - self._s  # sigma'(z) = sigma (1 - sigma)
         D *= self._s
         D *= grad_out
         return D
@@ -77,7 +78,7 @@ class Tanh(Layer):
 
     def backward(self, grad_out):
         D = np.square(self._t)
-        np.subtract(1.0, D, out=D)                            # 1 - tanh^2
+        np.subtract(1.0, D, out=D)  # 1 - tanh^2
         D *= grad_out
         return D
 
@@ -105,19 +106,26 @@ class Softmax(Layer):
     """
 
     def forward(self, Z):
-        S = Z - Z.max(axis=1, keepdims=True)                  # (batch, n); exp cannot overflow
+        S = Z - Z.max(axis=1, keepdims=True)  # (batch, n); exp cannot overflow
         np.exp(S, out=S)
         S /= S.sum(axis=1, keepdims=True)
         self._s = S
         return S
 
     def backward(self, grad_out):
-        inner = np.sum(grad_out * self._s, axis=1, keepdims=True)   # (batch, 1)
+        inner = np.sum(grad_out * self._s, axis=1, keepdims=True)  # (batch, 1)
         return self._s * (grad_out - inner)
 
 
-ACTIVATIONS = {"identity": Identity, "linear": Identity, "step": Step, "sigmoid": Sigmoid,
-               "tanh": Tanh, "relu": ReLU, "softmax": Softmax}
+ACTIVATIONS = {
+    "identity": Identity,
+    "linear": Identity,
+    "step": Step,
+    "sigmoid": Sigmoid,
+    "tanh": Tanh,
+    "relu": ReLU,
+    "softmax": Softmax,
+}
 
 
 def get_activation(name: str, argument: str = "activation") -> Layer:

@@ -7,6 +7,7 @@
 - ``one_hot``, ``train_val_test_split``, ``minibatches`` (seeded; never shuffles the
   caller's arrays) and ``Standardiser``.
 """
+
 from __future__ import annotations
 
 import gzip
@@ -38,13 +39,17 @@ def one_hot(labels, n_classes=None):
     """
     labels = np.asarray(labels)
     if labels.ndim != 1 or not (np.issubdtype(labels.dtype, np.integer) or labels.size == 0):
-        raise ValueError("labels: expected a 1-D array of integer class labels, got "
-                         f"shape {labels.shape} and dtype {labels.dtype}")
+        raise ValueError(
+            "labels: expected a 1-D array of integer class labels, got "
+            f"shape {labels.shape} and dtype {labels.dtype}"
+        )
     if n_classes is None:
         n_classes = int(labels.max()) + 1 if labels.size else 0
     if labels.size and (labels.min() < 0 or labels.max() >= n_classes):
-        raise ValueError(f"labels: expected labels in [0, {n_classes}) (one per output unit), "
-                         f"got values from {labels.min()} to {labels.max()}")
+        raise ValueError(
+            f"labels: expected labels in [0, {n_classes}) (one per output unit), "
+            f"got values from {labels.min()} to {labels.max()}"
+        )
     Y = np.zeros((labels.size, n_classes))
     Y[np.arange(labels.size), labels] = 1.0
     return Y
@@ -62,7 +67,7 @@ def load_digits():
     """
     source = importlib.resources.files("tinyrl.data").joinpath("digits.csv.gz")
     with source.open("rb") as raw, gzip.open(raw, "rt") as text:
-        table = np.loadtxt(text, delimiter=",", dtype=np.int64)   # (1797, 65)
+        table = np.loadtxt(text, delimiter=",", dtype=np.int64)  # (1797, 65)
     return table[:, :64] / 16.0, table[:, 64]
 
 
@@ -82,18 +87,21 @@ def read_idx(path):
     path = Path(path)
     with path.open("rb") as f:
         compressed = f.read(2) == b"\x1f\x8b"
-    with (gzip.open(path, "rb") if compressed else path.open("rb")) as f:
+    with gzip.open(path, "rb") if compressed else path.open("rb") as f:
         content = f.read()
     if len(content) < 4 or content[:2] != b"\x00\x00" or content[2] not in _IDX_DTYPES:
-        raise ValueError(f"{path}: expected an IDX file (magic bytes 00 00 <type> <ndim>), "
-                         f"got {content[:4]!r}")
+        raise ValueError(
+            f"{path}: expected an IDX file (magic bytes 00 00 <type> <ndim>), got {content[:4]!r}"
+        )
     ndim = content[3]
     shape = tuple(int(s) for s in np.frombuffer(content, ">u4", count=ndim, offset=4))
     dtype = np.dtype(_IDX_DTYPES[content[2]])
     expected = 4 + 4 * ndim + int(np.prod(shape)) * dtype.itemsize
     if len(content) != expected:
-        raise ValueError(f"{path}: expected {expected} bytes for the shape {shape} its header "
-                         f"announces, got {len(content)} bytes")
+        raise ValueError(
+            f"{path}: expected {expected} bytes for the shape {shape} its header "
+            f"announces, got {len(content)} bytes"
+        )
     data = np.frombuffer(content, dtype, offset=4 + 4 * ndim).reshape(shape)
     return data.astype(dtype.newbyteorder("="))
 
@@ -124,8 +132,10 @@ def load_mnist(directory, kind="train"):
         arrays.append(read_idx(found[0]))
     images, labels = arrays
     if images.shape[0] != labels.shape[0]:
-        raise ValueError(f"{directory}: expected a label per image, got {labels.shape[0]} labels "
-                         f"for {images.shape[0]} images")
+        raise ValueError(
+            f"{directory}: expected a label per image, got {labels.shape[0]} labels "
+            f"for {images.shape[0]} images"
+        )
     return images.reshape(len(images), -1) / 255.0, labels.astype(np.int64)
 
 
@@ -171,11 +181,13 @@ def train_val_test_split(X, y, *, val=0.0, test=0.2, seed=None):
     n = len(X)
     n_val, n_test = _count(val, n, "val"), _count(test, n, "test")
     if n_val + n_test > n:
-        raise ValueError(f"val + test: expected at most the {n} samples, got "
-                         f"{n_val} + {n_test} = {n_val + n_test}")
+        raise ValueError(
+            f"val + test: expected at most the {n} samples, got "
+            f"{n_val} + {n_test} = {n_val + n_test}"
+        )
     order = np.random.default_rng(seed).permutation(n)
-    test_idx, val_idx = order[:n_test], order[n_test:n_test + n_val]
-    train_idx = order[n_test + n_val:]
+    test_idx, val_idx = order[:n_test], order[n_test : n_test + n_val]
+    train_idx = order[n_test + n_val :]
     return Split(*((X[i], y[i]) for i in (train_idx, val_idx, test_idx)))
 
 
@@ -209,7 +221,7 @@ def minibatches(X, y=None, *, batch_size, seed=None, rng=None, shuffle=True):
     else:
         order = np.arange(n)
     for start in range(0, n, batch_size):
-        idx = order[start:start + batch_size]
+        idx = order[start : start + batch_size]
         yield X[idx], (None if y is None else y[idx])
 
 

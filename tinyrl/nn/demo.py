@@ -6,6 +6,7 @@ minibatches of 10, learning rate 3.0, 30 epochs; 1400 training and 397 test imag
 Nielsen's book the test images are also measured after every epoch, for the progress bar and
 the history only: nothing is chosen on them.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -15,7 +16,7 @@ from tinyrl.nn.data import load_digits, train_val_test_split
 from tinyrl.nn.network import MLP
 from tinyrl.nn.training import FitHistory
 
-N_TEST = 397            # 1797 images: 1400 to train on, 397 to test on
+N_TEST = 397  # 1797 images: 1400 to train on, 397 to test on
 
 
 @dataclass
@@ -50,7 +51,15 @@ def train_digits(*, epochs=30, hidden=30, seed=0, lr=3.0, batch_size=10, verbose
     parts = train_val_test_split(X, y, test=N_TEST, seed=seed)
     (X_train, y_train), (X_test, y_test) = parts.train, parts.test
     net = MLP([64, hidden, 10], activation="sigmoid", output_activation="sigmoid", seed=seed)
-    history = net.fit(X_train, y_train, epochs=epochs, batch_size=batch_size,
-                      optimizer=optim.SGD(lr=lr), loss="quadratic",
-                      validation_data=(X_test, y_test), verbose=verbose, seed=seed)
+    history = net.fit(
+        X_train,
+        y_train,
+        epochs=epochs,
+        batch_size=batch_size,
+        optimizer=optim.SGD(lr=lr),
+        loss="quadratic",
+        validation_data=(X_test, y_test),
+        verbose=verbose,
+        seed=seed,
+    )
     return DigitsResult(net, history, net.accuracy(X_test, y_test), len(X_train), len(X_test))

@@ -5,6 +5,7 @@ In training mode each unit is zeroed with probability ``p`` and the survivors ar
 same mask is used by ``backward``: a unit dropped in the forward pass gets no gradient. In
 eval mode (``layer.training = False``, or ``net.eval()``) the layer is the identity.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -37,7 +38,7 @@ class Dropout(Layer):
     """
 
     def __init__(self, p=0.5, *, seed=None, rng=None):
-        self.p = check_number("p", p, low=0, high=1, high_open=True)    # the drop probability
+        self.p = check_number("p", p, low=0, high=1, high_open=True)  # the drop probability
         self.rng = np.random.default_rng(seed) if rng is None else rng
         self.fixed_mask = None
         self._mask = None
@@ -63,11 +64,13 @@ class Dropout(Layer):
             return X
         if self.fixed_mask is not None:
             if self.fixed_mask.shape != X.shape:
-                raise ValueError(f"{self.name} input: expected shape {self.fixed_mask.shape} "
-                                 f"like the fixed mask, got shape {X.shape}")
+                raise ValueError(
+                    f"{self.name} input: expected shape {self.fixed_mask.shape} "
+                    f"like the fixed mask, got shape {X.shape}"
+                )
             keep = self.fixed_mask
         else:
-            keep = self.rng.random(X.shape) >= self.p         # (batch, n), True = kept
+            keep = self.rng.random(X.shape) >= self.p  # (batch, n), True = kept
         # Scaled mask, kept for backward: the same units are dropped in both passes.
         self._mask = keep * np.asarray(1.0 / (1.0 - self.p), dtype=X.dtype)
         return X * self._mask

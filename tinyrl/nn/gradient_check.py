@@ -5,6 +5,7 @@ of order ``eps**2``; the cost is ``C = loss(net(X), y) + lambda R(W)``. The comp
 array is the relative error ``||g_backprop - g_numeric|| / (||g_backprop|| + ||g_numeric||)``
 (0 when both vanish). In float64 a correct backward gives about 1e-8 or less.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -52,7 +53,7 @@ def numerical_gradient(cost, array, eps=1e-6):
     return grad
 
 
-_numeric_gradient = numerical_gradient      # the name tests/agents imported first
+_numeric_gradient = numerical_gradient  # the name tests/agents imported first
 
 
 def gradcheck(net, X, y, loss="quadratic", *, eps=1e-6):
@@ -89,17 +90,21 @@ def gradcheck(net, X, y, loss="quadratic", *, eps=1e-6):
         raise ArgumentTypeError(f"net: expected a float64 network, got dtype {net.dtype}")
     for layer in net.layers:
         if isinstance(layer, Dropout) and layer.training and layer.p and layer.fixed_mask is None:
-            raise ValueError(f"net: expected the same network at every forward pass, got "
-                             f"{layer.name} drawing a new mask each time (call "
-                             f"{layer.name}.fix_mask(mask) or net.eval() before gradcheck)")
-    X = np.array(X, dtype=np.float64)                          # a copy, perturbed below
+            raise ValueError(
+                f"net: expected the same network at every forward pass, got "
+                f"{layer.name} drawing a new mask each time (call "
+                f"{layer.name}.fix_mask(mask) or net.eval() before gradcheck)"
+            )
+    X = np.array(X, dtype=np.float64)  # a copy, perturbed below
 
     def cost():
         return loss.value(net.forward(X), y) + net.penalty()
 
     grad_input = net.backward(loss.gradient(net.forward(X), y))
     analytic = {name: g.copy() for name, g in net.gradients().items()}
-    errors = {name: _relative_error(analytic[name], numerical_gradient(cost, p, eps))
-              for name, p in net.parameters().items()}
+    errors = {
+        name: _relative_error(analytic[name], numerical_gradient(cost, p, eps))
+        for name, p in net.parameters().items()
+    }
     errors["input"] = _relative_error(grad_input, numerical_gradient(cost, X, eps))
     return errors

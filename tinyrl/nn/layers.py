@@ -9,6 +9,7 @@ Gradients are **set, not accumulated**: each ``backward`` call overwrites ``dW``
 Their arrays are allocated once, so ``gradients()`` of a network can be kept and read after
 every step.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -95,8 +96,9 @@ class Dense(Layer):
     (4, 2)
     """
 
-    def __init__(self, n_in, n_out, *, init="normal", l1=0.0, l2=0.0, seed=None, rng=None,
-                 dtype=np.float64):
+    def __init__(
+        self, n_in, n_out, *, init="normal", l1=0.0, l2=0.0, seed=None, rng=None, dtype=np.float64
+    ):
         n_in, n_out = check_int("n_in", n_in, low=1), check_int("n_out", n_out, low=1)
         self.init = check_choice("init", init, INITIALISERS)
         self.l1, self.l2 = check_number("l1", l1, low=0), check_number("l2", l2, low=0)
@@ -111,9 +113,9 @@ class Dense(Layer):
         else:
             variance = (2.0 if init == "he" else 1.0) / n_in
             W = rng.normal(0.0, np.sqrt(variance), size=(n_in, n_out))
-        self.W = W.astype(self.dtype)                         # (n_in, n_out)
+        self.W = W.astype(self.dtype)  # (n_in, n_out)
         b = rng.uniform(-limit, limit, size=n_out) if init == "pytorch" else np.zeros(n_out)
-        self.b = b.astype(self.dtype)                         # (n_out,)
+        self.b = b.astype(self.dtype)  # (n_out,)
         self.dW = np.zeros_like(self.W)
         self.db = np.zeros_like(self.b)
         self._x = None
@@ -130,8 +132,8 @@ class Dense(Layer):
         Z : ndarray of shape (batch, n_out)
         """
         _check_batch(X, self.n_in, self.name)
-        self._x = X                                           # cached for dW = x^T delta
-        Z = X @ self.W                                        # (batch, n_out)
+        self._x = X  # cached for dW = x^T delta
+        Z = X @ self.W  # (batch, n_out)
         Z += self.b
         return Z
 
@@ -155,13 +157,13 @@ class Dense(Layer):
         """
         if self._x is None:
             raise RuntimeError(f"{self.name}.backward called before forward")
-        np.dot(self._x.T, grad_out, out=self.dW)              # (n_in, n_out), no temporary
-        np.sum(grad_out, axis=0, out=self.db)                 # (n_out,)
+        np.dot(self._x.T, grad_out, out=self.dW)  # (n_in, n_out), no temporary
+        np.sum(grad_out, axis=0, out=self.db)  # (n_out,)
         if self.l2:
-            self.dW += self.l2 * self.W                       # d/dW of l2/2 * sum W^2
+            self.dW += self.l2 * self.W  # d/dW of l2/2 * sum W^2
         if self.l1:
-            self.dW += self.l1 * np.sign(self.W)              # d/dW of l1 * sum |W|
-        return grad_out @ self.W.T if input_grad else None    # (batch, n_in)
+            self.dW += self.l1 * np.sign(self.W)  # d/dW of l1 * sum |W|
+        return grad_out @ self.W.T if input_grad else None  # (batch, n_in)
 
     def penalty(self) -> float:
         """``l1 * sum|W| + l2/2 * sum W**2`` (the lecture's ``lambda R(W)``)."""
@@ -179,5 +181,11 @@ class Dense(Layer):
         return {"W": self.dW, "b": self.db}
 
     def config(self) -> dict:
-        return {"n_in": self.n_in, "n_out": self.n_out, "init": self.init,
-                "l1": self.l1, "l2": self.l2, "dtype": self.dtype.name}
+        return {
+            "n_in": self.n_in,
+            "n_out": self.n_out,
+            "init": self.init,
+            "l1": self.l1,
+            "l2": self.l2,
+            "dtype": self.dtype.name,
+        }

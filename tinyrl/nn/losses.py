@@ -12,6 +12,7 @@ output of a *linear* last layer and apply the softmax or sigmoid themselves, sta
 Use a module-level instance (``losses.quadratic``) or a class (``losses.Huber(delta=2.0)``);
 ``losses.get("quadratic")`` accepts either or a name.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -25,7 +26,7 @@ class Loss:
     """Base class: subclasses implement ``value_and_gradient``."""
 
     name = "loss"
-    classification = False          # integer labels allowed as y_true
+    classification = False  # integer labels allowed as y_true
 
     def value(self, y_pred, y_true) -> float:
         """The batch-mean loss (a float)."""
@@ -42,14 +43,17 @@ class Loss:
         y_pred = np.asarray(y_pred)
         y_true = np.asarray(y_true)
         if y_pred.ndim != 2:
-            raise ValueError(f"y_pred: expected an array of shape (batch, n_out), got shape "
-                             f"{y_pred.shape}")
+            raise ValueError(
+                f"y_pred: expected an array of shape (batch, n_out), got shape {y_pred.shape}"
+            )
         if self.classification and y_true.ndim == 1 and y_true.shape[0] == y_pred.shape[0]:
             y_true = one_hot(y_true, y_pred.shape[1])
         if y_true.shape != y_pred.shape:
             labels = " (or integer labels of shape (batch,))" if self.classification else ""
-            raise ValueError(f"y_true: expected shape {y_pred.shape} like y_pred{labels} for "
-                             f"loss {self.name!r}, got shape {y_true.shape}")
+            raise ValueError(
+                f"y_true: expected shape {y_pred.shape} like y_pred{labels} for "
+                f"loss {self.name!r}, got shape {y_true.shape}"
+            )
         return y_pred, y_true
 
     def __repr__(self):
@@ -64,11 +68,11 @@ class Quadratic(Loss):
     """
 
     name = "quadratic"
-    classification = True           # the lecture trains it on one-hot digits
+    classification = True  # the lecture trains it on one-hot digits
 
     def value_and_gradient(self, y_pred, y_true):
         a, y = self._targets(y_pred, y_true)
-        diff = a - y                                          # (batch, n_out)
+        diff = a - y  # (batch, n_out)
         n = len(a)
         return 0.5 * float(np.vdot(diff, diff)) / n, diff / n
 
@@ -85,9 +89,9 @@ class CrossEntropy(Loss):
 
     def value_and_gradient(self, y_pred, y_true):
         z, y = self._targets(y_pred, y_true)
-        shifted = z - z.max(axis=1, keepdims=True)            # (batch, n_out), max is 0
+        shifted = z - z.max(axis=1, keepdims=True)  # (batch, n_out), max is 0
         exp = np.exp(shifted)
-        total = exp.sum(axis=1, keepdims=True)                # (batch, 1)
+        total = exp.sum(axis=1, keepdims=True)  # (batch, 1)
         log_softmax = shifted - np.log(total)
         n = len(z)
         value = -float(np.vdot(y, log_softmax)) / n
@@ -123,10 +127,11 @@ class Huber(Loss):
 
     def value_and_gradient(self, y_pred, y_true):
         a, y = self._targets(y_pred, y_true)
-        r = a - y                                             # (batch, n_out)
+        r = a - y  # (batch, n_out)
         abs_r = np.abs(r)
-        per_unit = np.where(abs_r <= self.delta, 0.5 * r * r,
-                            self.delta * (abs_r - 0.5 * self.delta))
+        per_unit = np.where(
+            abs_r <= self.delta, 0.5 * r * r, self.delta * (abs_r - 0.5 * self.delta)
+        )
         n = len(a)
         return float(per_unit.sum()) / n, np.clip(r, -self.delta, self.delta) / n
 
@@ -151,6 +156,7 @@ def get(loss) -> Loss:
         return loss()
     found = _BY_NAME.get(loss.lower()) if isinstance(loss, str) else None
     if found is None:
-        fail("loss", "a losses.Loss or one of " + ", ".join(repr(k) for k in sorted(_BY_NAME)),
-             loss)
+        fail(
+            "loss", "a losses.Loss or one of " + ", ".join(repr(k) for k in sorted(_BY_NAME)), loss
+        )
     return found

@@ -8,6 +8,7 @@ Parameters and gradients are dicts keyed ``"<layer>.<array>"``, e.g. ``"dense0.W
 ``"dense0.b"``, ``"dense1.W"``; the arrays are the live ones (an optimiser updates them in
 place, and the gradient arrays are reused by every ``backward``).
 """
+
 from __future__ import annotations
 
 import copy
@@ -55,19 +56,24 @@ class Sequential:
         if not dense:
             self.dtype = np.dtype(np.float64)
         elif len({d.dtype for d in dense}) > 1:
-            raise ArgumentTypeError(f"layers: expected Dense layers of one dtype, got "
-                                    f"{[d.dtype.name for d in dense]}")
+            raise ArgumentTypeError(
+                f"layers: expected Dense layers of one dtype, got {[d.dtype.name for d in dense]}"
+            )
         else:
             self.dtype = dense[0].dtype
         for before, after in zip(dense, dense[1:], strict=False):
             if before.n_out != after.n_in:
-                raise ValueError(f"layers: expected {after.name} to take the {before.n_out} "
-                                 f"outputs of {before.name}, got n_in={after.n_in}")
+                raise ValueError(
+                    f"layers: expected {after.name} to take the {before.n_out} "
+                    f"outputs of {before.name}, got n_in={after.n_in}"
+                )
         self.layers = layers
-        self._params = {f"{layer.name}.{k}": v for layer in layers
-                        for k, v in layer.parameters().items()}
-        self._grads = {f"{layer.name}.{k}": v for layer in layers
-                       for k, v in layer.gradients().items()}
+        self._params = {
+            f"{layer.name}.{k}": v for layer in layers for k, v in layer.parameters().items()
+        }
+        self._grads = {
+            f"{layer.name}.{k}": v for layer in layers for k, v in layer.gradients().items()
+        }
         self._first_is_dense = isinstance(layers[0], Dense)
         self.training = True
 
@@ -119,7 +125,7 @@ class Sequential:
         ndarray of shape (batch, n_in), or None if ``input_grad`` is False
         """
         grad = np.asarray(grad_out, dtype=self.dtype)
-        for layer in self.layers[:0:-1]:                      # last to second
+        for layer in self.layers[:0:-1]:  # last to second
             grad = layer.backward(grad)
         if self._first_is_dense:
             return self.layers[0].backward(grad, input_grad=input_grad)
@@ -200,7 +206,7 @@ class Sequential:
         """Fraction of rows whose predicted class equals ``y`` (labels or one-hot rows)."""
         y = np.asarray(y)
         labels = np.argmax(y, axis=1) if y.ndim == 2 else y
-        one_hot(labels, self.n_out)                           # validates the label range
+        one_hot(labels, self.n_out)  # validates the label range
         return float(np.mean(self.predict_classes(X) == labels))
 
     # -- parameters, copies, files ----------------------------------------------------
@@ -221,13 +227,13 @@ class Sequential:
         tau = check_number("tau", tau, low=0, high=1, low_open=True)
         missing = sorted(set(self._params) - set(params))
         if missing:
-            raise ValueError(f"params: expected the keys {sorted(self._params)}, got no "
-                             f"{missing}")
+            raise ValueError(f"params: expected the keys {sorted(self._params)}, got no {missing}")
         for name, p in self._params.items():
             source = np.asarray(params[name])
             if source.shape != p.shape:
-                raise ValueError(f"params[{name!r}]: expected shape {p.shape}, got shape "
-                                 f"{source.shape}")
+                raise ValueError(
+                    f"params[{name!r}]: expected shape {p.shape}, got shape {source.shape}"
+                )
             if tau == 1.0:
                 np.copyto(p, source)
             else:
@@ -248,8 +254,9 @@ class Sequential:
 
     def save(self, path) -> None:
         """Save architecture and parameters to a ``.npz`` file (no pickle inside)."""
-        serialization.save_npz(path, self._params, self.architecture(),
-                               key=serialization.ARCHITECTURE_KEY)
+        serialization.save_npz(
+            path, self._params, self.architecture(), key=serialization.ARCHITECTURE_KEY
+        )
 
     @classmethod
     def load(cls, path, *, seed=None):
@@ -264,7 +271,7 @@ class Sequential:
         net = cls.__new__(cls)
         try:
             Sequential.__init__(net, layers)
-        except ValueError as error:                 # widths or dtypes that do not fit
+        except ValueError as error:  # widths or dtypes that do not fit
             serialization.bad_file(path, "layers that fit together", str(error))
         net.set_parameters(serialization.check_parameters(path, arrays, net._params))
         return net
@@ -310,13 +317,26 @@ class MLP(Sequential):
     Dense(n_in=30, n_out=10, init='normal', l1=0.0, l2=0.0, dtype='float64'), Identity()])
     """
 
-    def __init__(self, sizes=None, *, layers=None, activation="sigmoid",
-                 output_activation="identity", init=None, dropout=0.0, l1=0.0, l2=0.0,
-                 seed=None, dtype=np.float64):
+    def __init__(
+        self,
+        sizes=None,
+        *,
+        layers=None,
+        activation="sigmoid",
+        output_activation="identity",
+        init=None,
+        dropout=0.0,
+        l1=0.0,
+        l2=0.0,
+        seed=None,
+        dtype=np.float64,
+    ):
         if (sizes is None) == (layers is None):
             given = "neither" if sizes is None else "both"
-            raise ArgumentTypeError("sizes: expected the layer widths once, as MLP(sizes) or "
-                                    f"MLP(layers=sizes), got {given}")
+            raise ArgumentTypeError(
+                "sizes: expected the layer widths once, as MLP(sizes) or "
+                f"MLP(layers=sizes), got {given}"
+            )
         sizes = list(sizes if sizes is not None else layers)
         if len(sizes) < 2:
             fail("sizes", "at least two widths (input ... output)", sizes)
@@ -335,4 +355,3 @@ class MLP(Sequential):
             else:
                 stack.append(get_activation(output_activation, "output_activation"))
         super().__init__(stack)
-

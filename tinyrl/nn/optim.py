@@ -14,6 +14,7 @@ The functions below are these rules, one each, on arrays of any shape (new array
 The classes ``SGD``, ``RMSprop`` and ``Adam`` apply them to a whole network, **in place**
 and without temporaries (:mod:`tinyrl.nn._inplace`, equal to these to the last bit).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -78,7 +79,7 @@ def rmsprop_update(theta, g, s, lr, rho, eps):
     -------
     theta, s : ndarrays of the same shape, new arrays
     """
-    s = rho * s + (1 - rho) * g ** 2
+    s = rho * s + (1 - rho) * g**2
     return theta - lr * g / (np.sqrt(s) + eps), s
 
 
@@ -109,11 +110,11 @@ def adam_update(theta, g, m, v, t, lr, beta1, beta2, eps):
     array([-0.1,  0.1])
     """
     m = beta1 * m + (1 - beta1) * g
-    v = beta2 * v + (1 - beta2) * g ** 2
-    v_hat = v / (1 - beta2 ** t)
+    v = beta2 * v + (1 - beta2) * g**2
+    v_hat = v / (1 - beta2**t)
     # lr m_hat with m_hat = m / (1 - b1^t), the scalars multiplied first as in _inplace
     # (so that the two agree to the last bit)
-    lr_m_hat = lr * (1 / (1 - beta1 ** t)) * m
+    lr_m_hat = lr * (1 / (1 - beta1**t)) * m
     return theta - lr_m_hat / (np.sqrt(v_hat) + eps), m, v
 
 
@@ -134,9 +135,9 @@ class Optimizer:
 
     def __init__(self, lr):
         self.lr = check_number("lr", lr, low=0, low_open=True)
-        self.state = {}                 # per-parameter arrays, by name
-        self.t = 0                      # number of steps taken
-        self._scratch = {}              # per-parameter _inplace.Scratch, by name (no state)
+        self.state = {}  # per-parameter arrays, by name
+        self.t = 0  # number of steps taken
+        self._scratch = {}  # per-parameter _inplace.Scratch, by name (no state)
 
     def step(self, params: dict, grads: dict) -> None:
         """One update of every array in ``params`` (in place) from ``grads``."""
@@ -192,8 +193,16 @@ class RMSprop(Optimizer):
         self.eps = check_number("eps", eps, low=0, low_open=True)
 
     def _update(self, name, p, g):
-        _inplace.rmsprop_update(p, g, self._state(name, "square_avg", p), self.lr, self.rho,
-                                self.eps, self.t, self._work(name, p))
+        _inplace.rmsprop_update(
+            p,
+            g,
+            self._state(name, "square_avg", p),
+            self.lr,
+            self.rho,
+            self.eps,
+            self.t,
+            self._work(name, p),
+        )
 
 
 class Adam(Optimizer):
@@ -207,8 +216,9 @@ class Adam(Optimizer):
 
     def _update(self, name, p, g):
         m, v = self._state(name, "m", p), self._state(name, "v", p)
-        _inplace.adam_update(p, g, m, v, self.t, self.lr, self.beta1, self.beta2, self.eps,
-                             self._work(name, p))
+        _inplace.adam_update(
+            p, g, m, v, self.t, self.lr, self.beta1, self.beta2, self.eps, self._work(name, p)
+        )
 
 
 def clip_grad_norm(grads: dict, max_norm: float) -> float:

@@ -10,6 +10,7 @@ array([1, 1, 1, 0])
 >>> xor_circuit(GATES["XOR"][0])
 array([0, 1, 1, 0])
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -72,8 +73,9 @@ class Perceptron:
     def __init__(self, weights, bias=0.0):
         self.weights = np.array(weights, dtype=float)
         if self.weights.ndim != 1 or self.weights.size == 0:
-            raise ValueError(f"weights: expected a non-empty 1-D array, got shape "
-                             f"{self.weights.shape}")
+            raise ValueError(
+                f"weights: expected a non-empty 1-D array, got shape {self.weights.shape}"
+            )
         self.bias = float(bias)
 
     def weighted_sum(self, X):
@@ -89,8 +91,9 @@ class Perceptron:
         """
         X = np.asarray(X, dtype=float)
         if X.ndim != 2 or X.shape[1] != self.weights.size:
-            raise ValueError(f"X: expected an array of shape (batch, {self.weights.size}), got "
-                             f"shape {X.shape}")
+            raise ValueError(
+                f"X: expected an array of shape (batch, {self.weights.size}), got shape {X.shape}"
+            )
         return X @ self.weights + self.bias
 
     def predict(self, X):
@@ -123,7 +126,7 @@ class Perceptron:
         y = np.asarray(y)
         if y.shape != (len(X),) or not np.isin(y, (0, 1)).all():
             raise ValueError(f"y: expected {len(X)} labels 0 or 1, got {y!r}")
-        self.weighted_sum(X[:1])                              # validates the shape of X
+        self.weighted_sum(X[:1])  # validates the shape of X
         errors = []
         for _ in range(epochs):
             mistakes = 0

@@ -14,6 +14,7 @@ the ones a model expects. Networks save and load through these (``Sequential.sav
 >>> load_npz(path, key="__meta__")
 ({'w': array([1., 1.])}, {'lr': 0.1})
 """
+
 from __future__ import annotations
 
 import inspect
@@ -29,7 +30,7 @@ from tinyrl.nn.activations import ACTIVATIONS
 from tinyrl.nn.dropout import Dropout
 from tinyrl.nn.layers import Dense
 
-ARCHITECTURE_KEY = "__architecture__"       # the metadata key of a saved network
+ARCHITECTURE_KEY = "__architecture__"  # the metadata key of a saved network
 LAYER_TYPES = {cls.__name__: cls for cls in (Dense, Dropout, *ACTIVATIONS.values())}
 
 
@@ -47,8 +48,11 @@ def save_npz(path, arrays: dict, metadata, *, key: str) -> None:
 
     ``np.savez``: an uncompressed ``.npz`` (``.npz`` is appended to a name without it).
     """
-    np.savez(path, **{name: np.asarray(a) for name, a in arrays.items()},
-             **{key: np.array(json.dumps(metadata))})
+    np.savez(
+        path,
+        **{name: np.asarray(a) for name, a in arrays.items()},
+        **{key: np.array(json.dumps(metadata))},
+    )
 
 
 def load_npz(path, *, key: str, allow_nonfinite=()) -> tuple[dict, object]:
@@ -80,27 +84,32 @@ def load_npz(path, *, key: str, allow_nonfinite=()) -> tuple[dict, object]:
         data = np.load(path, allow_pickle=False)
     except (zipfile.BadZipFile, EOFError) as error:
         bad_file(path, "an .npz file (a zip archive)", f"a truncated or damaged file ({error})")
-    except ValueError:                    # numpy took it for a pickle, which it may not load
+    except ValueError:  # numpy took it for a pickle, which it may not load
         bad_file(path, "an .npz file (a zip archive)", "other bytes (neither zip nor .npy)")
     if not isinstance(data, np.lib.npyio.NpzFile):
-        bad_file(path, "an .npz file (a zip archive)", f"a single .npy array of shape "
-                 f"{np.shape(data)}")
+        bad_file(
+            path, "an .npz file (a zip archive)", f"a single .npy array of shape {np.shape(data)}"
+        )
     with data:
         if key not in data.files:
-            bad_file(path, f"an .npz file saved with its {key!r} entry",
-                     f"the entries {data.files[:8]}")
+            bad_file(
+                path, f"an .npz file saved with its {key!r} entry", f"the entries {data.files[:8]}"
+            )
         arrays = {}
         for name in data.files:
             try:
                 arrays[name] = data[name]
-            except ValueError as error:   # allow_pickle=False refused an object array
+            except ValueError as error:  # allow_pickle=False refused an object array
                 bad_file(path, "arrays of numbers", f"{name!r} that is not one ({error})")
             except (zipfile.BadZipFile, EOFError, zlib.error) as error:
                 bad_file(path, "an intact .npz file", f"{name!r} damaged ({error})")
     raw = arrays.pop(key)
     if raw.ndim != 0 or raw.dtype.kind != "U":
-        bad_file(path, f"a JSON string in {key!r}", f"an array of shape {raw.shape} and dtype "
-                 f"{raw.dtype}")
+        bad_file(
+            path,
+            f"a JSON string in {key!r}",
+            f"an array of shape {raw.shape} and dtype {raw.dtype}",
+        )
     try:
         metadata = json.loads(str(raw))
     except json.JSONDecodeError as error:
@@ -122,8 +131,11 @@ def check_parameters(path, arrays: dict, params: dict, *, prefix: str = "") -> d
         bad_file(path, f"the arrays {[prefix + n for n in params]}", f"no {missing}")
     for name, p in params.items():
         if arrays[prefix + name].shape != p.shape:
-            bad_file(path, f"{prefix + name!r} of shape {p.shape}",
-                     f"shape {arrays[prefix + name].shape}")
+            bad_file(
+                path,
+                f"{prefix + name!r} of shape {p.shape}",
+                f"shape {arrays[prefix + name].shape}",
+            )
     return {name: arrays[prefix + name] for name in params}
 
 
@@ -134,10 +146,13 @@ def build_layers(path, architecture, *, rng) -> list:
     numbers (those taking ``rng=``: Dense, Dropout). Errors name the file.
     """
     if not isinstance(architecture, list) or not all(
-            isinstance(entry, dict) and isinstance(entry.get("type"), str)
-            for entry in architecture):
-        bad_file(path, f"a list of layers [{{'type': ...}}, ...] in {ARCHITECTURE_KEY!r}",
-                 repr(architecture)[:80])
+        isinstance(entry, dict) and isinstance(entry.get("type"), str) for entry in architecture
+    ):
+        bad_file(
+            path,
+            f"a list of layers [{{'type': ...}}, ...] in {ARCHITECTURE_KEY!r}",
+            repr(architecture)[:80],
+        )
     layers = []
     for entry in architecture:
         arguments = {k: v for k, v in entry.items() if k != "type"}

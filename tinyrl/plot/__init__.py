@@ -9,21 +9,33 @@
 
 from tinyrl.plot.animation import Episode, animate, frame_strip, record_episode, show_animation
 from tinyrl.plot.curves import (
-                                moving_average,
-                                plot_learning_curves,
-                                plot_training_run,
-                                save_learning_curve,
-                                stack_runs,
+    moving_average,
+    plot_learning_curves,
+    plot_training_run,
+    save_learning_curve,
+    stack_runs,
 )
 from tinyrl.plot.grid import plot_policy_panel, plot_residuals, plot_values
 from tinyrl.plot.images import digit_grid, misclassified_grid, tile_mosaic, weight_images
 from tinyrl.plot.qtable import plot_q_vs_value_iteration
 
 __all__ = [
-    "Episode", "animate", "frame_strip", "record_episode", "show_animation",
-    "digit_grid", "misclassified_grid", "tile_mosaic", "weight_images",
-    "plot_values", "plot_residuals", "plot_policy_panel",
-    "moving_average", "plot_learning_curves", "plot_training_run", "save_learning_curve",
+    "Episode",
+    "animate",
+    "frame_strip",
+    "record_episode",
+    "show_animation",
+    "digit_grid",
+    "misclassified_grid",
+    "tile_mosaic",
+    "weight_images",
+    "plot_values",
+    "plot_residuals",
+    "plot_policy_panel",
+    "moving_average",
+    "plot_learning_curves",
+    "plot_training_run",
+    "save_learning_curve",
     "stack_runs",
     "plot_q_vs_value_iteration",
 ]

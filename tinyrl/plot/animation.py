@@ -13,6 +13,7 @@ Three steps, each usable on its own:
 Embedded animations grow with frames x pixels, so :func:`animate` keeps at most
 `max_frames` evenly spaced frames at a small size by default (about 1-2 MB for 100 frames).
 """
+
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import animation as mpl_animation
@@ -49,8 +50,10 @@ class Episode:
         return len(self.rewards)
 
     def __repr__(self):
-        return (f"Episode(steps={len(self)}, return={self.total_reward:g}, "
-                f"terminated={self.terminated}, truncated={self.truncated})")
+        return (
+            f"Episode(steps={len(self)}, return={self.total_reward:g}, "
+            f"terminated={self.terminated}, truncated={self.truncated})"
+        )
 
 
 def record_episode(env, policy, *, seed=0, max_steps=1000):
@@ -73,8 +76,10 @@ def record_episode(env, policy, *, seed=0, max_steps=1000):
     """
     mode = getattr(env, "render_mode", None)
     if mode != "rgb_array":
-        raise ValueError(f"env must be made with render_mode='rgb_array' to record frames, "
-                         f"got render_mode={mode!r}")
+        raise ValueError(
+            f"env must be made with render_mode='rgb_array' to record frames, "
+            f"got render_mode={mode!r}"
+        )
     act = as_policy(policy)
     obs, _ = env.reset(seed=seed)
     frames, rewards = [env.render()], []
@@ -85,8 +90,9 @@ def record_episode(env, policy, *, seed=0, max_steps=1000):
         rewards.append(reward)
         if terminated or truncated:
             break
-    return Episode(np.stack(frames), np.asarray(rewards, dtype=float),
-                   bool(terminated), bool(truncated))
+    return Episode(
+        np.stack(frames), np.asarray(rewards, dtype=float), bool(terminated), bool(truncated)
+    )
 
 
 def _frames(frames):
@@ -135,7 +141,7 @@ def animate(frames, *, fps=30, max_frames=100, width=3.0, dpi=72, title=None):
         label.set_text(f"{title + ': ' if title else ''}step {t}")
         return image, label
 
-    interval = 1000.0 / fps * (len(frames) / len(keep))            # ms per shown frame
+    interval = 1000.0 / fps * (len(frames) / len(keep))  # ms per shown frame
     anim = mpl_animation.FuncAnimation(fig, draw, frames=keep, interval=interval, blit=False)
     plt.close(fig)
     return anim
@@ -181,8 +187,7 @@ def frame_strip(frames, *, n=6, width=1.6, title=None):
     frames = _frames(frames)
     keep = _evenly_spaced(len(frames), int(n))
     height = width * frames.shape[1] / frames.shape[2]
-    fig, axes = plt.subplots(1, len(keep), figsize=(width * len(keep), height + 0.5),
-                             squeeze=False)
+    fig, axes = plt.subplots(1, len(keep), figsize=(width * len(keep), height + 0.5), squeeze=False)
     for ax, t in zip(axes[0], keep):  # at most n panels
         ax.imshow(frames[t])
         ax.set_title(f"step {t}", fontsize=9)

@@ -8,6 +8,7 @@ deviation either side (``band="std"``) or the range from the worst to the best s
 >>> moving_average(np.array([0.0, 2.0, 4.0, 6.0]), window=2)   # the first point averages itself
 array([0., 1., 3., 5.])
 """
+
 from __future__ import annotations
 
 import os
@@ -17,8 +18,13 @@ import numpy as np
 
 from tinyrl._checks import check_choice, check_int
 
-__all__ = ["moving_average", "stack_runs", "plot_learning_curves", "plot_training_run",
-           "save_learning_curve"]
+__all__ = [
+    "moving_average",
+    "stack_runs",
+    "plot_learning_curves",
+    "plot_training_run",
+    "save_learning_curve",
+]
 
 
 def moving_average(x, window: int) -> np.ndarray:
@@ -55,8 +61,9 @@ def _series(run, metric: str) -> np.ndarray:
         values = metrics[metric] if metric in metrics else getattr(run, metric)
     values = np.asarray(values, dtype=np.float64)
     if values.ndim != 1:
-        raise ValueError(f"each run must be a History or an array of shape (episodes,), got "
-                         f"shape {values.shape}")
+        raise ValueError(
+            f"each run must be a History or an array of shape (episodes,), got shape {values.shape}"
+        )
     return values
 
 
@@ -80,8 +87,10 @@ def stack_runs(runs, metric: str = "returns") -> np.ndarray:
         runs = [runs]
     series = [_series(run, metric) for run in runs]
     if not series or min(len(s) for s in series) == 0:
-        raise ValueError(f"runs must hold at least one episode of {metric!r}, got "
-                         f"{[len(s) for s in series]} episodes per run")
+        raise ValueError(
+            f"runs must hold at least one episode of {metric!r}, got "
+            f"{[len(s) for s in series]} episodes per run"
+        )
     n = min(len(s) for s in series)
     return np.stack([s[:n] for s in series])  # (runs, n)
 
@@ -93,8 +102,10 @@ def _smoothed(group, metric: str, window: int, x: str):
         return np.arange(1, values.shape[1] + 1), moving_average(values, window), values
     runs = [group] if hasattr(group, "lengths") else list(group)
     if not runs or not all(hasattr(run, "lengths") for run in runs):
-        raise ValueError("x='steps' needs Histories (their lengths give the step of each "
-                         f"episode), got {type(group).__name__}")
+        raise ValueError(
+            "x='steps' needs Histories (their lengths give the step of each "
+            f"episode), got {type(group).__name__}"
+        )
     steps = [np.cumsum(run.lengths) for run in runs]  # environment step at each episode's end
     curves = [moving_average(_series(run, metric), window) for run in runs]
     if len(runs) == 1:
@@ -104,9 +115,17 @@ def _smoothed(group, metric: str, window: int, x: str):
     return grid, np.stack([np.interp(grid, s, c) for s, c in zip(steps, curves)]), None
 
 
-def plot_learning_curves(runs, *, window: int = 100, metric: str = "returns", band: str = "std",
-                         x: str = "episode", ax=None, title: str | None = None,
-                         show_raw: bool = True):
+def plot_learning_curves(
+    runs,
+    *,
+    window: int = 100,
+    metric: str = "returns",
+    band: str = "std",
+    x: str = "episode",
+    ax=None,
+    title: str | None = None,
+    show_raw: bool = True,
+):
     """Smoothed learning curves, one line per algorithm, each with a band over its seeds.
 
     Parameters
@@ -142,7 +161,7 @@ def plot_learning_curves(runs, *, window: int = 100, metric: str = "returns", ba
         mean = smooth.mean(axis=0)
         seeds = smooth.shape[0]
         text = label if seeds == 1 or label is None else f"{label} ({seeds} seeds)"
-        line, = ax.plot(xs, mean, label=text)
+        (line,) = ax.plot(xs, mean, label=text)
         if seeds == 1 and show_raw:
             ax.plot(xs, raw[0], color=line.get_color(), alpha=0.2, linewidth=0.8)
         if seeds > 1 and band is not None:
@@ -161,9 +180,9 @@ def plot_learning_curves(runs, *, window: int = 100, metric: str = "returns", ba
     return ax
 
 
-
-def plot_training_run(history, *, window: int = 20, eval_episodes: int = 10,
-                      title: str | None = None, ax=None):
+def plot_training_run(
+    history, *, window: int = 20, eval_episodes: int = 10, title: str | None = None, ax=None
+):
     """One run's training returns beside its greedy evaluations (the figure of ``tinyrl train``).
 
     The moving average of the training episodes' returns (epsilon-greedy, so below what the
@@ -187,12 +206,18 @@ def plot_training_run(history, *, window: int = 20, eval_episodes: int = 10,
     """
     window = check_int("window", window, low=1)
     eval_episodes = check_int("eval_episodes", eval_episodes, low=1)
-    ax = plot_learning_curves({"training episodes (epsilon-greedy)": history}, window=window,
-                              title=title, ax=ax)
+    ax = plot_learning_curves(
+        {"training episodes (epsilon-greedy)": history}, window=window, title=title, ax=ax
+    )
     # the episode after which each evaluation ran: the first whose end reaches its step
     episode = np.searchsorted(np.cumsum(history.lengths), history.eval_steps) + 1  # (evals,)
-    ax.plot(episode, history.eval_returns, "o-", markersize=3,
-            label=f"greedy evaluation ({eval_episodes} episodes)")
+    ax.plot(
+        episode,
+        history.eval_returns,
+        "o-",
+        markersize=3,
+        label=f"greedy evaluation ({eval_episodes} episodes)",
+    )
     ax.set_ylabel(f"return (training: moving average of {window} episodes)")
     ax.legend()
     return ax

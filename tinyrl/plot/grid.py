@@ -10,9 +10,9 @@ import numpy as np
 
 __all__ = ["plot_values", "plot_residuals", "plot_policy_panel"]
 
-ARROWS = np.array([[0, -1], [1, 0], [0, 1], [-1, 0]])   # (dx, drow) of up, right, down, left
+ARROWS = np.array([[0, -1], [1, 0], [0, 1], [-1, 0]])  # (dx, drow) of up, right, down, left
 WALL, CLIFF, EXIT_COLOURS = "0.55", "0.25", {1: "#2e9e4f", -1: "#d0413b", 0: "#4a78b5"}
-MAX_ANNOTATED_CELLS = 400     # above this, numbers and arrows would be unreadable: image only
+MAX_ANNOTATED_CELLS = 400  # above this, numbers and arrows would be unreadable: image only
 
 
 def _geometry(world):
@@ -26,8 +26,9 @@ def _geometry(world):
     return tuple(world.shape), cells, terminal, walls, cliffs, exits
 
 
-def plot_values(world, V, policy=None, *, ax=None, decimals=2, cmap="RdYlGn", title=None,
-                show_values=True):
+def plot_values(
+    world, V, policy=None, *, ax=None, decimals=2, cmap="RdYlGn", title=None, show_values=True
+):
     """Draw state values on a grid world, with the policy's arrows.
 
     Walls are grey, cliff cells dark grey; terminal cells are coloured by their exit reward
@@ -62,19 +63,38 @@ def plot_values(world, V, policy=None, *, ax=None, decimals=2, cmap="RdYlGn", ti
     image[cells[live, 0], cells[live, 1]] = V[live]
     scale = np.nanmax(np.abs(image)) if live.any() and np.isfinite(image).any() else 1.0
     colours = plt.get_cmap(cmap).with_extremes(bad="white")
-    ax.imshow(image if show_values else 0.0 * image, cmap=colours, vmin=-scale or -1,
-              vmax=scale or 1, alpha=0.85 if show_values else 0.15)
+    ax.imshow(
+        image if show_values else 0.0 * image,
+        cmap=colours,
+        vmin=-scale or -1,
+        vmax=scale or 1,
+        alpha=0.85 if show_values else 0.15,
+    )
     for mask, colour in ((walls, WALL), (cliffs, CLIFF)):
         for row, col in np.argwhere(mask):
             ax.add_patch(plt.Rectangle((col - 0.5, row - 0.5), 1, 1, color=colour))
     for (row, col), exit_reward in zip(cells[terminal], exits[terminal]):
         colour = EXIT_COLOURS[int(np.sign(exit_reward))]
         ax.add_patch(plt.Rectangle((col - 0.5, row - 0.5), 1, 1, color=colour))
-        ax.text(col, row, f"{exit_reward:+g}" if exit_reward else "goal", ha="center",
-                va="center", color="white", fontsize=12, fontweight="bold")
+        ax.text(
+            col,
+            row,
+            f"{exit_reward:+g}" if exit_reward else "goal",
+            ha="center",
+            va="center",
+            color="white",
+            fontsize=12,
+            fontweight="bold",
+        )
     if len(cells) <= MAX_ANNOTATED_CELLS:
-        _annotate(ax, cells[live], V[live], None if policy is None else np.asarray(policy)[live],
-                  decimals, show_values)
+        _annotate(
+            ax,
+            cells[live],
+            V[live],
+            None if policy is None else np.asarray(policy)[live],
+            decimals,
+            show_values,
+        )
     ax.set_xticks(np.arange(shape[1] + 1) - 0.5, minor=True)
     ax.set_yticks(np.arange(shape[0] + 1) - 0.5, minor=True)
     ax.grid(which="minor", color="white", linewidth=2)
@@ -86,14 +106,24 @@ def plot_values(world, V, policy=None, *, ax=None, decimals=2, cmap="RdYlGn", ti
 
 def _annotate(ax, cells, values, actions, decimals, show_values):
     """Write each value in its cell and draw the policy's arrow above it."""
-    lift = 0.18 if show_values else 0.0           # arrow above the number when both are shown
+    lift = 0.18 if show_values else 0.0  # arrow above the number when both are shown
     if show_values:
         for (row, col), v in zip(cells, values):
             ax.text(col, row + 0.25, f"{v:.{decimals}f}", ha="center", va="center", fontsize=9)
     if actions is not None:
-        d = ARROWS[actions]                                            # (n, 2)
-        ax.quiver(cells[:, 1], cells[:, 0] - lift, d[:, 0], d[:, 1], angles="xy",
-                  scale_units="xy", scale=2.2, pivot="middle", width=0.012, color="black")
+        d = ARROWS[actions]  # (n, 2)
+        ax.quiver(
+            cells[:, 1],
+            cells[:, 0] - lift,
+            d[:, 0],
+            d[:, 1],
+            angles="xy",
+            scale_units="xy",
+            scale=2.2,
+            pivot="middle",
+            width=0.012,
+            color="black",
+        )
 
 
 def plot_residuals(residuals, *, ax=None, tol=None, label=None, ylabel="residual"):
@@ -128,8 +158,9 @@ def plot_residuals(residuals, *, ax=None, tol=None, label=None, ylabel="residual
     return ax
 
 
-def plot_policy_panel(living_rewards=(-2.0, -0.1, -0.04, 0.01), *, layout="4x3", gamma=1.0,
-                      fig=None):
+def plot_policy_panel(
+    living_rewards=(-2.0, -0.1, -0.04, 0.01), *, layout="4x3", gamma=1.0, fig=None
+):
     """The lecture's 2x2 panel: optimal policies of the 4x3 room for four living rewards.
 
     Each panel is solved by value iteration; a panel whose values diverge (gamma = 1 with a
@@ -151,14 +182,21 @@ def plot_policy_panel(living_rewards=(-2.0, -0.1, -0.04, 0.01), *, layout="4x3",
     from tinyrl.mdp import value_iteration
 
     if len(living_rewards) != 4:
-        raise ValueError(f"living_rewards: expected 4 values for a 2x2 panel, got "
-                         f"{len(living_rewards)}")
+        raise ValueError(
+            f"living_rewards: expected 4 values for a 2x2 panel, got {len(living_rewards)}"
+        )
     fig = plt.figure(figsize=(9, 6.5)) if fig is None else fig
     for i, reward in enumerate(living_rewards):
         world = make("GridWorld-v0", layout=layout, living_reward=reward).unwrapped
         sol = value_iteration(world.mdp(), gamma=gamma)
         note = "values diverge: never leave" if sol.diverged else "optimal policy"
-        plot_values(world, sol.V, sol.policy, ax=fig.add_subplot(2, 2, i + 1),
-                    show_values=not sol.diverged, title=f"living reward {reward:+g}: {note}")
+        plot_values(
+            world,
+            sol.V,
+            sol.policy,
+            ax=fig.add_subplot(2, 2, i + 1),
+            show_values=not sol.diverged,
+            title=f"living reward {reward:+g}: {note}",
+        )
     fig.tight_layout()
     return fig

@@ -15,6 +15,7 @@ than a subplot per tile: hundreds of tiles stay fast to draw and small to store.
 >>> tiles.shape, int(np.isnan(tiles).sum())
 ((5, 11), 25)
 """
+
 import math
 
 import matplotlib.pyplot as plt
@@ -64,8 +65,10 @@ def _image_shape(n_pixels, image_shape):
         return side, side
     h, w = image_shape
     if h * w != n_pixels:
-        raise ValueError(f"image_shape {tuple(image_shape)} has {h * w} pixels, "
-                         f"the data has {n_pixels} per image")
+        raise ValueError(
+            f"image_shape {tuple(image_shape)} has {h * w} pixels, "
+            f"the data has {n_pixels} per image"
+        )
     return int(h), int(w)
 
 
@@ -77,8 +80,16 @@ def _axes(ax, figsize):
     return ax
 
 
-def weight_images(weights, *, image_shape=None, n_cols=None, scale="tile", cmap="RdBu_r",
-                  ax=None, title="First-layer weights: a tile per hidden unit"):
+def weight_images(
+    weights,
+    *,
+    image_shape=None,
+    n_cols=None,
+    scale="tile",
+    cmap="RdBu_r",
+    ax=None,
+    title="First-layer weights: a tile per hidden unit",
+):
     """Show first-layer weights as images: tile j is column j of `weights` reshaped.
 
     Red pixels raise unit j's input z_j = sum_k w_kj x_k + b_j when they are bright, blue
@@ -110,24 +121,35 @@ def weight_images(weights, *, image_shape=None, n_cols=None, scale="tile", cmap=
     check_choice("scale", scale, ("tile", "global"))
     n_in, n_units = weights.shape
     h, w = _image_shape(n_in, image_shape)
-    tiles = weights.T.reshape(n_units, h, w)                        # (n_units, h, w)
+    tiles = weights.T.reshape(n_units, h, w)  # (n_units, h, w)
     axis = (1, 2) if scale == "tile" else None
     largest = np.abs(tiles).max(axis=axis, keepdims=True)
-    tiles = tiles / np.where(largest > 0, largest, 1.0)             # in [-1, 1]
+    tiles = tiles / np.where(largest > 0, largest, 1.0)  # in [-1, 1]
     n_cols = n_cols or math.ceil(math.sqrt(n_units))
     mosaic = tile_mosaic(tiles, n_cols=n_cols)
     ax = _axes(ax, figsize=(max(4.5, 0.9 * n_cols + 1.5), 0.9 * math.ceil(n_units / n_cols) + 0.8))
-    colours = plt.get_cmap(cmap).with_extremes(bad="0.6")          # grey gaps: white means w=0
+    colours = plt.get_cmap(cmap).with_extremes(bad="0.6")  # grey gaps: white means w=0
     image = ax.imshow(mosaic, cmap=colours, vmin=-1, vmax=1, interpolation="nearest")
-    ax.figure.colorbar(image, ax=ax, fraction=0.04,
-                       label="w / max|w|" + (" per tile" if scale == "tile" else ""))
+    ax.figure.colorbar(
+        image, ax=ax, fraction=0.04, label="w / max|w|" + (" per tile" if scale == "tile" else "")
+    )
     if title:
         ax.set_title(title, fontsize=10)
     return ax
 
 
-def digit_grid(images, labels=None, predictions=None, *, image_shape=None, n_cols=10,
-               max_images=50, cmap="gray_r", ax=None, title=None):
+def digit_grid(
+    images,
+    labels=None,
+    predictions=None,
+    *,
+    image_shape=None,
+    n_cols=10,
+    max_images=50,
+    cmap="gray_r",
+    ax=None,
+    title=None,
+):
     """Show images on a grid, each captioned with its label (and prediction; wrong in red).
 
     Parameters
@@ -157,8 +179,9 @@ def digit_grid(images, labels=None, predictions=None, *, image_shape=None, n_col
         raise ValueError(f"images must have shape (n, n_pixels) or (n, h, w), got {images.shape}")
     for name, value in (("labels", labels), ("predictions", predictions)):
         if value is not None and len(value) != len(images):
-            raise ValueError(f"{name} must have one entry per image ({len(images)}), "
-                             f"got {len(value)}")
+            raise ValueError(
+                f"{name} must have one entry per image ({len(images)}), got {len(value)}"
+            )
     n = min(len(images), check_int("max_images", max_images, low=1))
     if n == 0:
         raise ValueError("images is empty: nothing to show")
@@ -166,7 +189,7 @@ def digit_grid(images, labels=None, predictions=None, *, image_shape=None, n_col
     n_cols = min(check_int("n_cols", n_cols, low=1), n)
     n_rows = math.ceil(n / n_cols)
     h, w = images.shape[1:]
-    pad = max(3, h // 2)                                            # room for a caption
+    pad = max(3, h // 2)  # room for a caption
     ax = _axes(ax, figsize=(0.8 * n_cols + 0.4, 0.95 * n_rows + 0.6))
     ax.imshow(tile_mosaic(images, n_cols=n_cols, pad=pad), cmap=cmap, interpolation="nearest")
     for i in range(n):  # one caption per drawn image (at most max_images)
@@ -177,8 +200,15 @@ def digit_grid(images, labels=None, predictions=None, *, image_shape=None, n_col
         if predictions is not None:
             text += f" / {predictions[i]}"
             colour = "black" if predictions[i] == labels[i] else "red"
-        ax.text(col * (w + pad) + w / 2 - 0.5, row * (h + pad) - 0.6, text, ha="center",
-                va="bottom", fontsize=8, color=colour)
+        ax.text(
+            col * (w + pad) + w / 2 - 0.5,
+            row * (h + pad) - 0.6,
+            text,
+            ha="center",
+            va="bottom",
+            fontsize=8,
+            color=colour,
+        )
     ax.set_ylim(n_rows * (h + pad) - pad - 0.5, -pad + 0.4)
     if title:
         ax.set_title(title)
@@ -202,12 +232,20 @@ def misclassified_grid(images, labels, predictions, *, max_images=30, **kwargs):
     """
     labels, predictions = np.asarray(labels), np.asarray(predictions)
     if labels.shape != predictions.shape or labels.shape != (len(images),):
-        raise ValueError(f"labels {labels.shape} and predictions {predictions.shape} must both "
-                         f"have shape ({len(images)},)")
+        raise ValueError(
+            f"labels {labels.shape} and predictions {predictions.shape} must both "
+            f"have shape ({len(images)},)"
+        )
     wrong = np.flatnonzero(labels != predictions)
     if len(wrong) == 0:
         raise ValueError("no misclassified images: every prediction equals its label")
-    kwargs.setdefault("title", f"{len(wrong)} of {len(labels)} misclassified "
-                               f"(caption: true / predicted)")
-    return digit_grid(np.asarray(images)[wrong], labels[wrong], predictions[wrong],
-                      max_images=max_images, **kwargs)
+    kwargs.setdefault(
+        "title", f"{len(wrong)} of {len(labels)} misclassified (caption: true / predicted)"
+    )
+    return digit_grid(
+        np.asarray(images)[wrong],
+        labels[wrong],
+        predictions[wrong],
+        max_images=max_images,
+        **kwargs,
+    )

@@ -7,6 +7,7 @@ max_a Q(s, a) with the arrows of argmax_a Q(s, a) from the agent's table, on the
 and the optimal policy from :func:`tinyrl.mdp.value_iteration`. Cells where the two greedy
 actions differ are outlined on the left.
 """
+
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
@@ -17,8 +18,16 @@ from tinyrl.plot.grid import plot_values
 __all__ = ["plot_q_vs_value_iteration"]
 
 
-def plot_q_vs_value_iteration(world, Q, solution=None, *, gamma: float = 1.0, fig=None,
-                              decimals: int = 2, titles=("Q-learning", "value iteration")):
+def plot_q_vs_value_iteration(
+    world,
+    Q,
+    solution=None,
+    *,
+    gamma: float = 1.0,
+    fig=None,
+    decimals: int = 2,
+    titles=("Q-learning", "value iteration"),
+):
     """Greedy policy and max-Q of a learned table beside value iteration's V* and policy.
 
     Parameters
@@ -53,13 +62,26 @@ def plot_q_vs_value_iteration(world, Q, solution=None, *, gamma: float = 1.0, fi
     mismatches = np.flatnonzero(live & (policy != solution.policy))
     fig = plt.figure(figsize=(10, 3.8)) if fig is None else fig
     left, right = fig.subplots(1, 2)
-    plot_values(world, Q.max(axis=1), policy, ax=left, decimals=decimals,
-                title=f"{titles[0]}: max_a Q(s, a), argmax_a Q(s, a)")
-    plot_values(world, solution.V, solution.policy, ax=right, decimals=decimals,
-                title=f"{titles[1]}: V*(s), optimal policy")
+    plot_values(
+        world,
+        Q.max(axis=1),
+        policy,
+        ax=left,
+        decimals=decimals,
+        title=f"{titles[0]}: max_a Q(s, a), argmax_a Q(s, a)",
+    )
+    plot_values(
+        world,
+        solution.V,
+        solution.policy,
+        ax=right,
+        decimals=decimals,
+        title=f"{titles[1]}: V*(s), optimal policy",
+    )
     for row, col in np.asarray(unwrapped.state_cells)[mismatches]:
-        left.add_patch(plt.Rectangle((col - 0.5, row - 0.5), 1, 1, fill=False, edgecolor="red",
-                                     linewidth=2.5))
+        left.add_patch(
+            plt.Rectangle((col - 0.5, row - 0.5), 1, 1, fill=False, edgecolor="red", linewidth=2.5)
+        )
     if mismatches.size:
         left.set_xlabel(f"red: {mismatches.size} cell(s) where the greedy actions differ")
     fig.tight_layout()

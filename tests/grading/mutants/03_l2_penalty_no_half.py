@@ -4,4 +4,4 @@ import numpy as np
 
 
 def l2_penalty(W, lam):
-    return float(lam * np.sum(W ** 2))
+    return float(lam * np.sum(W**2))

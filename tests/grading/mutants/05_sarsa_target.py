@@ -9,11 +9,11 @@ def q_learning(env, *, episodes, alpha, gamma, epsilon, seed):
     Q = np.zeros((env.observation_space.n, env.action_space.n))
     for episode in range(episodes):
         state, _ = env.reset(seed=seed if episode == 0 else None)
-        action = epsilon_greedy(Q[state], epsilon, rng)  # noqa: F821 (the solution's)
+        action = epsilon_greedy(Q[state], epsilon, rng)
         done = False
         while not done:
             next_state, reward, terminated, truncated, _ = env.step(action)
-            next_action = epsilon_greedy(Q[next_state], epsilon, rng)  # noqa: F821
+            next_action = epsilon_greedy(Q[next_state], epsilon, rng)
             target = reward if terminated else reward + gamma * Q[next_state, next_action]
             Q[state, action] += alpha * (target - Q[state, action])
             state, action, done = next_state, next_action, terminated or truncated

@@ -15,10 +15,10 @@ def dqn_gradient_step(online, target, obs, actions, rewards, next_obs, terminate
     grad_q[rows, actions] = delta
     online.backward(grad_q)
     total = {name: g.copy() for name, g in online.gradients().items()}
-    online.forward(next_obs)                     # d(-gamma max Q(s', .))/d theta as well
+    online.forward(next_obs)  # d(-gamma max Q(s', .))/d theta as well
     grad_next = np.zeros_like(q)
     grad_next[rows, best] = -gamma * ~terminated * delta
     online.backward(grad_next)
     for name, p in online.parameters().items():
         p -= lr * (total[name] + online.gradients()[name])
-    return float(0.5 * len(y) * np.sum(delta ** 2))
+    return float(0.5 * len(y) * np.sum(delta**2))

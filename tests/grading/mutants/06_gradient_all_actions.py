@@ -4,7 +4,7 @@ import numpy as np
 
 
 def dqn_gradient_step(online, target, obs, actions, rewards, next_obs, terminated, gamma, lr):
-    y = td_target(rewards, target.forward(next_obs), terminated, gamma)  # noqa: F821
+    y = td_target(rewards, target.forward(next_obs), terminated, gamma)
     q = online.forward(obs)
     online.backward((q - y[:, None]) / len(y))
     gradients = online.gradients()

@@ -1,6 +1,6 @@
 # expect: fails=buffer_ring mistake=never_overwrites
 # Once full, new transitions are dropped: the buffer keeps the oldest ones.
-_ReplayBuffer = ReplayBuffer  # noqa: F821 (the solution's class, defined above)
+_ReplayBuffer = ReplayBuffer
 
 
 class ReplayBuffer(_ReplayBuffer):

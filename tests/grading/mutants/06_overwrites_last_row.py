@@ -1,6 +1,6 @@
 # expect: fails=buffer_ring mistake=overwrites_last_row
 # The write position stops at the last row instead of wrapping around to 0.
-_ReplayBuffer = ReplayBuffer  # noqa: F821 (the solution's class, defined above)
+_ReplayBuffer = ReplayBuffer
 
 
 class ReplayBuffer(_ReplayBuffer):

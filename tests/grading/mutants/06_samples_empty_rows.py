@@ -1,6 +1,6 @@
 # expect: fails=buffer_sample mistake=samples_empty_rows
 # Samples indices over the whole capacity, including rows never written.
-_ReplayBuffer = ReplayBuffer  # noqa: F821 (the solution's class, defined above)
+_ReplayBuffer = ReplayBuffer
 
 
 class ReplayBuffer(_ReplayBuffer):
