@@ -199,3 +199,35 @@ def test_huge_finite_values_are_stored():
     buf = ReplayBuffer(4, obs_shape=(2,), dtype=np.float64)
     buf.add(np.array([1e200, 0.0]), 0, 1.0, np.array([1e200, 1.0]), False)
     assert len(buf) == 1 and buf.obs[0, 0] == 1e200
+
+
+@pytest.mark.parametrize("reward", [True, np.bool_(False), np.array([1.0]), None], ids=repr)
+def test_a_reward_that_is_not_a_number_is_refused_also_on_the_fast_path(reward):
+    buf = ReplayBuffer(4, obs_shape=(2,))
+    with pytest.raises(ValueError, match=r"^reward: expected a finite number, got "):
+        buf.add(np.zeros(2), 0, reward, np.zeros(2), False)  # True used to be stored as 1
+    assert len(buf) == 0
+
+
+@pytest.mark.parametrize("reward", [1, np.int64(-2), np.float32(0.5), np.float64(0.25)], ids=repr)
+def test_ints_and_numpy_rewards_are_stored(reward):
+    buf = ReplayBuffer(4, obs_shape=(2,))
+    buf.add(np.zeros(2), 0, reward, np.zeros(2), False)
+    assert buf.rewards[0] == reward
+
+
+@pytest.mark.parametrize("name", ["terminated", "truncated"])
+@pytest.mark.parametrize("flag", ["False", None, 0, 1.0, np.array([False])], ids=repr)
+def test_flags_must_be_bools(name, flag):
+    buf = ReplayBuffer(4, obs_shape=(2,))
+    flags = {"terminated": False, "truncated": False, name: flag}
+    with pytest.raises(ValueError, match=rf"^{name}: expected a bool, got "):
+        buf.add(np.zeros(2), 0, 0.0, np.zeros(2), **flags)  # "False" used to be stored True
+    assert len(buf) == 0
+    buf.add(np.zeros(2), 0, 0.0, np.zeros(2), np.bool_(True), np.array(True))
+    assert buf.terminated[0] and buf.truncated[0]
+
+
+def test_a_capacity_beyond_the_memory_is_refused_before_allocating():
+    with pytest.raises(ValueError, match=r"^capacity: expected an int <= \d+ \(transitions of "):
+        ReplayBuffer(10**13, obs_shape=(4,))  # used to raise a bare MemoryError

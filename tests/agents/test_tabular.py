@@ -237,3 +237,77 @@ def test_states_and_actions_outside_their_spaces_are_refused(call, match):
         call(agent)
     np.testing.assert_array_equal(agent.Q, before)
     assert agent.act(np.int64(1), explore=False) == 1  # numpy ints are fine
+
+
+# -- rewards, flags, spaces and seeds: refused with the argument's name (review of issue 12) --
+AGENTS = [QLearning, Sarsa, ExpectedSarsa]
+
+
+@pytest.mark.parametrize("cls", AGENTS)
+@pytest.mark.parametrize("reward", [float("nan"), float("inf"), np.float64("nan")], ids=repr)
+def test_non_finite_reward_is_refused_before_it_reaches_q(cls, reward):
+    agent = cls(DISCRETE_3, DISCRETE_2, seed=0)
+    with pytest.raises(ValueError, match=r"^reward: expected a finite number, got -?(nan|inf)$"):
+        agent.observe(0, 1, reward, 1, False, False)
+    assert np.isfinite(agent.Q).all() and agent.steps == 0
+
+
+@pytest.mark.parametrize(
+    "reward, got",
+    [("1.0", "str '1.0'"), (None, "NoneType None"), (np.array([1.0]), "ndarray"), (True, "bool")],
+    ids=repr,
+)
+def test_reward_of_another_type_is_refused_with_its_name(reward, got):
+    agent = _agent()
+    with pytest.raises(ValueError, match=rf"^reward: expected a finite number, got {got}"):
+        agent.observe(0, 1, reward, 1, False, False)
+
+
+@pytest.mark.parametrize("reward", [1, np.float32(1.0), np.float64(1.0), np.int64(1)], ids=repr)
+def test_ints_and_numpy_rewards_give_the_same_update_as_a_float(reward):
+    agent, reference = _agent(), _agent()
+    agent.observe(0, 1, reward, 1, False, False)
+    reference.observe(0, 1, 1.0, 1, False, False)
+    np.testing.assert_array_equal(agent.Q, reference.Q)
+
+
+@pytest.mark.parametrize("name", ["terminated", "truncated"])
+@pytest.mark.parametrize("flag", ["False", None, 0.0, 1, np.array([True])], ids=repr)
+def test_terminated_and_truncated_must_be_bools(name, flag):
+    agent = _agent()
+    flags = {"terminated": False, "truncated": False, name: flag}
+    with pytest.raises(ValueError, match=rf"^{name}: expected a bool, got "):
+        agent.observe(0, 1, 1.0, 1, **flags)  # "False" used to end the episode
+    assert agent.steps == agent.episodes == 0
+
+
+def test_numpy_bools_are_flags():
+    agent = _agent()
+    agent.observe(0, 1, 1.0, 1, np.bool_(True), np.array(False))
+    assert agent.episodes == 1 and agent.Q[0, 1] == 1.0 + 0.5 * (1.0 - 1.0)
+
+
+@pytest.mark.parametrize("n", [2.5, True, 0, -3, "4"], ids=repr)
+def test_space_sizes_are_ints_of_at_least_one(n):
+    from types import SimpleNamespace
+
+    bad = SimpleNamespace(n=n, shape=())
+    with pytest.raises(ValueError, match=r"^observation_space\.n: expected an int >= 1, got"):
+        QLearning(bad, DISCRETE_2)  # 2.5 used to give 2 states, True 1
+    with pytest.raises(ValueError, match=r"^action_space\.n: expected an int >= 1, got"):
+        QLearning(DISCRETE_2, bad)
+    start = SimpleNamespace(n=3, shape=(), start=1.5)
+    with pytest.raises(ValueError, match=r"^observation_space\.start: expected an int, got"):
+        QLearning(start, DISCRETE_2)
+
+
+@pytest.mark.parametrize("seed", [-1, 1.5, "0", True], ids=repr)
+def test_seed_is_checked(seed):
+    with pytest.raises(ValueError, match=r"^seed: expected an int >= 0 or None"):
+        QLearning(DISCRETE_2, DISCRETE_2, seed=seed)
+
+
+def test_seed_may_be_a_generator():
+    a = QLearning(DISCRETE_3, DISCRETE_2, seed=np.random.default_rng(3))
+    b = QLearning(DISCRETE_3, DISCRETE_2, seed=3)
+    assert [a.act(0) for _ in range(20)] == [b.act(0) for _ in range(20)]

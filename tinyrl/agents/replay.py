@@ -25,6 +25,7 @@ around, so adding a transition is O(1) and, once full, overwrites the oldest one
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -37,6 +38,11 @@ from tinyrl._checks import (
     check_number,
     fail,
 )
+from tinyrl.agents._flags import check_bool
+
+# Rewards of these types take the fast finiteness test of ``add``; any other one (bool too:
+# it is never a number) goes through check_number, which refuses it or makes it a float.
+_FAST_REWARD_TYPES = frozenset({float, np.float64, np.float32})
 
 
 @dataclass
@@ -71,13 +77,32 @@ class Batch:
         return len(self.actions)
 
 
+def _physical_memory() -> int | None:
+    """The machine's memory in bytes, or None where the OS does not say (Windows)."""
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (AttributeError, OSError, ValueError):
+        return None
+
+
+def _fits(memory: int | None, row: int) -> str:
+    """What the message of a capacity too large for the memory says it expected."""
+    if memory is None:
+        return f"an int whose storage ({row} bytes per transition) can be allocated"
+    return (
+        f"an int <= {memory // row} (transitions of {row} bytes that fit in this machine's "
+        f"{memory / 2**30:.1f} GiB)"
+    )
+
+
 class ReplayBuffer:
     """A ring buffer of the last ``capacity`` transitions, with seeded uniform sampling.
 
     Parameters
     ----------
     capacity : int
-        Maximum number of transitions kept; older ones are overwritten.
+        Maximum number of transitions kept; older ones are overwritten. The storage of all
+        of them is allocated at once, so it must fit in the machine's memory.
     obs_shape : tuple of int
         Shape of one observation, e.g. ``(4,)`` for CartPole (``observation_space.shape``).
     dtype : numpy dtype, default float32
@@ -118,12 +143,19 @@ class ReplayBuffer:
         self.obs_shape = obs_shape
         self.dtype = np.dtype(dtype)
         self.rng = rng if rng is not None else np.random.default_rng(seed)
-        self.obs = np.zeros((self.capacity, *obs_shape), dtype=self.dtype)
-        self.next_obs = np.zeros_like(self.obs)
-        self.actions = np.zeros(self.capacity, dtype=np.int64)
-        self.rewards = np.zeros(self.capacity, dtype=self.dtype)
-        self.terminated = np.zeros(self.capacity, dtype=bool)
-        self.truncated = np.zeros(self.capacity, dtype=bool)
+        row = (2 * math.prod(obs_shape) + 1) * self.dtype.itemsize + 8 + 2  # bytes per transition
+        memory = _physical_memory()
+        if memory is not None and self.capacity * row > memory:
+            fail("capacity", _fits(memory, row), capacity)
+        try:
+            self.obs = np.zeros((self.capacity, *obs_shape), dtype=self.dtype)
+            self.next_obs = np.zeros_like(self.obs)
+            self.actions = np.zeros(self.capacity, dtype=np.int64)
+            self.rewards = np.zeros(self.capacity, dtype=self.dtype)
+            self.terminated = np.zeros(self.capacity, dtype=bool)
+            self.truncated = np.zeros(self.capacity, dtype=bool)
+        except MemoryError:
+            fail("capacity", _fits(memory, row), capacity)
         self._pos = 0  # the row the next transition is written to
         self._size = 0  # rows filled so far, at most capacity
 
@@ -160,8 +192,10 @@ class ReplayBuffer:
             An int or integral NumPy scalar, >= 0 (< n_actions if given): no float is
             truncated and no negative index wraps around.
         reward : float
-            Finite.
+            A finite number (not a bool).
         terminated, truncated : bool
+            ``bool``, ``numpy.bool_`` or a 0-d bool array; anything else (``"False"``, 0) is
+            refused, not read as true or false.
         """
         obs, next_obs = np.asarray(obs), np.asarray(next_obs)
         if obs.shape != self.obs_shape or next_obs.shape != self.obs_shape:
@@ -171,13 +205,19 @@ class ReplayBuffer:
             )
         action = check_index("action", action, self.n_actions)
         try:  # one cheap test: a NaN or inf anywhere makes the dot product NaN or inf
-            finite = math.isfinite(reward) and math.isfinite(np.vdot(obs, next_obs))
-        except TypeError:
+            finite = (
+                type(reward) in _FAST_REWARD_TYPES
+                and math.isfinite(reward)
+                and math.isfinite(np.vdot(obs, next_obs))
+            )
+        except (TypeError, ValueError):  # e.g. arrays of strings
             finite = False
         if not finite:  # say which (or pass: finite values whose product overflowed)
             check_finite_array("obs", obs)
             check_finite_array("next_obs", next_obs)
-            check_number("reward", reward)
+            reward = check_number("reward", reward)
+        terminated = check_bool("terminated", terminated)
+        truncated = check_bool("truncated", truncated)
         i = self._pos
         self.obs[i] = obs
         self.actions[i] = action

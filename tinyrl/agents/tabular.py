@@ -30,6 +30,8 @@ in ``tinyrl.envs.DiscretizeObservation`` first.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from tinyrl._checks import (
@@ -37,9 +39,11 @@ from tinyrl._checks import (
     check_choice,
     check_gamma,
     check_index,
+    check_int,
     check_number,
     fail,
 )
+from tinyrl.agents._flags import check_bool
 from tinyrl.agents._lookup import ScheduleLookup
 from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy, greedy_action
 from tinyrl.agents.schedules import as_schedule
@@ -95,7 +99,10 @@ def _discrete_size(space, name: str) -> tuple[int, int]:
     """(n, start) of a Discrete space, duck-typed; a clear error for anything else."""
     n = getattr(space, "n", None)
     if n is not None and tuple(getattr(space, "shape", ()) or ()) == ():
-        return int(n), int(getattr(space, "start", 0))
+        return (
+            check_int(f"{name}.n", n, low=1),
+            check_int(f"{name}.start", getattr(space, "start", 0)),
+        )
     if name == "observation_space" and hasattr(space, "low") and hasattr(space, "high"):
         raise TypeError(
             f"a tabular agent needs a Discrete observation_space, got the continuous "
@@ -128,8 +135,9 @@ class TabularAgent:
         decaying step size (e.g. ``alpha=Polynomial(power=0.8)``).
     initial_q : float
         The initial value of every Q(s, a) (optimistic values encourage exploration).
-    seed : int or None
-        Seeds the agent's own ``numpy.random.Generator`` (exploration and tie breaking).
+    seed : int >= 0, None or numpy.random.Generator
+        Seeds the agent's own ``numpy.random.Generator`` (exploration and tie breaking), or
+        is that generator.
 
     Attributes
     ----------
@@ -172,6 +180,8 @@ class TabularAgent:
         self.visits = np.zeros((self.n_states, self.n_actions), dtype=np.int64)
         self._alpha_at = ScheduleLookup(self.alpha)  # alpha(t), read from a table
         self._rate_at = ScheduleLookup(self.exploration.schedule)
+        if not isinstance(seed, np.random.Generator):
+            seed = check_int("seed", seed, low=0, allow_none=True)
         self.rng = np.random.default_rng(seed)
         self.steps = 0
         self.episodes = 0
@@ -218,13 +228,21 @@ class TabularAgent:
         """One TD update from the transition (s, a, r, s'); returns ``{"td_error": |delta|}``.
 
         States and actions must be ints (or integral NumPy scalars) in their spaces: a float
-        is not truncated, and a negative index does not wrap around to the end of Q.
+        is not truncated, and a negative index does not wrap around to the end of Q. The
+        reward must be a finite number (one NaN would spread through Q), ``terminated`` and
+        ``truncated`` bools (``numpy.bool_`` too; ``"False"`` is not false).
         """
         s, s_next = self._state(obs), self._state(next_obs, "next_obs")
         a = check_index("action", action, self.n_actions, start=self._a0)
+        if not (type(reward) is float and math.isfinite(reward)):  # the fast path: a float
+            reward = check_number("reward", reward)
+        terminated, truncated = (
+            check_bool("terminated", terminated),
+            check_bool("truncated", truncated),
+        )
         if self.decay_per == "visit":
             self._alpha = self._alpha_at(int(self.visits[s, a]))
-        delta = self._update(s, a, reward, s_next, bool(terminated), bool(truncated))
+        delta = self._update(s, a, reward, s_next, terminated, truncated)
         self.visits[s, a] += 1
         self.steps += 1
         if terminated or truncated:
