@@ -563,3 +563,127 @@ def test_load_refuses_bad_files_with_one_clear_error(tmp_path):
     with pytest.raises(FileNotFoundError):
         DQN.load(tmp_path / "missing.npz")
     assert DQN.load(tmp_path / "good.npz").steps == 0
+
+
+# -- review of issue 12: flags, seeds, observations, files, config --------------------------
+@pytest.mark.parametrize("name", ["terminated", "truncated"])
+@pytest.mark.parametrize("flag", ["False", None, 0, 1.0], ids=repr)
+def test_flags_must_be_bools(name, flag):
+    agent = small_agent()
+    flags = {"terminated": False, "truncated": False, name: flag}
+    with pytest.raises(ValueError, match=rf"^{name}: expected a bool, got "):
+        agent.observe(np.zeros(3), 0, 1.0, np.zeros(3), **flags)  # "False" was terminal
+    assert len(agent.buffer) == 0 and agent.steps == 0
+
+
+def test_a_bool_reward_is_refused():
+    agent = small_agent()
+    with pytest.raises(ValueError, match=r"^reward: expected a finite number, got bool True$"):
+        agent.observe(np.zeros(3), 0, True, np.zeros(3), False, False)  # bool is no number
+
+
+@pytest.mark.parametrize("seed", [-1, 1.5, "0", True], ids=repr)
+def test_seed_is_checked(seed):
+    with pytest.raises(ValueError, match=r"^seed: expected an int >= 0 or None, got "):
+        small_agent(seed=seed)
+
+
+@pytest.mark.parametrize("explore", [True, False])
+@pytest.mark.parametrize(
+    "obs, match",
+    [
+        (np.zeros(4), r"^obs: expected an array of shape \(3,\), got shape \(4,\)$"),
+        ("garbage", r"^obs: expected an array of shape \(3,\), got shape \(\)$"),
+        (np.array([0.0, np.nan, 0.0]), r"^obs: expected finite values, got nan at index 1$"),
+        (np.array([np.inf, 0.0, 0.0]), r"^obs: expected finite values, got inf at index 0$"),
+    ],
+    ids=["shape", "str", "nan", "inf"],
+)
+def test_act_checks_obs_also_while_exploring(obs, match, explore):
+    agent = small_agent()  # epsilon = 1: every exploring act is random
+    with pytest.raises(ValueError, match=match):
+        agent.act(obs, explore=explore)  # exploring used to return an action; greedy 0 on NaN
+
+
+def test_act_on_huge_finite_obs_is_not_refused():
+    agent = small_agent(epsilon_start=0.0, epsilon_end=0.0)
+    assert agent.act(np.array([1e200, 1e200, 0.0])) in range(4)  # the dot product overflows
+
+
+def _resaved(tmp_path, change):
+    """A good agent file with its metadata changed by ``change(meta)``."""
+    small_agent().save(tmp_path / "good.npz")
+    with np.load(tmp_path / "good.npz") as data:
+        arrays = dict(data)
+    meta = json.loads(str(arrays["__dqn__"]))
+    change(meta)
+    path = tmp_path / "bad.npz"
+    np.savez(path, **{**arrays, "__dqn__": np.array(json.dumps(meta))})
+    return path
+
+
+@pytest.mark.parametrize("field", ["steps", "updates"])
+@pytest.mark.parametrize("value", ["abc", -5, 1.5, None, True], ids=repr)
+def test_load_refuses_bad_step_counts_naming_the_file(tmp_path, field, value):
+    path = _resaved(tmp_path, lambda meta: meta.update({field: value}))
+    with pytest.raises(ValueError, match=rf"^{path}: expected a DQN .*{field}: expected an int"):
+        DQN.load(path)  # -5 used to load with epsilon 1.0006, "abc" to fail without the file
+
+
+@pytest.mark.parametrize(
+    "field, value, match",
+    [
+        ("hidden", [10**7, 10**7], r"q/: expected weights of the shapes"),
+        ("hidden", [8, 8], r"q/: expected weights of the shapes"),
+        ("buffer_size", 10**13, r"capacity: expected an int <="),
+    ],
+    ids=["huge-hidden", "other-hidden", "huge-buffer"],
+)
+def test_load_refuses_sizes_in_the_metadata_before_building(tmp_path, field, value, match):
+    path = _resaved(tmp_path, lambda meta: meta["config"].update({field: value}))
+    with pytest.raises(ValueError, match=rf"^{path}: expected a DQN .*{match}"):
+        DQN.load(path)  # used to be a MemoryError, before any weight was compared
+
+
+def test_load_refuses_a_huge_action_count_before_building(tmp_path):
+    path = _resaved(tmp_path, lambda meta: meta.update({"n_actions": 10**12}))
+    with pytest.raises(ValueError, match=rf"^{path}: expected a DQN .*q/: expected weights"):
+        DQN.load(path)
+
+
+@pytest.mark.parametrize("value", ["False", "no", 0.5, 0, None], ids=repr)
+def test_double_must_be_a_bool(value):
+    with pytest.raises(ValueError, match=r"^double: expected a bool, got "):
+        DQNConfig(double=value)  # DQNConfig(double="False").double used to be True
+    assert DQNConfig(double=np.bool_(False)).double is False
+
+
+def test_hidden_may_be_any_int_sequence_and_dtype_a_numpy_dtype():
+    assert DQNConfig(hidden=np.array([64, 32])).hidden == (64, 32)
+    assert all(type(h) is int for h in DQNConfig(hidden=np.array([64])).hidden)
+    assert DQNConfig(hidden=[16]).hidden == DQNConfig(hidden=16).hidden == (16,)
+    assert DQNConfig(dtype=np.dtype("float64")).dtype == DQNConfig(dtype=np.float64).dtype
+    with pytest.raises(ValueError, match=r"^hidden: expected a tuple of ints >= 1, got "):
+        DQNConfig(hidden=np.array([64.0, 32.0]))
+    with pytest.raises(ValueError, match=r"^dtype: expected one of 'float32', 'float64', got "):
+        DQNConfig(dtype=np.array([1]))  # used to be a raw TypeError of numpy's
+
+
+def test_module_docstring_tells_what_the_lecture_preset_does():
+    doc = " ".join(dqn_module.__doc__.split())
+    c = DQNConfig.lecture()
+    assert "is exactly this" not in doc  # the preset trains with Adam, not theta - lr * grad
+    assert c.optimizer == "adam" and "Adam" in doc
+    assert c.learning_starts > 0 and "learning_starts" in doc
+    assert c.reward_clip == 1.0 and "clip(r, -1, 1)" in doc  # seeds/002: reward clipping
+
+
+def test_reward_clip_comment_agrees_with_the_lecture_preset():
+    import inspect
+
+    import tinyrl.agents.dqn_config as config_module
+
+    line = next(
+        s for s in inspect.getsource(config_module).splitlines() if s.strip().startswith("reward_")
+    )
+    assert "lecture(): c=1" in line and DQNConfig.lecture().reward_clip == 1.0

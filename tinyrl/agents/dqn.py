@@ -1,14 +1,17 @@
 """Deep Q-learning (DQN): Q-learning with a neural network, experience replay and a target net.
 
 The lecture's algorithm (MIT 6.S094, "Deep Q-Learning Algorithm"; "Reinforcement learning
-from zero to deep", "Fixed Target Q-Network"); :meth:`DQNConfig.lecture` is exactly this:
+from zero to deep", "Fixed Target Q-Network"), as :meth:`DQNConfig.lecture` runs it:
 
     initialise the replay memory D and Q_theta with random weights; theta^- <- theta
     every step: a = epsilon-greedy in Q_theta(s, .); take a, observe r, s'; store it in D;
-                one gradient step on a mini-batch (s, a, r, s', terminated) from D:
-                    y          = td_target(r, Q_theta^-(s', .), terminated, gamma)
+                once D holds learning_starts transitions, one gradient step on a
+                mini-batch (s, a, r, s', terminated) from D:
+                    y          = td_target(clip(r, -1, 1), Q_theta^-(s', .), terminated, gamma)
                     L, dL/dQ   = q_loss_gradient(Q_theta(s, .), a, y)
-                    theta     <- theta - lr * dL/dtheta   (backprop of dL/dQ through Q_theta)
+                    theta     <- one optimiser step on dL/dtheta (backprop of dL/dQ
+                                 through Q_theta): Adam (or RMSprop), the lecture's
+                                 "variants of gradient descent" theta - lr * dL/dtheta
                 every C steps: theta^- <- theta
 
 The target ``y`` is a *label* from the frozen theta^-: it is not differentiated, so only the
@@ -21,10 +24,18 @@ and gradient-norm clipping, soft target updates, Adam or RMSprop (the default is
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
-from tinyrl._checks import ArgumentTypeError, check_choice, check_index, check_int, fail
+from tinyrl._checks import (
+    ArgumentTypeError,
+    check_choice,
+    check_finite_array,
+    check_index,
+    check_int,
+    fail,
+)
 from tinyrl.agents import dqn_files
 from tinyrl.agents.dqn_config import LOSSES, OPTIMIZERS, DQNConfig
 from tinyrl.agents.exploration import EpsilonGreedy
@@ -140,7 +151,7 @@ class DQN:
     config : DQNConfig, optional
         All hyper-parameters at once (e.g. ``DQNConfig.lecture()``); keyword arguments
         override its fields.
-    seed : int, optional
+    seed : int >= 0, optional
         Seeds the initial weights, the exploration and the replay sampling.
     **hyperparameters
         Any field of :class:`DQNConfig`, e.g. ``hidden=(64, 64), lr=5e-4, double=False``.
@@ -187,7 +198,7 @@ class DQN:
         self.obs_shape, self.n_actions, self._first_action = _check_spaces(
             observation_space, action_space
         )
-        self.seed = seed
+        self.seed = seed = check_int("seed", seed, low=0, allow_none=True)
         net_seed, buffer_seed, act_seed = np.random.SeedSequence(seed).spawn(3)
         self.rng = np.random.default_rng(act_seed)
         self.q_network = MLP(
@@ -244,27 +255,44 @@ class DQN:
     def act(self, obs, explore: bool = True) -> int:
         """epsilon-greedy in Q_theta(obs, .) when ``explore``, else greedy (argmax).
 
-        Exploring steps skip the forward pass. Network outputs hardly ever tie, so the
-        greedy action is the first argmax (no tie-breaking draw).
+        Exploring steps skip the forward pass (but not the check of ``obs``). Network
+        outputs hardly ever tie, so the greedy action is the first argmax (no tie-breaking
+        draw).
 
         Parameters
         ----------
         obs : ndarray of shape (n_features,)
+            Finite numbers; another shape, NaN or inf is a ``ValueError``.
         explore : bool
         """
+        obs = self._check_obs(obs)
         a = (
             self.exploration.random_action(self.rng, self.epsilon, self.n_actions)
             if explore
             else None
         )
         if a is None:
-            if np.shape(obs) != self.obs_shape:
-                raise ValueError(
-                    f"obs: expected an array of shape {self.obs_shape}, got shape {np.shape(obs)}"
-                )
             self._obs_row[0] = obs
             a = int(self.q_network.forward(self._obs_row).argmax())  # (1, n_actions) -> index
         return self._first_action + a
+
+    def _check_obs(self, obs) -> np.ndarray:
+        """``obs`` as an array of shape obs_shape with finite values, else a ValueError.
+
+        One dot product tests finiteness (NaN or inf anywhere makes it NaN or inf); only
+        then, or for an array that is no number, does ``check_finite_array`` look closer.
+        """
+        obs = np.asarray(obs)
+        if obs.shape != self.obs_shape:
+            raise ValueError(
+                f"obs: expected an array of shape {self.obs_shape}, got shape {obs.shape}"
+            )
+        try:
+            if math.isfinite(np.vdot(obs, obs)):
+                return obs
+        except (TypeError, ValueError):  # e.g. an array of strings
+            pass
+        return check_finite_array("obs", obs)  # raises, or passes if the product overflowed
 
     # -- learning -----------------------------------------------------------------------
     def observe(self, obs, action, reward, next_obs, terminated, truncated) -> dict:

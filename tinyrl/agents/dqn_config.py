@@ -29,6 +29,7 @@ from tinyrl._checks import (
     check_probability,
     fail,
 )
+from tinyrl.agents._flags import check_bool
 from tinyrl.nn import optim
 from tinyrl.nn.layers import INITIALISERS
 
@@ -58,7 +59,7 @@ class DQNConfig:
     :meth:`lecture` gives the lecture's algorithm instead.
     """
 
-    hidden: tuple = (128, 128)  # widths of the Q-network's hidden ReLU layers
+    hidden: tuple = (128, 128)  # widths of the Q-network's hidden ReLU layers (any int sequence)
     init: str = "glorot"  # Dense initialiser: "glorot", "he", "normal" or "pytorch"
     lr: float = 1e-3  # learning rate of the optimiser
     optimizer: str = "adam"  # "adam" or "rmsprop"
@@ -72,7 +73,7 @@ class DQNConfig:
     tau: float = 1.0  # 1: hard copy theta^- <- theta; < 1: soft (Polyak) update
     loss: str = "mse"  # "mse" (the lecture's (1/2)(y - Q)^2) or "huber"
     double: bool = True  # double DQN: online net picks a', target net evaluates it
-    reward_clip: float | None = None  # clip rewards to [-c, c] in the target (c=1: the lecture's)
+    reward_clip: float | None = None  # clip rewards to [-c, c] in the target (lecture(): c=1)
     max_grad_norm: float | None = 10.0  # clip the global gradient norm (None: no clipping)
     epsilon_start: float = 1.0  # exploration rate at step 0
     epsilon_end: float = 0.04  # exploration rate after the decay
@@ -82,9 +83,17 @@ class DQNConfig:
     @classmethod
     def lecture(cls, **overrides) -> DQNConfig:
         """The lecture's DQN: after every environment step one gradient step on the squared
-        error, against a target network copied (theta^- <- theta) every C = 500 steps; no
-        double DQN, no gradient clipping. ``overrides`` change any field, e.g. ``C``:
-        ``DQNConfig.lecture(target_update_interval=1000)``.
+        error, against a target network copied (theta^- <- theta) every C = 500 steps, with
+        rewards clipped to [-1, 1]; no double DQN, no gradient clipping. ``overrides``
+        change any field, e.g. ``C``: ``DQNConfig.lecture(target_update_interval=1000)``.
+
+        "Reinforcement learning from zero to deep" (``seeds/002``) counts reward clipping
+        among Deep Q-learning's three techniques, with experience replay and the fixed
+        target network (a positive reward becomes 1, a negative one -1: the same as
+        clipping for Atari's whole-point scores); CartPole's rewards of 1 are unchanged.
+        What the preset keeps of the defaults: the gradient step is one of Adam (the
+        lecture: "various variants of gradient descent"), and the first one waits for
+        ``learning_starts`` = 1,000 transitions in the replay memory.
         """
         lecture = dict(
             train_freq=1,
@@ -93,6 +102,7 @@ class DQNConfig:
             tau=1.0,
             double=False,
             loss="mse",
+            reward_clip=1.0,
             max_grad_norm=None,
         )
         return cls(**{**lecture, **overrides})
@@ -101,7 +111,12 @@ class DQNConfig:
         def set_(name, value):
             object.__setattr__(self, name, value)  # the dataclass is frozen
 
-        hidden = self.hidden if isinstance(self.hidden, (tuple, list)) else (self.hidden,)
+        hidden = self.hidden
+        if not (
+            isinstance(hidden, (tuple, list, range))
+            or (isinstance(hidden, np.ndarray) and hidden.ndim == 1)
+        ):
+            hidden = (hidden,)  # one int: one hidden layer
         try:
             set_("hidden", tuple(check_int("hidden", h, low=1) for h in hidden))
         except ValueError:
@@ -123,6 +138,8 @@ class DQNConfig:
         check_choice("optimizer", self.optimizer, OPTIMIZERS)
         check_choice("loss", self.loss, LOSSES)
         check_choice("init", self.init, INITS)
-        dtype = np.dtype(self.dtype).name if self.dtype in (np.float32, np.float64) else self.dtype
+        dtype = self.dtype
+        if dtype is np.float32 or dtype is np.float64 or isinstance(dtype, np.dtype):
+            dtype = np.dtype(dtype).name
         set_("dtype", check_choice("dtype", dtype, ("float32", "float64")))
-        set_("double", bool(self.double))
+        set_("double", check_bool("double", self.double))
