@@ -85,3 +85,39 @@ def test_tinyrl_train_dqn_runs_blas_on_one_thread(tmp_path):
 
     assert threads() == threads(OPENBLAS_NUM_THREADS="2", OMP_NUM_THREADS="2") - 1
     assert (tmp_path / "learning_curve.png").exists() and (tmp_path / "model.npz").exists()
+
+
+def test_train_with_fewer_steps_than_an_episode_saves_the_model_and_says_no_curve(tmp_path):
+    out = subprocess.run(
+        [sys.executable, "-m", "tinyrl.cli", "train", "dqn", "CartPole-v1", "--steps", "5",
+         "--out", str(tmp_path / "run"), "--quiet"],
+        check=False, capture_output=True, text=True, timeout=120,
+        env={**os.environ, "MPLBACKEND": "Agg"},
+    )  # fmt: skip
+    assert out.returncode == 0 and "Traceback" not in out.stderr, out.stderr[-400:]
+    assert "no learning curve: no episode finished in 5 steps" in out.stdout
+    assert (tmp_path / "run" / "model.npz").exists()
+    assert not (tmp_path / "run" / "learning_curve.png").exists()
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (
+            ["train", "dqn", "CartPole-v1", "--seed", "-1"],
+            "--seed: must be an integer >= 0; got -1",
+        ),
+        (["train", "dqn", "CartPole-v1", "--steps", "0"], "--steps: must be a positive integer"),
+        (["train", "dqn", "NoSuchEnv-v0"], "ENV: make: no environment registered with id="),
+        (["train", "dqn", "GridWorld-v0"], "ENV: DQN needs a Box observation space"),
+        (["digits", "--seed", "-1"], "--seed: must be an integer >= 0; got -1"),
+    ],
+    ids=["seed", "steps", "unknown-env", "discrete-env", "digits-seed"],
+)
+def test_bad_arguments_are_one_line_and_exit_code_2(argv, message, capsys):
+    with pytest.raises(SystemExit) as info:
+        main(argv)  # --seed -1 used to end in numpy's traceback, after the env was made
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+    assert err.strip().splitlines()[-1].startswith("tinyrl ")  # argparse's "tinyrl ...: error:"

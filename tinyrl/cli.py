@@ -29,12 +29,20 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _seed(text: str) -> int:
+    """argparse type: a seed, an integer >= 0 (what NumPy's generators take)."""
+    value = int(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 0; got {value}")
+    return value
+
+
 # -- tinyrl digits -------------------------------------------------------------------------
 def _digits_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--epochs", type=_positive_int, default=30, help="passes over the data (default 30)"
     )
-    p.add_argument("--seed", type=int, default=0, help="seed of split, weights, order (0)")
+    p.add_argument("--seed", type=_seed, default=0, help="seed of split, weights, order (0)")
     p.add_argument("--hidden", type=_positive_int, default=30, help="hidden units (default 30)")
 
 
@@ -107,11 +115,29 @@ def _run_exercises(args) -> int:
 
 
 # -- tinyrl train --------------------------------------------------------------------------
+def _dqn_env_id(text: str) -> str:
+    """argparse type: the id of a registered tinyrl env with spaces a DQN can learn."""
+    from tinyrl.agents.dqn_inputs import check_spaces
+    from tinyrl.envs import make
+
+    try:
+        env = make(text)
+        check_spaces(env.observation_space, env.action_space)
+    except (TypeError, ValueError) as error:
+        raise argparse.ArgumentTypeError(str(error)) from error
+    env.close()
+    return text
+
+
 def _train_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("algorithm", choices=["dqn"], help="the agent (dqn)")
-    p.add_argument("env_id", metavar="ENV", help="a tinyrl env id, e.g. CartPole-v1")
-    p.add_argument("--steps", type=int, default=50_000, help="environment steps (default 50000)")
-    p.add_argument("--seed", type=int, default=0, help="seed of agent and env (default 0)")
+    p.add_argument(
+        "env_id", metavar="ENV", type=_dqn_env_id, help="a tinyrl env id, e.g. CartPole-v1"
+    )
+    p.add_argument(
+        "--steps", type=_positive_int, default=50_000, help="environment steps (default 50000)"
+    )
+    p.add_argument("--seed", type=_seed, default=0, help="seed of agent and env (default 0)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/dqn-ENV-seedS)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
@@ -120,16 +146,19 @@ def _run_train(args) -> int:
     from tinyrl.agents.run import train_dqn
     from tinyrl.plot.curves import save_learning_curve
 
-    if args.steps < 1:
-        raise SystemExit(f"tinyrl train: --steps must be >= 1; got {args.steps}")
     out = args.out or os.path.join("runs", f"{args.algorithm}-{args.env_id}-seed{args.seed}")
     run = train_dqn(
         args.env_id, steps=args.steps, seed=args.seed, out=out, verbose=0 if args.quiet else 1
     )
+    print(run.summary(args.env_id))
+    if run.history.episodes == 0:  # a curve needs at least one episode's return
+        print(
+            f"saved {run.model_path}; no learning curve: no episode finished in {args.steps} steps"
+        )
+        return 0
     curve = save_learning_curve(
         run.history, os.path.join(out, "learning_curve.png"), title=f"DQN on {args.env_id}"
     )
-    print(run.summary(args.env_id))
     print(f"saved {run.model_path} and {curve}")
     return 0
 

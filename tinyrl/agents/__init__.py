@@ -11,6 +11,7 @@
                    ``double_td_target``, ``q_loss_gradient`` first, then the agent)
 - ``dqn_config``   ``DQNConfig``, its hyper-parameters (``DQNConfig.lecture()``: the lecture's)
 - ``dqn_files``    ``DQN.save`` / ``DQN.load``'s ``.npz`` format
+- ``dqn_inputs``   DQN's checks of its spaces and of each observation
 - ``run``          ``train_dqn``: the job of ``tinyrl train dqn CartPole-v1``
 """
 

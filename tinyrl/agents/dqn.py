@@ -24,20 +24,13 @@ and gradient-norm clipping, soft target updates, Adam or RMSprop (the default is
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 
-from tinyrl._checks import (
-    ArgumentTypeError,
-    check_choice,
-    check_finite_array,
-    check_index,
-    check_int,
-    fail,
-)
+from tinyrl._checks import ArgumentTypeError, check_choice, check_index, check_int, fail
 from tinyrl.agents import dqn_files
 from tinyrl.agents.dqn_config import LOSSES, OPTIMIZERS, DQNConfig
+from tinyrl.agents.dqn_inputs import check_obs, check_spaces
 from tinyrl.agents.exploration import EpsilonGreedy
 from tinyrl.agents.replay import ReplayBuffer
 from tinyrl.agents.schedules import Linear
@@ -119,26 +112,6 @@ def q_loss_gradient(q, actions, y, loss="mse", *, out=None):
     return value, grad_q
 
 
-def _check_spaces(observation_space, action_space):
-    """(obs_shape, n_actions, first action) of a Box observation / Discrete action space."""
-    n = getattr(action_space, "n", None)
-    if n is None or getattr(action_space, "shape", ()) != ():
-        raise TypeError(
-            f"DQN needs a Discrete action space (one Q-value per action), got "
-            f"{action_space!r}; for continuous actions use a policy-gradient agent"
-        )
-    shape = getattr(observation_space, "shape", None)
-    if shape is None or len(shape) != 1 or not hasattr(observation_space, "low"):
-        raise TypeError(
-            f"DQN needs a Box observation space of shape (n_features,), got {observation_space!r}"
-        )
-    return (
-        tuple(shape),
-        check_int("action_space.n", n, low=1),
-        check_int("action_space.start", getattr(action_space, "start", 0)),
-    )
-
-
 class DQN:
     """A DQN agent following the agent protocol of :func:`tinyrl.agents.train`.
 
@@ -195,7 +168,7 @@ class DQN:
             )
         self.config = c = dataclasses.replace(config or DQNConfig(), **hyperparameters)
         self.observation_space, self.action_space = observation_space, action_space
-        self.obs_shape, self.n_actions, self._first_action = _check_spaces(
+        self.obs_shape, self.n_actions, self._first_action = check_spaces(
             observation_space, action_space
         )
         self.seed = seed = check_int("seed", seed, low=0, allow_none=True)
@@ -265,7 +238,7 @@ class DQN:
             Finite numbers; another shape, NaN or inf is a ``ValueError``.
         explore : bool
         """
-        obs = self._check_obs(obs)
+        obs = check_obs(obs, self.obs_shape)
         a = (
             self.exploration.random_action(self.rng, self.epsilon, self.n_actions)
             if explore
@@ -275,24 +248,6 @@ class DQN:
             self._obs_row[0] = obs
             a = int(self.q_network.forward(self._obs_row).argmax())  # (1, n_actions) -> index
         return self._first_action + a
-
-    def _check_obs(self, obs) -> np.ndarray:
-        """``obs`` as an array of shape obs_shape with finite values, else a ValueError.
-
-        One dot product tests finiteness (NaN or inf anywhere makes it NaN or inf); only
-        then, or for an array that is no number, does ``check_finite_array`` look closer.
-        """
-        obs = np.asarray(obs)
-        if obs.shape != self.obs_shape:
-            raise ValueError(
-                f"obs: expected an array of shape {self.obs_shape}, got shape {obs.shape}"
-            )
-        try:
-            if math.isfinite(np.vdot(obs, obs)):
-                return obs
-        except (TypeError, ValueError):  # e.g. an array of strings
-            pass
-        return check_finite_array("obs", obs)  # raises, or passes if the product overflowed
 
     # -- learning -----------------------------------------------------------------------
     def observe(self, obs, action, reward, next_obs, terminated, truncated) -> dict:

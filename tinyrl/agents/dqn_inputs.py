@@ -1,0 +1,57 @@
+"""The input checks of :class:`~tinyrl.agents.dqn.DQN`: its spaces, and one observation.
+
+Kept beside ``dqn.py`` so that the algorithm reads without them. ``check_spaces`` runs once,
+when an agent is built (and in ``tinyrl train``, on the command line's env id);
+``check_obs`` at every ``act``, so it is cheap for a good observation.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tinyrl._checks import check_finite_array, check_int
+
+__all__ = ["check_spaces", "check_obs"]
+
+
+def check_spaces(observation_space, action_space) -> tuple[tuple, int, int]:
+    """(obs_shape, n_actions, first action) of a Box observation / Discrete action space.
+
+    Anything else is a ``TypeError`` that says what DQN needs; a bad ``n`` or ``start`` of
+    the action space is a ``ValueError`` naming it.
+    """
+    n = getattr(action_space, "n", None)
+    if n is None or getattr(action_space, "shape", ()) != ():
+        raise TypeError(
+            f"DQN needs a Discrete action space (one Q-value per action), got "
+            f"{action_space!r}; for continuous actions use a policy-gradient agent"
+        )
+    shape = getattr(observation_space, "shape", None)
+    if shape is None or len(shape) != 1 or not hasattr(observation_space, "low"):
+        raise TypeError(
+            f"DQN needs a Box observation space of shape (n_features,), got {observation_space!r}"
+        )
+    return (
+        tuple(shape),
+        check_int("action_space.n", n, low=1),
+        check_int("action_space.start", getattr(action_space, "start", 0)),
+    )
+
+
+def check_obs(obs, obs_shape: tuple) -> np.ndarray:
+    """``obs`` as an array of shape ``obs_shape`` with finite values, else a ValueError.
+
+    One dot product tests finiteness (NaN or inf anywhere makes it NaN or inf); only then,
+    or for an array that is no number, does ``check_finite_array`` look closer.
+    """
+    obs = np.asarray(obs)
+    if obs.shape != obs_shape:
+        raise ValueError(f"obs: expected an array of shape {obs_shape}, got shape {obs.shape}")
+    try:
+        if math.isfinite(np.vdot(obs, obs)):
+            return obs
+    except (TypeError, ValueError):  # e.g. an array of strings
+        pass
+    return check_finite_array("obs", obs)  # raises, or passes if the product overflowed
