@@ -231,3 +231,9 @@ def test_flags_must_be_bools(name, flag):
 def test_a_capacity_beyond_the_memory_is_refused_before_allocating():
     with pytest.raises(ValueError, match=r"^capacity: expected an int <= \d+ \(transitions of "):
         ReplayBuffer(10**13, obs_shape=(4,))  # used to raise a bare MemoryError
+
+
+@pytest.mark.parametrize("seed", [-1, 1.5, "0"], ids=repr)
+def test_seed_is_checked(seed):
+    with pytest.raises(ValueError, match=r"^seed: expected an int >= 0 or None, got "):
+        ReplayBuffer(4, obs_shape=(2,), seed=seed)  # used to be numpy's message

@@ -231,12 +231,21 @@ def test_verbose_0_writes_nothing(capsys):
         ({"episodes": 1, "eval_every": 10}, "eval_every needs eval_env"),
         ({"episodes": 1, "eval_episodes": 0}, r"^eval_episodes: expected an int >= 1, got 0$"),
         ({"episodes": 1, "verbose": 3}, r"^verbose: expected one of 0, 1, got 3$"),
+        ({"episodes": 1, "seed": -1}, r"^seed: expected an int >= 0 or None, got -1$"),
+        ({"episodes": 1, "seed": "0"}, r"^seed: expected an int >= 0 or None, got str '0'$"),
     ],
 )
 def test_bad_arguments(kwargs, match):
     env = Chain()
     with pytest.raises(ValueError, match=match):
         train(env, _agent(env), **kwargs)
+
+
+@pytest.mark.parametrize("seed", [-1, 1.5, "0"], ids=repr)
+def test_evaluate_checks_the_seed(seed):
+    env = Chain()
+    with pytest.raises(ValueError, match=r"^seed: expected an int >= 0 or None, got "):
+        evaluate(env, _agent(env), n_episodes=1, seed=seed)
 
 
 def test_not_an_agent():

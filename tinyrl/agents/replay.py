@@ -142,6 +142,7 @@ class ReplayBuffer:
         self.capacity = int(capacity)
         self.obs_shape = obs_shape
         self.dtype = np.dtype(dtype)
+        seed = check_int("seed", seed, low=0, allow_none=True)
         self.rng = rng if rng is not None else np.random.default_rng(seed)
         row = (2 * math.prod(obs_shape) + 1) * self.dtype.itemsize + 8 + 2  # bytes per transition
         memory = _physical_memory()

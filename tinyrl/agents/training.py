@@ -95,6 +95,7 @@ def evaluate(
         ``returns`` and ``lengths`` of shape (n_episodes,), ``mean`` and ``std``.
     """
     n_episodes = check_int("n_episodes", n_episodes, low=1)
+    seed = check_int("seed", seed, low=0, allow_none=True)
     max_steps = check_int("max_steps", max_steps, low=1, allow_none=True)
     act = as_policy(policy)
     returns = np.zeros(n_episodes)
@@ -188,6 +189,7 @@ def train(
         if not callable(cb):
             fail("callbacks", "callables", cb, error=ArgumentTypeError)
     check_choice("verbose", verbose, (0, 1))
+    seed = check_int("seed", seed, low=0, allow_none=True)
     if seed is not None and hasattr(env.action_space, "seed"):
         env.action_space.seed(seed)
     eval_seed = None if seed is None else seed + 1
