@@ -1,14 +1,17 @@
 """Deep Q-learning (DQN): Q-learning with a neural network, experience replay and a target net.
 
 The lecture's algorithm (MIT 6.S094, "Deep Q-Learning Algorithm"; "Reinforcement learning
-from zero to deep", "Fixed Target Q-Network"); :meth:`DQNConfig.lecture` is exactly this:
+from zero to deep", "Fixed Target Q-Network"), as :meth:`DQNConfig.lecture` runs it:
 
     initialise the replay memory D and Q_theta with random weights; theta^- <- theta
     every step: a = epsilon-greedy in Q_theta(s, .); take a, observe r, s'; store it in D;
-                one gradient step on a mini-batch (s, a, r, s', terminated) from D:
-                    y          = td_target(r, Q_theta^-(s', .), terminated, gamma)
+                once D holds learning_starts transitions, one gradient step on a
+                mini-batch (s, a, r, s', terminated) from D:
+                    y          = td_target(clip(r, -1, 1), Q_theta^-(s', .), terminated, gamma)
                     L, dL/dQ   = q_loss_gradient(Q_theta(s, .), a, y)
-                    theta     <- theta - lr * dL/dtheta   (backprop of dL/dQ through Q_theta)
+                    theta     <- one optimiser step on dL/dtheta (backprop of dL/dQ
+                                 through Q_theta): Adam (or RMSprop), the lecture's
+                                 "variants of gradient descent" theta - lr * dL/dtheta
                 every C steps: theta^- <- theta
 
 The target ``y`` is a *label* from the frozen theta^-: it is not differentiated, so only the
@@ -27,6 +30,7 @@ import numpy as np
 from tinyrl._checks import ArgumentTypeError, check_choice, check_index, check_int, fail
 from tinyrl.agents import dqn_files
 from tinyrl.agents.dqn_config import LOSSES, OPTIMIZERS, DQNConfig
+from tinyrl.agents.dqn_inputs import check_obs, check_spaces
 from tinyrl.agents.exploration import EpsilonGreedy
 from tinyrl.agents.replay import ReplayBuffer
 from tinyrl.agents.schedules import Linear
@@ -108,26 +112,6 @@ def q_loss_gradient(q, actions, y, loss="mse", *, out=None):
     return value, grad_q
 
 
-def _check_spaces(observation_space, action_space):
-    """(obs_shape, n_actions, first action) of a Box observation / Discrete action space."""
-    n = getattr(action_space, "n", None)
-    if n is None or getattr(action_space, "shape", ()) != ():
-        raise TypeError(
-            f"DQN needs a Discrete action space (one Q-value per action), got "
-            f"{action_space!r}; for continuous actions use a policy-gradient agent"
-        )
-    shape = getattr(observation_space, "shape", None)
-    if shape is None or len(shape) != 1 or not hasattr(observation_space, "low"):
-        raise TypeError(
-            f"DQN needs a Box observation space of shape (n_features,), got {observation_space!r}"
-        )
-    return (
-        tuple(shape),
-        check_int("action_space.n", n, low=1),
-        check_int("action_space.start", getattr(action_space, "start", 0)),
-    )
-
-
 class DQN:
     """A DQN agent following the agent protocol of :func:`tinyrl.agents.train`.
 
@@ -140,7 +124,7 @@ class DQN:
     config : DQNConfig, optional
         All hyper-parameters at once (e.g. ``DQNConfig.lecture()``); keyword arguments
         override its fields.
-    seed : int, optional
+    seed : int >= 0, optional
         Seeds the initial weights, the exploration and the replay sampling.
     **hyperparameters
         Any field of :class:`DQNConfig`, e.g. ``hidden=(64, 64), lr=5e-4, double=False``.
@@ -184,10 +168,10 @@ class DQN:
             )
         self.config = c = dataclasses.replace(config or DQNConfig(), **hyperparameters)
         self.observation_space, self.action_space = observation_space, action_space
-        self.obs_shape, self.n_actions, self._first_action = _check_spaces(
+        self.obs_shape, self.n_actions, self._first_action = check_spaces(
             observation_space, action_space
         )
-        self.seed = seed
+        self.seed = seed = check_int("seed", seed, low=0, allow_none=True)
         net_seed, buffer_seed, act_seed = np.random.SeedSequence(seed).spawn(3)
         self.rng = np.random.default_rng(act_seed)
         self.q_network = MLP(
@@ -244,24 +228,23 @@ class DQN:
     def act(self, obs, explore: bool = True) -> int:
         """epsilon-greedy in Q_theta(obs, .) when ``explore``, else greedy (argmax).
 
-        Exploring steps skip the forward pass. Network outputs hardly ever tie, so the
-        greedy action is the first argmax (no tie-breaking draw).
+        Exploring steps skip the forward pass (but not the check of ``obs``). Network
+        outputs hardly ever tie, so the greedy action is the first argmax (no tie-breaking
+        draw).
 
         Parameters
         ----------
         obs : ndarray of shape (n_features,)
+            Finite numbers; another shape, NaN or inf is a ``ValueError``.
         explore : bool
         """
+        obs = check_obs(obs, self.obs_shape)
         a = (
             self.exploration.random_action(self.rng, self.epsilon, self.n_actions)
             if explore
             else None
         )
         if a is None:
-            if np.shape(obs) != self.obs_shape:
-                raise ValueError(
-                    f"obs: expected an array of shape {self.obs_shape}, got shape {np.shape(obs)}"
-                )
             self._obs_row[0] = obs
             a = int(self.q_network.forward(self._obs_row).argmax())  # (1, n_actions) -> index
         return self._first_action + a
