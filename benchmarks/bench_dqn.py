@@ -58,8 +58,8 @@ and 19 of 20 were still at or above it at the end (Huber and 2.3e-3: 5 of 10 on 
 held it; Stable-Baselines3's zoo DQN, on the same seeds, 40 of 40 and 24 of 40. The
 lecture's one gradient step per environment step is ``DQNConfig.lecture()`` (``train_freq=1,
 gradient_steps=1``, a hard target copy every ``target_update_interval=500`` steps, no double
-DQN); try it with ``--set train_freq=1 gradient_steps=1 target_update_interval=500
-double=False max_grad_norm=None``.
+DQN, rewards clipped to [-1, 1]); try it with ``--set train_freq=1 gradient_steps=1
+target_update_interval=500 double=False max_grad_norm=None reward_clip=1``.
 
 Timings are wall clock on whatever machine runs this, with ``--threads`` BLAS/torch threads
 for both libraries (1 by default: these networks are too small to gain from more, and on a

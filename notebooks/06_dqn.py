@@ -196,8 +196,9 @@ print(
 # If $y$ were computed with the network being trained, every step would move the label it
 # is trained towards ("a state of change in the morning"). DQN keeps a copy $\theta^-$
 # fixed and sets $\theta^- \leftarrow \theta$ every `target_update_interval` steps
-# (`DQN.sync_target`). **Reward clipping** (`reward_clip=1`) makes every reward -1, 0 or +1 so
-# that one learning rate fits every Atari game; CartPole's rewards are already +1, so it
+# (`DQN.sync_target`). **Reward clipping** (`reward_clip=1`) clips every reward to [-1, 1]
+# (on Atari, whose scores are whole numbers, that leaves -1, 0 or +1) so that one learning
+# rate fits every game; CartPole's rewards are already +1, so it
 # changes nothing here.
 
 # %% [markdown]
