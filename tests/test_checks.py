@@ -1,6 +1,8 @@
 """The shared argument checker: one message format, bools and strings never taken as numbers."""
 
 import doctest
+import fractions
+import warnings
 
 import numpy as np
 import pytest
@@ -8,6 +10,7 @@ import pytest
 from tinyrl import _checks
 from tinyrl._checks import (
     ArgumentTypeError,
+    check_bool,
     check_choice,
     check_finite_array,
     check_gamma,
@@ -91,3 +94,81 @@ def test_index_refuses_floats_bools_and_wrapping():
         check_index("obs", 1.7)
     with pytest.raises(ArgumentTypeError, match="got bool True"):
         check_index("action", True, 4)
+
+
+def test_a_huge_int_is_a_value_error_in_the_usual_format_not_an_overflow():
+    """float(10**400) raises OverflowError; Python refuses even to print an int of 5000 digits."""
+    with pytest.raises(
+        ValueError, match=r"^gamma: expected a number in \[0, 1\], got an int of 401"
+    ):
+        check_gamma(10**400)
+    with pytest.raises(
+        ValueError, match=r"^x: expected a finite number, got a negative int of 401"
+    ):
+        check_number("x", -(10**400))
+    with pytest.raises(ValueError, match=r"^lr: expected a number > 0, got an int of about 5000 "):
+        check_number("lr", 10**5000, low=0, low_open=True)
+    with pytest.raises(ValueError, match=r"^n: expected an int in \[1, 5\], got an int of about "):
+        check_int("n", 10**5000, low=1, high=5)
+    assert check_number("x", 10**300) == 1e300  # a big int within float's range still passes
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [
+        ["1", "2"],  # strings are never parsed
+        np.array(["1.5", "2"]),
+        [b"1", b"2"],
+        np.array([1 + 1j, 2]),  # the imaginary part would be dropped, with a warning
+        [1j, 0j],
+        np.zeros(2, dtype=[("a", "f8")]),
+        np.zeros(2, dtype="M8[s]"),
+        np.zeros(2, dtype="m8[s]"),
+        [None, 1.0],
+        np.array([1.0, "x"], dtype=object),
+        [[1.0], [1.0, 2.0]],  # ragged
+    ],
+    ids=repr,
+)
+def test_finite_array_refuses_what_it_would_have_to_parse_or_drop(bad):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no ComplexWarning on the way
+        with pytest.raises(
+            ArgumentTypeError, match=r"^V: expected an array of (real )?numbers, got "
+        ):
+            check_finite_array("V", bad)
+
+
+def test_finite_array_takes_numbers_bools_ints_and_float32_as_before():
+    assert check_finite_array("V", [1, 2.5, np.float32(3)]).tolist() == [1.0, 2.5, 3.0]
+    assert check_finite_array("mask", np.array([True, False])).tolist() == [1.0, 0.0]
+    assert check_finite_array("mask", np.array([True]), dtype=bool).dtype == bool
+    assert check_finite_array("n", np.arange(3, dtype=np.uint8)).dtype == np.float64
+    assert check_finite_array("x", np.ones(2, np.float32), dtype=np.float32).dtype == np.float32
+    objects = np.array([fractions.Fraction(1, 2), 3, np.int64(4)], dtype=object)
+    assert check_finite_array("x", objects).tolist() == [0.5, 3.0, 4.0]
+    assert check_finite_array("z", [1j], dtype=complex).dtype == complex
+    with pytest.raises(ValueError, match=r"^x: expected finite values, got ndarray "):
+        check_finite_array("x", np.array([10**400], dtype=object))
+
+
+def test_the_callers_refuse_strings_and_complex_values():
+    from tinyrl.mdp import bellman_backup, random_mdp
+    from tinyrl.nn import MLP
+
+    mdp = random_mdp(4, 2, seed=0)
+    with pytest.raises(ArgumentTypeError, match=r"^V: expected an array of numbers, got list"):
+        bellman_backup(mdp, ["1", "1", "1", "1"], 0.9)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ArgumentTypeError, match=r"^V: expected an array of real numbers"):
+            bellman_backup(mdp, np.ones(4) * (1 + 1j), 0.9)
+    with pytest.raises(ArgumentTypeError, match=r"^X: expected an array of numbers"):
+        MLP([2, 3, 1], seed=0).fit([["1", "2"]] * 4, np.zeros((4, 1)), epochs=1, verbose=0)
+
+
+def test_bool_takes_only_bools():
+    assert check_bool("double", True) is True and check_bool("double", np.bool_(False)) is False
+    for bad in ["False", 0, 1, 0.5, None, np.array([True])]:
+        with pytest.raises(ArgumentTypeError, match=r"^double: expected a bool \(True or False\)"):
+            check_bool("double", bad)

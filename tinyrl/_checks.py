@@ -22,11 +22,13 @@ tinyrl._checks.ArgumentTypeError: episodes: expected an int >= 1, got bool True
 
 import math
 import numbers
+import re
 
 import numpy as np
 
 __all__ = [
     "ArgumentTypeError",
+    "check_bool",
     "check_choice",
     "check_finite_array",
     "check_gamma",
@@ -43,9 +45,22 @@ class ArgumentTypeError(TypeError, ValueError):
 
 
 def describe(value) -> str:
-    """How a message shows what it got: ``'1.5'``, ``"str '0.9'"``, ``'bool True'``."""
+    """How a message shows what it got: ``'1.5'``, ``"str '0.9'"``, ``'bool True'``.
+
+    An int too long to show is described by its size (``'an int of 401 digits'``).
+    """
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 200:
+        try:
+            digits = str(len(str(abs(value))))
+        except ValueError:  # over 4300 digits: Python refuses to convert it (int_max_str_digits)
+            digits = f"about {int((value.bit_length() - 1) * math.log10(2)) + 1}"
+        return f"{'a negative' if value < 0 else 'an'} int of {digits} digits"
     if isinstance(value, bool) or not isinstance(value, (numbers.Number, np.generic)):
-        text = repr(value)
+        try:
+            text = repr(value)
+        except ValueError:  # e.g. an object array holding an int of over 4300 digits
+            text = "(too large to show)"
+        text = re.sub(r"\s*\n\s*", " ", text)  # an array's repr spans lines
         if len(text) > 60:
             text = text[:57] + "..."
         return f"{type(value).__name__} {text}"
@@ -58,7 +73,11 @@ def fail(name: str, expected: str, value, *, error=ValueError):
     For an :class:`ArgumentTypeError` the value is shown with its type (``got float 2.0``).
     """
     got = describe(value)
-    if issubclass(error, TypeError) and not got.startswith(type(value).__name__ + " "):
+    if (
+        issubclass(error, TypeError)
+        and not got.startswith(type(value).__name__ + " ")
+        and " int of " not in got
+    ):
         got = f"{type(value).__name__} {got}"
     raise error(f"{name}: expected {expected}, got {got}")
 
@@ -129,7 +148,11 @@ def check_number(
     ) + (" or None" if allow_none else "")
     if not _is_real(value):
         fail(name, expected, value, error=ArgumentTypeError)
-    value = float(value)
+    try:
+        as_float = float(value)
+    except OverflowError:  # an int (or Fraction) beyond float's range: 10**400
+        fail(name, expected, value)
+    value = as_float
     if not math.isfinite(value):
         fail(name, expected, value)
     if low is not None and (value <= low if low_open else value < low):
@@ -149,6 +172,17 @@ def check_probability(name: str, value) -> float:
     return check_number(name, value, low=0, high=1)
 
 
+def check_bool(name: str, value) -> bool:
+    """``value`` as a Python ``bool``: only ``bool`` and ``np.bool_`` pass.
+
+    Not ``bool(value)``: the string ``"False"`` is true to Python, and ``0``, ``0.5`` or
+    ``None`` are not flags; each is an :class:`ArgumentTypeError`.
+    """
+    if not isinstance(value, (bool, np.bool_)):
+        fail(name, "a bool (True or False)", value, error=ArgumentTypeError)
+    return bool(value)
+
+
 def check_choice(name: str, value, options):
     """``value`` if it is one of ``options`` (compared with ``==``), else a ValueError."""
     options = tuple(options)
@@ -157,25 +191,49 @@ def check_choice(name: str, value, options):
     return value
 
 
+def _real_elements(array: np.ndarray) -> bool:
+    """True if every entry of an object array is a real number (no str, None, complex)."""
+    return all(isinstance(x, numbers.Real) for x in array.flat)
+
+
 def check_finite_array(name: str, array, *, shape=None, dtype=float) -> np.ndarray:
     """``array`` as an ndarray of ``dtype`` with only finite entries (and ``shape`` if given).
 
     ``shape`` may hold ``None`` for any size along that axis. NaN and inf are refused with
     the index of the first one, since one NaN observation turns a whole network into NaN.
+
+    What ``array`` holds is checked before it is converted, so nothing is parsed or dropped:
+    strings and bytes (``["1", "2"]``), structured, datetime and timedelta arrays, object
+    arrays holding anything but real numbers, and complex values (unless ``dtype`` is
+    complex) are an :class:`ArgumentTypeError`. Lists of Python numbers and bool, int and
+    float arrays of any width pass and are converted to ``dtype``.
     """
     try:
-        out = np.asarray(array, dtype=dtype)
-    except (TypeError, ValueError):
+        source = np.asarray(array)
+    except (TypeError, ValueError):  # ragged nested lists
         fail(name, "an array of numbers", array, error=ArgumentTypeError)
+    kind, wanted = source.dtype.kind, np.dtype(dtype)
+    if kind == "c" and wanted.kind != "c":
+        fail(name, "an array of real numbers", array, error=ArgumentTypeError)
+    if not (kind in "biufc" or (kind == "O" and _real_elements(source))):
+        fail(name, "an array of numbers", array, error=ArgumentTypeError)
+    try:
+        out = np.asarray(source, dtype=wanted)
+    except OverflowError:  # an object array holding an int beyond float's range
+        fail(name, "finite values", array)
+    except (TypeError, ValueError):  # e.g. a Fraction to an int dtype
+        fail(name, f"an array of numbers convertible to {wanted}", array, error=ArgumentTypeError)
     if shape is not None:
         ok = out.ndim == len(shape) and all(s is None or s == n for s, n in zip(shape, out.shape))
         if not ok:
-            wanted = (
+            wanted_shape = (
                 "("
                 + ", ".join("any" if s is None else str(s) for s in shape)
                 + (",)" if len(shape) == 1 else ")")
             )
-            raise ValueError(f"{name}: expected an array of shape {wanted}, got shape {out.shape}")
+            raise ValueError(
+                f"{name}: expected an array of shape {wanted_shape}, got shape {out.shape}"
+            )
     if out.dtype.kind in "fc":
         bad = ~np.isfinite(out)
         if bad.any():
