@@ -75,11 +75,75 @@ def python_lines(source):
 
 
 def read_notebook(path) -> dict:
+    """The notebook at ``path`` as a dict, after checking the parts the grader reads.
+
+    A file that is not a notebook (a JSON list, ``{"cells": 5}``, a cell whose ``source``
+    is a number, ...) is one ``ValueError``, ``"<path> is not a Jupyter notebook: ..."``,
+    which the batch grader turns into a score of 0 for that file alone.
+    """
     with open(path, encoding="utf-8") as f:
-        notebook = json.load(f)
-    if not isinstance(notebook, dict) or "cells" not in notebook:
-        raise ValueError(f"{path} is not a Jupyter notebook (no 'cells')")
+        try:
+            notebook = json.load(f)
+        except RecursionError:  # nested too deep for the JSON parser
+            raise ValueError(f"{path} is not a Jupyter notebook: JSON nested too deep") from None
+    problem = _problem(notebook)
+    if problem:
+        raise ValueError(f"{path} is not a Jupyter notebook: {problem}")
     return notebook
+
+
+def _expected(part: str, what: str, value) -> str:
+    """``"expected 'cells' to be a list, got int 5"``: one problem of a notebook."""
+    try:
+        text = json.dumps(value)
+    except (RecursionError, ValueError):
+        text = "..."
+    if len(text) > 40:
+        text = text[:37] + "..."
+    return f"expected {part} to be {what}, got {type(value).__name__} {text}"
+
+
+def _is_strings(value) -> bool:
+    return isinstance(value, list) and all(isinstance(v, str) for v in value)
+
+
+def _problem(notebook) -> str | None:
+    """What makes ``notebook`` (parsed JSON) unfit to grade, or None if it is fine.
+
+    Checked: a JSON object with a list of ``cells``; each cell an object whose
+    ``cell_type`` is a string, ``source`` a string or a list of strings, ``metadata`` an
+    object and ``metadata.tags`` a list of strings; the notebook's ``metadata`` an object,
+    ``metadata.tinyrl`` an object and ``metadata.tinyrl.exercise`` a string (each if there).
+    """
+    if not isinstance(notebook, dict):
+        return _expected("the file", "a JSON object with 'cells'", notebook)
+    if "cells" not in notebook:
+        return "no 'cells'"
+    if not isinstance(notebook["cells"], list):
+        return _expected("'cells'", "a list", notebook["cells"])
+    for index, cell in enumerate(notebook["cells"]):
+        if not isinstance(cell, dict):
+            return _expected(f"cell {index}", "a JSON object", cell)
+        source, metadata = cell.get("source", ""), cell.get("metadata", {})
+        if not isinstance(cell.get("cell_type"), str):
+            return _expected(f"cell {index}'s 'cell_type'", "a string", cell.get("cell_type"))
+        if not (isinstance(source, str) or _is_strings(source)):
+            return _expected(f"cell {index}'s 'source'", "a string or a list of strings", source)
+        if not isinstance(metadata, dict):
+            return _expected(f"cell {index}'s 'metadata'", "an object", metadata)
+        if not _is_strings(metadata.get("tags", [])):
+            return _expected(
+                f"cell {index}'s 'metadata.tags'", "a list of strings", metadata["tags"]
+            )
+    metadata = notebook.get("metadata", {})
+    if not isinstance(metadata, dict):
+        return _expected("'metadata'", "an object", metadata)
+    tinyrl = metadata.get("tinyrl", {})
+    if not isinstance(tinyrl, dict):
+        return _expected("'metadata.tinyrl'", "an object", tinyrl)
+    if not isinstance(tinyrl.get("exercise", ""), str):
+        return _expected("'metadata.tinyrl.exercise'", "a string", tinyrl["exercise"])
+    return None
 
 
 def from_cells(cells, name, exercise=None) -> Submission:
