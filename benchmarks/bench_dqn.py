@@ -76,6 +76,8 @@ import os
 import sys
 import time
 
+import tinyrl  # no NumPy: main() sets the BLAS threads before anything loads it
+
 ZOO = dict(
     learning_rate=2.3e-3,
     batch_size=64,
@@ -268,7 +270,8 @@ def main(argv=None):
     overrides = {k: ast.literal_eval(v) for k, v in (item.split("=", 1) for item in args.set)}
     if "numpy" in sys.modules:
         raise RuntimeError("run this file as a script: BLAS threads are set before numpy loads")
-    os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = str(args.threads)
+    for variable in tinyrl.BLAS_THREAD_VARIABLES:  # all three, to --threads (1 by default)
+        os.environ[variable] = str(args.threads)
     import torch
 
     torch.set_num_threads(args.threads)

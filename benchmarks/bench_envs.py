@@ -20,10 +20,9 @@ noisy; the ratios measured within one run are what count.
 
 from __future__ import annotations
 
-import os
+import tinyrl
 
-for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ[_var] = "1"
+tinyrl.use_single_threaded_blas()  # before NumPy loads its BLAS
 
 import argparse
 import time

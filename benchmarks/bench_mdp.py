@@ -119,7 +119,7 @@ def run_one(form, n, repeat):
     and solve are kept; memory is that of the first run.
     """
     import mdptoolbox.mdp  # noqa: F401     imported before the memory baseline
-    import scipy.sparse  # noqa: F401
+    import scipy.sparse  # noqa: F401     likewise: its import is not in the memory rise
 
     from tinyrl.envs import GridWorld
 

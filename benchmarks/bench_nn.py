@@ -21,10 +21,9 @@ Timings on a shared machine are noisy; the ratios measured within one run are wh
 
 from __future__ import annotations
 
-import os
+import tinyrl
 
-for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ[_var] = "1"  # before NumPy loads its BLAS
+tinyrl.use_single_threaded_blas()  # before NumPy loads its BLAS
 
 import argparse
 import timeit
