@@ -169,6 +169,7 @@ def test_the_callers_refuse_strings_and_complex_values():
 
 def test_bool_takes_only_bools():
     assert check_bool("double", True) is True and check_bool("double", np.bool_(False)) is False
+    assert check_bool("terminated", np.array(True)) is True  # 0-d, as a vector env's flag
     for bad in ["False", 0, 1, 0.5, None, np.array([True])]:
         with pytest.raises(ArgumentTypeError, match=r"^double: expected a bool \(True or False\)"):
             check_bool("double", bad)

@@ -173,14 +173,20 @@ def check_probability(name: str, value) -> float:
 
 
 def check_bool(name: str, value) -> bool:
-    """``value`` as a Python ``bool``: only ``bool`` and ``np.bool_`` pass.
+    """``value`` as a Python ``bool``: only ``bool``, ``np.bool_`` and 0-d bool arrays pass.
 
     Not ``bool(value)``: the string ``"False"`` is true to Python, and ``0``, ``0.5`` or
-    ``None`` are not flags; each is an :class:`ArgumentTypeError`.
+    ``None`` are not flags; each is an :class:`ArgumentTypeError`. Cheap for a Python bool
+    (agents check ``terminated`` and ``truncated`` at every step). 0-d bool arrays are what
+    indexing a vector env's flags can give.
     """
-    if not isinstance(value, (bool, np.bool_)):
-        fail(name, "a bool (True or False)", value, error=ArgumentTypeError)
-    return bool(value)
+    if value is True or value is False:
+        return value
+    if isinstance(value, np.bool_) or (
+        isinstance(value, np.ndarray) and value.shape == () and value.dtype == np.bool_
+    ):
+        return bool(value)
+    fail(name, "a bool (True or False)", value, error=ArgumentTypeError)
 
 
 def check_choice(name: str, value, options):

@@ -217,7 +217,10 @@ SUBCOMMANDS = (
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand of :data:`SUBCOMMANDS`."""
-    parser = argparse.ArgumentParser(prog="tinyrl", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="tinyrl",
+        description="tinyrl: the course's command line (train agents, grade exercises).",
+    )
     parser.add_argument("--version", action="version", version=f"tinyrl {tinyrl.__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for command in SUBCOMMANDS:

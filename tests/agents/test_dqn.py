@@ -571,7 +571,7 @@ def test_load_refuses_bad_files_with_one_clear_error(tmp_path):
 def test_flags_must_be_bools(name, flag):
     agent = small_agent()
     flags = {"terminated": False, "truncated": False, name: flag}
-    with pytest.raises(ValueError, match=rf"^{name}: expected a bool, got "):
+    with pytest.raises(ValueError, match=rf"^{name}: expected a bool \(True or False\), got "):
         agent.observe(np.zeros(3), 0, 1.0, np.zeros(3), **flags)  # "False" was terminal
     assert len(agent.buffer) == 0 and agent.steps == 0
 
@@ -653,7 +653,7 @@ def test_load_refuses_a_huge_action_count_before_building(tmp_path):
 
 @pytest.mark.parametrize("value", ["False", "no", 0.5, 0, None], ids=repr)
 def test_double_must_be_a_bool(value):
-    with pytest.raises(ValueError, match=r"^double: expected a bool, got "):
+    with pytest.raises(ValueError, match=r"^double: expected a bool \(True or False\), got "):
         DQNConfig(double=value)  # DQNConfig(double="False").double used to be True
     assert DQNConfig(double=np.bool_(False)).double is False
 

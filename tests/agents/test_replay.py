@@ -221,7 +221,7 @@ def test_ints_and_numpy_rewards_are_stored(reward):
 def test_flags_must_be_bools(name, flag):
     buf = ReplayBuffer(4, obs_shape=(2,))
     flags = {"terminated": False, "truncated": False, name: flag}
-    with pytest.raises(ValueError, match=rf"^{name}: expected a bool, got "):
+    with pytest.raises(ValueError, match=rf"^{name}: expected a bool \(True or False\), got "):
         buf.add(np.zeros(2), 0, 0.0, np.zeros(2), **flags)  # "False" used to be stored True
     assert len(buf) == 0
     buf.add(np.zeros(2), 0, 0.0, np.zeros(2), np.bool_(True), np.array(True))

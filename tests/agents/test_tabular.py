@@ -276,7 +276,7 @@ def test_ints_and_numpy_rewards_give_the_same_update_as_a_float(reward):
 def test_terminated_and_truncated_must_be_bools(name, flag):
     agent = _agent()
     flags = {"terminated": False, "truncated": False, name: flag}
-    with pytest.raises(ValueError, match=rf"^{name}: expected a bool, got "):
+    with pytest.raises(ValueError, match=rf"^{name}: expected a bool \(True or False\), got "):
         agent.observe(0, 1, 1.0, 1, **flags)  # "False" used to end the episode
     assert agent.steps == agent.episodes == 0
 

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tinyrl._checks import (
+    check_bool,
     check_choice,
     check_gamma,
     check_int,
@@ -29,7 +30,6 @@ from tinyrl._checks import (
     check_probability,
     fail,
 )
-from tinyrl.agents._flags import check_bool
 from tinyrl.nn import optim
 from tinyrl.nn.layers import INITIALISERS
 

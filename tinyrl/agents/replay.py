@@ -32,13 +32,13 @@ import numpy as np
 
 from tinyrl._checks import (
     ArgumentTypeError,
+    check_bool,
     check_finite_array,
     check_index,
     check_int,
     check_number,
     fail,
 )
-from tinyrl.agents._flags import check_bool
 
 # Rewards of these types take the fast finiteness test of ``add``; any other one (bool too:
 # it is never a number) goes through check_number, which refuses it or makes it a float.

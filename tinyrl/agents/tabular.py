@@ -36,6 +36,7 @@ import numpy as np
 
 from tinyrl._checks import (
     ArgumentTypeError,
+    check_bool,
     check_choice,
     check_gamma,
     check_index,
@@ -43,7 +44,6 @@ from tinyrl._checks import (
     check_number,
     fail,
 )
-from tinyrl.agents._flags import check_bool
 from tinyrl.agents._lookup import ScheduleLookup
 from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy, greedy_action
 from tinyrl.agents.schedules import as_schedule
