@@ -28,7 +28,7 @@
 #
 # Code: `tinyrl/nn/network.py` (the MLP), `tinyrl/nn/layers.py` (`Dense`: forward and
 # backward side by side), `tinyrl/nn/activations.py`, `tinyrl/nn/losses.py`,
-# `tinyrl/nn/optim.py`, `tinyrl/nn/gradcheck.py`.
+# `tinyrl/nn/optim.py`, `tinyrl/nn/gradient_check.py`.
 
 # %%
 import os
