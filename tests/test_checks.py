@@ -173,3 +173,18 @@ def test_bool_takes_only_bools():
     for bad in ["False", 0, 1, 0.5, None, np.array([True])]:
         with pytest.raises(ArgumentTypeError, match=r"^double: expected a bool \(True or False\)"):
             check_bool("double", bad)
+
+
+def test_observation_check_is_the_one_per_step_check_of_shape_and_finiteness():
+    from tinyrl._checks import check_observation
+
+    obs = np.array([1.0, 2.0], dtype=np.float32)
+    assert check_observation("obs", obs, (2,)) is obs  # returned as given, not converted
+    big = np.array([1e200, 1e200])  # the dot product overflows, the values are finite
+    assert check_observation("obs", big, (2,)) is big
+    with pytest.raises(ValueError, match=r"^obs: expected an array of shape \(2,\), got shape"):
+        check_observation("obs", [1.0, 2.0, 3.0], (2,))
+    with pytest.raises(ValueError, match=r"^next_obs: expected finite values, got nan at index 1$"):
+        check_observation("next_obs", [0.0, np.nan], (2,))
+    with pytest.raises(ArgumentTypeError, match=r"^obs: expected an array of numbers"):
+        check_observation("obs", np.array(["a", "b"]), (2,))

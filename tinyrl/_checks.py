@@ -264,3 +264,23 @@ def check_index(name: str, value, n=None, *, start: int = 0) -> int:
         if i >= 0 and (n is None or i < n):
             return i
     return check_int(name, value, low=start, high=None if n is None else start + n - 1) - start
+
+
+def check_observation(name: str, obs, shape: tuple) -> np.ndarray:
+    """``obs`` as an ndarray of exactly ``shape`` with finite values, cheaply (per step).
+
+    The agents call this at every ``act`` and ``observe``, so a good observation costs one
+    ``np.asarray`` and one dot product (a NaN or inf anywhere makes it NaN or inf); only a
+    suspicious one goes through :func:`check_finite_array`, which names the bad entry, or
+    passes it if the product merely overflowed. The array is returned as given, unconverted.
+    """
+    obs = np.asarray(obs)
+    if obs.shape != shape:
+        raise ValueError(f"{name}: expected an array of shape {shape}, got shape {obs.shape}")
+    try:
+        if math.isfinite(np.vdot(obs, obs)):
+            return obs
+    except (TypeError, ValueError):  # e.g. an array of strings
+        pass
+    check_finite_array(name, obs)
+    return obs

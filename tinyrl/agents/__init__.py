@@ -11,7 +11,7 @@
                    ``double_td_target``, ``q_loss_gradient`` first, then the agent)
 - ``dqn_config``   ``DQNConfig``, its hyper-parameters (``DQNConfig.lecture()``: the lecture's)
 - ``dqn_files``    ``DQN.save`` / ``DQN.load``'s ``.npz`` format
-- ``dqn_inputs``   DQN's checks of its spaces and of each observation
+- ``dqn_inputs``   DQN's checks of its observation and action spaces
 - ``run``          ``train_dqn``: the job of ``tinyrl train dqn CartPole-v1``
 """
 

@@ -27,10 +27,17 @@ import dataclasses
 
 import numpy as np
 
-from tinyrl._checks import ArgumentTypeError, check_choice, check_index, check_int, fail
+from tinyrl._checks import (
+    ArgumentTypeError,
+    check_choice,
+    check_index,
+    check_int,
+    check_observation,
+    fail,
+)
 from tinyrl.agents import dqn_files
 from tinyrl.agents.dqn_config import LOSSES, OPTIMIZERS, DQNConfig
-from tinyrl.agents.dqn_inputs import check_obs, check_spaces
+from tinyrl.agents.dqn_inputs import check_spaces
 from tinyrl.agents.exploration import EpsilonGreedy
 from tinyrl.agents.replay import ReplayBuffer
 from tinyrl.agents.schedules import Linear
@@ -238,7 +245,7 @@ class DQN:
             Finite numbers; another shape, NaN or inf is a ``ValueError``.
         explore : bool
         """
-        obs = check_obs(obs, self.obs_shape)
+        obs = check_observation("obs", obs, self.obs_shape)
         a = (
             self.exploration.random_action(self.rng, self.epsilon, self.n_actions)
             if explore

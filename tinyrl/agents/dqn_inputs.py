@@ -1,19 +1,15 @@
-"""The input checks of :class:`~tinyrl.agents.dqn.DQN`: its spaces, and one observation.
+"""The input checks of :class:`~tinyrl.agents.dqn.DQN`: its observation and action spaces.
 
 Kept beside ``dqn.py`` so that the algorithm reads without them. ``check_spaces`` runs once,
 when an agent is built (and in ``tinyrl train``, on the command line's env id);
-``check_obs`` at every ``act``, so it is cheap for a good observation.
+each observation is checked by :func:`tinyrl._checks.check_observation` (cheap per step).
 """
 
 from __future__ import annotations
 
-import math
+from tinyrl._checks import check_int
 
-import numpy as np
-
-from tinyrl._checks import check_finite_array, check_int
-
-__all__ = ["check_spaces", "check_obs"]
+__all__ = ["check_spaces"]
 
 
 def check_spaces(observation_space, action_space) -> tuple[tuple, int, int]:
@@ -38,20 +34,3 @@ def check_spaces(observation_space, action_space) -> tuple[tuple, int, int]:
         check_int("action_space.n", n, low=1),
         check_int("action_space.start", getattr(action_space, "start", 0)),
     )
-
-
-def check_obs(obs, obs_shape: tuple) -> np.ndarray:
-    """``obs`` as an array of shape ``obs_shape`` with finite values, else a ValueError.
-
-    One dot product tests finiteness (NaN or inf anywhere makes it NaN or inf); only then,
-    or for an array that is no number, does ``check_finite_array`` look closer.
-    """
-    obs = np.asarray(obs)
-    if obs.shape != obs_shape:
-        raise ValueError(f"obs: expected an array of shape {obs_shape}, got shape {obs.shape}")
-    try:
-        if math.isfinite(np.vdot(obs, obs)):
-            return obs
-    except (TypeError, ValueError):  # e.g. an array of strings
-        pass
-    return check_finite_array("obs", obs)  # raises, or passes if the product overflowed

@@ -33,10 +33,10 @@ import numpy as np
 from tinyrl._checks import (
     ArgumentTypeError,
     check_bool,
-    check_finite_array,
     check_index,
     check_int,
     check_number,
+    check_observation,
     fail,
 )
 
@@ -198,25 +198,11 @@ class ReplayBuffer:
             ``bool``, ``numpy.bool_`` or a 0-d bool array; anything else (``"False"``, 0) is
             refused, not read as true or false.
         """
-        obs, next_obs = np.asarray(obs), np.asarray(next_obs)
-        if obs.shape != self.obs_shape or next_obs.shape != self.obs_shape:
-            bad, name = (obs, "obs") if obs.shape != self.obs_shape else (next_obs, "next_obs")
-            raise ValueError(
-                f"{name}: expected an array of shape {self.obs_shape}, got shape {bad.shape}"
-            )
+        obs = check_observation("obs", obs, self.obs_shape)
+        next_obs = check_observation("next_obs", next_obs, self.obs_shape)
         action = check_index("action", action, self.n_actions)
-        try:  # one cheap test: a NaN or inf anywhere makes the dot product NaN or inf
-            finite = (
-                type(reward) in _FAST_REWARD_TYPES
-                and math.isfinite(reward)
-                and math.isfinite(np.vdot(obs, next_obs))
-            )
-        except (TypeError, ValueError):  # e.g. arrays of strings
-            finite = False
-        if not finite:  # say which (or pass: finite values whose product overflowed)
-            check_finite_array("obs", obs)
-            check_finite_array("next_obs", next_obs)
-            reward = check_number("reward", reward)
+        if not (type(reward) in _FAST_REWARD_TYPES and math.isfinite(reward)):
+            reward = check_number("reward", reward)  # raises, naming the bad reward
         terminated = check_bool("terminated", terminated)
         truncated = check_bool("truncated", truncated)
         i = self._pos
