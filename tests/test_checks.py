@@ -188,3 +188,17 @@ def test_observation_check_is_the_one_per_step_check_of_shape_and_finiteness():
         check_observation("next_obs", [0.0, np.nan], (2,))
     with pytest.raises(ArgumentTypeError, match=r"^obs: expected an array of numbers"):
         check_observation("obs", np.array(["a", "b"]), (2,))
+
+
+def test_reward_check_is_one_float_for_every_agent():
+    from tinyrl._checks import check_reward
+
+    for good in (1.0, np.float32(0.5), np.float64(-2.0), 3, np.int64(1)):
+        value = check_reward(good)
+        assert type(value) is float and value == float(good)
+    for bad in (np.nan, np.float32(np.inf), -np.inf):
+        with pytest.raises(ValueError, match=r"^reward: expected a finite number, got "):
+            check_reward(bad)
+    for bad in (True, "1.0", None, np.array([1.0])):
+        with pytest.raises(ArgumentTypeError, match=r"^reward: expected a finite number, got "):
+            check_reward(bad)

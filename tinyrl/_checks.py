@@ -284,3 +284,18 @@ def check_observation(name: str, obs, shape: tuple) -> np.ndarray:
         pass
     check_finite_array(name, obs)
     return obs
+
+
+_FLOAT_TYPES = frozenset({float, np.float64, np.float32})  # rewards that take the fast path
+
+
+def check_reward(reward, name: str = "reward") -> float:
+    """A reward as a finite Python ``float``; cheap for a float (agents call it every step).
+
+    A float, ``np.float64`` or ``np.float32`` passes with one ``isfinite``; anything else
+    goes through :func:`check_number`, which takes ints and NumPy numbers and refuses bools,
+    strings, arrays, NaN and inf (one NaN reward would spread through Q or a network).
+    """
+    if type(reward) in _FLOAT_TYPES and math.isfinite(reward):
+        return float(reward)
+    return check_number(name, reward)

@@ -35,14 +35,10 @@ from tinyrl._checks import (
     check_bool,
     check_index,
     check_int,
-    check_number,
     check_observation,
+    check_reward,
     fail,
 )
-
-# Rewards of these types take the fast finiteness test of ``add``; any other one (bool too:
-# it is never a number) goes through check_number, which refuses it or makes it a float.
-_FAST_REWARD_TYPES = frozenset({float, np.float64, np.float32})
 
 
 @dataclass
@@ -201,8 +197,7 @@ class ReplayBuffer:
         obs = check_observation("obs", obs, self.obs_shape)
         next_obs = check_observation("next_obs", next_obs, self.obs_shape)
         action = check_index("action", action, self.n_actions)
-        if not (type(reward) in _FAST_REWARD_TYPES and math.isfinite(reward)):
-            reward = check_number("reward", reward)  # raises, naming the bad reward
+        reward = check_reward(reward)
         terminated = check_bool("terminated", terminated)
         truncated = check_bool("truncated", truncated)
         i = self._pos

@@ -30,8 +30,6 @@ in ``tinyrl.envs.DiscretizeObservation`` first.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from tinyrl._checks import (
@@ -42,6 +40,7 @@ from tinyrl._checks import (
     check_index,
     check_int,
     check_number,
+    check_reward,
     fail,
 )
 from tinyrl.agents._lookup import ScheduleLookup
@@ -234,8 +233,7 @@ class TabularAgent:
         """
         s, s_next = self._state(obs), self._state(next_obs, "next_obs")
         a = check_index("action", action, self.n_actions, start=self._a0)
-        if not (type(reward) is float and math.isfinite(reward)):  # the fast path: a float
-            reward = check_number("reward", reward)
+        reward = check_reward(reward)
         terminated, truncated = (
             check_bool("terminated", terminated),
             check_bool("truncated", truncated),
