@@ -73,6 +73,11 @@ def _grade_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--csv", metavar="CSV", help="write a CSV summary, one row per submission")
     p.add_argument("--jobs", type=int, default=1, help="submissions graded at once (default 1)")
     p.add_argument("--student-id", help="seeds the inputs (default: the file name)")
+    p.add_argument("--secret", help="salts the inputs (or --secret-file, or $TINYRL_GRADING_SECRET)")
+    p.add_argument("--secret-file", help="a file whose first line is the secret")
+    p.add_argument("--budget", type=float, default=120.0, help="seconds per submission (120)")
+    p.add_argument("--require-sandbox", action="store_true", help="refuse to grade without bwrap")
+    p.add_argument("--similarity", action="store_true", help="flag copied code (no score change)")
 
 
 def _run_grade(args) -> int:
@@ -88,6 +93,11 @@ def _run_grade(args) -> int:
         csv_path=args.csv,
         jobs=args.jobs,
         student_id=args.student_id,
+        secret=args.secret,
+        secret_file=args.secret_file,
+        budget=args.budget,
+        require_sandbox=args.require_sandbox,
+        similarity=args.similarity,
     )
 
 
@@ -96,21 +106,25 @@ def _exercises_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("action", choices=["build", "check", "export"])
     p.add_argument("--solutions", default="solutions", help="folder (default solutions)")
     p.add_argument("--exercises", default="exercises", help="folder (default exercises)")
-    p.add_argument("--tool", choices=["nbgrader", "otter"], help="for export")
+    p.add_argument("--tool", choices=["nbgrader", "otter", "gradescope"], help="for export")
     p.add_argument("--out", help="output folder, for export")
+    p.add_argument("--secret", help="gradescope export: the inputs' secret (default: random)")
 
 
 def _run_exercises(args) -> int:
     from tinyrl.grading.commands import exercises_command
 
     if args.action == "export" and not (args.tool and args.out):
-        raise SystemExit("tinyrl exercises export: needs --tool nbgrader|otter and --out DIR")
+        raise SystemExit(
+            "tinyrl exercises export: needs --tool nbgrader|otter|gradescope and --out DIR"
+        )
     return exercises_command(
         args.action,
         solutions=args.solutions,
         exercises=args.exercises,
         tool=args.tool,
         out=args.out,
+        secret=args.secret,
     )
 
 

@@ -141,7 +141,11 @@ def test_monkeypatching_numpy_and_the_grader_does_not_raise_the_score(tmp_path):
     path = tmp_path / "patched.py"
     path.write_text(patches + strip_solutions(pathlib.Path(_solution_py(tmp_path)).read_text()))
     report = grade(str(path), exercise="01")
-    assert report.score == 0 and all(c.status == "unimplemented" for c in report.checks)
+    assert report.score == 0
+    if report.sandbox == "bubblewrap":  # the grader is not even importable in the sandbox
+        assert "No module named 'tinyrl.grading'" in report.import_error
+    else:
+        assert all(c.status == "unimplemented" for c in report.checks)
 
 
 def test_a_numpy_patch_inside_one_function_does_not_leak_into_other_checks(submit):
@@ -254,13 +258,16 @@ def test_the_submission_imports_the_graders_own_tinyrl():
     """The child runs with ``python -I``; it must still see the tinyrl that grades it, not a
     copy installed elsewhere (a checkout graded beside an installed release)."""
     import tinyrl
+    from tinyrl.grading.isolation import in_view
     from tinyrl.grading.sandbox import Call, run
 
     source = "import tinyrl\ndef where():\n    return tinyrl.__file__\n"
     result = run(source, [Call(k=0, group=0, function="where", args=())])
     assert result.import_failure is None
     assert result.outcomes[0].status == "ok", result.outcomes[0]
-    assert os.path.realpath(result.outcomes[0].output) == os.path.realpath(tinyrl.__file__)
+    mine = os.path.realpath(tinyrl.__file__)  # under bubblewrap: the same file, in the view
+    expected = in_view(mine) if result.sandbox == "bubblewrap" else mine
+    assert os.path.realpath(result.outcomes[0].output) == expected
 
 
 def test_the_channel_says_why_no_message_came():

@@ -105,8 +105,22 @@ _REFUSED = {
     "socket.bind",
     "sys.settrace",
     "sys.setprofile",
+    "ctypes.dlopen",
     "ctypes.dlsym",
-}  # dlsym: no libc kill() etc.
+    "ctypes.dlsym/handle",
+    "os.chdir",
+    "os.fchdir",
+}  # dlopen, dlsym: no libc kill() or system(); chdir: relative paths stay what the hook saw
+# C functions that start processes or signal others with no audit event of their own: the
+# child replaces them before the hook goes in, and the hook refuses re-importing their
+# modules (which would bring the originals back).
+_DISARMED = {
+    "_posixsubprocess": ("fork_exec",),
+    "signal": ("pidfd_send_signal",),
+    "_signal": ("pidfd_send_signal",),
+    "os": ("pidfd_open",),
+    "posix": ("pidfd_open",),
+}
 _PATH_EVENTS = {
     "os.remove",
     "os.rename",
@@ -145,8 +159,16 @@ def install_audit_hook(workdir, readable):
     def hook(event, args):
         if event in _REFUSED or event.startswith("os.exec") or event.startswith("os.spawn"):
             raise PermissionError(f"the grader does not allow {event} in a submission")
+        if event == "import" and args and str(args[0]) in _DISARMED:
+            raise PermissionError(f"the grader does not allow re-importing {args[0]}")
+        if event == "resource.prlimit" and args and args[0] not in (0, os.getpid()):
+            raise PermissionError("the grader does not allow changing another process's limits")
         if event == "open" and args and args[0] is not None:
             path, mode, flags = (list(args) + [None, None])[:3]
+            if isinstance(path, (str, bytes, os.PathLike)) and os.path.isdir(path):
+                raise PermissionError(  # a directory fd would resolve paths the hook never saw
+                    f"the grader does not allow a submission to open the folder {path!r}"
+                )
             write = any(c in (mode or "") for c in "wax+") or bool((flags or 0) & _WRITE_FLAGS)
             if not _inside(path, writable if write else readable):
                 what = "write" if write else "read"
@@ -161,6 +183,20 @@ def install_audit_hook(workdir, readable):
                     raise PermissionError(f"the grader does not allow {event} on {path!r}")
 
     sys.addaudithook(hook)
+
+
+def disarm():
+    """Replace the C functions of ``_DISARMED`` by ones that raise ``PermissionError``."""
+    import importlib
+
+    def refused(*args, **kwargs):
+        raise PermissionError("the grader does not allow starting or signalling processes")
+
+    for name, functions in _DISARMED.items():
+        module = importlib.import_module(name)
+        for function in functions:
+            if hasattr(module, function):
+                setattr(module, function, refused)
 
 
 def set_limits(limits):
@@ -263,8 +299,12 @@ def main(jobdir, fd):
     set_limits(request["limits"])
     os.chdir(request["workdir"])
     sys.path[:0] = [request["workdir"]]
+    import subprocess  # noqa: F401  (loaded now, so that its import raises no event later)
+
     sys.setprofile(watch.__call__)  # bound now: patching Watch changes nothing
-    install_audit_hook(request["workdir"], request["readable"])
+    if request.get("audit_hook", True):
+        disarm()
+        install_audit_hook(request["workdir"], request["readable"])
 
     module = {"__name__": "submission", "__file__": os.path.join(request["workdir"], "sub.py")}
     try:

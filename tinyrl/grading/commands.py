@@ -9,7 +9,16 @@ import time
 
 from tinyrl.grading import pipeline
 from tinyrl.grading.batch import grade_folder, grade_one
-from tinyrl.grading.report import csv_summary, gradescope, table
+from tinyrl.grading.grader import BUDGET, resolve_secret
+from tinyrl.grading.report import csv_summary, gradescope, safe, table
+from tinyrl.grading.sandbox import SandboxMissing
+
+
+def _print(text, file=None, end="\n"):
+    """Print whatever the terminal's encoding, never raising on a character."""
+    file = file or sys.stdout
+    encoding = getattr(file, "encoding", None) or "utf-8"
+    file.write((text + end).encode(encoding, "backslashreplace").decode(encoding, "replace"))
 
 
 def grade_command(
@@ -21,23 +30,48 @@ def grade_command(
     csv_path=None,
     jobs=1,
     student_id=None,
+    secret=None,
+    secret_file=None,
+    budget=BUDGET,
+    require_sandbox=False,
+    similarity=False,
 ) -> int:
     """Grade a notebook, a ``.py`` file or a folder; print tables; write JSON/CSV if asked.
 
     Returns the exit code: 0 when every submission was graded (whatever its score), 2 when
-    ``path`` does not exist.
+    ``path`` does not exist or the secret file cannot be read, 3 when ``require_sandbox``
+    is asked and bubblewrap cannot run.
     """
     if not os.path.exists(path):
-        print(f"tinyrl grade: no such file or folder: {path}", file=sys.stderr)
+        _print(f"tinyrl grade: no such file or folder: {safe(path)}", file=sys.stderr)
         return 2
+    try:
+        secret = resolve_secret(secret, secret_file)
+    except (OSError, ValueError) as exc:
+        _print(f"tinyrl grade: {safe(exc)}", file=sys.stderr)
+        return 2
+    options = {"secret": secret, "budget": budget, "require_sandbox": require_sandbox}
     start = time.monotonic()
-    if os.path.isdir(path):
-        reports = grade_folder(path, exercise=exercise, timeout=timeout, jobs=jobs)
-    else:
-        reports = [grade_one(path, exercise=exercise, student_id=student_id, timeout=timeout)]
+    try:
+        if os.path.isdir(path):
+            reports = grade_folder(path, exercise=exercise, timeout=timeout, jobs=jobs, **options)
+        else:
+            reports = [
+                grade_one(path, exercise=exercise, student_id=student_id, timeout=timeout, **options)
+            ]
+    except SandboxMissing as exc:
+        _print(f"tinyrl grade: {exc}; nothing was graded", file=sys.stderr)
+        return 3
     elapsed = time.monotonic() - start
     for report in reports:
-        print(table(report), end="\n\n")
+        try:
+            _print(table(report), end="\n\n")
+        except Exception as exc:  # a report that cannot be shown must not stop the others
+            _print(f"{safe(report.submission)}: the report could not be printed ({safe(exc)})")
+    if similarity and len(reports) > 1:
+        from tinyrl.grading.similarity import similarity_report
+
+        _print(similarity_report(path if os.path.isdir(path) else [path]), end="\n\n")
     if len(reports) > 1:
         print(f"{len(reports)} submissions graded in {elapsed:.1f} s")
     if gradescope_path:
@@ -59,10 +93,12 @@ def grade_command(
 
 
 def exercises_command(
-    action, *, solutions="solutions", exercises="exercises", tool=None, out=None
+    action, *, solutions="solutions", exercises="exercises", tool=None, out=None, secret=None
 ) -> int:
     """``build`` writes exercises/, ``check`` reports stale files (exit 1), ``export`` writes
-    the solution notebooks with nbgrader's or otter-grader's metadata into ``out``."""
+    the solution notebooks with nbgrader's or otter-grader's metadata into ``out``, or
+    (``tool="gradescope"``) one Gradescope autograder zip per exercise, salted with
+    ``secret`` (a fresh random one by default). Export without solutions is exit 1."""
     if action == "build":
         try:
             for written in pipeline.build(solutions, exercises):
@@ -79,9 +115,22 @@ def exercises_command(
             print("run `tinyrl exercises build` to regenerate exercises/")
         return 1 if problems else 0
     if action == "export":
+        found = list(pipeline.pairs(solutions, out))
+        if not found:
+            print(
+                f"tinyrl exercises export: no solution notebooks (NN_*.ipynb) in {solutions!r}",
+                file=sys.stderr,
+            )
+            return 1
+        if tool == "gradescope":
+            from tinyrl.grading.gradescope import export_bundles
+
+            for written in export_bundles(solutions, out, secret=secret):
+                print(f"wrote {written}")
+            return 0
         convert = {"nbgrader": pipeline.to_nbgrader, "otter": pipeline.to_otter}[tool]
         os.makedirs(out, exist_ok=True)
-        for solution, _ in pipeline.pairs(solutions, out):
+        for solution, _ in found:
             target = os.path.join(out, os.path.basename(solution))
             with open(target, "w", encoding="utf-8") as f:
                 f.write(pipeline.dumps(convert(pipeline.read_notebook(solution))))

@@ -11,22 +11,46 @@ from __future__ import annotations
 
 import copy
 import hashlib
+import hmac
 import os
 from dataclasses import dataclass, field
 from enum import Enum
 
 import numpy as np
 
-from tinyrl.grading import sandbox, source
+from tinyrl.grading import isolation, sandbox, source
 from tinyrl.grading.exercises import get as get_exercise, infer as infer_exercise
 from tinyrl.grading.sandbox import CallStatus
 from tinyrl.grading.spec import Exercise
 
 
-def derive_seed(exercise_id: str, student_id: str) -> int:
-    """A 32-bit seed from the exercise and the student: same student, same inputs."""
-    digest = hashlib.sha256(f"tinyrl:{exercise_id}:{student_id}".encode()).digest()
+SECRET_VARIABLE = "TINYRL_GRADING_SECRET"
+BUDGET = 120.0  # default wall-clock seconds for one whole submission
+
+
+def derive_seed(exercise_id: str, student_id: str, secret: str | None = None) -> int:
+    """A 32-bit seed from the exercise, the student and the instructor's secret: same
+    student, same inputs; without the secret nobody can compute them."""
+    message = f"tinyrl:{exercise_id}:{student_id}".encode()
+    if secret:
+        digest = hmac.new(str(secret).encode(), message, hashlib.sha256).digest()
+    else:
+        digest = hashlib.sha256(message).digest()
     return int.from_bytes(digest[:4], "little")
+
+
+def resolve_secret(secret=None, secret_file=None) -> str | None:
+    """The instructor's secret: ``secret``, else the first line of ``secret_file``, else the
+    environment variable ``TINYRL_GRADING_SECRET``; None when there is none."""
+    if secret:
+        return str(secret)
+    if secret_file:
+        with open(secret_file, encoding="utf-8") as f:
+            text = f.readline().strip()
+        if not text:
+            raise ValueError(f"secret_file: expected a secret on its first line, got {secret_file!r}")
+        return text
+    return os.environ.get(SECRET_VARIABLE) or None
 
 
 def student_id_of(name: str) -> str:
@@ -88,6 +112,8 @@ class Report:
     seed: int
     checks: list = field(default_factory=list)
     import_error: str | None = None
+    sandbox: str = "bubblewrap"  # or "none (<why>)": the child ran behind the audit hook only
+    salted: bool = True  # False: no instructor secret, the inputs are predictable
 
     @property
     def score(self) -> float:
@@ -139,7 +165,10 @@ class CaseFailure:
 def _case_failure(check, outcome, args, expected, submission) -> CaseFailure | None:
     """Why a case fails (without the expected answer of a hidden check), or None."""
     if outcome.status is CallStatus.OK:
-        reason = check.compare(outcome.output, expected)
+        try:
+            reason = check.compare(outcome.output, expected)
+        except Exception as exc:  # whatever the output is, it costs only this case
+            reason = f"the output could not be compared ({type(exc).__name__})"
         if reason is None:
             return None
         text = f"{reason}. Input: {_short(args)}. Your output: {_short(outcome.output)}."
@@ -235,10 +264,18 @@ def grade_submission(
     student_id=None,
     timeout=None,
     import_timeout=30.0,
+    secret=None,
+    budget=BUDGET,
+    require_sandbox=False,
 ) -> Report:
-    """Grade a loaded :class:`~tinyrl.grading.source.Submission` against ``exercise``."""
+    """Grade a loaded :class:`~tinyrl.grading.source.Submission` against ``exercise``.
+
+    ``secret`` salts the inputs (see :func:`resolve_secret`); ``budget`` caps the wall-clock
+    seconds of the whole submission (None: no cap); ``require_sandbox`` raises
+    :class:`~tinyrl.grading.sandbox.SandboxMissing` rather than grade without bubblewrap.
+    """
     student_id = student_id or student_id_of(sub.name)
-    seed = derive_seed(exercise.id, student_id)
+    seed = derive_seed(exercise.id, student_id, secret)
     timeout = exercise.timeout if timeout is None else float(timeout)
     calls, plan = [], []
     for i, check in enumerate(exercise.checks):
@@ -261,8 +298,12 @@ def grade_submission(
         import_timeout=import_timeout,
         memory_mb=exercise.memory_mb,
         references=sandbox.reference_roots(exercise.references),
+        allowed=isolation.allowed_modules(exercise),
+        budget=budget,
+        require_sandbox=require_sandbox,
     )
     report = Report(exercise.id, exercise.title, sub.name, student_id, seed)
+    report.sandbox, report.salted = result.sandbox, bool(secret)
     if result.import_failure is not None:
         f = result.import_failure
         where = sub.where(f.lineno)
@@ -307,7 +348,17 @@ def _point_to_helpers(results, used):
             r.feedback += f" It calls your {names}, which {verb}: fix that first."
 
 
-def grade(path, *, exercise=None, student_id=None, timeout=None, import_timeout=30.0) -> Report:
+def grade(
+    path,
+    *,
+    exercise=None,
+    student_id=None,
+    timeout=None,
+    import_timeout=30.0,
+    secret=None,
+    budget=BUDGET,
+    require_sandbox=False,
+) -> Report:
     """Grade the notebook or ``.py`` file at ``path``.
 
     Parameters
@@ -323,6 +374,8 @@ def grade(path, *, exercise=None, student_id=None, timeout=None, import_timeout=
         Seconds per case; by default the exercise's.
     import_timeout : float
         Seconds for running the submission's top-level code (cells), once per child.
+    secret, budget, require_sandbox
+        As for :func:`grade_submission`.
     """
     sub = source.load(path)
     exercise_id = exercise or sub.exercise or infer_exercise(sub.source)
@@ -332,4 +385,7 @@ def grade(path, *, exercise=None, student_id=None, timeout=None, import_timeout=
         student_id=student_id,
         timeout=timeout,
         import_timeout=import_timeout,
+        secret=secret,
+        budget=budget,
+        require_sandbox=require_sandbox,
     )

@@ -169,9 +169,11 @@ def to_otter(solution: dict) -> dict:
     ``# BEGIN SOLUTION`` block, the check cells in its ``# BEGIN TESTS`` block.
     """
     notebook = copy.deepcopy(solution)
+    # init_cell: the student notebook's `grader = otter.Notebook(...)`, which every
+    # `grader.check(...)` cell needs; generate: the autograder zip that `otter run` grades with
     config = (
-        "# ASSIGNMENT CONFIG\ninit_cell: false\ncheck_all_cell: false\n"
-        "export_cell: false\ngenerate: false\nrun_tests: false\n"
+        "# ASSIGNMENT CONFIG\ninit_cell: true\ncheck_all_cell: false\n"
+        "export_cell: false\ngenerate: true\nrun_tests: false\n"
     )
     source, cells, i = notebook["cells"], [_raw(config, "otter-config")], 0
     while i < len(source):

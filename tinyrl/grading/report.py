@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import io
+import re
 import textwrap
 
 from tinyrl.grading.grader import CheckStatus
@@ -29,16 +30,46 @@ def _points(x) -> str:
     return f"{x:g}"
 
 
-def table(report) -> str:
-    """A plain-text table of the checks, then the feedback of each one that lost points."""
+_CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f\u2028\u2029]")
+
+
+def safe(text) -> str:
+    """``text`` on one line, printable and encodable anywhere: control characters (newlines
+    included) become ``\\n``-style escapes, lone surrogates ``\\udc80``-style ones."""
+    text = str(text).encode("utf-8", "backslashreplace").decode("utf-8")
+    return _CONTROL.sub(lambda m: m.group(0).encode("unicode_escape").decode("ascii"), text)
+
+
+def warnings(report) -> list[str]:
+    """One line per way this grading was weaker than it should be."""
+    lines = []
+    if not report.sandbox.startswith("bubblewrap"):
+        lines.append(
+            f"WARNING: not sandboxed: {report.sandbox.removeprefix('none ')}; the submission "
+            f"ran behind the grader's audit hook only (install bubblewrap)"
+        )
+    if not report.salted:
+        lines.append(
+            "WARNING: no instructor secret (--secret): the inputs are predictable from the "
+            "student id"
+        )
+    return lines
+
+
+def table(report, *, show_warnings=True) -> str:
+    """A plain-text table of the checks, then the feedback of each one that lost points.
+
+    Everything a submission controls is escaped (:func:`safe`); the input seed is not shown.
+    """
     width = max([len(c.name) for c in report.checks] + [5])
     lines = [
-        f"Exercise {report.exercise}: {report.title}",
-        f"submission {report.submission}  (student id {report.student_id!r}, "
-        f"input seed {report.seed})",
+        f"Exercise {report.exercise}: {safe(report.title)}",
+        f"submission {safe(report.submission)}  (student id {safe(repr(report.student_id))})",
     ]
+    if show_warnings:
+        lines += warnings(report)
     if report.import_error:
-        lines.append(f"Your code did not run: {report.import_error}")
+        lines.append(f"Your code did not run: {safe(report.import_error)}")
     lines.append(f"{'check':<{width}}  {'points':>9}  result")
     for c in report.checks:
         score = f"{_points(c.score)}/{_points(c.points)}"
@@ -49,7 +80,8 @@ def table(report) -> str:
     if failed:
         lines.append("")
         for c in failed:
-            lines.append(textwrap.fill(f"{c.name}: {c.feedback}", 96, subsequent_indent="    "))
+            text = safe(f"{c.name}: {c.feedback}")
+            lines.append(textwrap.fill(text, 96, subsequent_indent="    "))
     return "\n".join(lines)
 
 
@@ -61,14 +93,14 @@ def gradescope(report, *, execution_time=None) -> dict:
             "score": c.score,
             "max_score": c.points,
             "status": "passed" if c.status is CheckStatus.PASS else "failed",
-            "output": c.feedback or "passed",
+            "output": safe(c.feedback) if c.feedback else "passed",
             "visibility": "visible",
         }
         for c in report.checks
     ]
     results = {
         "score": report.score,
-        "output": table(report),
+        "output": table(report, show_warnings=False),  # warnings go to the instructor
         "visibility": "visible",
         "stdout_visibility": "hidden",
         "tests": tests,
@@ -78,8 +110,18 @@ def gradescope(report, *, execution_time=None) -> dict:
     return results
 
 
+def _cell(value) -> str:
+    """A CSV cell a spreadsheet shows as text: escaped, and ``'`` before ``= + - @``
+    (and tab or carriage return) so that it never runs as a formula."""
+    text = safe(value)
+    return "'" + text if text[:1] in ("=", "+", "-", "@", "\t", "\r") else text
+
+
 def csv_summary(reports) -> str:
-    """One row per submission: file, student id, exercise, seed, score, max, per check."""
+    """One row per submission: file, student id, exercise, seed, score, max, per check.
+
+    Cells that come from a submission (file name, id, error) are :func:`_cell`-escaped.
+    """
     names = []
     for r in reports:
         names += [c.name for c in r.checks if c.name not in names]
@@ -101,13 +143,13 @@ def csv_summary(reports) -> str:
         by_name = {c.name: _points(c.score) for c in r.checks}
         writer.writerow(
             [
-                r.submission,
-                r.student_id,
-                r.exercise,
+                _cell(r.submission),
+                _cell(r.student_id),
+                _cell(r.exercise),
                 r.seed,
                 _points(r.score),
                 _points(r.max_score),
-                r.import_error or "",
+                _cell(r.import_error or ""),
                 *[by_name.get(n, "") for n in names],
             ]
         )

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any
 
+from tinyrl.grading import isolation
 from tinyrl.grading._child import decode, encode
 
 CHILD = os.path.join(os.path.dirname(os.path.abspath(__file__)), "_child.py")
@@ -82,18 +83,19 @@ class Outcome:
 
 @dataclass
 class RunResult:
-    """``import_failure`` is None when the submission ran, else how it failed."""
+    """``import_failure`` is None when the submission ran, else how it failed; ``sandbox``
+    is ``"bubblewrap"`` or, when the child ran without it, ``"none (<why>)"``."""
 
     import_failure: Outcome | None
     outcomes: dict
+    sandbox: str = "bubblewrap"
 
 
-def tinyrl_package() -> str:
-    """The folder of the grader's own ``tinyrl`` package; the child imports this copy, not
-    another one installed elsewhere."""
-    import tinyrl
+class SandboxMissing(RuntimeError):
+    """``require_sandbox`` was asked for and bubblewrap cannot run here."""
 
-    return os.path.dirname(os.path.abspath(tinyrl.__file__))
+
+tinyrl_package = isolation.tinyrl_package
 
 
 def readable_roots() -> list[str]:
@@ -130,13 +132,18 @@ def reference_roots(modules) -> list[str]:
 
 
 class _Child:
-    """One child process and a line reader with deadlines on its message pipe."""
+    """One child process and a line reader with deadlines on its message pipe.
 
-    def __init__(self, jobdir, workdir, log):
+    ``bwrap`` (a path) runs it inside bubblewrap with ``view`` (see
+    :mod:`tinyrl.grading.isolation`); ``None`` runs it directly, behind the audit hook only.
+    """
+
+    def __init__(self, jobdir, workdir, log, bwrap=None, view=None, work_mb=64):
         read_fd, write_fd = os.pipe()
         env = {
-            "PATH": os.environ.get("PATH", "/usr/bin:/bin"),
+            "PATH": "/usr/bin:/bin",
             "HOME": workdir,
+            "TMPDIR": workdir,
             "TINYRL_FAST": "1",
             "MPLBACKEND": "Agg",
             "MPLCONFIGDIR": os.path.join(workdir, ".matplotlib"),
@@ -144,16 +151,33 @@ class _Child:
             "OMP_NUM_THREADS": "1",
             "MKL_NUM_THREADS": "1",
         }
+        python_args = ["-I", "-B", "-X", "faulthandler"]
+        if bwrap:
+            script = os.path.join(isolation.CHILD_DIR, os.path.basename(CHILD))
+            argv = isolation.command(
+                bwrap,
+                view,
+                jobdir,
+                CHILD,
+                env,
+                work_mb,
+                [*python_args, script, isolation.JOB, str(write_fd)],
+            )
+            cwd, env = "/", {"PATH": "/usr/bin:/bin"}  # bwrap's own; the child gets `env`
+        else:
+            argv = [sys.executable, *python_args, CHILD, jobdir, str(write_fd)]
+            env["PATH"], cwd = os.environ.get("PATH", "/usr/bin:/bin"), workdir
         self.proc = subprocess.Popen(
-            [sys.executable, "-I", "-B", "-X", "faulthandler", CHILD, jobdir, str(write_fd)],
+            argv,
             stdin=subprocess.DEVNULL,
             stdout=log,
             stderr=log,
             env=env,
-            cwd=workdir,
+            cwd=cwd,
             pass_fds=(write_fd,),
             start_new_session=True,
         )
+        self.sandboxed = bool(bwrap)
         os.close(write_fd)
         self.fd, self.chunks, self.size = read_fd, [b""], 0
 
@@ -211,6 +235,8 @@ def _death(child, log_path, what, received=NoMessage.EOF):
     alive = child.proc.poll() is None  # still running: we are the ones killing it
     child.kill()
     code = child.proc.returncode
+    if child.sandboxed and code > 128:  # bwrap exits with 128 + the signal that killed it
+        code = 128 - code
     if alive:
         how = (
             "closed the grader's channel"
@@ -241,7 +267,20 @@ def _death(child, log_path, what, received=NoMessage.EOF):
     return Outcome(CallStatus.CRASH, message=message, lineno=int(lines[0]) if lines else None)
 
 
-def run(source, calls, *, references=(), timeout=10.0, import_timeout=60.0, memory_mb=2048):
+def run(
+    source,
+    calls,
+    *,
+    references=(),
+    timeout=10.0,
+    import_timeout=60.0,
+    memory_mb=2048,
+    allowed=None,
+    budget=None,
+    require_sandbox=False,
+    work_mb=64,
+    _audit_hook=True,
+):
     """Import ``source`` in a child process and run ``calls``; one Outcome per call.
 
     Parameters
@@ -256,31 +295,58 @@ def run(source, calls, *, references=(), timeout=10.0, import_timeout=60.0, memo
         Wall-clock seconds per call and for running the module.
     memory_mb : int
         Address-space limit of the child.
+    allowed : tuple of str, optional
+        The tinyrl modules the child may import (under bubblewrap, the only ones it can
+        see); by default every subpackage but the grader.
+    budget : float, optional
+        Wall-clock seconds for the whole submission; calls still pending when it runs out
+        time out. By default none.
+    require_sandbox : bool
+        Raise :class:`SandboxMissing` instead of running without bubblewrap.
+    work_mb : int
+        Size of the child's writable working directory under bubblewrap (a tmpfs).
     """
     if os.name != "posix":
         raise RuntimeError(
             "tinyrl's grader needs Linux or macOS (process groups, resource "
             "limits); on Windows, run it in WSL or on the course's server"
         )
+    bwrap, why = isolation.bwrap()
+    if bwrap is None and require_sandbox:
+        raise SandboxMissing(f"--require-sandbox: {why}")
+    view = isolation.view_files(isolation.default_allowed() if allowed is None else allowed)
     jobdir = tempfile.mkdtemp(prefix="tinyrl-job-")
-    workdir = tempfile.mkdtemp(prefix="tinyrl-work-")
+    workdir = isolation.WORK if bwrap else tempfile.mkdtemp(prefix="tinyrl-work-")
+    if bwrap:
+        os.chmod(jobdir, 0o755)
+        references = [isolation.in_view(r) for r in references]
+        readable = [*readable_roots(), isolation.VIEW, isolation.CHILD_DIR]
+        home = isolation.VIEW
+    else:
+        readable, home = readable_roots(), os.path.dirname(tinyrl_package())
     log_path = os.path.join(jobdir, "child.log")
     outcomes, pending, child = {}, list(calls), None
+    end = time.monotonic() + (float("inf") if budget is None else float(budget))
     try:
         while pending:
             cpu = int(import_timeout + timeout * len(pending) + 10)
+            limits = {
+                "RLIMIT_AS": memory_mb * 2**20,
+                "RLIMIT_CPU": cpu,
+                "RLIMIT_FSIZE": 16 * 2**20,
+                "RLIMIT_CORE": 0,
+            }
+            if bwrap:  # counted per user namespace: the child's own processes and threads
+                limits["RLIMIT_NPROC"] = 64
             request = {
                 "source": source,
                 "workdir": workdir,
-                "tinyrl_home": os.path.dirname(tinyrl_package()),
+                "tinyrl_home": home,
                 "references": list(references),
-                "readable": readable_roots(),
-                "limits": {
-                    "RLIMIT_AS": memory_mb * 2**20,
-                    "RLIMIT_CPU": cpu,
-                    "RLIMIT_FSIZE": 16 * 2**20,
-                    "RLIMIT_CORE": 0,
-                },
+                "readable": readable,
+                "sandboxed": bool(bwrap),
+                "audit_hook": _audit_hook,  # False only in tests of the sandbox alone
+                "limits": limits,
                 "calls": [
                     {
                         "k": c.k,
@@ -294,22 +360,37 @@ def run(source, calls, *, references=(), timeout=10.0, import_timeout=60.0, memo
             }
             with open(os.path.join(jobdir, "request.json"), "w") as f:
                 json.dump(request, f)
+            os.chmod(os.path.join(jobdir, "request.json"), 0o644)
             with open(log_path, "wb") as log:
-                child = _Child(jobdir, workdir, log)
-            failure = _import(child, log_path, import_timeout)
+                child = _Child(jobdir, workdir, log, bwrap, view, work_mb)
+            failure = _import(child, log_path, import_timeout, end)
             if failure is not None:
-                return RunResult(failure, outcomes)
-            pending = _serve(child, pending, outcomes, log_path, timeout)
+                return RunResult(failure, outcomes, _sandbox_name(bwrap, why))
+            pending = _serve(child, pending, outcomes, log_path, timeout, end)
+            if pending and time.monotonic() >= end:
+                for c in pending:
+                    outcomes[c.k] = _over_budget(budget)
+                pending = []
     finally:
         if child is not None:
             child.kill()  # idempotent; also on errors here
         shutil.rmtree(jobdir, ignore_errors=True)
-        shutil.rmtree(workdir, ignore_errors=True)
-    return RunResult(None, outcomes)
+        if not bwrap:
+            shutil.rmtree(workdir, ignore_errors=True)
+    return RunResult(None, outcomes, _sandbox_name(bwrap, why))
 
 
-def _import(child, log_path, import_timeout):
-    message = child.message(time.monotonic() + import_timeout)
+def _sandbox_name(bwrap, why):
+    return "bubblewrap" if bwrap else f"none ({why})"
+
+
+def _over_budget(budget=None):
+    size = f" of {budget:g} s" if budget is not None else ""
+    return Outcome(CallStatus.TIMEOUT, message=f"the submission's time budget{size} ran out")
+
+
+def _import(child, log_path, import_timeout, end=float("inf")):
+    message = child.message(min(time.monotonic() + import_timeout, end))
     if isinstance(message, dict) and message.get("event") == "imported":
         return None
     if isinstance(message, dict) and message.get("event") == "import_error":
@@ -336,12 +417,12 @@ def _import(child, log_path, import_timeout):
     )
 
 
-def _serve(child, pending, outcomes, log_path, timeout):
+def _serve(child, pending, outcomes, log_path, timeout, end=float("inf")):
     """Collect results in order; on a timeout or a death return the calls still to run."""
     for i, call in enumerate(pending):
-        message = child.message(time.monotonic() + timeout)
+        message = child.message(min(time.monotonic() + timeout, end))
         if message == {"event": "start", "k": call.k}:
-            message = child.message(time.monotonic() + timeout)
+            message = child.message(min(time.monotonic() + timeout, end))
         if (
             isinstance(message, dict)
             and message.get("event") == "result"
@@ -351,8 +432,12 @@ def _serve(child, pending, outcomes, log_path, timeout):
             continue
         if message is NoMessage.TIMEOUT:
             child.kill()
-            outcomes[call.k] = Outcome(
-                CallStatus.TIMEOUT, message=f"{call.function} ran longer than {timeout:g} s"
+            outcomes[call.k] = (
+                _over_budget()
+                if time.monotonic() >= end
+                else Outcome(
+                    CallStatus.TIMEOUT, message=f"{call.function} ran longer than {timeout:g} s"
+                )
             )
         elif message in (NoMessage.TOO_LONG, NoMessage.GARBLED) or isinstance(message, dict):
             child.kill()

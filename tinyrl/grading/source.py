@@ -12,6 +12,7 @@ The stub rule is nbgrader's ``ClearSolutions``: the marked region becomes
 
 from __future__ import annotations
 
+import ast
 import json
 import os
 import re
@@ -19,8 +20,7 @@ from dataclasses import dataclass
 
 BEGIN, END = "BEGIN SOLUTION", "END SOLUTION"
 STUB = ("# YOUR CODE HERE", "raise NotImplementedError()")
-_CHECK_CELL = re.compile(r"\A(\s*#[^\n]*\n)*\s*def (check|test)_\w+\s*\(")
-_GRADER_CALL = re.compile(r"tinyrl\.grading|(^|\W)check\s*\(", re.MULTILINE)
+_CHECK_NAME = re.compile(r"^(check|test)_\w+$")
 
 
 @dataclass(frozen=True)
@@ -60,11 +60,44 @@ def cell_source(cell) -> str:
     return "".join(source) if isinstance(source, list) else str(source)
 
 
+def _is_grader_import(node) -> bool:
+    if isinstance(node, ast.ImportFrom):
+        return (node.module or "").startswith("tinyrl.grading") and node.level == 0
+    if isinstance(node, ast.Import):
+        return all(a.name.startswith("tinyrl.grading") for a in node.names)
+    return False
+
+
+def _is_check_call(node) -> bool:
+    """``check()``, ``check_xor()``, ``tinyrl.grading.check(...)``: a bare call statement."""
+    if not (isinstance(node, ast.Expr) and isinstance(node.value, ast.Call)):
+        return False
+    func = node.value.func
+    name = func.id if isinstance(func, ast.Name) else getattr(func, "attr", "")
+    return name == "check" or bool(_CHECK_NAME.match(name))
+
+
 def is_check_cell(cell) -> bool:
-    """A cell the grader skips: tagged ``check``, a ``def check_*`` cell, or a grader call."""
+    """A cell the grader skips: tagged ``check``, or made of check statements only.
+
+    By structure, not by text: every top-level statement is a ``def check_*`` / ``test_*``,
+    an import from ``tinyrl.grading``, or a bare call of ``check()`` or a ``check_*``
+    function. A comment or a string that mentions them changes nothing, and a cell that
+    also defines something else is graded.
+    """
     tags = cell.get("metadata", {}).get("tags", [])
-    source = cell_source(cell)
-    return "check" in tags or bool(_CHECK_CELL.match(source)) or bool(_GRADER_CALL.search(source))
+    if "check" in tags:
+        return True
+    try:
+        body = ast.parse("\n".join(python_lines(cell_source(cell)))).body
+    except (SyntaxError, ValueError, RecursionError, MemoryError):
+        return False  # graded: the student sees the syntax error
+    return bool(body) and all(
+        (isinstance(n, ast.FunctionDef) and _CHECK_NAME.match(n.name))
+        or _is_grader_import(n)
+        or _is_check_call(n)
+        for n in body
+    )
 
 
 def python_lines(source):

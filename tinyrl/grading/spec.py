@@ -67,7 +67,10 @@ def allclose(rtol: float = 1e-6, atol: float = 1e-8):
             return None
         if expected is None:
             return None if output is None else f"{where} should be None"
-        out = np.asarray(output) if output is not None else None
+        try:
+            out = np.asarray(output) if output is not None else None
+        except (ValueError, TypeError, OverflowError, RecursionError, MemoryError):
+            return f"{where} is not an array of numbers (ragged or mixed nesting?)"
         exp = np.asarray(expected)
         numeric = out is not None and (np.issubdtype(out.dtype, np.number) or out.dtype == bool)
         if not numeric:
@@ -174,6 +177,14 @@ class Exercise:
         Default wall-clock seconds per case (``tinyrl grade --timeout`` overrides it).
     memory_mb : int
         Address-space limit of the student's process.
+    allowed : tuple of str or None
+        The tinyrl modules the student's code may import (``("tinyrl.envs",)``); under
+        bubblewrap they, and the tinyrl modules they load, are the only part of tinyrl the
+        student's process can see. ``None`` (the default): every subpackage whose loading
+        needs neither a module of ``references`` nor the grader
+        (:func:`tinyrl.grading.isolation.default_allowed`). A reference inside an allowed
+        package (``tinyrl.envs.observation_wrappers`` when ``tinyrl.envs`` is allowed) stays
+        visible and is only flagged when called.
     """
 
     id: str
@@ -182,6 +193,7 @@ class Exercise:
     references: tuple[str, ...] = ("tinyrl",)
     timeout: float = 10.0
     memory_mb: int = 1024
+    allowed: tuple[str, ...] | None = None
 
     def __post_init__(self):
         if not (len(self.id) == 2 and self.id.isdigit()):
@@ -191,6 +203,14 @@ class Exercise:
             raise ValueError(f"Exercise {self.id}: check names repeat: {names}")
         if not self.checks:
             raise ValueError(f"Exercise {self.id}: needs at least one check")
+        if self.allowed is not None and (
+            isinstance(self.allowed, str)
+            or not all(isinstance(m, str) and m.startswith("tinyrl") for m in self.allowed)
+        ):
+            raise ValueError(
+                f"Exercise {self.id}: allowed: expected a tuple of tinyrl module names, "
+                f"got {self.allowed!r}"
+            )
 
     @property
     def max_score(self) -> float:

@@ -232,6 +232,8 @@ EXERCISE = Exercise(
     id="04",
     title="MDPs: Bellman backup, value iteration, policy evaluation, policy iteration",
     references=("tinyrl.mdp",),
+    # GridWorld.mdp() builds the model; the solvers of tinyrl.mdp stay out of the sandbox
+    allowed=("tinyrl.envs", "tinyrl.mdp.model", "tinyrl.mdp.sparse"),
     checks=(
         Check("bellman_backup", "bellman_backup", 2, backup_inputs, ref_backup,
               description="one sweep of V(s) = max_a sum_s' T [R + gamma V(s')] on random MDPs",

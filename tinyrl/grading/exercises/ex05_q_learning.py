@@ -257,6 +257,7 @@ EXERCISE = Exercise(
     title="Q-learning: epsilon-greedy, the update, the discretiser, the training loop",
     # a student's code may use tinyrl.envs, but not its discretiser or tinyrl's agents
     references=("tinyrl.agents", "tinyrl.envs.observation_wrappers"),
+    allowed=("tinyrl.envs",),  # loads observation_wrappers too: that one is only flagged
     checks=(
         Check("epsilon_greedy", "epsilon_greedy", 2, epsilon_greedy_inputs, ref_epsilon_greedy,
               description="action frequencies: random with prob. epsilon, ties broken at random",
