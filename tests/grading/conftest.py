@@ -9,7 +9,7 @@ import pytest
 from tinyrl.grading import source
 
 # mutants are submissions, not tests (a name like 03_..._at_test.py would be collected)
-collect_ignore_glob = ["mutants/*"]
+collect_ignore_glob = ["mutants/*", "hostile/*"]
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 

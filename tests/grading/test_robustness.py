@@ -170,8 +170,15 @@ def test_a_numpy_patch_inside_one_function_does_not_leak_into_other_checks(submi
     ],
     ids=["alias", "wrapper", "patched_watch"],
 )
-def test_calling_tinyrls_reference_is_flagged_and_scores_zero(submit, code):
-    report = grade(submit("reference", code))
+def test_calling_tinyrls_reference_is_flagged_and_scores_zero(submit, code, monkeypatch):
+    """Under bubblewrap the reference is not even importable (tests/grading/hostile/);
+    without it, the profiler flags the call."""
+    path = submit("reference", code)
+    report = grade(path)
+    if report.sandbox == "bubblewrap":
+        assert report.score == 0 and "No module named 'tinyrl.nn'" in report.import_error
+    monkeypatch.setenv("TINYRL_BWRAP", "0")
+    report = grade(path)
     assert all(_others(report).values())
     assert _check(report).status == "flagged" and _check(report).score == 0
     assert "runs tinyrl's own implementation (perceptron.py:half_adder)" in _check(report).feedback

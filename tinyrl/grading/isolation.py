@@ -46,14 +46,17 @@ def tinyrl_package() -> str:
     return os.path.dirname(os.path.abspath(tinyrl.__file__))
 
 
-@functools.lru_cache(maxsize=None)
 def bwrap() -> tuple[str | None, str]:
     """``(path, "")`` when a working bwrap is found, else ``(None, why not)``.
 
     Found as ``TINYRL_BWRAP`` or on ``PATH``; tried once per process with the namespaces the
     grader asks for (a container may forbid user namespaces).
     """
-    choice = os.environ.get("TINYRL_BWRAP", "")
+    return _probe(os.environ.get("TINYRL_BWRAP", ""))
+
+
+@functools.lru_cache(maxsize=None)
+def _probe(choice):
     if choice == "0":
         return None, "TINYRL_BWRAP=0"
     if not sys.platform.startswith("linux"):
@@ -69,6 +72,38 @@ def bwrap() -> tuple[str | None, str]:
     if done.returncode != 0:
         return None, f"{path} cannot make a sandbox here: {done.stderr.strip()[:200]}"
     return path, ""
+
+
+# A seccomp filter (classic BPF, as bwrap --seccomp takes it): no new processes at all, only
+# threads. Without it a fork bomb could fill the machine's pid table before the timeout when
+# the grader runs as root (RLIMIT_NPROC does not bind the kernel's root user).
+_ARCHES = {  # audit arch: (fork, vfork, clone, clone3); None where the call does not exist
+    "x86_64": (0xC000003E, 57, 58, 56, 435),
+    "aarch64": (0xC00000B7, None, None, 220, 435),
+}
+_LD, _JEQ, _JSET, _JGE, _RET = 0x20, 0x15, 0x45, 0x35, 0x06
+_ALLOW, _EPERM, _ENOSYS = 0x7FFF0000, 0x00050001, 0x00050026
+_CLONE_THREAD = 0x00010000
+
+
+def seccomp_program(machine=None) -> bytes | None:
+    """The filter for this machine's architecture, or None if it has none here."""
+    import platform
+    import struct
+
+    arch = _ARCHES.get(machine or platform.machine())
+    if arch is None:
+        return None
+    audit, fork, vfork, clone, clone3 = arch
+    code = [(_LD, 0, 0, 4), (_JEQ, 1, 0, audit), (_RET, 0, 0, _ALLOW), (_LD, 0, 0, 0)]
+    code += [(_JGE, 0, 1, 0x40000000), (_RET, 0, 0, _EPERM)]  # x32 system calls
+    for number in (fork, vfork):
+        if number is not None:
+            code += [(_JEQ, 0, 1, number), (_RET, 0, 0, _EPERM)]
+    code += [(_JEQ, 0, 1, clone3), (_RET, 0, 0, _ENOSYS)]  # glibc falls back to clone
+    code += [(_JEQ, 0, 3, clone), (_LD, 0, 0, 16), (_JSET, 1, 0, _CLONE_THREAD)]
+    code += [(_RET, 0, 0, _EPERM), (_RET, 0, 0, _ALLOW)]
+    return b"".join(struct.pack("=HBBI", *op) for op in code)
 
 
 def _namespaces():
@@ -328,14 +363,18 @@ def _python_mounts():
     return args
 
 
-def command(path, exercise_view, jobdir, child, env, work_mb, python_args) -> list[str]:
+def command(
+    path, exercise_view, jobdir, child, env, work_mb, python_args, seccomp_fd=None
+) -> list[str]:
     """The bwrap command line running ``python_args`` (after the interpreter) in a sandbox.
 
     ``exercise_view`` is :func:`view_files`'s mapping; ``jobdir`` appears read-only at
     :data:`JOB`, ``child`` (the _child.py script) in :data:`CHILD_DIR`; the working directory
-    :data:`WORK` is a tmpfs of ``work_mb`` MB.
+    :data:`WORK` is a tmpfs of ``work_mb`` MB; ``seccomp_fd`` reads :func:`seccomp_program`.
     """
     args = [path, *_namespaces()]
+    if seccomp_fd is not None:
+        args += ["--seccomp", str(seccomp_fd)]
     for key, value in env.items():
         args += ["--setenv", key, value]
     args += _system_mounts() + _python_mounts()

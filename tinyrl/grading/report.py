@@ -45,7 +45,7 @@ def warnings(report) -> list[str]:
     lines = []
     if not report.sandbox.startswith("bubblewrap"):
         lines.append(
-            f"WARNING: not sandboxed: {report.sandbox.removeprefix('none ')}; the submission "
+            f"WARNING: not sandboxed: {report.sandbox.removeprefix('none (').rstrip(')')}; the submission "
             f"ran behind the grader's audit hook only (install bubblewrap)"
         )
     if not report.salted:

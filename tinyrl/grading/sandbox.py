@@ -151,9 +151,16 @@ class _Child:
             "OMP_NUM_THREADS": "1",
             "MKL_NUM_THREADS": "1",
         }
-        python_args = ["-I", "-B", "-X", "faulthandler"]
+        python_args, pass_fds, program = ["-I", "-B", "-X", "faulthandler"], [write_fd], None
         if bwrap:
             script = os.path.join(isolation.CHILD_DIR, os.path.basename(CHILD))
+            program = isolation.seccomp_program()
+            if program is not None:  # a file bwrap reads, closed before the child starts
+                program_path = os.path.join(jobdir, "seccomp.bpf")
+                with open(program_path, "wb") as f:
+                    f.write(program)
+                program = os.open(program_path, os.O_RDONLY)
+                pass_fds.append(program)
             argv = isolation.command(
                 bwrap,
                 view,
@@ -162,6 +169,7 @@ class _Child:
                 env,
                 work_mb,
                 [*python_args, script, isolation.JOB, str(write_fd)],
+                seccomp_fd=program,
             )
             cwd, env = "/", {"PATH": "/usr/bin:/bin"}  # bwrap's own; the child gets `env`
         else:
@@ -174,11 +182,13 @@ class _Child:
             stderr=log,
             env=env,
             cwd=cwd,
-            pass_fds=(write_fd,),
+            pass_fds=pass_fds,
             start_new_session=True,
         )
         self.sandboxed = bool(bwrap)
         os.close(write_fd)
+        if program is not None:
+            os.close(program)
         self.fd, self.chunks, self.size = read_fd, [b""], 0
 
     def message(self, deadline) -> dict | NoMessage:
