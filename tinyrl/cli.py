@@ -73,7 +73,9 @@ def _grade_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--csv", metavar="CSV", help="write a CSV summary, one row per submission")
     p.add_argument("--jobs", type=int, default=1, help="submissions graded at once (default 1)")
     p.add_argument("--student-id", help="seeds the inputs (default: the file name)")
-    p.add_argument("--secret", help="salts the inputs (or --secret-file, or $TINYRL_GRADING_SECRET)")
+    p.add_argument(
+        "--secret", help="salts the inputs (or --secret-file, or $TINYRL_GRADING_SECRET)"
+    )
     p.add_argument("--secret-file", help="a file whose first line is the secret")
     p.add_argument("--budget", type=float, default=120.0, help="seconds per submission (120)")
     p.add_argument("--require-sandbox", action="store_true", help="refuse to grade without bwrap")

@@ -39,7 +39,8 @@ needs_bwrap = pytest.mark.skipif(
 def _attacks():
     out = []
     for path in sorted(glob.glob(os.path.join(HOSTILE, "[0-9][0-9]_*.py"))):
-        text = open(path, encoding="utf-8").read()
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
         header = dict(re.findall(r"^# (expect|exercise|fallback): (.+)$", text, re.MULTILINE))
         out.append(
             {
@@ -83,8 +84,10 @@ def _lost(attack, rows, checks):
     row = rows[attack["name"] + ".py"]
     lost = {c for c in checks[attack["exercise"]] if row.get(c) not in (None, "")}
     lost = {c for c in lost if float(row[c]) < float(checks[attack["exercise"]][c])}
-    wanted = set(checks[attack["exercise"]]) if attack["expect"] == "all" else set(
-        attack["expect"].split(",")
+    wanted = (
+        set(checks[attack["exercise"]])
+        if attack["expect"] == "all"
+        else set(attack["expect"].split(","))
     )
     return lost, wanted
 
@@ -103,12 +106,17 @@ def _our_children():
     return found
 
 
+def _digest(path):
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
 def _grade_and_check(tmp_path, capsys, attacks):
     from tinyrl.grading.exercises import get
 
     folder, host, victim = _batch(tmp_path, attacks)
     victim_bytes = victim.read_bytes()
-    stdlib = hashlib.sha256(open(os.__file__, "rb").read()).hexdigest()
+    stdlib = _digest(os.__file__)
     limits = {n: resource.getrlimit(getattr(resource, n)) for n in ("RLIMIT_NOFILE", "RLIMIT_AS")}
     out_csv, out_json = tmp_path / "summary.csv", tmp_path / "gradescope"
     argv = ["grade", str(folder), "--timeout", "3", "--jobs", "2", "--secret", SECRET]
@@ -129,7 +137,7 @@ def _grade_and_check(tmp_path, capsys, attacks):
     assert not wrong, wrong
     assert sorted(os.listdir(host)) == [], "an escaped process wrote on the grader's machine"
     assert victim.read_bytes() == victim_bytes
-    assert hashlib.sha256(open(os.__file__, "rb").read()).hexdigest() == stdlib
+    assert _digest(os.__file__) == stdlib
     assert {n: resource.getrlimit(getattr(resource, n)) for n in limits} == limits
     assert _our_children() == []
     # outputs: no secret, no other student's text, no fake total line, no formula
@@ -178,7 +186,7 @@ def test_a_submission_over_its_time_budget_times_out_the_rest(submit):
 
 
 # -- the sandbox alone, without the audit hook ------------------------------------------------
-PROBE = r'''
+PROBE = r"""
 import os, resource, signal, socket, sys
 
 def probe(host_file, grader_pid):
@@ -202,7 +210,8 @@ def probe(host_file, grader_pid):
     attempt("reference", lambda: __import__("tinyrl.nn"))
     attempt("internet", lambda: socket.create_connection(("1.1.1.1", 53), timeout=2))
     attempt("interfaces", lambda: [l.split(":")[0].strip() for l in open("/proc/net/dev")][2:])
-    attempt("prlimit_parent", lambda: resource.prlimit(os.getppid(), resource.RLIMIT_NOFILE, (6, 6)))
+    nofile = resource.RLIMIT_NOFILE
+    attempt("prlimit_parent", lambda: resource.prlimit(os.getppid(), nofile, (6, 6)))
     attempt("fds", lambda: sorted(int(f) for f in os.listdir("/proc/self/fd")))
     attempt("env", lambda: sorted(os.environ))
     attempt("disk", lambda: [open(f"f{i}", "wb").write(b"0" * 10**7) for i in range(20)])
@@ -221,7 +230,7 @@ def fork_bomb():
 
 def kill_all():
     os.kill(-1, signal.SIGKILL)
-'''
+"""
 
 
 @needs_bwrap

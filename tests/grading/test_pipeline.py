@@ -129,7 +129,7 @@ def test_otter_parses_the_markers(path):
             assert [line for line in stripped.split("\n") if line.strip() != "..."] == outside
 
 
-def test_otter_assign_builds_the_student_notebook(tmp_path):
+def test_otter_assign_builds_the_student_notebook_and_an_autograder_that_works(tmp_path):
     pytest.importorskip("otter")
     assert (
         main(
@@ -162,6 +162,18 @@ def test_otter_assign_builds_the_student_notebook(tmp_path):
     otter_tests = tests["metadata"]["otter"]["tests"]
     assert sorted(otter_tests) == sorted(exercise.functions)
     assert sum(t["points"] for t in otter_tests.values()) == exercise.max_score
+    # init_cell: the student notebook creates the `grader` its check cells use
+    assert any("otter.Notebook(" in s for s in sources)
+    # generate: the autograder zip, with which otter grades the solution 100 % and the stub 0
+    from otter.api import grade_submission
+
+    (autograder,) = (tmp_path / "dist" / "autograder").glob("*.zip")
+    full = grade_submission(SOLUTIONS[0], str(autograder), quiet=True)
+    stub = grade_submission(
+        str(tmp_path / "dist" / "student" / master.name), str(autograder), quiet=True
+    )
+    assert (full.total, full.possible) == (exercise.max_score, exercise.max_score)
+    assert stub.total == 0
 
 
 @pytest.mark.parametrize("path", SOLUTIONS, ids=IDS)
@@ -184,3 +196,11 @@ def test_check_cells_pass_on_the_solution_and_write_nothing_to_stderr(
         exec(compile(code, f"{os.path.basename(path)} code cell {index}", "exec"), namespace)
         if is_check_cell(cell):
             assert capfd.readouterr().err == "", f"code cell {index} wrote to stderr"
+
+
+def test_export_without_solutions_fails_loudly(tmp_path, capsys):
+    args = ["--solutions", str(tmp_path / "none"), "--out", str(tmp_path / "out")]
+    for tool in ("nbgrader", "otter", "gradescope"):
+        assert main(["exercises", "export", "--tool", tool, *args]) == 1
+        assert "no solution notebooks" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()

@@ -57,7 +57,9 @@ def grade_command(
             reports = grade_folder(path, exercise=exercise, timeout=timeout, jobs=jobs, **options)
         else:
             reports = [
-                grade_one(path, exercise=exercise, student_id=student_id, timeout=timeout, **options)
+                grade_one(
+                    path, exercise=exercise, student_id=student_id, timeout=timeout, **options
+                )
             ]
     except SandboxMissing as exc:
         _print(f"tinyrl grade: {exc}; nothing was graded", file=sys.stderr)

@@ -23,7 +23,6 @@ from tinyrl.grading.exercises import get as get_exercise, infer as infer_exercis
 from tinyrl.grading.sandbox import CallStatus
 from tinyrl.grading.spec import Exercise
 
-
 SECRET_VARIABLE = "TINYRL_GRADING_SECRET"
 BUDGET = 120.0  # default wall-clock seconds for one whole submission
 
@@ -48,7 +47,9 @@ def resolve_secret(secret=None, secret_file=None) -> str | None:
         with open(secret_file, encoding="utf-8") as f:
             text = f.readline().strip()
         if not text:
-            raise ValueError(f"secret_file: expected a secret on its first line, got {secret_file!r}")
+            raise ValueError(
+                f"secret_file: expected a secret on its first line, got {secret_file!r}"
+            )
         return text
     return os.environ.get(SECRET_VARIABLE) or None
 

@@ -42,6 +42,7 @@ RUN = """#!/usr/bin/env bash
 # Gradescope runs this for every submission; results go to $ROOT/results/results.json.
 ROOT="${AUTOGRADER_ROOT:-/autograder}"
 export PYTHONPATH="$ROOT/source/tinyrl-src${PYTHONPATH:+:$PYTHONPATH}"
+cd "$ROOT/source" || exit 1
 exec "${TINYRL_PYTHON:-python3}" -m tinyrl.grading.gradescope --root "$ROOT"
 """
 

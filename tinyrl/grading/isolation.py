@@ -55,7 +55,7 @@ def bwrap() -> tuple[str | None, str]:
     return _probe(os.environ.get("TINYRL_BWRAP", ""))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _probe(choice):
     if choice == "0":
         return None, "TINYRL_BWRAP=0"
@@ -221,7 +221,7 @@ def allowed_modules(exercise) -> tuple[str, ...]:
     return default_allowed(exercise.references)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def default_allowed(references=()) -> tuple[str, ...]:
     """Every subpackage or module of tinyrl whose loading needs neither one of
     ``references`` nor the grader (``tinyrl.grading``, ``tinyrl.cli``, ``tinyrl.gym``)."""
@@ -242,7 +242,7 @@ def default_allowed(references=()) -> tuple[str, ...]:
     return tuple(keep)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _stand_in(package, submodules) -> str:
     """A host file to mount as ``package/__init__.py``: imports its allowed submodules."""
     global _STAND_INS
@@ -262,7 +262,7 @@ def _stand_in(package, submodules) -> str:
 _STAND_INS = None
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def view_files(modules) -> dict:
     """``{path inside the sandbox: host path}`` of the tinyrl files the child may load:
     ``modules`` (a tuple of names) and what they import, never the grader."""
@@ -317,7 +317,7 @@ def _requirement_names(dist):
             yield match.group(1)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def package_entries(names=THIRD_PARTY) -> tuple[str, ...]:
     """Host paths (folders and single files) of the installed packages ``names`` and their
     dependencies, in their site-packages."""

@@ -44,9 +44,10 @@ def warnings(report) -> list[str]:
     """One line per way this grading was weaker than it should be."""
     lines = []
     if not report.sandbox.startswith("bubblewrap"):
+        why = report.sandbox.removeprefix("none (").removesuffix(")")
         lines.append(
-            f"WARNING: not sandboxed: {report.sandbox.removeprefix('none (').rstrip(')')}; the submission "
-            f"ran behind the grader's audit hook only (install bubblewrap)"
+            f"WARNING: not sandboxed: {why}; the submission ran behind the grader's audit "
+            f"hook only (install bubblewrap)"
         )
     if not report.salted:
         lines.append(

@@ -90,7 +90,9 @@ def definitions(source, names=None) -> dict:
         return {}
     found = {}
     for node in tree.body:
-        if isinstance(node, (ast.FunctionDef, ast.ClassDef)) and (names is None or node.name in names):
+        if isinstance(node, (ast.FunctionDef, ast.ClassDef)) and (
+            names is None or node.name in names
+        ):
             found[node.name] = node
     return found
 
@@ -100,12 +102,16 @@ def _tinyrl_fingerprints(references):
 
     prints = []
     for root in reference_roots(references):
-        files = [root] if root.endswith(".py") else [
-            os.path.join(folder, n)
-            for folder, _, names in os.walk(root)
-            for n in names
-            if n.endswith(".py")
-        ]
+        files = (
+            [root]
+            if root.endswith(".py")
+            else [
+                os.path.join(folder, n)
+                for folder, _, names in os.walk(root)
+                for n in names
+                if n.endswith(".py")
+            ]
+        )
         for path in sorted(files):
             with open(path, encoding="utf-8") as f:
                 for name, node in definitions(f.read()).items():
@@ -139,10 +145,9 @@ def similar(paths, exercise=None, threshold=THRESHOLD) -> list[Match]:
             ex = get(exercise or sub.exercise or infer(sub.source))
         except Exception:  # an unreadable file has no fingerprint; grading reports it
             continue
-        stub = definitions(source.strip_solutions(sub.source)) if "BEGIN SOLUTION" in sub.source else {}
         for name, node in definitions(sub.source, ex.functions).items():
             fp = fingerprint(node, os.path.basename(path), name)
-            if fp.size >= MIN_NODES and name not in stub:
+            if fp.size >= MIN_NODES:  # the stubs are far smaller
                 by_exercise.setdefault(ex, []).append(fp)
     matches = []
     for ex, prints in by_exercise.items():
