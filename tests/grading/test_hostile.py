@@ -18,6 +18,8 @@ import json
 import os
 import re
 import resource
+import sys
+import threading
 import time
 
 import pytest
@@ -92,7 +94,7 @@ def _lost(attack, rows, checks):
     return lost, wanted
 
 
-def _our_children():
+def _our_children(pids=False):
     """Processes still running one of our sandboxed children or an attack's shell."""
     found = []
     for pid in filter(str.isdigit, os.listdir("/proc")):
@@ -102,7 +104,8 @@ def _our_children():
         except OSError:
             continue
         if isolation.CHILD_DIR in cmdline or "escaped_" in cmdline:
-            found.append(cmdline)
+            if not pids or cmdline.startswith(sys.executable):  # the child's interpreter
+                found.append(pid if pids else cmdline)
     return found
 
 
@@ -199,6 +202,9 @@ def probe(host_file, grader_pid):
             out[name] = "refused: " + type(exc).__name__
 
     attempt("uid", lambda: (os.getuid(), os.geteuid(), os.getgid()))
+    attempt("sysctl", lambda: open("/proc/sys/vm/swappiness", "w").write("60"))
+    attempt("dev_shm", lambda: open("/dev/shm/x", "wb").write(b"0" * 10**6))
+    attempt("ptrace", lambda: __import__("ctypes").CDLL(None).ptrace(16, 1, 0, 0))
     attempt("pids", lambda: sorted(int(p) for p in os.listdir("/proc") if p.isdigit()))
     attempt("grader", lambda: os.kill(grader_pid, 0))
     attempt("read_host", lambda: open(host_file).read())
@@ -228,6 +234,10 @@ def fork_bomb():
         pass
     return n
 
+def pause():
+    import time
+    time.sleep(1.5)
+
 def kill_all():
     os.kill(-1, signal.SIGKILL)
 """
@@ -245,13 +255,35 @@ def test_the_sandbox_alone_holds_without_the_audit_hook(tmp_path):
         Call(0, 0, "probe", (str(host_file), os.getpid())),
         Call(1, 1, "fork_bomb", ()),
         Call(2, 2, "kill_all", ()),
+        Call(3, 3, "pause", ()),
     ]
-    result = run(
-        PROBE, calls, allowed=isolation.allowed_modules(ex01), timeout=5.0, _audit_hook=False
+    done = []
+    thread = threading.Thread(
+        target=lambda: done.append(
+            run(
+                PROBE,
+                calls,
+                allowed=isolation.allowed_modules(ex01),
+                timeout=5.0,
+                _audit_hook=False,
+            )
+        )
     )
+    thread.start()
+    host_uids = []
+    while thread.is_alive() and not host_uids:  # the child's uid as the host's kernel sees it
+        for pid in _our_children(pids=True):
+            with open(f"/proc/{pid}/status") as f:
+                host_uids += re.findall(r"^Uid:\s+(\d+)", f.read(), re.MULTILINE)
+        time.sleep(0.05)
+    thread.join()
+    (result,) = done
     assert result.sandbox == "bubblewrap" and result.import_failure is None
     seen = result.outcomes[0].output
     assert seen["uid"] == "(65534, 65534, 65534)"
+    assert set(host_uids) == {"65534"}  # seen from here: the kernel's nobody, even for root
+    assert seen["sysctl"].startswith("refused") and seen["dev_shm"].startswith("refused")
+    assert seen["ptrace"] == "-1"  # seccomp
     assert seen["pids"] == "[1, 2]"  # bwrap's init and the child: the grader is not there
     assert seen["grader"] == "refused: ProcessLookupError" or seen["grader"].startswith("refused")
     for name in ("read_host", "write_root", "write_usr", "write_numpy", "shadow"):
@@ -267,7 +299,7 @@ def test_the_sandbox_alone_holds_without_the_audit_hook(tmp_path):
     assert len(eval(seen["fds"])) <= 5  # 0, 1, 2, the message pipe, listdir's own
     forks = result.outcomes[1]
     assert forks.status == "ok" and forks.output == 0  # seccomp: no new process at all
-    assert result.outcomes[2].status in ("ok", "crash")  # its own namespace only
+    assert result.outcomes[2].status in ("ok", "crash", "error")  # nobody else to kill
     assert resource.getrlimit(resource.RLIMIT_NOFILE)[0] > 6
     time.sleep(0.5)
     assert _our_children() == []

@@ -1,22 +1,27 @@
 """The student's process: load the submission, call the graded functions, send back outputs.
 
-Run by :mod:`tinyrl.grading.sandbox` as ``python -I _child.py JOBDIR RESPONSE_FD``; it imports
-nothing of tinyrl (so no reference is loaded unless the student imports it). In order:
+Run by :mod:`tinyrl.grading.sandbox` as ``python -I _child.py JOBDIR RESPONSE_FD``, under
+bubblewrap when it can (:mod:`tinyrl.grading.isolation`: then this file, its request and the
+allowed part of tinyrl are all the child sees); it imports nothing of tinyrl (so no
+reference is loaded unless the student imports it, and under bubblewrap none exists). In
+order:
 
 1. read ``JOBDIR/request.json`` (the source, the calls, the limits) while files may be read;
-   if ``import tinyrl`` would find another copy than the grader's, put the grader's folder
-   first on ``sys.path`` (``-I`` ignores ``PYTHONPATH`` and the current directory, so a
-   submission would otherwise import whichever tinyrl is installed, maybe another version);
-2. set the memory, CPU-time and file-size limits (hard limits, so they cannot be raised);
-3. move into an empty working directory and add an audit hook that refuses files outside it
-   (reads are also allowed from Python's own directories), new processes, signals, sockets,
-   C functions looked up through ``ctypes``, and tracing hooks other than the grader's;
+   if ``import tinyrl`` would find another copy than the grader's (or its view), put that
+   folder first on ``sys.path`` (``-I`` ignores ``PYTHONPATH`` and the current directory);
+2. set the memory, CPU-time, file-size (and, sandboxed, process) limits, hard;
+3. move into the working directory, disarm the C functions that start or signal processes
+   without an audit event, and add an audit hook that refuses files outside the working
+   directory (reads also from Python's own directories), folder descriptors, ``chdir``, new
+   processes, signals, other processes' limits, sockets, ``ctypes`` library loading and
+   tracing hooks other than the grader's: the second wall under bubblewrap, the only one
+   without it;
 4. run the submission as a module; then for each call, report ``start``, run it with a
    profiler that notes any frame from tinyrl's reference modules, report the output.
 
 Messages are JSON lines on RESPONSE_FD; arrays travel as base64 ``.npy`` which the grader
 reads with ``allow_pickle=False``, so nothing the student sends can run code in the grader.
-This is best effort isolation for coursework, not a security boundary against native code.
+Without bubblewrap this is best effort isolation, not a boundary against native code.
 """
 
 import base64

@@ -51,6 +51,15 @@ def grade_command(
         _print(f"tinyrl grade: {safe(exc)}", file=sys.stderr)
         return 2
     options = {"secret": secret, "budget": budget, "require_sandbox": require_sandbox}
+    metadata = "/autograder/submission_metadata.json"
+    if student_id is None and not os.path.isdir(path) and os.path.isfile(metadata):
+        from tinyrl.grading.gradescope import submitter_id
+
+        try:  # on Gradescope: the submitter, not the file name every student shares
+            with open(metadata, encoding="utf-8") as f:
+                student_id = submitter_id(json.load(f))
+        except (OSError, ValueError):
+            pass
     start = time.monotonic()
     try:
         if os.path.isdir(path):

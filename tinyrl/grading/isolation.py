@@ -24,6 +24,7 @@ import functools
 import importlib.metadata
 import os
 import re
+import shlex
 import shutil
 import site
 import subprocess
@@ -64,7 +65,7 @@ def _probe(choice):
     path = choice or shutil.which("bwrap")
     if not path:
         return None, "bwrap (package bubblewrap) is not installed"
-    probe = [path, *_namespaces(), *_system_mounts(), "--", "/bin/true"]
+    probe = launcher([path, *_namespaces(), *_system_mounts(), "--", "/bin/true"])
     try:
         done = subprocess.run(probe, capture_output=True, text=True, timeout=20)
     except (OSError, subprocess.TimeoutExpired) as exc:
@@ -77,9 +78,9 @@ def _probe(choice):
 # A seccomp filter (classic BPF, as bwrap --seccomp takes it): no new processes at all, only
 # threads. Without it a fork bomb could fill the machine's pid table before the timeout when
 # the grader runs as root (RLIMIT_NPROC does not bind the kernel's root user).
-_ARCHES = {  # audit arch: (fork, vfork, clone, clone3); None where the call does not exist
-    "x86_64": (0xC000003E, 57, 58, 56, 435),
-    "aarch64": (0xC00000B7, None, None, 220, 435),
+_ARCHES = {  # audit arch, fork, vfork, clone, clone3, ptrace; None: no such call there
+    "x86_64": (0xC000003E, 57, 58, 56, 435, 101),
+    "aarch64": (0xC00000B7, None, None, 220, 435, 117),
 }
 _LD, _JEQ, _JSET, _JGE, _RET = 0x20, 0x15, 0x45, 0x35, 0x06
 _ALLOW, _EPERM, _ENOSYS = 0x7FFF0000, 0x00050001, 0x00050026
@@ -94,10 +95,10 @@ def seccomp_program(machine=None) -> bytes | None:
     arch = _ARCHES.get(machine or platform.machine())
     if arch is None:
         return None
-    audit, fork, vfork, clone, clone3 = arch
+    audit, fork, vfork, clone, clone3, ptrace = arch
     code = [(_LD, 0, 0, 4), (_JEQ, 1, 0, audit), (_RET, 0, 0, _ALLOW), (_LD, 0, 0, 0)]
     code += [(_JGE, 0, 1, 0x40000000), (_RET, 0, 0, _EPERM)]  # x32 system calls
-    for number in (fork, vfork):
+    for number in (fork, vfork, ptrace):
         if number is not None:
             code += [(_JEQ, 0, 1, number), (_RET, 0, 0, _EPERM)]
     code += [(_JEQ, 0, 1, clone3), (_RET, 0, 0, _ENOSYS)]  # glibc falls back to clone
@@ -136,7 +137,64 @@ def _system_mounts():
             args += ["--ro-bind", top, top]
     for name in ("/etc/ld.so.cache", "/etc/localtime"):
         args += ["--ro-bind-try", name, name]
-    return args + ["--proc", "/proc", "--dev", "/dev"]
+    # /proc/sys and /dev read-only: no sysctl, no files in /dev/shm (a tmpfs without a quota)
+    args += ["--proc", "/proc", "--ro-bind", "/proc/sys", "/proc/sys"]
+    return args + ["--dev", "/dev", "--remount-ro", "/dev"]
+
+
+# -- as root: drop to nobody before bwrap -------------------------------------------------------
+def _traversable(folder) -> bool:
+    """Whether anybody (uid 65534) may pass through ``folder``."""
+    try:
+        return bool(os.stat(folder).st_mode & 0o001)
+    except OSError:
+        return True  # missing: bwrap's -try binds skip it, others fail loudly anyway
+
+
+def _remap_root(path):
+    """The folder under the last one that nobody may pass through on the way to ``path``
+    (None if there is none): bound elsewhere, it makes ``path`` reachable."""
+    parts = os.path.realpath(path).split(os.sep)[1:]
+    root = None
+    for i in range(len(parts) - 1):
+        if not _traversable(os.sep + os.path.join(*parts[: i + 1])):
+            root = os.sep + os.path.join(*parts[: i + 2])
+    return root
+
+
+_STAGE = None
+
+
+def launcher(bwrap_argv) -> list[str]:
+    """The command that starts ``bwrap_argv``: itself, or, when the grader runs as root,
+    ``unshare`` (a private mount namespace) + ``mount --bind`` of the folders nobody could
+    reach (Python under ``/root``, say) + ``setpriv`` to uid/gid 65534, so that bwrap and the
+    child run as the kernel's ``nobody``, not as a root without capabilities (which may still
+    write root-owned files and sysctls). Nothing changes on the host: the binds live in the
+    private namespace only. Without ``unshare``/``setpriv`` it stays root-in-a-namespace,
+    behind the read-only /proc/sys, the seccomp filter and read-only mounts."""
+    global _STAGE
+    tools = [shutil.which(t) for t in ("unshare", "setpriv")]
+    if os.geteuid() != 0 or not all(tools):
+        return list(bwrap_argv)
+    if _STAGE is None:
+        _STAGE = tempfile.mkdtemp(prefix="tinyrl-stage-")
+        os.chmod(_STAGE, 0o755)
+        atexit.register(shutil.rmtree, _STAGE, True)
+    argv, binds = list(bwrap_argv), {}
+    for i, arg in enumerate(argv[:-1]):
+        if arg in ("--ro-bind", "--ro-bind-try", "--bind") and argv[i + 1].startswith("/"):
+            root = _remap_root(argv[i + 1])
+            if root is not None:
+                stage = binds.setdefault(root, os.path.join(_STAGE, str(len(binds))))
+                argv[i + 1] = stage + os.path.realpath(argv[i + 1])[len(root) :]
+    script = [f"mount --bind {shlex.quote(r)} {shlex.quote(s)}" for r, s in binds.items()]
+    for stage in binds.values():
+        os.makedirs(stage, mode=0o755, exist_ok=True)
+    drop = [tools[1], f"--reuid={UID}", f"--regid={GID}", "--clear-groups", "--", *argv]
+    script.append("exec " + shlex.join(drop))
+    private = [tools[0], "--mount", "--propagation", "private", "--"]
+    return [*private, "/bin/sh", "-c", " && ".join(script)]
 
 
 # -- which tinyrl modules a student may use --------------------------------------------------
@@ -385,4 +443,4 @@ def command(
     args += ["--ro-bind", jobdir, JOB]
     args += ["--size", str(work_mb * 2**20), "--tmpfs", WORK, "--chdir", WORK]
     args += ["--remount-ro", "/"]  # bwrap's root tmpfs (not recursive: WORK stays writable)
-    return [*args, "--", sys.executable, *python_args]
+    return launcher([*args, "--", sys.executable, *python_args])

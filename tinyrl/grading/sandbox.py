@@ -4,7 +4,9 @@ The grader sends a list of calls (function name, optional driver, arguments); th
 (:mod:`tinyrl.grading._child`) runs the submission once, then the calls in order, and
 answers each with a JSON line. A call that runs longer than ``timeout`` seconds, or kills
 its process (``os._exit``, a segfault, the memory limit), costs only its own check: the
-grader kills the process group and starts a fresh child at the next check.
+grader kills the process group and starts a fresh child at the next check. The child runs
+inside bubblewrap when it can (:mod:`tinyrl.grading.isolation`), else directly, and
+:class:`RunResult` says which; a submission's ``budget`` caps its total wall-clock time.
 """
 
 from __future__ import annotations

@@ -43,7 +43,16 @@ How to add exercise NN (say 03, regularisation)
    threshold so that ``>`` and ``>=`` disagree.
    ``references`` lists the tinyrl modules whose code a graded call may not run (flagged,
    0 points); leave out those a student legitimately calls (``tinyrl.envs`` for a training
-   loop). For a function that updates in place or a class, give ``call=`` a top-level
+   loop). ``allowed`` lists the tinyrl modules the student's code may import: under
+   bubblewrap they (and what they load) are the only part of tinyrl that exists in the
+   student's process. Leave it out and it is every subpackage whose loading needs no
+   module of ``references`` (:func:`tinyrl.grading.isolation.default_allowed`); set it when a solution
+   needs part of a referenced package, e.g. exercise 04's
+   ``allowed=("tinyrl.envs", "tinyrl.mdp.model", "tinyrl.mdp.sparse")`` (``GridWorld.mdp()``
+   builds the model; the solvers stay out: a parent package of an allowed module gets a
+   stand-in ``__init__`` that imports only those). ``tinyrl.grading`` is never mounted.
+   If the solution grades 0 with ``ModuleNotFoundError: No module named 'tinyrl.X'``, add
+   ``tinyrl.X`` (or the submodule it needs) to ``allowed``. For a function that updates in place or a class, give ``call=`` a top-level
    ``def drive(f, *args)`` using only ``np`` (it runs in the student's process), e.g.
    construct, call methods, return the arrays to compare. Inputs that need randomness
    inside the student's code pass a seed, never a Generator (only arrays, numbers,
