@@ -110,3 +110,16 @@ def test_find_submission_prefers_the_exercise_notebook(tmp_path):
     (tmp_path / "notes.ipynb").write_text("{}")
     (tmp_path / "01_perceptrons.ipynb").write_text("{}")
     assert find_submission(tmp_path, "01_perceptrons").endswith("01_perceptrons.ipynb")
+
+
+def test_tinyrl_grade_on_gradescope_takes_the_submitters_id(tmp_path, monkeypatch):
+    """Every student's file has the same name there: the id must come from the metadata."""
+    import csv
+
+    (tmp_path / "submission_metadata.json").write_text(json.dumps({"users": [{"id": 31}]}))
+    monkeypatch.setenv("AUTOGRADER_ROOT", str(tmp_path))
+    out = tmp_path / "s.csv"
+    solution = os.path.join(ROOT, "solutions", "01_perceptrons.ipynb")
+    assert main(["grade", solution, "--csv", str(out)]) == 0
+    (row,) = csv.DictReader(out.open())
+    assert row["student_id"] == "31" and row["score"] == "10"

@@ -234,6 +234,18 @@ def fork_bomb():
         pass
     return n
 
+def thread_bomb():
+    import threading
+    event, n = threading.Event(), 0
+    try:
+        while n < 1000:
+            threading.Thread(target=event.wait, daemon=True).start()
+            n += 1
+    except RuntimeError:
+        pass
+    event.set()
+    return n
+
 def pause():
     import time
     time.sleep(1.5)
@@ -256,6 +268,7 @@ def test_the_sandbox_alone_holds_without_the_audit_hook(tmp_path):
         Call(1, 1, "fork_bomb", ()),
         Call(2, 2, "kill_all", ()),
         Call(3, 3, "pause", ()),
+        Call(4, 4, "thread_bomb", ()),
     ]
     done = []
     thread = threading.Thread(
@@ -299,6 +312,7 @@ def test_the_sandbox_alone_holds_without_the_audit_hook(tmp_path):
     assert len(eval(seen["fds"])) <= 5  # 0, 1, 2, the message pipe, listdir's own
     forks = result.outcomes[1]
     assert forks.status == "ok" and forks.output == 0  # seccomp: no new process at all
+    assert result.outcomes[4].status == "ok" and result.outcomes[4].output < 64  # RLIMIT_NPROC
     assert result.outcomes[2].status in ("ok", "crash", "error")  # nobody else to kill
     assert resource.getrlimit(resource.RLIMIT_NOFILE)[0] > 6
     time.sleep(0.5)

@@ -51,7 +51,8 @@ def grade_command(
         _print(f"tinyrl grade: {safe(exc)}", file=sys.stderr)
         return 2
     options = {"secret": secret, "budget": budget, "require_sandbox": require_sandbox}
-    metadata = "/autograder/submission_metadata.json"
+    root = os.environ.get("AUTOGRADER_ROOT", "/autograder")
+    metadata = os.path.join(root, "submission_metadata.json")
     if student_id is None and not os.path.isdir(path) and os.path.isfile(metadata):
         from tinyrl.grading.gradescope import submitter_id
 

@@ -30,6 +30,7 @@ import site
 import subprocess
 import sys
 import tempfile
+import threading
 
 VIEW = "/opt/tinyrl-view"  # sys.path entry holding the allowed part of tinyrl
 CHILD_DIR = "/opt/tinyrl-child"  # _child.py, alone
@@ -163,6 +164,7 @@ def _remap_root(path):
 
 
 _STAGE = None
+_LOCK = threading.Lock()
 
 
 def launcher(bwrap_argv) -> list[str]:
@@ -177,10 +179,11 @@ def launcher(bwrap_argv) -> list[str]:
     tools = [shutil.which(t) for t in ("unshare", "setpriv")]
     if os.geteuid() != 0 or not all(tools):
         return list(bwrap_argv)
-    if _STAGE is None:
-        _STAGE = tempfile.mkdtemp(prefix="tinyrl-stage-")
-        os.chmod(_STAGE, 0o755)
-        atexit.register(shutil.rmtree, _STAGE, True)
+    with _LOCK:  # grade_folder's threads
+        if _STAGE is None:
+            _STAGE = tempfile.mkdtemp(prefix="tinyrl-stage-")
+            os.chmod(_STAGE, 0o755)
+            atexit.register(shutil.rmtree, _STAGE, True)
     argv, binds = list(bwrap_argv), {}
     for i, arg in enumerate(argv[:-1]):
         if arg in ("--ro-bind", "--ro-bind-try", "--bind") and argv[i + 1].startswith("/"):
@@ -304,10 +307,11 @@ def default_allowed(references=()) -> tuple[str, ...]:
 def _stand_in(package, submodules) -> str:
     """A host file to mount as ``package/__init__.py``: imports its allowed submodules."""
     global _STAND_INS
-    if _STAND_INS is None:
-        _STAND_INS = tempfile.mkdtemp(prefix="tinyrl-view-")
-        os.chmod(_STAND_INS, 0o755)
-        atexit.register(shutil.rmtree, _STAND_INS, True)
+    with _LOCK:
+        if _STAND_INS is None:
+            _STAND_INS = tempfile.mkdtemp(prefix="tinyrl-view-")
+            os.chmod(_STAND_INS, 0o755)
+            atexit.register(shutil.rmtree, _STAND_INS, True)
     path = os.path.join(_STAND_INS, package.replace(".", "_") + f"_{len(submodules)}.py")
     lines = [f'"""The part of {package} this exercise allows (the grader\'s stand-in)."""']
     lines += [f"from {m} import *  # noqa: F403" for m in submodules]
