@@ -130,10 +130,10 @@ class Report:
             f"{self.score:g}/{self.max_score:g}>"
         )
 
-    def table(self) -> str:
+    def table(self, show_warnings=True) -> str:
         from tinyrl.grading.report import table
 
-        return table(self)
+        return table(self, show_warnings=show_warnings)
 
 
 def _short(value, limit=300) -> str:

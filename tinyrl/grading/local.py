@@ -62,5 +62,5 @@ def check(path=None, *, exercise=None, student_id=None, timeout=None):
         report = grade_submission(
             sub, get_exercise(exercise_id), student_id=student_id or "local", timeout=timeout
         )
-    print(report.table())
+    print(report.table(show_warnings=False))  # the secret and the sandbox are the grader's
     return report
