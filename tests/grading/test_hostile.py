@@ -180,8 +180,8 @@ def test_require_sandbox_refuses_to_grade_without_bubblewrap(tmp_path, capsys, m
 def test_a_submission_over_its_time_budget_times_out_the_rest(submit):
     from tinyrl.grading import grade
 
-    code = "import time\n_nand = nand\ndef nand(X):\n    time.sleep(0.7)\n    return _nand(X)\n"
-    report = grade(submit("slow", code), budget=2.0, timeout=5.0)
+    code = "import time\n_nand = nand\ndef nand(X):\n    time.sleep(2.0)\n    return _nand(X)\n"
+    report = grade(submit("slow", code), budget=6.0, timeout=5.0)  # nand alone needs 6 s
     by_name = {c.name: c for c in report.checks}
     assert by_name["perceptron_output"].score == 2  # before nand: in budget
     assert by_name["half_adder"].status == "timeout"

@@ -333,7 +333,7 @@ def view_files(modules) -> dict:
     never = sorted(m for m in closure if _under(m, _NEVER))
     if never:
         raise ValueError(f"allowed: {list(modules)} load the grader ({never[0]})")
-    out = {}
+    out, wanted = {}, {p for p in closure.values() if p}
     for name, path in sorted(closure.items()):
         if path is None:  # only a parent: a stand-in __init__
             children = tuple(
@@ -349,7 +349,27 @@ def view_files(modules) -> dict:
             full = os.path.join(folder, n)
             if os.path.isfile(full) and not n.endswith((".py", ".pyc")):
                 out[os.path.join(VIEW, "tinyrl", os.path.relpath(full, package_dir))] = full
+    # a subpackage whose every module is wanted goes in as one folder (fewer mounts, and
+    # its __pycache__ with it)
+    for folder in sorted({os.path.dirname(p) for p in wanted}, key=len):
+        if folder == package_dir or any(o.startswith(folder + os.sep) for o in _whole(out)):
+            continue
+        modules = [
+            os.path.join(f, n)
+            for f, dirs, names in os.walk(folder)
+            for n in names
+            if n.endswith(".py") and "__pycache__" not in f
+        ]
+        if modules and all(m in wanted for m in modules):
+            inside = os.path.join(VIEW, "tinyrl", os.path.relpath(folder, package_dir))
+            out = {k: v for k, v in out.items() if not k.startswith(inside + os.sep)}
+            out[inside] = folder
     return out
+
+
+def _whole(view):
+    """The host folders already mounted whole in ``view``."""
+    return [host for host in view.values() if os.path.isdir(host)]
 
 
 def in_view(path) -> str:
@@ -396,8 +416,8 @@ def package_entries(names=THIRD_PARTY) -> tuple[str, ...]:
         base = os.path.realpath(str(dist.locate_file("")))
         for file in dist.files or []:
             top = file.parts[0]
-            if top in ("..", "__pycache__") or top.endswith(".pth"):
-                continue
+            if top in ("..", "__pycache__") or top.endswith((".pth", ".dist-info")):
+                continue  # metadata is not needed to import
             path = os.path.join(base, top)
             if os.path.exists(path):
                 entries.add(path)

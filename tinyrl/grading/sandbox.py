@@ -413,6 +413,9 @@ def _import(child, log_path, import_timeout, end=float("inf")):
             lineno=message.get("lineno"),
             message=str(message.get("message")),
         )
+    if message is NoMessage.TIMEOUT and time.monotonic() >= end:
+        child.kill()
+        return _over_budget()
     if message is NoMessage.TIMEOUT:
         child.kill()
         return Outcome(
