@@ -182,7 +182,7 @@ class Exercise:
         bubblewrap they, and the tinyrl modules they load, are the only part of tinyrl the
         student's process can see. ``None`` (the default): every subpackage whose loading
         needs neither a module of ``references`` nor the grader
-        (:func:`tinyrl.grading.isolation.default_allowed`). A reference inside an allowed
+        (:func:`tinyrl.grading.view.default_allowed`). A reference inside an allowed
         package (``tinyrl.envs.observation_wrappers`` when ``tinyrl.envs`` is allowed) stays
         visible and is only flagged when called.
     """

@@ -46,7 +46,7 @@ How to add exercise NN (say 03, regularisation)
    loop). ``allowed`` lists the tinyrl modules the student's code may import: under
    bubblewrap they (and what they load) are the only part of tinyrl that exists in the
    student's process. Leave it out and it is every subpackage whose loading needs no
-   module of ``references`` (:func:`tinyrl.grading.isolation.default_allowed`); set it when a solution
+   module of ``references`` (:func:`tinyrl.grading.view.default_allowed`); set it when a solution
    needs part of a referenced package, e.g. exercise 04's
    ``allowed=("tinyrl.envs", "tinyrl.mdp.model", "tinyrl.mdp.sparse")`` (``GridWorld.mdp()``
    builds the model; the solvers stay out: a parent package of an allowed module gets a
