@@ -13,6 +13,7 @@
 - ``dqn_files``    ``DQN.save`` / ``DQN.load``'s ``.npz`` format
 - ``dqn_inputs``   DQN's checks of its observation and action spaces
 - ``run``          ``train_dqn``: the job of ``tinyrl train dqn CartPole-v1``
+- ``vector_training`` ``train_vector`` / ``make_vector_env``: batch agents on vector envs
 """
 
 from tinyrl.agents.dqn import DQN, DQNConfig
@@ -22,6 +23,7 @@ from tinyrl.agents.run import DQNRun, train_dqn
 from tinyrl.agents.schedules import Constant, Exponential, Linear, LogDecay, Polynomial, Schedule
 from tinyrl.agents.tabular import ExpectedSarsa, QLearning, Sarsa, TabularAgent
 from tinyrl.agents.training import EpisodeEnd, Evaluation, History, as_policy, evaluate, train
+from tinyrl.agents.vector_training import make_vector_env, train_vector
 
 __all__ = [
     "Boltzmann",
@@ -48,4 +50,6 @@ __all__ = [
     "DQNConfig",
     "DQNRun",
     "train_dqn",
+    "make_vector_env",
+    "train_vector",
 ]

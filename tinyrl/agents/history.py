@@ -46,7 +46,7 @@ class History:
     lengths : ndarray of shape (episodes,)
         Number of steps of each episode.
     epsilon : ndarray of shape (episodes,)
-        ``agent.epsilon`` at the start of each episode.
+        ``agent.epsilon`` at the start of each episode (NaN for an agent without one).
     metrics : dict of str to ndarray of shape (episodes,)
         Per-episode mean of every scalar ``agent.observe`` returned (``"td_error"``,
         ``"loss"``, ...); NaN for an episode in which the agent did not report it.

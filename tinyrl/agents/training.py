@@ -19,8 +19,14 @@ The agent protocol
     ``next_obs``); ``truncated`` means a time limit cut the episode (``next_obs`` still has a
     value, so targets bootstrap from it). The agent counts episodes itself: an episode ends
     when ``observe`` sees ``terminated or truncated``.
-``agent.epsilon``
-    The current exploration rate (a float), logged once per episode.
+``agent.epsilon`` (optional)
+    The current exploration rate (a float), logged once per episode. An agent without one
+    (a policy-gradient agent samples from its policy instead) is logged as NaN, and the
+    progress bar leaves it out.
+
+Agents that learn from a batch of environments (REINFORCE, PPO) also have ``act_batch`` and
+``observe_batch`` and are driven by :func:`tinyrl.agents.vector_training.train_vector`; see
+that module. They follow this protocol too, on one env, as a batch of one.
 
 Agents whose update needs the *next* action (SARSA) choose it inside ``observe`` and return
 that same action from the next ``act(next_obs, explore=True)``; ``train`` always calls
@@ -111,21 +117,71 @@ def evaluate(
     return Evaluation(returns=returns, lengths=lengths)
 
 
-def _check_agent(agent):
-    missing = [name for name in ("act", "observe") if not callable(getattr(agent, name, None))]
-    if missing or not hasattr(agent, "epsilon"):
+def check_agent(agent, methods=("act", "observe")):
+    missing = [name for name in methods if not callable(getattr(agent, name, None))]
+    if missing:
+        signatures = {
+            "act": "act(obs, explore)",
+            "observe": "observe(obs, action, reward, next_obs, terminated, truncated)",
+            "act_batch": "act_batch(obs, explore)",
+            "observe_batch": "observe_batch(obs, actions, rewards, next_obs, terminated, "
+            "truncated)",
+        }
         raise ArgumentTypeError(
-            f"agent: expected an object with act(obs, explore), observe(obs, "
-            f"action, reward, next_obs, terminated, truncated) and epsilon, "
-            f"got {type(agent).__name__}, which lacks "
-            f"{missing or ['epsilon']}"
+            f"agent: expected an object with {' and '.join(signatures[m] for m in methods)}, "
+            f"got {type(agent).__name__}, which lacks {missing}"
         )
 
 
+def epsilon_of(agent) -> float:
+    """``agent.epsilon`` as a float, or NaN for an agent that has none (protocol above)."""
+    epsilon = getattr(agent, "epsilon", None)
+    return math.nan if epsilon is None else float(epsilon)
+
+
 def _postfix(history: History, epsilon: float, means: dict[str, float]) -> dict[str, str]:
-    shown = {"return": f"{history.recent_return(100):.4g}", "eps": f"{epsilon:.3g}"}
+    shown = {"return": f"{history.recent_return(100):.4g}"}
+    if not math.isnan(epsilon):
+        shown["eps"] = f"{epsilon:.3g}"
     shown.update({k: f"{v:.3g}" for k, v in means.items()})
     return shown
+
+
+def check_loop_options(callbacks, verbose, eval_env, eval_every, eval_episodes) -> tuple:
+    """The checks ``train`` and ``train_vector`` share; returns the callbacks as a tuple."""
+    eval_every = check_int("eval_every", eval_every, low=1, allow_none=True)
+    check_int("eval_episodes", eval_episodes, low=1)
+    if eval_every is not None and eval_env is None:
+        raise ValueError(
+            "eval_every needs eval_env: a separate environment to evaluate on "
+            "(evaluating on env itself would reseed its episodes); got eval_env=None"
+        )
+    callbacks = (callbacks,) if callable(callbacks) else tuple(callbacks)
+    for cb in callbacks:
+        if not callable(cb):
+            fail("callbacks", "callables", cb, error=ArgumentTypeError)
+    check_choice("verbose", verbose, (0, 1))
+    return callbacks
+
+
+class ProgressBar:
+    """The ``tqdm.auto`` bar of a training loop, refreshed at most five times a second."""
+
+    def __init__(self, total: int, unit: str, verbose: int):
+        self.verbose = verbose
+        self.bar = tqdm(total=total, disable=not verbose, unit=unit, dynamic_ncols=True)
+        self.last_shown = time.perf_counter()
+
+    def update(self, n: int) -> None:
+        self.bar.update(n)
+
+    def show(self, history: History, epsilon: float, means: dict, force: bool = False) -> None:
+        if self.verbose and (time.perf_counter() - self.last_shown > 0.2 or force):
+            self.bar.set_postfix(_postfix(history, epsilon, means), refresh=False)
+            self.last_shown = time.perf_counter()
+
+    def close(self) -> None:
+        self.bar.close()
 
 
 def train(
@@ -172,23 +228,12 @@ def train(
     -------
     History
     """
-    _check_agent(agent)
+    check_agent(agent)
     episodes = check_int("episodes", episodes, low=1, allow_none=True)
     total_steps = check_int("total_steps", total_steps, low=1, allow_none=True)
     if episodes is None and total_steps is None:
         raise ValueError("give episodes=... or total_steps=... (or both), got neither")
-    eval_every = check_int("eval_every", eval_every, low=1, allow_none=True)
-    eval_episodes = check_int("eval_episodes", eval_episodes, low=1)
-    if eval_every is not None and eval_env is None:
-        raise ValueError(
-            "eval_every needs eval_env: a separate environment to evaluate on "
-            "(evaluating on env itself would reseed its episodes); got eval_env=None"
-        )
-    callbacks = (callbacks,) if callable(callbacks) else tuple(callbacks)
-    for cb in callbacks:
-        if not callable(cb):
-            fail("callbacks", "callables", cb, error=ArgumentTypeError)
-    check_choice("verbose", verbose, (0, 1))
+    callbacks = check_loop_options(callbacks, verbose, eval_env, eval_every, eval_episodes)
     seed = check_int("seed", seed, low=0, allow_none=True)
     if seed is not None and hasattr(env.action_space, "seed"):
         env.action_space.seed(seed)
@@ -200,19 +245,18 @@ def train(
         if eval_every is not None and step % eval_every == 0:
             history._add_evaluation(step, evaluate(eval_env, agent, eval_episodes, eval_seed))
 
-    start = last_shown = time.perf_counter()
-    bar = tqdm(
-        total=episodes if episodes is not None else total_steps,
-        disable=not verbose,
-        unit="episode" if episodes is not None else "step",
-        dynamic_ncols=True,
+    start = time.perf_counter()
+    bar = ProgressBar(
+        episodes if episodes is not None else total_steps,
+        "episode" if episodes is not None else "step",
+        verbose,
     )
     steps, reset_seed, stop = 0, seed, False
     try:  # a KeyboardInterrupt in a notebook still closes the bar
         while not stop:
             obs, _ = env.reset(seed=reset_seed)
             reset_seed = None
-            epsilon = float(agent.epsilon)
+            epsilon = epsilon_of(agent)
             budget = math.inf if total_steps is None else total_steps - steps
             ep_return, length, means, finished = _play_episode(
                 env, agent, obs, steps, budget, maybe_evaluate
@@ -230,9 +274,7 @@ def train(
                 bar.update(1)
                 stop = stop or history.episodes >= episodes
             stop = stop or (total_steps is not None and steps >= total_steps)
-            if verbose and (time.perf_counter() - last_shown > 0.2 or stop):
-                bar.set_postfix(_postfix(history, float(agent.epsilon), means), refresh=False)
-                last_shown = time.perf_counter()
+            bar.show(history, epsilon_of(agent), means, force=stop)
     finally:
         bar.close()
         history.total_steps = steps
