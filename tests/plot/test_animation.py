@@ -66,6 +66,16 @@ def test_animate_subsamples_to_max_frames_and_keeps_real_time():
     plt.close("all")
 
 
+def test_the_player_needs_nothing_from_the_network():
+    html = show_animation(np.zeros((5, 4, 6, 3), dtype=np.uint8), max_frames=5)
+    html = getattr(html, "data", html)
+    assert "http://" not in html and "https://" not in html and 'class="fa' not in html
+    for glyph in ("&#x25B6;", "||", "|&#x25C0;&#x25C0;", "&#x25B6;&#x25B6;|"):  # play, pause, ends
+        assert glyph in html
+    assert html.count("<button") == 9  # every control of matplotlib's player is still there
+    plt.close("all")
+
+
 def test_frame_strip_draws_first_and_last_frame():
     fig = frame_strip(np.zeros((10, 4, 6, 3), dtype=np.uint8), n=4)
     assert [ax.get_title() for ax in fig.axes] == ["step 0", "step 3", "step 6", "step 9"]

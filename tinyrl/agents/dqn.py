@@ -267,7 +267,7 @@ class DQN:
         -------
         dict
             ``{"loss", "td_error", "q"}`` of the last gradient step when one was taken on
-            this step (loss, mean |y - Q(s, a)|, mean Q(s, a)), else ``{}``.
+            this step (loss, mean ``|y - Q(s, a)|``, mean Q(s, a)), else ``{}``.
         """
         c = self.config
         a = check_index("action", action, self.n_actions, start=self._first_action)
@@ -315,7 +315,7 @@ class DQN:
     def loss_gradient(self, batch):
         """``(loss, grad_q, info)`` of a ``replay.Batch``: :func:`q_loss_gradient` of Q_theta(s, .)
         against :meth:`td_targets`. ``grad_q`` (batch, n_actions) is reused by the next call
-        (``backward`` it right away); ``info`` holds ``td_error`` (mean |y - Q(s, a)|) and
+        (``backward`` it right away); ``info`` holds ``td_error`` (mean ``|y - Q(s, a)|``) and
         ``q`` (mean Q(s, a))."""
         y = self.td_targets(batch.rewards, batch.next_obs, batch.terminated)  # (B,)
         q = self.q_network.forward(batch.obs)  # (B, A); the forward backward differentiates

@@ -47,13 +47,13 @@ class Batch:
 
     Attributes
     ----------
-    obs : ndarray of shape (batch_size, *obs_shape)
+    obs : ndarray of shape ``(batch_size, *obs_shape)``
         States ``s``.
     actions : ndarray of shape (batch_size,), int64
         Actions ``a`` taken in ``s``.
     rewards : ndarray of shape (batch_size,)
         Rewards ``r`` received for taking ``a``.
-    next_obs : ndarray of shape (batch_size, *obs_shape)
+    next_obs : ndarray of shape ``(batch_size, *obs_shape)``
         States ``s'`` reached.
     terminated : ndarray of shape (batch_size,), bool
         ``s'`` is terminal: its value is 0 and the TD target must not bootstrap from it.
@@ -113,7 +113,7 @@ class ReplayBuffer:
 
     Attributes
     ----------
-    obs, next_obs : ndarray of shape (capacity, *obs_shape)
+    obs, next_obs : ndarray of shape ``(capacity, *obs_shape)``
     actions : ndarray of shape (capacity,), int64
     rewards : ndarray of shape (capacity,)
     terminated, truncated : ndarray of shape (capacity,), bool

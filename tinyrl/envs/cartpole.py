@@ -48,7 +48,7 @@ class CartPole(Env):
     "high": h}`` in ``reset`` changes the interval.
 
     ## Episode End
-    Terminated when |theta| > 12 degrees or |x| > 2.4. Truncation after 500 steps is added
+    Terminated when ``|theta| > 12`` degrees or ``|x| > 2.4``. Truncation after 500 steps is added
     by ``make("CartPole-v1")`` (``TimeLimit``); the task counts as solved at an average
     return of 475. Stepping a finished episode raises :class:`ResetNeeded`.
 

@@ -161,7 +161,7 @@ class DiscretizeObservation(_ObservationWrapper):
 
 
 class FrameStack(_ObservationWrapper):
-    """Observe the last ``stack_size`` observations, oldest first: shape (stack_size, *obs_shape).
+    """The last ``stack_size`` observations, oldest first: shape ``(stack_size, *obs_shape)``.
 
     As Gymnasium's ``FrameStackObservation``: after ``reset`` the stack is padded with
     copies of the first observation (``padding="reset"``) or with zeros (``"zero"``).

@@ -14,6 +14,8 @@ Embedded animations grow with frames x pixels, so :func:`animate` keeps at most
 `max_frames` evenly spaced frames at a small size by default (about 1-2 MB for 100 frames).
 """
 
+import re
+
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import animation as mpl_animation
@@ -147,6 +149,30 @@ def animate(frames, *, fps=30, max_frames=100, width=3.0, dpi=72, title=None):
     return anim
 
 
+# matplotlib's player draws its buttons with Font Awesome icons loaded from a CDN, which
+# leaves them blank offline (a classroom, a saved notebook, the course website): the same
+# buttons as plain Unicode glyphs need nothing from the network.
+_PLAYER_GLYPHS = {  # only the triangles of Geometric Shapes: every font has them
+    "fa fa-minus": "&minus;",
+    "fa fa-fast-backward": "|&#x25C0;&#x25C0;",
+    "fa fa-step-backward": "|&#x25C0;",
+    "fa fa-play fa-flip-horizontal": "&#x25C0;",
+    "fa fa-pause": "||",
+    "fa fa-play": "&#x25B6;",
+    "fa fa-step-forward": "&#x25B6;|",
+    "fa fa-fast-forward": "&#x25B6;&#x25B6;|",
+    "fa fa-plus": "+",
+}
+
+
+def offline_player(html: str) -> str:
+    """matplotlib's ``to_jshtml`` player with no link to a CDN: icons become Unicode glyphs."""
+    html = re.sub(r'<link rel="stylesheet"\s+href="https?://[^"]*font-awesome[^"]*">', "", html)
+    return re.sub(
+        r'<i class="(fa [^"]*)"></i>', lambda m: _PLAYER_GLYPHS.get(m.group(1), "?"), html
+    )
+
+
 def show_animation(frames, **kwargs):
     """An inline player for Jupyter: ``IPython.display.HTML(animate(...).to_jshtml())``.
 
@@ -160,7 +186,7 @@ def show_animation(frames, **kwargs):
     -------
     IPython.display.HTML, or the HTML string when IPython is not installed
     """
-    html = animate(frames, **kwargs).to_jshtml(default_mode="once")
+    html = offline_player(animate(frames, **kwargs).to_jshtml(default_mode="once"))
     try:
         from IPython.display import HTML
     except ImportError:

@@ -104,7 +104,7 @@ def weight_images(
     n_cols : int, optional
         Tiles per row; default about sqrt(n_units).
     scale : {"tile", "global"}
-        "tile" scales each tile by its own largest |w| (shows every unit's pattern);
+        "tile" scales each tile by its own largest ``|w|`` (shows every unit's pattern);
         "global" uses one scale for all (shows which units have large weights).
     cmap : str
         A diverging colormap, so that 0 sits in the middle.
