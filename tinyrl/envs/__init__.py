@@ -6,7 +6,8 @@
 >>> obs, reward, terminated, truncated, info = env.step(0)    # 0 = up
 
 Registered ids: ``GridWorld-v0`` (kwargs of :class:`GridWorld`), ``CartPole-v1`` (500-step
-limit, solved at 475) and ``CartPole-v0`` (200 steps, solved at 195, as in the tutorial).
+limit, solved at 475) and ``CartPole-v0`` (200 steps, solved at 195, as in the tutorial), ``Pong-v0`` (frames of
+the policy-gradient talk's Pong, 80x80 by default; 20,000-step limit).
 Importing this package registers them in tinyrl's registry only; with gymnasium installed,
 ``import tinyrl.gym`` registers them in gymnasium's too, as ``tinyrl/<id>``.
 """
@@ -22,10 +23,12 @@ from tinyrl.envs.observation_wrappers import (
     FrameStack,
     TransformObservation,
 )
+from tinyrl.envs.pong import Pong
 from tinyrl.envs.registry import EnvSpec, make, register, registry, spec
 from tinyrl.envs.spaces import Box, Discrete, MultiDiscrete
 from tinyrl.envs.vector import AutoresetMode, SyncVectorEnv, VectorEnv
 from tinyrl.envs.vector_cartpole import VectorCartPole
+from tinyrl.envs.vector_pong import VectorPong
 from tinyrl.envs.wrappers import ClipReward, RecordEpisodeStatistics, TimeLimit
 
 register("GridWorld-v0", "tinyrl.envs.gridworld:GridWorld", kwargs={"layout": "4x3"})
@@ -35,6 +38,7 @@ register(
 register(
     "CartPole-v0", "tinyrl.envs.cartpole:CartPole", max_episode_steps=200, reward_threshold=195.0
 )
+register("Pong-v0", "tinyrl.envs.pong:Pong", max_episode_steps=20_000)
 
 __all__ = [
     "make",
@@ -61,6 +65,8 @@ __all__ = [
     "VectorEnv",
     "SyncVectorEnv",
     "VectorCartPole",
+    "Pong",
+    "VectorPong",
     "AutoresetMode",
     "check_env",
     "EnvCheckError",
