@@ -14,10 +14,13 @@
 - ``dqn_inputs``   DQN's checks of its observation and action spaces
 - ``run``          ``train_dqn``: the job of ``tinyrl train dqn CartPole-v1``
 - ``vector_training`` ``train_vector`` / ``make_vector_env``: batch agents on vector envs
+- ``reinforce``    policy gradients from pixels (``discounted_returns``, ``normalise_returns``,
+                   ``policy_gradient_loss`` first, then the agent); ``reinforce_config``
 """
 
 from tinyrl.agents.dqn import DQN, DQNConfig
 from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy
+from tinyrl.agents.reinforce import REINFORCE, REINFORCEConfig
 from tinyrl.agents.replay import Batch, ReplayBuffer
 from tinyrl.agents.run import DQNRun, train_dqn
 from tinyrl.agents.schedules import Constant, Exponential, Linear, LogDecay, Polynomial, Schedule
@@ -52,4 +55,6 @@ __all__ = [
     "train_dqn",
     "make_vector_env",
     "train_vector",
+    "REINFORCE",
+    "REINFORCEConfig",
 ]

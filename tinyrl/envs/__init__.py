@@ -6,8 +6,8 @@
 >>> obs, reward, terminated, truncated, info = env.step(0)    # 0 = up
 
 Registered ids: ``GridWorld-v0`` (kwargs of :class:`GridWorld`), ``CartPole-v1`` (500-step
-limit, solved at 475) and ``CartPole-v0`` (200 steps, solved at 195, as in the tutorial), ``Pong-v0`` (frames of
-the policy-gradient talk's Pong, 80x80 by default; 20,000-step limit).
+limit, solved at 475) and ``CartPole-v0`` (200 steps, solved at 195, as in the tutorial).
+``Pong-v0``: the policy-gradient talk's Pong, 80x80 frames by default (20,000-step limit).
 Importing this package registers them in tinyrl's registry only; with gymnasium installed,
 ``import tinyrl.gym`` registers them in gymnasium's too, as ``tinyrl/<id>``.
 """

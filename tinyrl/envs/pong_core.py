@@ -7,7 +7,7 @@ operations give the same bits on arrays of any length.
 The court is the unit square, x from 0 (left) to 1 (right), y from 0 (top) to 1 (bottom),
 whatever the frame size; ``frame_shape`` only sets how finely it is drawn. Per step:
 
-    agent paddle (right):  y_a <- clip(y_a + paddle_speed * (a - 1), h, 1 - h)   a: 0 up, 1 stay, 2 down
+    agent paddle (right):  y_a <- clip(y_a + v_a (a - 1), h, 1 - h)   a: 0 up, 1 stay, 2 down
     opponent (left):       y_o <- clip(y_o + clip(y_ball - y_o, -v_o, v_o), h, 1 - h)
     ball:                  (x, y) <- (x, y) + (vx, vy), reflected off the top and bottom walls
     paddle hit:            vx <- -vx,  vy <- max_vy * clip((y - y_paddle) / (h + r), -1, 1)
@@ -32,6 +32,11 @@ PADDLE_SPEED = 0.04  # the agent's paddle speed per step
 BALL_VX = 0.03  # horizontal ball speed per step (about 30 steps from paddle to paddle)
 MAX_VY = 0.045  # vertical ball speed after a hit at a paddle's very end
 SERVE_VY = 0.01  # a serve heads up or down at most this fast (the opponent keeps up)
+
+
+def _clip(x, low, high):
+    """np.clip(x, low, high, out=x) for an array x (ten times faster on small arrays)."""
+    return np.minimum(np.maximum(x, low, out=x), high, out=x)
 
 
 class PongCore:
@@ -88,33 +93,32 @@ class PongCore:
         the caller ends it.
         """
         h, r = PADDLE_HALF, BALL_RADIUS
+        # np.minimum/np.maximum: np.clip costs ~10x more on arrays this small
         self.agent_y += PADDLE_SPEED * (actions - 1)  # 0 up (y shrinks), 1 stay, 2 down
-        np.clip(self.agent_y, h, 1 - h, out=self.agent_y)
-        self.opponent_y += np.clip(
-            self.ball_y - self.opponent_y, -self.opponent_speed, self.opponent_speed
-        )
-        np.clip(self.opponent_y, h, 1 - h, out=self.opponent_y)
+        _clip(self.agent_y, h, 1 - h)
+        v = self.opponent_speed
+        self.opponent_y += np.minimum(np.maximum(self.ball_y - self.opponent_y, -v), v)
+        _clip(self.opponent_y, h, 1 - h)
         x_old = self.ball_x.copy()
         self.ball_x += self.vx
         self.ball_y += self.vy
         # reflection off the walls: y -> 2 * wall - y, vy -> -vy
         for wall, beyond in ((r, self.ball_y < r), (1 - r, self.ball_y > 1 - r)):
-            self.ball_y[beyond] = 2 * wall - self.ball_y[beyond]
-            self.vy[beyond] = -self.vy[beyond]
+            if beyond.any():
+                self.ball_y[beyond] = 2 * wall - self.ball_y[beyond]
+                self.vy[beyond] = -self.vy[beyond]
         # a paddle hit: the ball's leading edge crosses the paddle's face within its height
         for face, sign, paddle_y in ((AGENT_X, 1, self.agent_y), (OPPONENT_X, -1, self.opponent_y)):
             edge = face - sign * r  # where the ball's centre is when its edge touches the face
+            crossing = (sign * (x_old - edge) <= 0) & (sign * (self.ball_x - edge) > 0)
+            if not crossing.any():
+                continue
             offset = self.ball_y - paddle_y
-            hit = (
-                (sign * self.vx > 0)
-                & (sign * (x_old - edge) <= 0)
-                & (sign * (self.ball_x - edge) > 0)
-                & (np.abs(offset) <= h + r)
-            )
+            hit = crossing & (sign * self.vx > 0) & (np.abs(offset) <= h + r)
             if hit.any():
                 self.ball_x[hit] = 2 * edge - self.ball_x[hit]
                 self.vx[hit] = -self.vx[hit]
-                self.vy[hit] = MAX_VY * np.clip(offset[hit] / (h + r), -1.0, 1.0)
+                self.vy[hit] = MAX_VY * _clip(offset[hit] / (h + r), -1.0, 1.0)
         rewards = (self.ball_x < 0).astype(np.float64) - (self.ball_x > 1)  # (N,)
         scored = np.flatnonzero(rewards)
         if scored.size:
@@ -131,24 +135,18 @@ class PongCore:
         """Draw every game into ``out`` of shape (N, H, W): 1 where a paddle or the ball is."""
         H, W = self.frame_shape
         out.fill(0)
-        games = np.arange(self.n)[:, None]  # (N, 1)
+        games = np.arange(self.n)[:, None, None]  # (N, 1, 1)
         P = self._paddle_rows
         for cols, y in ((self._agent_cols, self.agent_y), (self._opponent_cols, self.opponent_y)):
-            top = np.clip(np.rint((y - PADDLE_HALF) * H).astype(np.int64), 0, H - P)  # (N,)
-            rows = top[:, None] + np.arange(P)  # (N, P)
-            for c in cols:
-                out[games, rows, c] = 1
-        inside = (self.ball_x >= 0) & (self.ball_x <= 1)
-        if inside.any():
-            g = np.flatnonzero(inside)[:, None]
+            top = _clip(np.rint((y - PADDLE_HALF) * H), 0, H - P).astype(np.int64)  # (N,)
+            rows = top[:, None, None] + np.arange(P)[None, :, None]  # (N, P, 1)
+            out[games, rows, cols[None, None, :]] = 1  # (N, P, paddle width)
+        inside = np.flatnonzero((self.ball_x >= 0) & (self.ball_x <= 1))
+        if inside.size:
             b_rows, b_cols = self._ball_rows, self._ball_cols
-            top = np.clip(
-                np.floor((self.ball_y[inside] - BALL_RADIUS) * H).astype(np.int64), 0, H - b_rows
-            )
-            left = np.clip(
-                np.floor((self.ball_x[inside] - BALL_RADIUS) * W).astype(np.int64), 0, W - b_cols
-            )
-            for dr in range(b_rows):
-                for dc in range(b_cols):
-                    out[g[:, 0], top + dr, left + dc] = 1
+            top = _clip(np.floor((self.ball_y[inside] - BALL_RADIUS) * H), 0, H - b_rows)
+            left = _clip(np.floor((self.ball_x[inside] - BALL_RADIUS) * W), 0, W - b_cols)
+            rows = top.astype(np.int64)[:, None, None] + np.arange(b_rows)[None, :, None]
+            cols = left.astype(np.int64)[:, None, None] + np.arange(b_cols)[None, None, :]
+            out[inside[:, None, None], rows, cols] = 1  # (k, ball rows, ball cols)
         return out
