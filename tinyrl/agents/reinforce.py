@@ -182,7 +182,9 @@ class REINFORCE:
             want = (
                 f"(batch, {', '.join(map(str, self.obs_shape))})" if batch else str(self.obs_shape)
             )
-            fail("obs", f"frames of shape {want}, the network's input", f"shape {obs.shape}")
+            raise ValueError(
+                f"obs: expected frames of shape {want}, the network's input, got shape {obs.shape}"
+            )
         return obs.reshape(-1, self.n_in).astype(self.config.dtype, copy=False)  # (B, n_in)
 
     def probabilities(self, obs) -> np.ndarray:
@@ -196,13 +198,15 @@ class REINFORCE:
 
     def act(self, obs, explore: bool = True) -> int:
         """One move for one observation of shape obs_shape (a batch of one)."""
-        return int(self.act_batch(self._inputs(obs, False).reshape(1, *self.obs_shape), explore)[0])
+        self._inputs(obs, False)  # the check, with the single-frame shape in its message
+        return int(self.act_batch(np.asarray(obs)[None], explore)[0])
 
     # -- learning -----------------------------------------------------------------------
     def observe(self, obs, action, reward, next_obs, terminated, truncated) -> dict:
         """One transition of one env: :meth:`observe_batch` with a batch of one."""
+        self._inputs(obs, False)
         return self.observe_batch(
-            self._inputs(obs, False), np.array([action]), np.array([reward], dtype=np.float64),
+            np.asarray(obs)[None], np.array([action]), np.array([reward], dtype=np.float64),
             None, np.array([terminated]), np.array([truncated]),
         )  # fmt: skip
 
@@ -213,7 +217,7 @@ class REINFORCE:
         or the episode's end. ``next_obs`` is not needed (no bootstrapping).
         """
         c = self.config
-        X = self._inputs(obs, True).copy() if np.ndim(obs) > 1 else np.array(obs, dtype=c.dtype)
+        X = np.array(self._inputs(obs, True))  # (N, n_in), a copy: envs may reuse buffers
         N = len(X)
         actions = np.asarray(actions)
         if (
@@ -229,10 +233,8 @@ class REINFORCE:
         ends = np.asarray(terminated, bool) | np.asarray(truncated, bool)  # (N,)
         if c.restart:
             ends = ends | (rewards != 0)
-        if len(self._pending) != N:
-            if any(xs for xs, _, _ in self._pending):
-                fail("obs", f"batches of {len(self._pending)} copies (as before)", f"{N} rows")
-            self._pending = [([], [], []) for _ in range(N)]
+        if len(self._pending) != N:  # a new run with another number of copies
+            self.drop_unfinished(N)
         for i, (xs, acts, rews) in enumerate(self._pending):
             xs.append(X[i])
             acts.append(actions[i])
@@ -249,6 +251,11 @@ class REINFORCE:
                 )
         self.moves += N
         return self.update() if self._batch_moves >= c.batch_moves else {}
+
+    def drop_unfinished(self, num_envs: int = 1) -> None:
+        """Forget the moves of unfinished points or episodes (call it before a new run
+        on freshly reset envs; done by itself when the number of copies changes)."""
+        self._pending = [([], [], []) for _ in range(num_envs)]
 
     def _finish(self, i: int) -> None:
         """Copy i's segment ended: compute its returns and move it to the batch."""
