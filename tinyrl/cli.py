@@ -122,7 +122,8 @@ def _dqn_env_id(text: str) -> str:
 
     try:
         env = make(text)
-        check_spaces(env.observation_space, env.action_space)
+        if len(getattr(env.observation_space, "shape", ()) or ()) < 2:  # frames: REINFORCE's
+            check_spaces(env.observation_space, env.action_space)
     except (TypeError, ValueError) as error:
         raise argparse.ArgumentTypeError(str(error)) from error
     env.close()
@@ -130,12 +131,15 @@ def _dqn_env_id(text: str) -> str:
 
 
 def _train_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("algorithm", choices=["dqn"], help="the agent (dqn)")
+    p.add_argument("algorithm", choices=["dqn", "reinforce"], help="the agent (dqn, reinforce)")
     p.add_argument(
         "env_id", metavar="ENV", type=_dqn_env_id, help="a tinyrl env id, e.g. CartPole-v1"
     )
     p.add_argument(
-        "--steps", type=_positive_int, default=50_000, help="environment steps (default 50000)"
+        "--steps",
+        type=_positive_int,
+        default=None,
+        help="environment steps (default 50000 for dqn, 5000000 for reinforce)",
     )
     p.add_argument("--seed", type=_seed, default=0, help="seed of agent and env (default 0)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/dqn-ENV-seedS)")
@@ -147,6 +151,11 @@ def _run_train(args) -> int:
     from tinyrl.plot.curves import save_learning_curve
 
     out = args.out or os.path.join("runs", f"{args.algorithm}-{args.env_id}-seed{args.seed}")
+    if args.algorithm == "reinforce":
+        from tinyrl.agents.run_reinforce import run_command
+
+        return run_command(args.env_id, steps=args.steps, seed=args.seed, out=out, quiet=args.quiet)
+    args.steps = args.steps or 50_000
     run = train_dqn(
         args.env_id, steps=args.steps, seed=args.seed, out=out, verbose=0 if args.quiet else 1
     )

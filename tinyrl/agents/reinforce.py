@@ -24,6 +24,7 @@ import numpy as np
 
 from tinyrl._checks import ArgumentTypeError, check_finite_array, check_int, fail
 from tinyrl.agents.reinforce_config import REINFORCEConfig
+from tinyrl.agents.reinforce_sparse import is_sparse, sparse_backward, sparse_forward
 from tinyrl.nn import MLP
 from tinyrl.nn.optim import Adam, RMSprop
 from tinyrl.nn.serialization import load_npz, save_npz
@@ -169,6 +170,7 @@ class REINFORCE:
         self._pending = []  # per copy: ([x_t], [a_t], [r_t]) of its unfinished segment
         self._batch = []  # finished segments: (X (T, n_in), a (T,), G (T,))
         self._batch_moves = 0
+        self._sparse_cache = None
 
     def __repr__(self):
         return f"REINFORCE(n_in={self.n_in}, updates={self.updates}, config={self.config})"
@@ -189,7 +191,32 @@ class REINFORCE:
 
     def probabilities(self, obs) -> np.ndarray:
         """pi(. | s) for a batch of observations (batch, *obs_shape); (batch, n_actions)."""
-        return softmax(self.policy.forward(self._inputs(obs, True)))
+        return softmax(self.logits(self._inputs(obs, True)))
+
+    def logits(self, X) -> np.ndarray:
+        """The policy's logits z of inputs X (batch, n_in) -> (batch, n_actions).
+
+        ``self.policy.forward(X)``, or with ``config.sparse_input`` and a mostly-zero X
+        (frame differences), the same through :mod:`tinyrl.agents.reinforce_sparse`.
+        """
+        layers = self.policy.layers
+        if not (self.config.sparse_input and is_sparse(X)):
+            self._sparse_cache = None
+            return self.policy.forward(X)
+        Z, self._sparse_cache = sparse_forward(layers[0], X)  # (B, hidden)
+        for layer in layers[1:]:
+            Z = layer.forward(Z)
+        return Z
+
+    def _backward(self, grad_logits) -> None:
+        """Backprop dloss/dz of the last :meth:`logits` into the policy's gradients."""
+        if self._sparse_cache is None:
+            self.policy.backward(grad_logits, input_grad=False)
+            return
+        grad = grad_logits
+        for layer in self.policy.layers[:0:-1]:  # last to second
+            grad = layer.backward(grad)
+        sparse_backward(self.policy.layers[0], grad, self._sparse_cache)
 
     def act_batch(self, obs, explore: bool = True) -> np.ndarray:
         """Sampled moves (explore) or the most likely ones; obs (N, *obs_shape) -> (N,)."""
@@ -282,9 +309,9 @@ class REINFORCE:
         loss = entropy = 0.0
         for start in range(0, len(A), c.chunk):  # the sum over moves, a chunk at a time
             rows = slice(start, start + c.chunk)
-            logits = self.policy.forward(X[rows])  # (b, A)
+            logits = self.logits(X[rows])  # (b, A)
             chunk_loss, grad_logits = policy_gradient_loss(logits, A[rows], G[rows])
-            self.policy.backward(grad_logits, input_grad=False)
+            self._backward(grad_logits)
             for k in total:
                 total[k] += grads[k]
             pi = softmax(logits)
@@ -293,7 +320,7 @@ class REINFORCE:
         self.optimizer.step(self.policy.parameters(), total)
         self.updates += 1
         B = len(A)
-        return {"loss": loss / B, "entropy": entropy / B, "return": mean_return, "moves": B}
+        return {"loss": loss / B, "entropy": entropy / B, "mean_G": mean_return, "moves": B}
 
     # -- files --------------------------------------------------------------------------
     def save(self, path) -> None:

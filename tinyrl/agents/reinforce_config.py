@@ -39,6 +39,8 @@ class REINFORCEConfig:
     """RMSprop's decay of the mean squared gradient."""
     chunk: int = 4096
     """Moves per forward/backward pass of an update (the gradients are summed): memory only."""
+    sparse_input: bool = True
+    """Skip zero pixels in the first layer when most inputs are 0 (frame differences)."""
     dtype: type = np.float32
     """The network's dtype (float32: twice the speed; float64 for gradient checks)."""
 
@@ -56,5 +58,6 @@ class REINFORCEConfig:
         check_choice("optimizer", self.optimizer, ("rmsprop", "adam"))
         check_number("rho", self.rho, low=0, high=1, high_open=True)
         check_int("chunk", self.chunk, low=1)
+        check_bool("sparse_input", self.sparse_input)
         if np.dtype(self.dtype) not in (np.float32, np.float64):
             fail("dtype", "np.float32 or np.float64", self.dtype)

@@ -1,0 +1,182 @@
+"""A complete REINFORCE job, as ``tinyrl train reinforce Pong-v0`` runs it: train, evaluate, save.
+
+:func:`train_reinforce` plays ``num_envs`` games of :class:`~tinyrl.envs.VectorPong` at once
+(frame differences, 40x40 by default), trains a :class:`~tinyrl.agents.REINFORCE` with the
+shared :func:`~tinyrl.agents.train_vector` loop, and stops once the agent has won more than
+half of the points of the last ``window`` games (the tracking opponent is beaten) or the
+step budget is spent. It then plays ``eval_games`` fresh games with the sampled policy and
+saves the model, the per-game points and the learning curve.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import pathlib
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from tinyrl._checks import check_int
+from tinyrl.agents.history import History
+from tinyrl.agents.reinforce import REINFORCE
+from tinyrl.agents.vector_training import train_vector
+from tinyrl.envs import VectorPong
+
+__all__ = ["REINFORCERun", "train_reinforce", "points_per_game", "play_games", "DEFAULT_STEPS"]
+
+DEFAULT_STEPS = 5_000_000  # moves; the 3 fresh seeds of the notebook beat the opponent sooner
+JOB_DEFAULTS = {"batch_moves": 5000, "lr": 3e-3}  # the job's REINFORCE settings (notebook 07)
+
+
+def points_per_game(returns, points_to_win: int = 21):
+    """(won, lost) points of games that ended at ``points_to_win``, from their returns.
+
+    A game ends when one side has ``points_to_win``: the agent won ``P`` points if its return
+    ``R = won - lost`` is positive, else ``P + R``. ``returns`` (games,) -> two (games,) arrays.
+    """
+    R = np.asarray(returns, dtype=np.float64)
+    won = np.minimum(points_to_win, points_to_win + R)
+    return won, won - R
+
+
+def play_games(agent, n_games: int = 10, *, seed: int = 0, explore: bool = True, **pong_kwargs):
+    """Play ``n_games`` full games (one per copy of a VectorPong); returns (won, lost) (games,)."""
+    envs = VectorPong(n_games, frame_difference=True, **pong_kwargs)
+    obs, _ = envs.reset(seed=seed)
+    won, lost = np.zeros(n_games), np.zeros(n_games)
+    playing = np.ones(n_games, dtype=bool)
+    while playing.any():
+        obs, r, terminated, truncated, _ = envs.step(agent.act_batch(obs, explore=explore))
+        won += (r > 0) & playing
+        lost += (r < 0) & playing
+        playing &= ~(terminated | truncated)
+    return won, lost
+
+
+@dataclass
+class REINFORCERun:
+    """What :func:`train_reinforce` returns.
+
+    Attributes
+    ----------
+    agent : REINFORCE
+    history : History
+        One entry per game (returns = points won - points lost).
+    won, lost : ndarray of shape (games,)
+        Points of each training game.
+    beaten_at : (moves, seconds) or None
+        When the last ``window`` games first had more points won than lost.
+    eval_won, eval_lost : ndarray of shape (eval_games,)
+        Points of the fresh evaluation games (sampled moves, as in training).
+    train_time : float
+    """
+
+    agent: REINFORCE
+    history: History
+    won: np.ndarray
+    lost: np.ndarray
+    beaten_at: tuple | None
+    eval_won: np.ndarray
+    eval_lost: np.ndarray
+    train_time: float
+
+    @property
+    def eval_fraction(self) -> float:
+        """Fraction of the evaluation points won (> 0.5: the opponent is beaten)."""
+        return float(self.eval_won.sum() / max(self.eval_won.sum() + self.eval_lost.sum(), 1))
+
+    def summary(self) -> str:
+        moves = self.history.total_steps
+        when = (
+            f"beat the opponent after {self.beaten_at[0]:,} moves ({self.beaten_at[1]:.0f} s)"
+            if self.beaten_at
+            else f"did not beat the opponent in {moves:,} moves ({self.train_time:.0f} s)"
+        )
+        return (
+            f"REINFORCE on Pong-v0: {when}; {len(self.eval_won)} evaluation games: "
+            f"{self.eval_won.sum():.0f} points won, {self.eval_lost.sum():.0f} lost "
+            f"({self.eval_fraction:.1%})"
+        )
+
+
+def train_reinforce(
+    *,
+    steps: int = DEFAULT_STEPS,
+    seed: int = 0,
+    num_envs: int = 50,
+    frame_shape=(40, 40),
+    window: int = 10,
+    eval_games: int = 10,
+    stop_when_beaten: bool = True,
+    out=None,
+    verbose: int = 1,
+    **hyperparameters,
+) -> REINFORCERun:
+    """Train REINFORCE on ``num_envs`` Pong games at once; see the module docstring.
+
+    ``out``: a folder for ``model.npz``, ``games.npz`` (points per game) and
+    ``result.json``; ``hyperparameters`` override :data:`JOB_DEFAULTS` and the fields of
+    :class:`~tinyrl.agents.REINFORCEConfig`.
+    """
+    steps = check_int("steps", steps, low=1)
+    window = check_int("window", window, low=1)
+    envs = VectorPong(num_envs, frame_shape=frame_shape, frame_difference=True)
+    agent = REINFORCE(
+        envs.single_observation_space,
+        envs.single_action_space,
+        seed=seed,
+        **{**JOB_DEFAULTS, **hyperparameters},
+    )
+    beaten = []
+    start = time.perf_counter()
+
+    def beaten_yet(event) -> bool:
+        won, lost = points_per_game(event.history.returns[-window:])
+        if not beaten and len(won) >= window and won.sum() > lost.sum():
+            beaten.append((event.total_steps, time.perf_counter() - start))
+        return bool(beaten) and stop_when_beaten
+
+    history = train_vector(
+        envs, agent, total_steps=steps, seed=seed, callbacks=[beaten_yet], verbose=verbose
+    )
+    train_time = time.perf_counter() - start
+    won, lost = points_per_game(history.returns)
+    eval_won, eval_lost = play_games(agent, eval_games, seed=seed + 10_000, frame_shape=frame_shape)
+    run = REINFORCERun(
+        agent, history, won, lost, beaten[0] if beaten else None, eval_won, eval_lost, train_time
+    )
+    if out is not None:
+        out = pathlib.Path(out)
+        os.makedirs(out, exist_ok=True)
+        agent.save(out / "model.npz")
+        np.savez(
+            out / "games.npz", won=won, lost=lost, lengths=history.lengths,
+            eval_won=eval_won, eval_lost=eval_lost,
+        )  # fmt: skip
+        result = {
+            "seed": seed, "moves": history.total_steps, "train_time": train_time,
+            "beaten_at_moves": beaten[0][0] if beaten else None,
+            "beaten_at_seconds": beaten[0][1] if beaten else None,
+            "eval_fraction": run.eval_fraction, "games": len(won),
+        }  # fmt: skip
+        (out / "result.json").write_text(json.dumps(result, indent=1))
+    return run
+
+
+def run_command(env_id: str, *, steps, seed: int, out, quiet: bool) -> int:
+    """``tinyrl train reinforce Pong-v0``: train, print the result, save model and curve."""
+    from tinyrl.plot.pong import save_points_curve
+
+    if env_id != "Pong-v0":
+        print(f"tinyrl train reinforce: only Pong-v0 is supported, got {env_id}")
+        return 2
+    run = train_reinforce(steps=steps or DEFAULT_STEPS, seed=seed, out=out, verbose=int(not quiet))
+    print(run.summary())
+    if len(run.won) == 0:
+        print(f"saved {out}/model.npz; no learning curve: no game finished in {steps} steps")
+        return 0
+    curve = save_points_curve(run.won, os.path.join(out, "learning_curve.png"))
+    print(f"saved {out}/model.npz and {curve}")
+    return 0
