@@ -9,8 +9,8 @@ A difference of two Pong frames is zero except where the ball and the paddles mo
 
 The same numbers as :meth:`tinyrl.nn.Dense.forward` / ``backward`` up to the order of the
 float sums (``tests/agents/test_reinforce_sparse.py`` holds the two together), ~100x fewer
-multiplications. :class:`~tinyrl.agents.REINFORCE` uses it when ``config.sparse_input``
-and less than :data:`MAX_DENSITY` of a batch's inputs are nonzero.
+multiplications. :class:`~tinyrl.agents.REINFORCE` uses it when ``config.sparse_input``,
+for the small batches of acting (:func:`is_sparse`).
 """
 
 from __future__ import annotations
@@ -20,11 +20,16 @@ import numpy as np
 __all__ = ["sparse_forward", "sparse_backward", "MAX_DENSITY", "is_sparse"]
 
 MAX_DENSITY = 0.1  # above this fraction of nonzero inputs, BLAS on the dense batch is faster
+MAX_ROWS = 512  # the batches of acting; an update's thousands of rows go faster through BLAS
 
 
 def is_sparse(X) -> bool:
-    """Whether fewer than MAX_DENSITY of the entries of X (batch, n_in) are nonzero."""
-    return np.count_nonzero(X) < MAX_DENSITY * X.size
+    """Whether X (batch, n_in) is an acting batch (<= MAX_ROWS) with < MAX_DENSITY nonzeros.
+
+    ``benchmarks/bench_pong.py`` measured it: on 64 frame differences the sparse forward is
+    several times faster than BLAS; on an update's 5,000 the dense path is faster.
+    """
+    return len(X) <= MAX_ROWS and np.count_nonzero(X) < MAX_DENSITY * X.size
 
 
 def _group_starts(keys):

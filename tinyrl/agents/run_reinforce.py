@@ -110,6 +110,7 @@ def train_reinforce(
     window: int = 10,
     eval_games: int = 10,
     stop_when_beaten: bool = True,
+    max_seconds: float | None = None,
     out=None,
     verbose: int = 1,
     **hyperparameters,
@@ -117,8 +118,9 @@ def train_reinforce(
     """Train REINFORCE on ``num_envs`` Pong games at once; see the module docstring.
 
     ``out``: a folder for ``model.npz``, ``games.npz`` (points per game) and
-    ``result.json``; ``hyperparameters`` override :data:`JOB_DEFAULTS` and the fields of
-    :class:`~tinyrl.agents.REINFORCEConfig`.
+    ``result.json`` (also written every 25 games while training runs);
+    ``max_seconds`` stops training after that much wall-clock time; ``hyperparameters``
+    override :data:`JOB_DEFAULTS` and the fields of :class:`~tinyrl.agents.REINFORCEConfig`.
     """
     steps = check_int("steps", steps, low=1)
     window = check_int("window", window, low=1)
@@ -134,9 +136,14 @@ def train_reinforce(
 
     def beaten_yet(event) -> bool:
         won, lost = points_per_game(event.history.returns[-window:])
+        elapsed = time.perf_counter() - start
         if not beaten and len(won) >= window and won.sum() > lost.sum():
-            beaten.append((event.total_steps, time.perf_counter() - start))
-        return bool(beaten) and stop_when_beaten
+            beaten.append((event.total_steps, elapsed))
+        if out is not None and event.episode % 25 == 24:
+            _save(out, seed, event.history, beaten, elapsed, agent=None)
+        return (bool(beaten) and stop_when_beaten) or (
+            max_seconds is not None and elapsed > max_seconds
+        )
 
     history = train_vector(
         envs, agent, total_steps=steps, seed=seed, callbacks=[beaten_yet], verbose=verbose
@@ -148,21 +155,28 @@ def train_reinforce(
         agent, history, won, lost, beaten[0] if beaten else None, eval_won, eval_lost, train_time
     )
     if out is not None:
-        out = pathlib.Path(out)
-        os.makedirs(out, exist_ok=True)
-        agent.save(out / "model.npz")
-        np.savez(
-            out / "games.npz", won=won, lost=lost, lengths=history.lengths,
-            eval_won=eval_won, eval_lost=eval_lost,
-        )  # fmt: skip
-        result = {
-            "seed": seed, "moves": history.total_steps, "train_time": train_time,
-            "beaten_at_moves": beaten[0][0] if beaten else None,
-            "beaten_at_seconds": beaten[0][1] if beaten else None,
-            "eval_fraction": run.eval_fraction, "games": len(won),
-        }  # fmt: skip
-        (out / "result.json").write_text(json.dumps(result, indent=1))
+        _save(out, seed, history, beaten, train_time, agent, eval_won, eval_lost)
     return run
+
+
+def _save(out, seed, history, beaten, train_time, agent, eval_won=(), eval_lost=()):
+    """Write games.npz and result.json (and model.npz when ``agent`` is given) into ``out``."""
+    out = pathlib.Path(out)
+    os.makedirs(out, exist_ok=True)
+    won, lost = points_per_game(history.returns)
+    if agent is not None:
+        agent.save(out / "model.npz")
+    np.savez(out / "games.npz", won=won, lost=lost, lengths=history.lengths,
+             eval_won=np.asarray(eval_won), eval_lost=np.asarray(eval_lost))  # fmt: skip
+    evaluated = float(np.sum(eval_won) + np.sum(eval_lost))
+    result = {
+        "seed": seed, "moves": int(np.sum(history.lengths)), "train_time": train_time,
+        "beaten_at_moves": beaten[0][0] if beaten else None,
+        "beaten_at_seconds": beaten[0][1] if beaten else None,
+        "eval_fraction": float(np.sum(eval_won)) / evaluated if evaluated else None,
+        "games": len(won), "finished": agent is not None,
+    }  # fmt: skip
+    (out / "result.json").write_text(json.dumps(result, indent=1))
 
 
 def run_command(env_id: str, *, steps, seed: int, out, quiet: bool) -> int:

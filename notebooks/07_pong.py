@@ -1,0 +1,274 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 7. Policy gradients from pixels: Pong
+#
+# DQN learns the value of each move. The second lecture (Gorner, "Tensorflow and deep
+# reinforcement learning, without a PhD", the Pong talk) learns the moves themselves: a
+# network looks at the pixels, gives three probabilities (up, stay, down), a move is sampled
+# from them, and after each point every move of the rally is made more likely if the point
+# was won and less likely if it was lost. That is **REINFORCE**, the simplest policy
+# gradient, and the talk shows it beating Pong's computer opponent.
+#
+# Code: `tinyrl/envs/pong_core.py` (the game), `tinyrl/envs/pong.py` and
+# `tinyrl/envs/vector_pong.py` (one game, many games at once), `tinyrl/agents/reinforce.py`
+# (the whole algorithm, its math on the first screen), `tinyrl/agents/run_reinforce.py` (the
+# `tinyrl train reinforce Pong-v0` job).
+
+# %%
+import json
+import os
+import pathlib
+import time
+
+import tinyrl
+
+FAST = os.environ.get("TINYRL_FAST") == "1"  # set by the test suite: smaller budgets
+tinyrl.use_single_threaded_blas()  # before NumPy loads: one BLAS thread is faster here
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from tinyrl.agents import REINFORCE
+from tinyrl.agents.reinforce import (
+    discounted_returns,
+    normalise_returns,
+    policy_gradient_loss,
+    sample_actions,
+    softmax,
+)
+from tinyrl.agents.run_reinforce import train_reinforce
+from tinyrl.envs import FrameDifference, Pong
+from tinyrl.plot import (
+    plot_points_per_game,
+    plot_rally,
+    pong_weight_images,
+    record_episode,
+    show_animation,
+)
+
+# %% [markdown]
+# ## Frames and their difference
+#
+# `Pong-v0` draws the game in NumPy: the agent's paddle on the right (green, as in Atari
+# Pong), an opponent on the left that *tracks the ball* with a limited paddle speed, and the
+# ball, whose outgoing angle depends on where it hits the paddle. A point is +1 or -1 and a
+# game ends at 21 points. An observation is a grey frame, 80x80 by default (the size everyone
+# preprocesses Atari Pong to); `frame_shape=(40, 40)` draws the same game coarser.
+#
+# "If the ball is static here you can't see if the ball is moving forward or backward ... so
+# you feed the difference between two consecutive frames" (the talk).
+
+# %%
+env = Pong(frame_shape=(80, 80), render_mode="rgb_array")
+frame0, _ = env.reset(seed=3)
+for _ in range(6):
+    frame1, *_ = env.step(0)  # up
+fig, axes = plt.subplots(1, 4, figsize=(11, 3))
+small, _ = Pong(frame_shape=(40, 40)).reset(seed=3)
+for ax, image, title in zip(
+    axes,
+    (env.render(), frame1, frame1 - frame0, small),
+    ("the game", "a frame (80x80)", "frame difference", "the same start, 40x40"),
+):
+    ax.imshow(image, cmap="RdBu_r" if "difference" in title else "gray", vmin=-1, vmax=1)
+    ax.set_title(title, fontsize=9)
+    ax.axis("off")
+plt.show()
+
+# %% [markdown]
+# **What you should see:** the frame shows where things are, the difference (red new, blue
+# old) where they move: the ball's two pixels, the agent's paddle moving up (red on top, blue
+# below); a still paddle vanishes from the difference. The 40x40 frame is the same court
+# with a quarter of the pixels, the size the agent trains on below.
+
+# %% [markdown]
+# ## The network, and sampling a move
+#
+# One hidden layer of 200 ReLU units and a softmax over the three moves, as in the talk:
+# $\pi(\cdot \mid s) = \mathrm{softmax}(W_2\, \mathrm{relu}(W_1 s))$ with $s$ the 1,600
+# pixels of a 40x40 difference. The move is **sampled** from $\pi$, not the argmax: "rolling
+# a loaded dice".
+
+# %%
+pong = FrameDifference(Pong(frame_shape=(40, 40)))
+agent = REINFORCE(pong.observation_space, pong.action_space, seed=0)
+print(agent.policy)
+s, _ = pong.reset(seed=0)
+for _ in range(5):
+    s, *_ = pong.step(1)
+pi = agent.probabilities(s[None])[0]
+print("pi(up, stay, down) =", pi.round(3), " (random weights: close to 1/3 each)")
+moves = sample_actions(np.tile([0.2, 0.5, 0.3], (10_000, 1)), np.random.default_rng(0))
+print("10,000 moves sampled from (0.2, 0.5, 0.3):", np.bincount(moves) / 10_000)
+
+# %% [markdown]
+# ## Discounted returns, restarted at every point
+#
+# After a point, each move of the rally gets the discounted reward
+# $G_t = r_t + \gamma G_{t+1}$, and "you restart your discount every time you score a point":
+# $G_t = r_t$ where $r_t \ne 0$.
+
+# %%
+rewards = np.array([0, 0, 0, 1, 0, 0, 0, 0, -1], dtype=float)
+print("rewards          ", rewards)
+print("restarted  G (0.9)", discounted_returns(rewards, 0.9).round(3))
+print("episodic   G (0.9)", discounted_returns(rewards, 0.9, restart=False).round(3))
+
+# %% [markdown]
+# Restarted, the won point's moves get $1, 0.9, 0.81, ...$ and the lost point's
+# $-1, -0.9, ...$; episodic, the won point's moves would be blamed for the later loss too.
+
+# %% [markdown]
+# ## Normalisation
+#
+# "Usually you have many steps that led to you losing and only a few ... when you normalise
+# them that assigns kind of equal weights". Over a batch, $G \leftarrow (G - \bar G) /
+# \mathrm{std}(G)$: early in training nearly every point is lost, yet half the moves get a
+# positive weight, those of the long rallies, far from the loss.
+
+# %%
+G = normalise_returns(discounted_returns(rewards, 0.9))
+print("normalised G:", G.round(2), " mean", G.mean().round(6), " std", G.std().round(6))
+
+# %% [markdown]
+# ## The loss and its gradient
+#
+# Each move's loss is its cross-entropy with the *sampled* move, times that move's return:
+#
+# $$L = -\sum_t G_t \log \pi(a_t \mid s_t), \qquad
+#   \frac{\partial L}{\partial z_t} = \big(\pi(\cdot \mid s_t) - \mathrm{onehot}(a_t)\big)\, G_t .$$
+#
+# It is the gradient of a classifier trained on its own moves as labels, each row weighted
+# by $G_t$: a move with $G_t > 0$ becomes more likely, one with $G_t < 0$ less. A finite-
+# difference check of the formula:
+
+# %%
+rng = np.random.default_rng(0)
+z, a, G = rng.normal(size=(4, 3)), rng.integers(3, size=4), rng.normal(size=4)
+loss, grad = policy_gradient_loss(z, a, G)
+eps, numeric = 1e-6, np.zeros_like(z)
+for i in np.ndindex(z.shape):
+    dz = np.zeros_like(z)
+    dz[i] = eps
+    numeric[i] = (policy_gradient_loss(z + dz, a, G)[0] - policy_gradient_loss(z - dz, a, G)[0]) / (
+        2 * eps
+    )
+print("max |analytic - numeric| =", np.abs(grad - numeric).max())
+print(
+    "(pi - onehot) G, row 0:",
+    grad[0].round(3),
+    "=",
+    ((softmax(z) - np.eye(3)[a]) * G[:, None])[0].round(3),
+)
+
+# %% [markdown]
+# ## Training
+#
+# The talk plays until 20,000 moves are collected, then takes one RMSprop step. tinyrl plays
+# 50 games at once (`VectorPong`, one NumPy batch), collects 5,000 moves per update, and
+# stops once the agent has won more than half of the points of its last 10 games. This cell
+# is exactly `tinyrl train reinforce Pong-v0 --seed 11` (FULL mode; FAST mode trains for a
+# few seconds).
+
+# %%
+start = time.perf_counter()
+run = train_reinforce(steps=30_000 if FAST else 5_000_000, seed=11, verbose=0)
+print(run.summary())
+print(f"{len(run.won)} games, {run.agent.updates} updates, {time.perf_counter() - start:.0f} s")
+if len(run.won):
+    plot_points_per_game([run.won], [run.history.lengths], title="This run (seed 11)")
+    plt.show()
+
+# %% [markdown]
+# ## Three fresh seeds
+#
+# The same job on seeds 11, 12 and 13 (none of them used while choosing the settings: those
+# were tuned on seed 0), saved by `tinyrl train reinforce Pong-v0 --seed S` and kept in
+# `notebooks/results/07_pong_seeds.json`:
+
+# %%
+results = json.loads(pathlib.Path("results/07_pong_seeds.json").read_text())
+for r in results["runs"]:
+    beaten = (
+        f"beat the opponent after {r['beaten_at_moves'] / 1e6:.2f} M moves, "
+        f"{r['beaten_at_seconds'] / 60:.1f} min"
+        if r["beaten_at_moves"]
+        else f"did not beat it in {r['moves'] / 1e6:.2f} M moves ({r['train_time'] / 60:.1f} min)"
+    )
+    print(f"seed {r['seed']}: {beaten}; fresh 10 games: {r['eval_fraction']:.0%} of the points")
+plot_points_per_game(
+    [np.array(r["won"]) for r in results["runs"]],
+    [np.array(r["lengths"]) for r in results["runs"]],
+    title="REINFORCE on Pong-v0 (40x40 frame differences), 3 seeds",
+)
+plt.show()
+
+# %% [markdown]
+# RESULTS_TEXT
+
+# %% [markdown]
+# ## Why this takes minutes and Karpathy's took days
+#
+# Karpathy's NumPy agent needed about three days of Atari Pong on a laptop to reach parity.
+# The algorithm is the same; what costs less here, measured by `benchmarks/bench_pong.py`:
+#
+# SPEED_TEXT
+
+# %% [markdown]
+# ## What the first layer learned
+#
+# "If you put those weights on a picture, you see how much attention it pays to each pixel":
+# column $j$ of $W_1$ is a 40x40 image.
+
+# %%
+pong_weight_images(run.agent, n=32)
+plt.show()
+
+# %% [markdown]
+# WEIGHTS_TEXT
+
+# %% [markdown]
+# ## A rally, and the probability of "up"
+
+# %%
+watch = FrameDifference(Pong(frame_shape=(40, 40), render_mode="rgb_array", points_to_win=2))
+episode = record_episode(watch, lambda s: run.agent.act(s), seed=5, max_steps=200 if FAST else 600)
+show_animation(episode, fps=30, max_frames=60 if FAST else 200)
+
+# %%
+seen, p_up = [], []
+s, _ = watch.reset(seed=5)
+for t in range(150):
+    p_up.append(run.agent.probabilities(s[None])[0, 0])
+    seen.append(watch.render())
+    s, r, terminated, *_ = watch.step(run.agent.act(s))
+    if r != 0 or terminated:
+        break
+plot_rally(np.stack(seen), np.array(p_up), title="P(up) along one rally")
+plt.show()
+
+# %% [markdown]
+# RALLY_TEXT
+
+# %% [markdown]
+# ## The same agent on the real Atari Pong
+#
+# `tinyrl.envs.atari.make_atari_pong()` (needs `pip install "tinyrl[atari]"`: ale-py ships
+# the game) turns `ALE/Pong-v5`'s 210x160 colour frames into the same grey 80x80 (or 40x40)
+# frames and maps moves 0, 1, 2 to the paddle's up, stay and down, so
+# `FrameDifference(make_atari_pong(frame_shape=(40, 40)))` trains with the same
+# `REINFORCE` (one game at a time: Atari runs ~SPEED_ATARI steps/s here).
