@@ -8,7 +8,9 @@
    ``FrameDifference(AtariPongFrames(ALE/Pong-v5))``, the real game with the same
    preprocessing to 80x80 grey frames (needs ale-py; its step is 4 Atari frames, frameskip 4,
    the v5 default). Random moves; ratios to ALE.
-2. **REINFORCE update moves/s**: one update (forward, loss gradient
+2. **Acting moves/s**: pi(. | s) of one vector step's 64 frame differences through the
+   1600-200-3 network: tinyrl dense (BLAS), tinyrl's sparse first layer, PyTorch.
+3. **REINFORCE update moves/s**: one update (forward, loss gradient
    ``(pi - onehot(a)) G``, backward, RMSprop step) of the talk's 1600-200-3 network on
    ``--batch`` moves of real 40x40 frame differences: tinyrl dense (``sparse_input=False``),
    tinyrl with the sparse first layer (the default), and the same network, batch and
@@ -98,6 +100,40 @@ def frame_differences(n_moves, seed=0):
     return X, rng.integers(3, size=n_moves), rng.normal(size=n_moves).astype(np.float32)
 
 
+def bench_act(n_calls):
+    X = frame_differences(64)[0]
+    print(f"\nacting: pi(. | s) of 64 frame differences, 1600-200-3 ({n_calls} calls)")
+    results = {}
+    for name, sparse in (("tinyrl dense", False), ("tinyrl sparse first layer", True)):
+        agent = REINFORCE(Box(-1.0, 1.0, shape=(40, 40)), Discrete(3), sparse_input=sparse)
+        obs = X.reshape(64, 40, 40)
+        results[name] = steps_per_second(lambda a=agent: a.act_batch(obs), n_calls, 64)
+    try:
+        import torch
+
+        torch.set_num_threads(1)
+        net = torch.nn.Sequential(
+            torch.nn.Linear(1600, 200), torch.nn.ReLU(), torch.nn.Linear(200, 3)
+        )
+        tX = torch.from_numpy(X)
+
+        def torch_act():
+            with torch.no_grad():
+                torch.multinomial(torch.softmax(net(tX), dim=1), 1)
+
+        results[f"PyTorch {torch.__version__}"] = steps_per_second(torch_act, n_calls, 64)
+    except ImportError:
+        print("PyTorch skipped: not installed (use /work/venv-bench)")
+    _print_ratios(results)
+
+
+def _print_ratios(results):
+    torch_rate = next((v for k, v in results.items() if k.startswith("PyTorch")), None)
+    for name, rate in results.items():
+        ratio = f"{rate / torch_rate:8.2f}x PyTorch" if torch_rate else ""
+        print(f"  {name:38s} {rate:12,.0f} moves/s {ratio}")
+
+
 def bench_update(batch, repeats):
     X, actions, G = frame_differences(batch)
     print(f"\nREINFORCE update, 1600-200-3, {batch} moves of 40x40 frame differences "
@@ -134,10 +170,7 @@ def bench_update(batch, repeats):
         results[f"PyTorch {torch.__version__}"] = steps_per_second(torch_update, repeats, batch)
     except ImportError:
         print("PyTorch skipped: not installed (use /work/venv-bench)")
-    torch_rate = next((v for k, v in results.items() if k.startswith("PyTorch")), None)
-    for name, rate in results.items():
-        ratio = f"{rate / torch_rate:8.2f}x PyTorch" if torch_rate else ""
-        print(f"  {name:38s} {rate:12,.0f} moves/s {ratio}")
+    _print_ratios(results)
     return results
 
 
@@ -151,4 +184,5 @@ if __name__ == "__main__":
     if args.only in (None, "envs"):
         bench_envs(args.steps)
     if args.only in (None, "update"):
+        bench_act(200)
         bench_update(args.batch, args.repeats)

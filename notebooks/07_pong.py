@@ -186,7 +186,9 @@ print(
 
 # %%
 start = time.perf_counter()
-run = train_reinforce(steps=30_000 if FAST else 5_000_000, seed=11, verbose=0)
+run = train_reinforce(
+    steps=10_000 if FAST else 5_000_000, seed=11, eval_games=2 if FAST else 10, verbose=0
+)
 print(run.summary())
 print(f"{len(run.won)} games, {run.agent.updates} updates, {time.perf_counter() - start:.0f} s")
 if len(run.won):
@@ -209,7 +211,8 @@ for r in results["runs"]:
         if r["beaten_at_moves"]
         else f"did not beat it in {r['moves'] / 1e6:.2f} M moves ({r['train_time'] / 60:.1f} min)"
     )
-    print(f"seed {r['seed']}: {beaten}; fresh 10 games: {r['eval_fraction']:.0%} of the points")
+    evaluation = "not evaluated" if r["eval_fraction"] is None else f"{r['eval_fraction']:.0%}"
+    print(f"seed {r['seed']}: {beaten}; 10 fresh games: {evaluation} of the points won")
 plot_points_per_game(
     [np.array(r["won"]) for r in results["runs"]],
     [np.array(r["lengths"]) for r in results["runs"]],
@@ -246,8 +249,8 @@ plt.show()
 
 # %%
 watch = FrameDifference(Pong(frame_shape=(40, 40), render_mode="rgb_array", points_to_win=2))
-episode = record_episode(watch, lambda s: run.agent.act(s), seed=5, max_steps=200 if FAST else 600)
-show_animation(episode, fps=30, max_frames=60 if FAST else 200)
+episode = record_episode(watch, lambda s: run.agent.act(s), seed=5, max_steps=60 if FAST else 600)
+show_animation(episode, fps=30, max_frames=20 if FAST else 200)
 
 # %%
 seen, p_up = [], []

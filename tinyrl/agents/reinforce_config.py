@@ -39,8 +39,9 @@ class REINFORCEConfig:
     """RMSprop's decay of the mean squared gradient."""
     chunk: int = 4096
     """Moves per forward/backward pass of an update (the gradients are summed): memory only."""
-    sparse_input: bool = True
-    """Skip zero pixels in the first layer when most inputs are 0 (frame differences)."""
+    sparse_input: bool = False
+    """Act through a first layer that skips zero pixels (reinforce_sparse); measured slower
+    than BLAS on this course's machine (benchmarks/bench_pong.py), so off by default."""
     dtype: type = np.float32
     """The network's dtype (float32: twice the speed; float64 for gradient checks)."""
 

@@ -26,8 +26,9 @@ MAX_ROWS = 512  # the batches of acting; an update's thousands of rows go faster
 def is_sparse(X) -> bool:
     """Whether X (batch, n_in) is an acting batch (<= MAX_ROWS) with < MAX_DENSITY nonzeros.
 
-    ``benchmarks/bench_pong.py`` measured it: on 64 frame differences the sparse forward is
-    several times faster than BLAS; on an update's 5,000 the dense path is faster.
+    On an update's 5,000 rows the dense path is faster; ``benchmarks/bench_pong.py`` found
+    BLAS faster on 64 rows too on the busy course machine (np.nonzero and reduceat cost more
+    than the multiplications they save), hence ``sparse_input=False`` by default.
     """
     return len(X) <= MAX_ROWS and np.count_nonzero(X) < MAX_DENSITY * X.size
 

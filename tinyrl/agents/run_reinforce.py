@@ -27,7 +27,9 @@ from tinyrl.envs import VectorPong
 __all__ = ["REINFORCERun", "train_reinforce", "points_per_game", "play_games", "DEFAULT_STEPS"]
 
 DEFAULT_STEPS = 5_000_000  # moves; the 3 fresh seeds of the notebook beat the opponent sooner
-JOB_DEFAULTS = {"batch_moves": 5000, "lr": 3e-3}  # the job's REINFORCE settings (notebook 07)
+# The job's REINFORCE settings (notebook 07). sparse_input=True is what the three recorded
+# seeds ran with (it keeps them reproducible bit for bit); BLAS acts ~1.5x faster here.
+JOB_DEFAULTS = {"batch_moves": 5000, "lr": 3e-3, "sparse_input": True}
 
 
 def points_per_game(returns, points_to_win: int = 21):
