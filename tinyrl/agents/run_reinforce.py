@@ -44,7 +44,10 @@ def points_per_game(returns, points_to_win: int = 21):
 
 
 def play_games(agent, n_games: int = 10, *, seed: int = 0, explore: bool = True, **pong_kwargs):
-    """Play ``n_games`` full games (one per copy of a VectorPong); returns (won, lost) (games,)."""
+    """Play ``n_games`` full games (one per copy of a VectorPong); returns (won, lost) (games,).
+
+    The frames have the agent's input shape unless ``pong_kwargs`` say otherwise."""
+    pong_kwargs.setdefault("frame_shape", agent.obs_shape)
     envs = VectorPong(n_games, frame_difference=True, **pong_kwargs)
     obs, _ = envs.reset(seed=seed)
     won, lost = np.zeros(n_games), np.zeros(n_games)
@@ -152,7 +155,7 @@ def train_reinforce(
     )
     train_time = time.perf_counter() - start
     won, lost = points_per_game(history.returns)
-    eval_won, eval_lost = play_games(agent, eval_games, seed=seed + 10_000, frame_shape=frame_shape)
+    eval_won, eval_lost = play_games(agent, eval_games, seed=seed + 10_000)
     run = REINFORCERun(
         agent, history, won, lost, beaten[0] if beaten else None, eval_won, eval_lost, train_time
     )

@@ -240,7 +240,11 @@ def save_learning_curve(history, path, *, dpi: int = 100, **kwargs) -> str:
     str
         ``path``, as a string.
     """
-    ax = plot_training_run(history, **kwargs)
+    return save_figure(plot_training_run(history, **kwargs), path, dpi=dpi)
+
+
+def save_figure(ax, path, *, dpi: int = 100) -> str:
+    """Write the figure of ``ax`` to ``path`` as a PNG and close it; returns ``path``."""
     path = os.fspath(path)
     try:
         ax.figure.savefig(path, dpi=dpi, bbox_inches="tight")

@@ -12,13 +12,11 @@ on ``FrameDifference(Pong(render_mode="rgb_array"))``.
 
 from __future__ import annotations
 
-import os
-
 import matplotlib.pyplot as plt
 import numpy as np
 
 from tinyrl._checks import check_int
-from tinyrl.plot.curves import moving_average
+from tinyrl.plot.curves import moving_average, save_figure
 from tinyrl.plot.images import weight_images
 
 __all__ = ["plot_points_per_game", "save_points_curve", "pong_weight_images", "plot_rally"]
@@ -77,12 +75,7 @@ def save_points_curve(won, path, *, lengths=None, window: int = 10, dpi: int = 1
     """Write :func:`plot_points_per_game` of one run's points per game as a PNG; returns path."""
     ax = plot_points_per_game([won], None if lengths is None else [lengths], window=window,
                               title="REINFORCE on Pong-v0: points won per game")  # fmt: skip
-    path = os.fspath(path)
-    try:
-        ax.figure.savefig(path, dpi=dpi, bbox_inches="tight")
-    finally:
-        plt.close(ax.figure)
-    return path
+    return save_figure(ax, path, dpi=dpi)
 
 
 def pong_weight_images(agent, *, n: int = 32, ax=None):
