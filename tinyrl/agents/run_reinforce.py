@@ -175,7 +175,7 @@ def _save(out, seed, history, beaten, train_time, agent, eval_won=(), eval_lost=
              eval_won=np.asarray(eval_won), eval_lost=np.asarray(eval_lost))  # fmt: skip
     evaluated = float(np.sum(eval_won) + np.sum(eval_lost))
     result = {
-        "seed": seed, "moves": int(np.sum(history.lengths)), "train_time": train_time,
+        "seed": seed, "moves": int(history.total_steps), "train_time": train_time,
         "beaten_at_moves": beaten[0][0] if beaten else None,
         "beaten_at_seconds": beaten[0][1] if beaten else None,
         "eval_fraction": float(np.sum(eval_won)) / evaluated if evaluated else None,
