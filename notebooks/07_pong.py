@@ -31,8 +31,8 @@
 # %%
 import json
 import os
-import pathlib
 import time
+from importlib import resources
 
 import tinyrl
 
@@ -199,11 +199,11 @@ if len(run.won):
 # ## Three fresh seeds
 #
 # The same job on seeds 11, 12 and 13 (none of them used while choosing the settings: those
-# were tuned on seed 0), saved by `tinyrl train reinforce Pong-v0 --seed S` and kept in
-# `notebooks/results/07_pong_seeds.json`:
+# were tuned on seed 0), saved by `tinyrl train reinforce Pong-v0 --seed S` and shipped in
+# `tinyrl/data/pong_reinforce_seeds.json`:
 
 # %%
-results = json.loads(pathlib.Path("results/07_pong_seeds.json").read_text())
+results = json.loads((resources.files("tinyrl.data") / "pong_reinforce_seeds.json").read_text())
 for r in results["runs"]:
     beaten = (
         f"beat the opponent after {r['beaten_at_moves'] / 1e6:.2f} M moves, "
