@@ -229,7 +229,21 @@ plt.show()
 # Karpathy's NumPy agent needed about three days of Atari Pong on a laptop to reach parity.
 # The algorithm is the same; what costs less here, measured by `benchmarks/bench_pong.py`:
 #
-# SPEED_TEXT
+# | what | Karpathy's agent on Atari | here | factor |
+# | --- | --- | --- | --- |
+# | input pixels (the first layer does over 99% of the multiplications) | 80x80 = 6,400 | 40x40 = 1,600 | 4x fewer per move |
+# | simulator | ALE/Pong-v5 + preprocessing: 144 steps/s (one game, frameskip 4) | VectorPong, 64 games in one NumPy batch: 17,774 moves/s | 123x |
+# | moves scored per game (the learning signal) | an Atari point takes a long serve and rally | a point every ~45 moves at first | more points per move |
+# | how the network is run | one frame at a time while playing | 50 games' frames in one matrix product, updates on 5,000 moves at once | BLAS instead of Python loops |
+#
+# The simulator numbers are one run of `python benchmarks/bench_pong.py` on the shared 2-core
+# machine while other jobs ran (so only the ratios mean much): one Pong-v0 game at 80x80
+# runs 2.9x faster than ALE with the same preprocessing, 64 of them as one batch 42x at 80x80
+# and 123x at 40x40. The update itself is not where the time goes: tinyrl's 5,000-move
+# update runs at 0.92x the speed of the same network and batch in PyTorch (5,908 against
+# 6,442 moves/s). What makes the minutes is the frame size and the batched simulator; the
+# opponent matters too: ours leaves more steep shots unanswered than Atari's, so the
+# signal "this move won a point" comes sooner.
 
 # %% [markdown]
 # ## What the first layer learned
@@ -274,4 +288,5 @@ plt.show()
 # the game) turns `ALE/Pong-v5`'s 210x160 colour frames into the same grey 80x80 (or 40x40)
 # frames and maps moves 0, 1, 2 to the paddle's up, stay and down, so
 # `FrameDifference(make_atari_pong(frame_shape=(40, 40)))` trains with the same
-# `REINFORCE` (one game at a time: Atari runs ~SPEED_ATARI steps/s here).
+# `REINFORCE` (one game at a time: Atari ran 144 steps/s here, 123x slower than the 64
+# batched games of VectorPong).
