@@ -216,12 +216,32 @@ for r in results["runs"]:
 plot_points_per_game(
     [np.array(r["won"]) for r in results["runs"]],
     [np.array(r["lengths"]) for r in results["runs"]],
+    labels=[f"seed {r['seed']}" for r in results["runs"]],
     title="REINFORCE on Pong-v0 (40x40 frame differences), 3 seeds",
 )
 plt.show()
 
 # %% [markdown]
-# RESULTS_TEXT
+# **What you should see:** all three seeds climb from about 3 points per game (the random
+# start) to half the points, the mean of the three crossing 10.5 points per game after about
+# 1.5 million moves, and each run stops when its last 10 games hold more points won than
+# lost: seed 11 after 3.04 M moves (32 min), seed 12 after 2.35 M (27 min), seed 13 after
+# 2.70 M (30 min). Those minutes are wall-clock time with the three seeds running at once on
+# a shared, busy 2-core machine (about 1,400 moves/s each); alone they would take less.
+#
+# Be careful with "beaten": a 10-game window is a noisy test, and the run stops on its first
+# lucky streak. Ten *fresh* games per agent (`play_games(agent, 10, seed=20_000)`) say:
+#
+# | seed | sampled moves (as trained) | most likely move (argmax) |
+# | --- | --- | --- |
+# | 11 | 155 won, 208 lost: 42.7% | 171 won, 186 lost: 47.9% |
+# | 12 | 163 won, 183 lost: 47.1% | 192 won, 162 lost: 54.2% (7 games of 10 won) |
+# | 13 | 165 won, 197 lost: 45.6% | 210 won, 159 lost: 56.9% (10 games of 10 won) |
+#
+# So after 27 to 32 minutes the agents play the opponent about even: the sampling policy
+# wins 43-47% of the points, and its argmax beats the opponent on two seeds of three. The
+# curves are still rising when they stop; a longer run (`stop_when_beaten=False`) keeps
+# improving.
 
 # %% [markdown]
 # ## Why this takes minutes and Karpathy's took days
@@ -256,7 +276,12 @@ pong_weight_images(run.agent, n=32)
 plt.show()
 
 # %% [markdown]
-# WEIGHTS_TEXT
+# **What you should see** (from seed 11's agent after its 3 M moves): mostly speckle. Each
+# weight is learned only from the moves in which its pixel changed, and after ~3,000
+# games most pixels have changed rarely, so many units look like noise, as some of the
+# talk's did. Look along the right edge (the agent's paddle column) and the middle of the
+# court (the ball's paths): some tiles have denser red and blue patches there than at the
+# top and bottom rows, faint traces of the paddle and the ball.
 
 # %% [markdown]
 # ## A rally, and the probability of "up"
@@ -279,7 +304,10 @@ plot_rally(np.stack(seen), np.array(p_up), title="P(up) along one rally")
 plt.show()
 
 # %% [markdown]
-# RALLY_TEXT
+# **What you should see:** with seed 11's agent the rally is long (the agent returns the
+# ball again and again), and P(up) flips between nearly 0 and nearly 1 from one step to
+# the next: the trained policy is almost deterministic in most frames (its entropy fell
+# from 1.10 to about 0.4) and jitters up and down, as the talk says of its own agent.
 
 # %% [markdown]
 # ## The same agent on the real Atari Pong

@@ -22,7 +22,7 @@ from tinyrl.plot.images import weight_images
 __all__ = ["plot_points_per_game", "save_points_curve", "pong_weight_images", "plot_rally"]
 
 
-def plot_points_per_game(runs, lengths=None, *, window: int = 10, ax=None, title=None):
+def plot_points_per_game(runs, lengths=None, *, window: int = 10, labels=None, ax=None, title=None):
     """Points won per game (moving average of ``window`` games) against moves, over seeds.
 
     Parameters
@@ -33,6 +33,8 @@ def plot_points_per_game(runs, lengths=None, *, window: int = 10, ax=None, title
         Moves of each game; the x axis is then the moves played (the seeds are compared on
         one grid, mean line and min-max band), else the game number.
     window : int
+    labels : list of str, optional
+        One per run (default "seed 1", "seed 2", ...).
     ax : matplotlib Axes, optional
     title : str, optional
 
@@ -41,6 +43,7 @@ def plot_points_per_game(runs, lengths=None, *, window: int = 10, ax=None, title
     matplotlib Axes
     """
     window = check_int("window", window, low=1)
+    labels = labels or [f"seed {i + 1}" for i in range(len(runs))]
     runs = [np.asarray(r, dtype=np.float64) for r in runs]
     if not runs or min(len(r) for r in runs) == 0:
         raise ValueError(
@@ -55,7 +58,7 @@ def plot_points_per_game(runs, lengths=None, *, window: int = 10, ax=None, title
         xs = [np.cumsum(n) / 1e6 for n in lengths]  # moves at each game's end, millions
         ax.set_xlabel("moves played (millions)")
     for i, (x, c) in enumerate(zip(xs, curves)):
-        ax.plot(x, c, lw=0.8, alpha=0.6, label=f"seed {i + 1}" if len(runs) > 1 else None)
+        ax.plot(x, c, lw=0.8, alpha=0.6, label=labels[i] if len(runs) > 1 else None)
     if len(runs) > 1:
         grid = np.linspace(max(x[0] for x in xs), min(x[-1] for x in xs), 200)
         on_grid = np.stack([np.interp(grid, x, c) for x, c in zip(xs, curves)])  # (seeds, 200)
