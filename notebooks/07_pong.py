@@ -276,12 +276,14 @@ pong_weight_images(run.agent, n=32)
 plt.show()
 
 # %% [markdown]
-# **What you should see** (from seed 11's agent after its 3 M moves): mostly speckle. Each
-# weight is learned only from the moves in which its pixel changed, and after ~3,000
-# games most pixels have changed rarely, so many units look like noise, as some of the
-# talk's did. Look along the right edge (the agent's paddle column) and the middle of the
-# court (the ball's paths): some tiles have denser red and blue patches there than at the
-# top and bottom rows, faint traces of the paddle and the ball.
+# **What you should see** (from seed 11's agent after its 3 M moves): speckle, without the
+# clean ball traces of the talk's pictures. The weights have grown to about three times
+# their initial size (mean |w| 0.08 against 0.025) nearly everywhere the ball and the paddles
+# go, but no unit has become a clear template at this training length: each weight learns
+# only from the moves in which its pixel changed. One thing is plain in the mean |w| per
+# pixel: the bottom row never changes (nothing is drawn there), so its weights never get a
+# gradient and keep their initial size. The talk's clearer images came from far longer
+# training.
 
 # %% [markdown]
 # ## A rally, and the probability of "up"
