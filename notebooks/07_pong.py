@@ -277,12 +277,12 @@ plt.show()
 
 # %% [markdown]
 # **What you should see** (from seed 11's agent after its 3 M moves): speckle, without the
-# clean ball traces of the talk's pictures. The weights have grown to about three times
-# their initial size (mean |w| 0.08 against 0.025) nearly everywhere the ball and the paddles
+# clean ball traces of the talk's pictures. The weights have grown to about four times
+# their initial size (mean |w| 0.086 against 0.020 at the start) nearly everywhere the ball and the paddles
 # go, but no unit has become a clear template at this training length: each weight learns
 # only from the moves in which its pixel changed. One thing is plain in the mean |w| per
 # pixel: the bottom row never changes (nothing is drawn there), so its weights never get a
-# gradient and keep their initial size. The talk's clearer images came from far longer
+# gradient and keep their initial size (0.023). The talk's clearer images came from far longer
 # training.
 
 # %% [markdown]
