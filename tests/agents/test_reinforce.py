@@ -99,6 +99,8 @@ def test_bad_input_names_the_argument():
     with pytest.raises(ValueError, match="batch_moves: expected at least one point's moves"):
         for _ in range(60):  # no point is scored in 51 moves: it can never fit in a batch
             agent.observe_batch(obs, np.array([0, 1]), np.zeros(2), obs, no, no)
+    with pytest.raises(ValueError, match="action: expected"):
+        agent.observe(obs[0], 3, 0.0, obs[0], False, False)
     with pytest.raises(ValueError, match="batch_moves"):
         REINFORCE(Box(0, 1, shape=(4,)), Discrete(3), batch_moves=0)
     with pytest.raises(ValueError, match="gamma"):

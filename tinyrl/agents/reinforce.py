@@ -22,7 +22,7 @@ import dataclasses
 
 import numpy as np
 
-from tinyrl._checks import ArgumentTypeError, check_finite_array, check_int, fail
+from tinyrl._checks import ArgumentTypeError, check_finite_array, check_index, check_int, fail
 from tinyrl.agents.reinforce_config import REINFORCEConfig
 from tinyrl.agents.reinforce_sparse import is_sparse, sparse_backward, sparse_forward
 from tinyrl.nn import MLP
@@ -232,6 +232,7 @@ class REINFORCE:
     def observe(self, obs, action, reward, next_obs, terminated, truncated) -> dict:
         """One transition of one env: :meth:`observe_batch` with a batch of one."""
         self._inputs(obs, False)
+        action = check_index("action", action, self.n_actions)
         return self.observe_batch(
             np.asarray(obs)[None], np.array([action]), np.array([reward], dtype=np.float64),
             None, np.array([terminated]), np.array([truncated]),
