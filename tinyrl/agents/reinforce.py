@@ -190,7 +190,7 @@ class REINFORCE:
         return obs.reshape(-1, self.n_in).astype(self.config.dtype, copy=False)  # (B, n_in)
 
     def probabilities(self, obs) -> np.ndarray:
-        """pi(. | s) for a batch of observations (batch, *obs_shape); (batch, n_actions)."""
+        """pi(. | s) for a batch of observations ``(batch, *obs_shape)``; ``(batch, n_actions)``."""
         return softmax(self.logits(self._inputs(obs, True)))
 
     def logits(self, X) -> np.ndarray:
@@ -219,7 +219,7 @@ class REINFORCE:
         sparse_backward(self.policy.layers[0], grad, self._sparse_cache)
 
     def act_batch(self, obs, explore: bool = True) -> np.ndarray:
-        """Sampled moves (explore) or the most likely ones; obs (N, *obs_shape) -> (N,)."""
+        """Sampled moves (explore) or the most likely ones; obs ``(N, *obs_shape) -> (N,)``."""
         pi = self.probabilities(obs)  # (N, A)
         return sample_actions(pi, self.rng) if explore else pi.argmax(axis=1)
 
