@@ -6,7 +6,8 @@
 >>> obs, reward, terminated, truncated, info = env.step(0)    # 0 = up
 
 Registered ids: ``GridWorld-v0`` (kwargs of :class:`GridWorld`), ``CartPole-v1`` (500-step
-limit, solved at 475) and ``CartPole-v0`` (200 steps, solved at 195, as in the tutorial).
+limit, solved at 475), ``CartPole-v0`` (200 steps, solved at 195, as in the tutorial) and
+``RaceTrack-v0`` (:class:`RaceTrack`, the racing thesis's car on ``track1``, 1000 steps).
 Importing this package registers them in tinyrl's registry only; with gymnasium installed,
 ``import tinyrl.gym`` registers them in gymnasium's too, as ``tinyrl/<id>``.
 """
@@ -22,6 +23,7 @@ from tinyrl.envs.observation_wrappers import (
     FrameStack,
     TransformObservation,
 )
+from tinyrl.envs.racetrack import RaceTrack
 from tinyrl.envs.registry import EnvSpec, make, register, registry, spec
 from tinyrl.envs.spaces import Box, Discrete, MultiDiscrete
 from tinyrl.envs.vector import AutoresetMode, SyncVectorEnv, VectorEnv
@@ -35,6 +37,7 @@ register(
 register(
     "CartPole-v0", "tinyrl.envs.cartpole:CartPole", max_episode_steps=200, reward_threshold=195.0
 )
+register("RaceTrack-v0", "tinyrl.envs.racetrack:RaceTrack", max_episode_steps=1000)
 
 __all__ = [
     "make",
@@ -51,6 +54,7 @@ __all__ = [
     "MultiDiscrete",
     "GridWorld",
     "CartPole",
+    "RaceTrack",
     "TimeLimit",
     "RecordEpisodeStatistics",
     "ClipReward",

@@ -1,0 +1,221 @@
+"""The racing cars' physics, sensors and lap counting, for C cars at once (the thesis's facts).
+
+Per car, per step of ``DT = 0.1`` s (the thesis's decision period: 5 physics frames of 0.02 s):
+
+- **Motion** (:func:`car_step`): speed ``v = throttle * 10`` (maximum speed 10) and yaw rate
+  ``-steer * 100`` degrees/s (maximum turn speed 100; steer +1 is the thesis's 45 degrees of
+  wheel to the right, so it turns clockwise). The speed follows the throttle at once, as the
+  thesis's movement script sets the velocity, so the 16 rays are all a policy needs to see;
+  the turn rate does not depend on the speed, so slowing down tightens the turning circle
+  (radius ``v / (100 deg/s)``: 5.7 at full speed). Integrated with the midpoint heading.
+- **Sensors** (:func:`tinyrl.envs.raycast.cast_rays`): 16 rays of length 20 from the car's
+  centre at ``RAY_ANGLES_DEG`` (positive = to the right, the thesis's order), each reading the
+  distance to the nearest wall, obstacle or other car's body (a 2 x 1 rectangle), 20 if none.
+- **Crash**: a reading below 1.3 for a kind in ``collide_with`` (or the step's path crossing
+  a wall or obstacle, so nothing thin is driven through between two rays).
+- **Laps**: gate 0 is the start line, gates 1..n the checkpoints; a car must cross them in
+  order. Crossing the next checkpoint counts one; crossing the start line after the last
+  checkpoint is a lap.
+
+``rays_see`` and ``collide_with`` take kinds from ``("walls", "obstacles", "cars")``: the
+thesis's curriculum lessons are ``("walls",)`` / ``("walls",)``, then ``("walls",
+"obstacles")`` twice, then all three. Cars may be on different tracks; a car sees and hits
+only cars on its own track.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tinyrl._checks import fail
+from tinyrl.envs.raycast import ray_segment_distance, segments_intersect, unit_vectors
+
+__all__ = [
+    "RAY_ANGLES_DEG",
+    "RAY_LENGTH",
+    "CRASH_DISTANCE",
+    "MAX_SPEED",
+    "MAX_TURN_RATE_DEG",
+    "DT",
+    "KINDS",
+    "car_step",
+    "car_corners",
+    "check_kinds",
+    "RaceCars",
+]
+
+RAY_ANGLES_DEG = np.array(
+    [0, 10, 20, 45, 90, 135, 160, 170, 180, -10, -20, -45, -90, -135, -160, -170], dtype=float
+)
+RAY_LENGTH = 20.0
+CRASH_DISTANCE = 1.3
+MAX_SPEED = 10.0
+MAX_TURN_RATE_DEG = 100.0
+DT = 0.1
+CAR_LENGTH, CAR_WIDTH = 2.0, 1.0
+KINDS = ("walls", "obstacles", "cars")
+CAR = 2  # segment kind of a car body (walls 0 and obstacles 1 come from tracks.py)
+
+
+def car_step(x, y, heading, throttle, steer, dt=DT):
+    """One step of the car kinematics; every argument an array of shape (C,) (or a float).
+
+    ``v = 10 * throttle``, ``omega = -radians(100) * steer`` and, with the midpoint heading
+    ``h = heading + omega dt / 2``: ``x += v dt cos h``, ``y += v dt sin h``,
+    ``heading += omega dt``.
+    """
+    v = MAX_SPEED * throttle
+    omega = -math.radians(MAX_TURN_RATE_DEG) * steer
+    middle = heading + 0.5 * omega * dt
+    return x + v * dt * np.cos(middle), y + v * dt * np.sin(middle), heading + omega * dt
+
+
+def car_corners(x, y, heading):
+    """The four corners of each car's 2 x 1 body: shape (C, 4, 2)."""
+    forward = unit_vectors(heading) * (CAR_LENGTH / 2)  # (C, 2)
+    left = np.stack([-forward[:, 1], forward[:, 0]], axis=1) * (CAR_WIDTH / CAR_LENGTH)
+    centre = np.stack([x, y], axis=1)
+    return np.stack(
+        [
+            centre + forward + left,
+            centre + forward - left,
+            centre - forward - left,
+            centre - forward + left,
+        ],
+        axis=1,
+    )
+
+
+def check_kinds(name, kinds):
+    """``kinds`` as a tuple of names from :data:`KINDS` (a ValueError naming ``name`` otherwise)."""
+    if isinstance(kinds, str) or not all(isinstance(k, str) and k in KINDS for k in kinds):
+        fail(name, f"a tuple of kinds from {KINDS}", kinds)
+    return tuple(k for k in KINDS if k in kinds)
+
+
+class RaceCars:
+    """C cars, each on one of ``tracks``, stepped, sensed and lap-counted together.
+
+    Parameters
+    ----------
+    tracks : sequence of Track
+    n_cars : int
+    rays_see, collide_with : tuple of str
+        Kinds from ``("walls", "obstacles", "cars")``.
+
+    Attributes
+    ----------
+    x, y, heading : ndarray of shape (C,)
+        Pose of each car (heading in rad, counter-clockwise from +x).
+    track_id : ndarray of int, shape (C,)
+        Index into ``tracks``.
+    next_gate : ndarray of int, shape (C,)
+        The gate each car must cross next: 1..n checkpoints, n + 1 the start line (lap).
+    """
+
+    def __init__(self, tracks, n_cars, *, rays_see=KINDS, collide_with=KINDS):
+        self.tracks = list(tracks)
+        self.n_cars = int(n_cars)
+        self.rays_see = check_kinds("rays_see", rays_see)
+        self.collide_with = check_kinds("collide_with", collide_with)
+        self.see_mask = np.array([k in self.rays_see for k in KINDS])
+        self.collide_mask = np.array([k in self.collide_with for k in KINDS])
+        self.with_cars = self.n_cars > 1 and (self.see_mask[CAR] or self.collide_mask[CAR])
+        size = max(len(t.segments) for t in self.tracks)
+        # Every track's segments padded to one size (a zero-length segment is never hit).
+        self.static = np.zeros((len(self.tracks), size, 4))  # (T, S, 4)
+        self.static_kinds = np.full((len(self.tracks), size), -1)  # (T, S), -1 = padding
+        for k, track in enumerate(self.tracks):
+            self.static[k, : len(track.segments)] = track.segments
+            self.static_kinds[k, : len(track.kinds)] = track.kinds
+        self.ray_angles = np.radians(RAY_ANGLES_DEG)  # (R,)
+        c = self.n_cars
+        self.x, self.y, self.heading = np.zeros(c), np.zeros(c), np.zeros(c)
+        self.track_id = np.zeros(c, dtype=np.int64)
+        self.next_gate = np.ones(c, dtype=np.int64)
+
+    def place(self, i, track_id, gate=0, *, slot=0):
+        """Put car i on track ``track_id`` at ``gate`` (0 = start line), heading along the road.
+
+        ``slot`` > 0 puts it on a starting grid behind the line (2 abreast, 3 apart) so that
+        cars which see or hit each other do not start on top of each other.
+        """
+        track = self.tracks[track_id]
+        index = track.gate_index[gate]
+        lateral = 0.0
+        if self.with_cars:
+            index -= 3 * (slot // 2) + 1
+            lateral = 1.6 if slot % 2 == 0 else -1.6
+        self.x[i], self.y[i], self.heading[i] = track.pose(index, lateral)
+        self.track_id[i] = track_id
+
+    def distances(self):
+        """Ray readings per kind: ndarray of shape (C, R, 3), capped at 20."""
+        segments = self.static[self.track_id]  # (C, S, 4)
+        kinds = self.static_kinds[self.track_id]  # (C, S)
+        ignore = None
+        if self.with_cars:
+            bodies = car_corners(self.x, self.y, self.heading)  # (C, 4, 2)
+            edges = np.concatenate([bodies, np.roll(bodies, -1, axis=1)], axis=2)  # (C, 4, 4)
+            c = self.n_cars
+            segments = np.concatenate(
+                [segments, np.broadcast_to(edges.reshape(1, 4 * c, 4), (c, 4 * c, 4))], axis=1
+            )
+            kinds = np.concatenate([kinds, np.full((c, 4 * c), CAR)], axis=1)
+            owner = np.repeat(np.arange(c), 4)  # (4C,) which car each body edge belongs to
+            other = (owner[None, :] != np.arange(c)[:, None]) & (
+                self.track_id[owner][None, :] == self.track_id[:, None]
+            )  # (C, 4C): bodies of other cars on the same track
+            n_static = segments.shape[1] - 4 * c
+            ignore = np.concatenate([np.zeros((c, n_static), bool), ~other], axis=1)
+        angles = self.heading[:, None] - self.ray_angles[None, :]  # (C, R), + = to the right
+        p = np.stack([self.x, self.y], axis=1)[:, None, None, :]  # (C, 1, 1, 2)
+        d = unit_vectors(angles)[:, :, None, :]  # (C, R, 1, 2)
+        t = ray_segment_distance(p, d, segments[:, None, :, 0:2], segments[:, None, :, 2:4])
+        if ignore is not None:
+            t = np.where(ignore[:, None, :], np.inf, t)  # (C, R, S)
+        per_kind = np.stack(
+            [np.where(kinds[:, None, :] == k, t, np.inf).min(axis=-1) for k in range(3)], axis=-1
+        )
+        return np.minimum(per_kind, RAY_LENGTH)  # (C, R, 3)
+
+    def sense(self):
+        """``(obs, nearest)``: readings of the kinds in ``rays_see`` (C, R) and, per car, the
+        nearest thing of a kind in ``collide_with`` (C,)."""
+        per_kind = self.distances()  # (C, R, 3)
+        obs = per_kind[:, :, self.see_mask].min(axis=-1)  # (C, R)
+        nearest = per_kind[:, :, self.collide_mask].min(axis=(1, 2))  # (C,)
+        return obs, nearest
+
+    def move(self, throttle, steer):
+        """Step every car; returns ``(checkpoint, lap, crossed_wall)``, bool arrays (C,)."""
+        x0, y0 = self.x.copy(), self.y.copy()
+        self.x, self.y, self.heading = car_step(self.x, self.y, self.heading, throttle, steer)
+        start = np.stack([x0, y0], axis=1)[:, None, :]  # (C, 1, 2)
+        end = np.stack([self.x, self.y], axis=1)[:, None, :]
+        crossed_wall = np.zeros(self.n_cars, dtype=bool)
+        solid = self.collide_mask[:2]  # walls, obstacles
+        if solid.any():
+            segments = self.static[self.track_id]  # (C, S, 4)
+            hits = segments_intersect(start, end, segments[..., 0:2], segments[..., 2:4])
+            kinds = self.static_kinds[self.track_id]
+            crossed_wall = (hits & (kinds >= 0) & solid[np.maximum(kinds, 0)]).any(axis=1)
+        gates = np.array(
+            [
+                self.tracks[t].gates[g % (self.tracks[t].n_checkpoints + 1)]
+                for t, g in zip(self.track_id, self.next_gate)
+            ]
+        )  # (C, 4)
+        crossed = segments_intersect(start[:, 0], end[:, 0], gates[:, 0:2], gates[:, 2:4])
+        n_checkpoints = np.array([self.tracks[t].n_checkpoints for t in self.track_id])
+        lap = crossed & (self.next_gate == n_checkpoints + 1)
+        checkpoint = crossed & ~lap
+        self.next_gate = np.where(crossed, self.next_gate + 1, self.next_gate)
+        return checkpoint, lap, crossed_wall
+
+    def progress(self):
+        """Share of the lap done by each car: (checkpoints passed) / (checkpoints + 1), (C,)."""
+        n = np.array([self.tracks[t].n_checkpoints for t in self.track_id])
+        return (self.next_gate - 1) / (n + 1)
