@@ -119,17 +119,23 @@ def test_a_crash_respawns_at_the_last_checkpoint_with_the_progress_kept():
     assert info["progress"] == 0.0 and env.cars.x[0] == 0.0
 
 
-@pytest.mark.parametrize("name", TRACK_NAMES)
-def test_the_scripted_driver_completes_a_lap_of_every_track(name):
-    assert name in SEEN or name in UNSEEN
-    env = RaceTrack(track=name)
-    env.reset(seed=0)
-    driver = CentreLineDriver()
-    for _ in range(1000):
-        _, _, terminated, _, info = env.step(driver.act_env(env))
-        if terminated:
-            break
-    assert info["lap"] and not info["crash"], name
+def test_the_scripted_driver_completes_a_lap_of_every_seen_and_unseen_track():
+    tracks = [get_track(name) for name in SEEN + UNSEEN]  # all 13, one car on each, at once
+    cars, driver = RaceCars(tracks, len(tracks)), CentreLineDriver()
+    for i in range(len(tracks)):
+        cars.place(i, i, 0)
+    laps, crashes = np.zeros(len(tracks), bool), np.zeros(len(tracks), bool)
+    for _ in range(500):  # the longest lap (track3, 383 long) takes ~400 steps
+        actions = np.array(
+            [
+                driver.act_pose(t, x, y, h)
+                for t, x, y, h in zip(tracks, cars.x, cars.y, cars.heading)
+            ]
+        )
+        _, lap, crossed_wall = cars.move(actions[:, 0], actions[:, 1])
+        crashes |= crossed_wall | (cars.sense()[1] < 1.3)
+        laps |= lap
+    assert laps.all() and not crashes.any(), [t.name for t, ok in zip(tracks, laps) if not ok]
 
 
 def test_same_seed_same_run_bit_for_bit():

@@ -28,6 +28,7 @@ from tinyrl.envs.registry import EnvSpec, make, register, registry, spec
 from tinyrl.envs.spaces import Box, Discrete, MultiDiscrete
 from tinyrl.envs.vector import AutoresetMode, SyncVectorEnv, VectorEnv
 from tinyrl.envs.vector_cartpole import VectorCartPole
+from tinyrl.envs.vector_racetrack import VectorRaceTrack
 from tinyrl.envs.wrappers import ClipReward, RecordEpisodeStatistics, TimeLimit
 
 register("GridWorld-v0", "tinyrl.envs.gridworld:GridWorld", kwargs={"layout": "4x3"})
@@ -65,6 +66,7 @@ __all__ = [
     "VectorEnv",
     "SyncVectorEnv",
     "VectorCartPole",
+    "VectorRaceTrack",
     "AutoresetMode",
     "check_env",
     "EnvCheckError",

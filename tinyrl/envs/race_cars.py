@@ -31,6 +31,7 @@ import numpy as np
 
 from tinyrl._checks import fail
 from tinyrl.envs.raycast import ray_segment_distance, segments_intersect, unit_vectors
+from tinyrl.envs.raycast_grid import SegmentGrid
 
 __all__ = [
     "RAY_ANGLES_DEG",
@@ -104,6 +105,9 @@ class RaceCars:
     n_cars : int
     rays_see, collide_with : tuple of str
         Kinds from ``("walls", "obstacles", "cars")``.
+    fast : bool, default True
+        Test only the segments near each car (:mod:`tinyrl.envs.raycast_grid`); False tests
+        every segment of the track (the plain version; same readings).
 
     Attributes
     ----------
@@ -115,71 +119,114 @@ class RaceCars:
         The gate each car must cross next: 1..n checkpoints, n + 1 the start line (lap).
     """
 
-    def __init__(self, tracks, n_cars, *, rays_see=KINDS, collide_with=KINDS):
+    def __init__(self, tracks, n_cars, *, rays_see=KINDS, collide_with=KINDS, fast=True):
         self.tracks = list(tracks)
         self.n_cars = int(n_cars)
         self.rays_see = check_kinds("rays_see", rays_see)
         self.collide_with = check_kinds("collide_with", collide_with)
         self.see_mask = np.array([k in self.rays_see for k in KINDS])
         self.collide_mask = np.array([k in self.collide_with for k in KINDS])
-        self.with_cars = self.n_cars > 1 and (self.see_mask[CAR] or self.collide_mask[CAR])
-        size = max(len(t.segments) for t in self.tracks)
-        # Every track's segments padded to one size (a zero-length segment is never hit).
-        self.static = np.zeros((len(self.tracks), size, 4))  # (T, S, 4)
-        self.static_kinds = np.full((len(self.tracks), size), -1)  # (T, S), -1 = padding
+        self.needed = self.see_mask | self.collide_mask  # kinds worth casting rays at
+        self.with_cars = self.n_cars > 1 and bool(self.needed[CAR])
+        n_tracks = len(self.tracks)
+        n_walls = max(len(t.walls) for t in self.tracks)
+        n_obstacles = max(len(t.obstacle_segments) for t in self.tracks)
+        # Each track's walls padded to one size plus a last zero-length segment that no ray
+        # hits (index n_walls, also the padding of the grid's rows); obstacles likewise.
+        self.walls = np.zeros((n_tracks, n_walls + 1, 4))  # (T, W + 1, 4)
+        self.obstacles = np.zeros((n_tracks, n_obstacles, 4))  # (T, O, 4)
+        n_gates = max(t.n_checkpoints for t in self.tracks) + 1
+        self.gates = np.zeros((n_tracks, n_gates, 4))  # (T, G, 4)
+        self.n_checkpoints = np.array([t.n_checkpoints for t in self.tracks])  # (T,)
         for k, track in enumerate(self.tracks):
-            self.static[k, : len(track.segments)] = track.segments
-            self.static_kinds[k, : len(track.kinds)] = track.kinds
+            self.walls[k, : len(track.walls)] = track.walls
+            self.obstacles[k, : len(track.obstacle_segments)] = track.obstacle_segments
+            self.gates[k, : len(track.gates)] = track.gates
+        self.grid = None
+        if fast:  # the side module: only the walls within reach of each cell, where the
+            # reach covers a ray from anywhere the car gets to in one step (<= 10 * 0.1)
+            self.grid = SegmentGrid(
+                [t.walls for t in self.tracks],
+                reach=RAY_LENGTH + MAX_SPEED * DT,
+                cell=4.0,
+                pad_index=n_walls,
+            )
+        self._near = None  # walls near each car, looked up at the start of its last move
         self.ray_angles = np.radians(RAY_ANGLES_DEG)  # (R,)
         c = self.n_cars
         self.x, self.y, self.heading = np.zeros(c), np.zeros(c), np.zeros(c)
         self.track_id = np.zeros(c, dtype=np.int64)
         self.next_gate = np.ones(c, dtype=np.int64)
 
-    def place(self, i, track_id, gate=0, *, slot=0):
+    def nearby_walls(self):
+        """Each car's wall segments: (C, K, 4).
+
+        All of its track's walls, or with ``fast`` only those the grid lists for the car's
+        cell (the same readings: the others are out of reach).
+        """
+        if self.grid is None:
+            return self.walls[self.track_id]
+        points = np.stack([self.x, self.y], axis=1)  # (C, 2)
+        index = self.grid.candidates(points, self.track_id)  # (C, K)
+        return self.walls[self.track_id[:, None], index]
+
+    def place(self, i, track_id, gate=0, *, slot=None):
         """Put car i on track ``track_id`` at ``gate`` (0 = start line), heading along the road.
 
-        ``slot`` > 0 puts it on a starting grid behind the line (2 abreast, 3 apart) so that
-        cars which see or hit each other do not start on top of each other.
+        When cars see or hit each other, ``slot`` k puts car i on the k-th place of a
+        starting grid behind the gate (2 abreast, 3 apart), so that they do not start on top
+        of each other; ``slot=None`` puts it on the centre line at the gate.
         """
         track = self.tracks[track_id]
         index = track.gate_index[gate]
         lateral = 0.0
-        if self.with_cars:
+        if self.with_cars and slot is not None:
             index -= 3 * (slot // 2) + 1
             lateral = 1.6 if slot % 2 == 0 else -1.6
         self.x[i], self.y[i], self.heading[i] = track.pose(index, lateral)
         self.track_id[i] = track_id
+        self._near = None
+
+    def _bodies(self):
+        """Edges of every car body (C, 4C, 4) and which a car must ignore (C, 4C) bool."""
+        c = self.n_cars
+        corners = car_corners(self.x, self.y, self.heading)  # (C, 4, 2)
+        edges = np.concatenate([corners, np.roll(corners, -1, axis=1)], axis=2)  # (C, 4, 4)
+        owner = np.repeat(np.arange(c), 4)  # (4C,) the car each edge belongs to
+        other = (owner[None, :] != np.arange(c)[:, None]) & (
+            self.track_id[owner][None, :] == self.track_id[:, None]
+        )  # (C, 4C): bodies of the other cars on the same track
+        return np.broadcast_to(edges.reshape(1, 4 * c, 4), (c, 4 * c, 4)), ~other
 
     def distances(self):
-        """Ray readings per kind: ndarray of shape (C, R, 3), capped at 20."""
-        segments = self.static[self.track_id]  # (C, S, 4)
-        kinds = self.static_kinds[self.track_id]  # (C, S)
+        """Ray readings per kind (walls, obstacles, cars): ndarray of shape (C, R, 3), <= 20.
+
+        A kind that is neither seen nor collided with is not cast at (it reads 20).
+        """
+        c, r = self.n_cars, len(self.ray_angles)
+        near, self._near = self._near, None  # the last move's lookup serves one sense()
+        groups = [
+            (near if near is not None else self.nearby_walls())
+            if self.needed[0]
+            else np.zeros((c, 0, 4)),
+            self.obstacles[self.track_id] if self.needed[1] else np.zeros((c, 0, 4)),
+        ]
         ignore = None
         if self.with_cars:
-            bodies = car_corners(self.x, self.y, self.heading)  # (C, 4, 2)
-            edges = np.concatenate([bodies, np.roll(bodies, -1, axis=1)], axis=2)  # (C, 4, 4)
-            c = self.n_cars
-            segments = np.concatenate(
-                [segments, np.broadcast_to(edges.reshape(1, 4 * c, 4), (c, 4 * c, 4))], axis=1
-            )
-            kinds = np.concatenate([kinds, np.full((c, 4 * c), CAR)], axis=1)
-            owner = np.repeat(np.arange(c), 4)  # (4C,) which car each body edge belongs to
-            other = (owner[None, :] != np.arange(c)[:, None]) & (
-                self.track_id[owner][None, :] == self.track_id[:, None]
-            )  # (C, 4C): bodies of other cars on the same track
-            n_static = segments.shape[1] - 4 * c
-            ignore = np.concatenate([np.zeros((c, n_static), bool), ~other], axis=1)
+            bodies, ignore = self._bodies()
+            groups.append(bodies)
+        ends = np.cumsum([0] + [g.shape[1] for g in groups])  # where each kind's columns end
+        segments = np.concatenate(groups, axis=1)  # (C, S, 4)
         angles = self.heading[:, None] - self.ray_angles[None, :]  # (C, R), + = to the right
         p = np.stack([self.x, self.y], axis=1)[:, None, None, :]  # (C, 1, 1, 2)
         d = unit_vectors(angles)[:, :, None, :]  # (C, R, 1, 2)
         t = ray_segment_distance(p, d, segments[:, None, :, 0:2], segments[:, None, :, 2:4])
         if ignore is not None:
-            t = np.where(ignore[:, None, :], np.inf, t)  # (C, R, S)
-        per_kind = np.stack(
-            [np.where(kinds[:, None, :] == k, t, np.inf).min(axis=-1) for k in range(3)], axis=-1
-        )
-        return np.minimum(per_kind, RAY_LENGTH)  # (C, R, 3)
+            t[:, :, ends[2] :] = np.where(ignore[:, None, :], np.inf, t[:, :, ends[2] :])
+        per_kind = np.full((c, r, 3), RAY_LENGTH)
+        for k in range(len(groups)):
+            per_kind[:, :, k] = np.min(t[:, :, ends[k] : ends[k + 1]], axis=-1, initial=RAY_LENGTH)
+        return per_kind  # (C, R, 3)
 
     def sense(self):
         """``(obs, nearest)``: readings of the kinds in ``rays_see`` (C, R) and, per car, the
@@ -192,30 +239,29 @@ class RaceCars:
     def move(self, throttle, steer):
         """Step every car; returns ``(checkpoint, lap, crossed_wall)``, bool arrays (C,)."""
         x0, y0 = self.x.copy(), self.y.copy()
+        near = self.nearby_walls() if self.needed[0] else None  # valid for this whole step
+        solid = []  # what the car must not drive through
+        if self.collide_mask[0]:
+            solid.append(near)
+        if self.collide_mask[1]:
+            solid.append(self.obstacles[self.track_id])
         self.x, self.y, self.heading = car_step(self.x, self.y, self.heading, throttle, steer)
         start = np.stack([x0, y0], axis=1)[:, None, :]  # (C, 1, 2)
         end = np.stack([self.x, self.y], axis=1)[:, None, :]
         crossed_wall = np.zeros(self.n_cars, dtype=bool)
-        solid = self.collide_mask[:2]  # walls, obstacles
-        if solid.any():
-            segments = self.static[self.track_id]  # (C, S, 4)
+        if solid:
+            segments = np.concatenate(solid, axis=1)  # (C, S, 4)
             hits = segments_intersect(start, end, segments[..., 0:2], segments[..., 2:4])
-            kinds = self.static_kinds[self.track_id]
-            crossed_wall = (hits & (kinds >= 0) & solid[np.maximum(kinds, 0)]).any(axis=1)
-        gates = np.array(
-            [
-                self.tracks[t].gates[g % (self.tracks[t].n_checkpoints + 1)]
-                for t, g in zip(self.track_id, self.next_gate)
-            ]
-        )  # (C, 4)
+            crossed_wall = hits.any(axis=1)
+        n_checkpoints = self.n_checkpoints[self.track_id]  # (C,)
+        gates = self.gates[self.track_id, self.next_gate % (n_checkpoints + 1)]  # (C, 4)
         crossed = segments_intersect(start[:, 0], end[:, 0], gates[:, 0:2], gates[:, 2:4])
-        n_checkpoints = np.array([self.tracks[t].n_checkpoints for t in self.track_id])
         lap = crossed & (self.next_gate == n_checkpoints + 1)
         checkpoint = crossed & ~lap
         self.next_gate = np.where(crossed, self.next_gate + 1, self.next_gate)
+        self._near = near  # the next sense() may use it: no car moved more than the margin
         return checkpoint, lap, crossed_wall
 
     def progress(self):
         """Share of the lap done by each car: (checkpoints passed) / (checkpoints + 1), (C,)."""
-        n = np.array([self.tracks[t].n_checkpoints for t in self.track_id])
-        return (self.next_gate - 1) / (n + 1)
+        return (self.next_gate - 1) / (self.n_checkpoints[self.track_id] + 1)

@@ -64,6 +64,16 @@ def _closed_resample(points, spacing):
     return np.stack([np.interp(grid, s, loop[:, 0]), np.interp(grid, s, loop[:, 1])], axis=1)
 
 
+def _simplified(points):
+    """The vertices of a closed wall worth keeping: every other one on bends, none inside a
+    straight run (the same straight, in one segment). Fewer segments, fewer ray tests."""
+    curved = turning_angles(points) > 1e-9  # (P,)
+    near_curve = curved | np.roll(curved, 1) | np.roll(curved, -1)
+    keep = (curved & (np.arange(len(points)) % 2 == 0)) | (~curved & near_curve)
+    keep[0] = True
+    return points[keep]
+
+
 def _loop_segments(points):
     """Segments joining consecutive points of a closed polyline: (P, 4) rows x0, y0, x1, y1."""
     return np.hstack([points, np.roll(points, -1, axis=0)])
@@ -91,8 +101,11 @@ class Track:
         The centre line resampled every ~1.0 (first point = start, not repeated at the end).
     tangents, normals : ndarray of shape (P, 2)
         Unit direction of travel and unit left normal at each point.
-    segments : ndarray of shape (S, 4)
-        Every wall and obstacle edge, ``x0, y0, x1, y1``; ``kinds`` (S,) says which.
+    walls, obstacle_segments : ndarray of shape (W, 4) and (4M, 4)
+        Wall segments (straights in one piece, bends every ~2) and obstacle edges, rows
+        ``x0, y0, x1, y1``.
+    segments : ndarray of shape (W + 4M, 4)
+        Both; ``kinds`` (S,) says which (``WALL`` 0, ``OBSTACLE`` 1).
     gates : ndarray of shape (n_checkpoints + 1, 4)
         Wall-to-wall lines: gate 0 is the start line, gates 1..n the checkpoints.
     gate_index : ndarray of shape (n_checkpoints + 1,)
@@ -127,9 +140,10 @@ class Track:
         _check_bends(self.points, self.half_width)
         left = self.points + self.half_width * self.normals
         right = self.points - self.half_width * self.normals
-        walls = np.vstack([_loop_segments(left), _loop_segments(right)])  # (2P, 4)
-        _check_simple(self.name, walls)
-        self.left_wall, self.right_wall = left, right
+        _check_simple(self.name, np.vstack([_loop_segments(left), _loop_segments(right)]))
+        self.left_wall, self.right_wall = left, right  # (P, 2) each, for drawing
+        walls = np.vstack([_loop_segments(_simplified(w)) for w in (left, right)])  # (W, 4)
+        self.walls = walls
 
         obstacles = [tuple(o) for o in obstacles]
         self.obstacle_s = np.array([float(s) % self.length for s, _ in obstacles])
@@ -141,6 +155,7 @@ class Track:
             np.vstack([_loop_segments(box) for box in boxes]) if boxes else np.zeros((0, 4))
         )
         self.obstacle_squares = np.array(boxes).reshape(-1, 4, 2)  # (M, 4, 2)
+        self.obstacle_segments = obstacle_segments  # (4M, 4)
         self.segments = np.vstack([walls, obstacle_segments])  # (S, 4)
         self.kinds = np.concatenate(
             [np.full(len(walls), WALL), np.full(len(obstacle_segments), OBSTACLE)]
