@@ -218,3 +218,22 @@ def test_a_track_that_does_not_close_is_refused():
 def test_bad_constructor_arguments_name_the_argument(kwargs, match):
     with pytest.raises(ValueError, match=match):
         RaceTrack(**kwargs)
+
+
+def test_bad_track_arguments_name_the_argument():
+    pieces = [("S", 40), ("L", 90, 14), ("S", 14), ("L", 90, 14)] * 2
+    with pytest.raises(ValueError, match=r"obstacles: expected a sequence of \(arclength, side\)"):
+        track_from_pieces("t", pieces, n_checkpoints=5, obstacles=[5])
+    with pytest.raises(ValueError, match=r"obstacles: expected pairs .* side \+1 or -1"):
+        track_from_pieces("t", pieces, n_checkpoints=5, obstacles=[(5, 0.5)])
+    with pytest.raises(ValueError, match=r"n_checkpoints: expected at most 96 on a track"):
+        track_from_pieces("t", pieces, n_checkpoints=500)
+    with pytest.raises(ValueError, match=r"pieces: expected pieces \('S', length\)"):
+        track_from_pieces("t", [("U", 3)], n_checkpoints=5)
+
+
+def test_a_bool_action_is_refused():
+    env = RaceTrack()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"action: expected an array of numbers"):
+        env.step(np.array([True, False]))

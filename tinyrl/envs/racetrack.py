@@ -77,7 +77,7 @@ def check_actions(actions, n):
     name = "action" if n is None else "actions"
     shape = (2,) if n is None else (n, 2)
     a = np.asarray(actions)
-    if a.shape != shape or a.dtype.kind not in "biuf":
+    if a.shape != shape or a.dtype.kind not in "iuf":  # no bools: True is not a throttle
         fail(name, f"an array of numbers of shape {shape} (throttle, steering)", actions)
     a = a.astype(np.float64)
     ok = np.abs(a) <= 1.0  # False for NaN too

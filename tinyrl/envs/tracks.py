@@ -146,7 +146,16 @@ class Track:
         walls = np.vstack([_loop_segments(_simplified(w)) for w in (left, right)])  # (W, 4)
         self.walls = walls
 
-        obstacles = [tuple(o) for o in obstacles]
+        try:
+            obstacles = [(float(s_j), float(side)) for s_j, side in obstacles]
+        except (TypeError, ValueError):
+            fail("obstacles", "a sequence of (arclength, side) pairs of numbers", obstacles)
+        if not all(math.isfinite(s_j) and side in (-1.0, 1.0) for s_j, side in obstacles):
+            fail(
+                "obstacles",
+                "pairs (arclength, side) with a finite arclength and side +1 or -1",
+                obstacles,
+            )
         self.obstacle_s = np.array([float(s) % self.length for s, _ in obstacles])
         self.obstacle_side = np.array([1.0 if side > 0 else -1.0 for _, side in obstacles])
         boxes = [
@@ -162,6 +171,13 @@ class Track:
             [np.full(len(walls), WALL), np.full(len(obstacle_segments), OBSTACLE)]
         )
         spacing = self.length / (self.n_checkpoints + 1)
+        if spacing < 2.0:  # a car moves up to 1.0 per step and crosses one gate per step
+            fail(
+                "n_checkpoints",
+                f"at most {int(self.length / 2.0) - 1} on a track of length {self.length:.1f} "
+                "(checkpoints at least 2 apart)",
+                self.n_checkpoints,
+            )
         self.gate_index = np.array(
             [self.index_at(k * spacing) for k in range(self.n_checkpoints + 1)]
         )
