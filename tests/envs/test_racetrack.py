@@ -237,3 +237,21 @@ def test_a_bool_action_is_refused():
     env.reset(seed=0)
     with pytest.raises(ValueError, match=r"action: expected an array of numbers"):
         env.step(np.array([True, False]))
+
+
+def test_the_thesis_lessons_switch_what_is_seen_and_what_crashes():
+    from tinyrl.envs.race_cars import LESSONS
+
+    env = RaceTrack(track="track1")
+    env.reset(seed=0)
+    box = env.track.obstacle_squares[0]  # the first obstacle, 2 left of the centre line
+    facing = (box[:, 0].min() - 1.0, box[:, 1].mean(), 0.0)  # 1.0 before its face
+    readings = {}
+    for lesson, (see, collide) in LESSONS.items():
+        env.configure(rays_see=see, collide_with=collide)
+        readings[lesson] = _place(env, *facing)[0]
+        _, _, terminated, _, info = env.step(np.array([0.0, 0.0]))
+        assert terminated == (lesson > 0) and info["crash"] == (lesson > 0)
+        env.reset(seed=0)
+    assert readings[0] == 20.0  # lesson 0: the rays pass through obstacles
+    assert readings[1] == readings[2] == pytest.approx(1.0)

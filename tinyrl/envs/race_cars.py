@@ -18,8 +18,9 @@ Per car, per step of ``DT = 0.1`` s (the thesis's decision period: 5 physics fra
   checkpoint is a lap.
 
 ``rays_see`` and ``collide_with`` take kinds from ``("walls", "obstacles", "cars")``: the
-thesis's curriculum lessons are ``("walls",)`` / ``("walls",)``, then ``("walls",
-"obstacles")`` twice, then all three. Cars may be on different tracks; a car sees and hits
+thesis's curriculum lessons are ``LESSONS[0]`` = ``("walls",)`` for both, ``LESSONS[1]`` =
+``("walls", "obstacles")`` for both, ``LESSONS[2]`` = all three; ``configure`` switches them
+between steps. Cars may be on different tracks; a car sees and hits
 only cars on its own track.
 """
 
@@ -41,6 +42,7 @@ __all__ = [
     "MAX_TURN_RATE_DEG",
     "DT",
     "KINDS",
+    "LESSONS",
     "car_step",
     "car_corners",
     "check_kinds",
@@ -57,6 +59,12 @@ MAX_TURN_RATE_DEG = 100.0
 DT = 0.1
 CAR_LENGTH, CAR_WIDTH = 2.0, 1.0
 KINDS = ("walls", "obstacles", "cars")
+# The thesis's curriculum (chapter 3.3.3), config_number -> (rays_see, collide_with)
+LESSONS = {
+    0: (("walls",), ("walls",)),  # rays see walls; hitting obstacles and cars is ignored
+    1: (("walls", "obstacles"), ("walls", "obstacles")),  # car collisions ignored
+    2: (KINDS, KINDS),  # everything seen, every collision counts
+}
 CAR = 2  # segment kind of a car body (walls 0 and obstacles 1 come from tracks.py)
 
 
@@ -122,12 +130,7 @@ class RaceCars:
     def __init__(self, tracks, n_cars, *, rays_see=KINDS, collide_with=KINDS, fast=True):
         self.tracks = list(tracks)
         self.n_cars = int(n_cars)
-        self.rays_see = check_kinds("rays_see", rays_see)
-        self.collide_with = check_kinds("collide_with", collide_with)
-        self.see_mask = np.array([k in self.rays_see for k in KINDS])
-        self.collide_mask = np.array([k in self.collide_with for k in KINDS])
-        self.needed = self.see_mask | self.collide_mask  # kinds worth casting rays at
-        self.with_cars = self.n_cars > 1 and bool(self.needed[CAR])
+        self.configure(rays_see, collide_with)
         n_tracks = len(self.tracks)
         n_walls = max(len(t.walls) for t in self.tracks)
         n_obstacles = max(len(t.obstacle_segments) for t in self.tracks)
@@ -157,6 +160,15 @@ class RaceCars:
         self.x, self.y, self.heading = np.zeros(c), np.zeros(c), np.zeros(c)
         self.track_id = np.zeros(c, dtype=np.int64)
         self.next_gate = np.ones(c, dtype=np.int64)
+
+    def configure(self, rays_see, collide_with):
+        """Set what the rays see and what counts as a crash (e.g. a curriculum lesson)."""
+        self.rays_see = check_kinds("rays_see", rays_see)
+        self.collide_with = check_kinds("collide_with", collide_with)
+        self.see_mask = np.array([k in self.rays_see for k in KINDS])
+        self.collide_mask = np.array([k in self.collide_with for k in KINDS])
+        self.needed = self.see_mask | self.collide_mask  # kinds worth casting rays at
+        self.with_cars = self.n_cars > 1 and bool(self.needed[CAR])
 
     def nearby_walls(self):
         """Each car's wall segments: (C, K, 4).

@@ -197,6 +197,14 @@ class RaceTrack(Env):
         }
         return self._obs[0].astype(np.float32), reward, self._done, False, info
 
+    def configure(self, *, rays_see, collide_with):
+        """Switch what the rays see and what counts as a crash, from the next step on.
+
+        For a curriculum: ``configure(rays_see=LESSONS[k][0], collide_with=LESSONS[k][1])``
+        with :data:`tinyrl.envs.race_cars.LESSONS` (the thesis's three lessons).
+        """
+        self.cars.configure(rays_see, collide_with)
+
     def render(self):
         if self.render_mode is None:
             return None

@@ -127,6 +127,14 @@ class VectorRaceTrack(VectorEnv):
             obs = self._obs.astype(np.float32)
         return obs, reward, terminated, truncated, info
 
+    def configure(self, *, rays_see, collide_with):
+        """Switch what the rays see and what counts as a crash, from the next step on.
+
+        For a curriculum: ``configure(rays_see=LESSONS[k][0], collide_with=LESSONS[k][1])``
+        with :data:`tinyrl.envs.race_cars.LESSONS` (the thesis's three lessons).
+        """
+        self.cars.configure(rays_see, collide_with)
+
     def render(self):
         """A tuple of (400, 400, 3) uint8 frames, one per copy (None without render_mode)."""
         if self.render_mode is None:
