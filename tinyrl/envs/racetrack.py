@@ -144,7 +144,10 @@ class RaceTrack(Env):
         self._check_render_mode(render_mode)
         self.tracks = resolve_tracks(track)
         self.respawn = check_choice("respawn", respawn, ["checkpoint", "start"])
-        self.cars = RaceCars(self.tracks, 1, rays_see=rays_see, collide_with=collide_with)
+        # one car: the grid lookup of nearby walls costs about what it saves (the benchmark)
+        self.cars = RaceCars(
+            self.tracks, 1, rays_see=rays_see, collide_with=collide_with, fast=False
+        )
         self.action_space = Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         self.observation_space = Box(0.0, RAY_LENGTH, shape=(16,), dtype=np.float32)
         self._done, self._crashed, self._started = True, False, False
