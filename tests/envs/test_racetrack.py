@@ -255,3 +255,14 @@ def test_the_thesis_lessons_switch_what_is_seen_and_what_crashes():
         env.reset(seed=0)
     assert readings[0] == 20.0  # lesson 0: the rays pass through obstacles
     assert readings[1] == readings[2] == pytest.approx(1.0)
+
+
+def test_a_checkpoint_crossed_backwards_does_not_count():
+    env = RaceTrack(track="track1", respawn="start")
+    env.reset(seed=0)
+    gate = env.track.points[env.track.gate_index[1]]  # checkpoint 1, on the first straight
+    _place(env, gate[0] + 0.5, 0.0, 0.0)  # just past it, facing along the road
+    _, reward, _, _, info = env.step(np.array([-1.0, 0.0]))  # reverse through it
+    assert not info["checkpoint"] and reward == 0.0
+    _, reward, _, _, info = env.step(np.array([1.0, 0.0]))  # and forward again
+    assert info["checkpoint"] and reward == pytest.approx(0.105)

@@ -14,8 +14,8 @@ Per car, per step of ``DT = 0.1`` s (the thesis's decision period: 5 physics fra
 - **Crash**: a reading below 1.3 for a kind in ``collide_with`` (or the step's path crossing
   a wall or obstacle, so nothing thin is driven through between two rays).
 - **Laps**: gate 0 is the start line, gates 1..n the checkpoints; a car must cross them in
-  order. Crossing the next checkpoint counts one; crossing the start line after the last
-  checkpoint is a lap.
+  order, in the direction of travel (driving backwards earns nothing). Crossing the next
+  checkpoint counts one; crossing the start line after the last checkpoint is a lap.
 
 ``rays_see`` and ``collide_with`` take kinds from ``("walls", "obstacles", "cars")``: the
 thesis's curriculum lessons are ``LESSONS[0]`` = ``("walls",)`` for both, ``LESSONS[1]`` =
@@ -140,11 +140,13 @@ class RaceCars:
         self.obstacles = np.zeros((n_tracks, n_obstacles, 4))  # (T, O, 4)
         n_gates = max(t.n_checkpoints for t in self.tracks) + 1
         self.gates = np.zeros((n_tracks, n_gates, 4))  # (T, G, 4)
+        self.gate_forward = np.zeros((n_tracks, n_gates, 2))  # (T, G, 2) direction of travel
         self.n_checkpoints = np.array([t.n_checkpoints for t in self.tracks])  # (T,)
         for k, track in enumerate(self.tracks):
             self.walls[k, : len(track.walls)] = track.walls
             self.obstacles[k, : len(track.obstacle_segments)] = track.obstacle_segments
             self.gates[k, : len(track.gates)] = track.gates
+            self.gate_forward[k, : len(track.gates)] = track.tangents[track.gate_index]
         self.grid = None
         if fast:  # the side module: only the walls within reach of each cell, where the
             # reach covers a ray from anywhere the car gets to in one step (<= 10 * 0.1)
@@ -266,8 +268,13 @@ class RaceCars:
             hits = segments_intersect(start, end, segments[..., 0:2], segments[..., 2:4])
             crossed_wall = hits.any(axis=1)
         n_checkpoints = self.n_checkpoints[self.track_id]  # (C,)
-        gates = self.gates[self.track_id, self.next_gate % (n_checkpoints + 1)]  # (C, 4)
-        crossed = segments_intersect(start[:, 0], end[:, 0], gates[:, 0:2], gates[:, 2:4])
+        gate = self.next_gate % (n_checkpoints + 1)  # (C,) index of the gate to cross
+        gates = self.gates[self.track_id, gate]  # (C, 4)
+        forward = self.gate_forward[self.track_id, gate]  # (C, 2)
+        step = end[:, 0] - start[:, 0]  # (C, 2)
+        crossed = segments_intersect(start[:, 0], end[:, 0], gates[:, 0:2], gates[:, 2:4]) & (
+            (step * forward).sum(axis=1) > 0
+        )  # through the gate in the direction of travel
         lap = crossed & (self.next_gate == n_checkpoints + 1)
         checkpoint = crossed & ~lap
         self.next_gate = np.where(crossed, self.next_gate + 1, self.next_gate)
