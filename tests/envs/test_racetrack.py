@@ -266,3 +266,23 @@ def test_a_checkpoint_crossed_backwards_does_not_count():
     assert not info["checkpoint"] and reward == 0.0
     _, reward, _, _, info = env.step(np.array([1.0, 0.0]))  # and forward again
     assert info["checkpoint"] and reward == pytest.approx(0.105)
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"track": "seen", "render_mode": "rgb_array"},
+        {"track": "random8", "respawn": "start", "rays_see": ("walls",)},
+    ],
+)
+def test_variants_pass_tinyrl_and_gymnasium_check_env(kwargs):
+    from tinyrl.envs import check_env
+
+    check_env(RaceTrack(**kwargs))
+    gymnasium = pytest.importorskip("gymnasium")
+    from gymnasium.utils.env_checker import check_env as gymnasium_check_env
+
+    from tinyrl.gym import GymnasiumEnv
+
+    gymnasium_check_env(GymnasiumEnv(RaceTrack(**kwargs)), skip_render_check=True)
+    assert gymnasium  # imported for the skip

@@ -151,3 +151,17 @@ def test_bad_arguments_name_the_argument():
         VectorRaceTrack(0)
     with pytest.raises(ValueError, match="rays_see: expected a tuple of kinds"):
         VectorRaceTrack(2, rays_see=("walls", "trees"))
+
+
+def test_same_seed_same_vector_run_bit_for_bit():
+    def run(seed):
+        envs = VectorRaceTrack(3, track="unseen", max_episode_steps=50)
+        out = [envs.reset(seed=seed)[0]]
+        rng = np.random.default_rng(0)
+        for _ in range(60):
+            step = envs.step(np.clip(rng.normal(0.5, 0.5, (3, 2)), -1, 1))
+            out += [np.asarray(x, dtype=float) for x in step[:4]]
+        return np.concatenate([o.ravel() for o in out])
+
+    assert run(5).tobytes() == run(5).tobytes()
+    assert run(5).tobytes() != run(6).tobytes()  # the tracks drawn differ
