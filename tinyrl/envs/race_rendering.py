@@ -17,6 +17,7 @@ __all__ = ["race_frame", "track_image"]
 GRASS, ROAD, WALL = (70, 130, 60), (110, 110, 110), (240, 240, 240)
 GATE, START = (90, 160, 220), (255, 255, 255)
 OBSTACLE, RAY, RAY_NEAR = (150, 60, 30), (250, 220, 60), (230, 40, 40)
+TRAIL = (255, 160, 160)
 CAR_COLOURS = [(220, 30, 30), (40, 80, 220), (250, 150, 20), (150, 40, 200), (20, 180, 180)]
 _CACHE = {}
 
@@ -68,7 +69,7 @@ def track_image(track, size=400):
     return _CACHE[key][0]
 
 
-def race_frame(track, cars, readings, *, car_ids=None, size=400, rays=True):
+def race_frame(track, cars, readings, *, car_ids=None, size=400, rays=True, trail=None):
     """A frame of the cars on ``track`` with the rays of ``car_ids`` drawn.
 
     Parameters
@@ -80,9 +81,14 @@ def race_frame(track, cars, readings, *, car_ids=None, size=400, rays=True):
         The rays' readings (each ray is drawn up to its reading).
     car_ids : list of int, optional
         Cars whose rays are drawn (default: every car on the track).
+    trail : ndarray of shape (T, 2), optional
+        Positions to join with a line (where the car drove since its episode began).
     """
     image = track_image(track, size).copy()
     px = _CACHE[(id(track), size)][1]
+    if trail is not None and len(trail) > 1:
+        points = px(np.asarray(trail, dtype=np.float64))
+        _draw_lines(image, points[:-1], points[1:], TRAIL)
     here = np.flatnonzero([cars.tracks[t] is track for t in cars.track_id])
     car_ids = here if car_ids is None else car_ids
     if rays:

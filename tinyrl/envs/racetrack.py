@@ -127,7 +127,8 @@ class RaceTrack(Env):
         What the rays see and what counts as a crash (the thesis's curriculum lessons).
     respawn : {"checkpoint", "start"}, default "checkpoint"
     render_mode : {None, "rgb_array"}
-        ``render()`` draws the track, the car and its rays: a (400, 400, 3) uint8 image.
+        ``render()`` draws the track, the car, its rays and its trail since the episode
+        began: a (400, 400, 3) uint8 image.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -175,6 +176,7 @@ class RaceTrack(Env):
             cars.place(0, track_id, 0)
             cars.next_gate[0] = 1
         self._done, self._crashed, self._started = False, False, True
+        self._trail = [(float(cars.x[0]), float(cars.y[0]))]  # drawn by render()
         self._obs, _ = cars.sense()
         return self._obs[0].astype(np.float32), {"progress": float(cars.progress()[0])}
 
@@ -188,6 +190,8 @@ class RaceTrack(Env):
         throttle, steer = a[:, 0], a[:, 1]
         checkpoint, lap, crossed_wall = self.cars.move(throttle, steer)
         self._obs, nearest = self.cars.sense()
+        if self.render_mode is not None:
+            self._trail.append((float(self.cars.x[0]), float(self.cars.y[0])))
         crashed = bool(crossed_wall[0] or nearest[0] < CRASH_DISTANCE)
         lap_done = bool(lap[0])
         reward = float(race_reward(throttle[0], checkpoint[0], lap_done, crashed))
@@ -215,4 +219,4 @@ class RaceTrack(Env):
             raise ResetNeeded("RaceTrack.render: call reset() before render()")
         from tinyrl.envs.race_rendering import race_frame
 
-        return race_frame(self.track, self.cars, self._obs, car_ids=[0])
+        return race_frame(self.track, self.cars, self._obs, car_ids=[0], trail=self._trail)
