@@ -165,3 +165,17 @@ def test_same_seed_same_vector_run_bit_for_bit():
 
     assert run(5).tobytes() == run(5).tobytes()
     assert run(5).tobytes() != run(6).tobytes()  # the tracks drawn differ
+
+
+def test_configure_switches_the_lesson_of_every_car():
+    from tinyrl.envs.race_cars import LESSONS
+
+    envs = VectorRaceTrack(2, track="track1")
+    envs.reset(seed=0)
+    box = envs.cars.tracks[0].obstacle_squares[0]
+    envs.cars.x[0], envs.cars.y[0], envs.cars.heading[0] = box[:, 0].min() - 1.0, 2.0, 0.0
+    envs.configure(rays_see=LESSONS[0][0], collide_with=LESSONS[0][1])
+    assert envs.cars.sense()[0][0, 0] == 20.0  # the obstacle is invisible
+    envs.configure(rays_see=LESSONS[2][0], collide_with=LESSONS[2][1])
+    assert envs.cars.sense()[0][0, 0] == pytest.approx(1.0)
+    assert envs.cars.with_cars  # and the two cars now see each other

@@ -34,7 +34,7 @@ from tinyrl.envs.race_cars import (
 from tinyrl.envs.spaces import Box
 from tinyrl.envs.tracks import SEEN, TRACK_NAMES, UNSEEN, Track, get_track
 
-__all__ = ["RaceTrack", "race_reward", "resolve_tracks", "check_actions"]
+__all__ = ["RaceTrack", "LessonSwitch", "race_reward", "resolve_tracks", "check_actions"]
 
 CRASH_REWARD, THROTTLE_REWARD, CHECKPOINT_REWARD, LAP_REWARD = -0.5, 0.005, 0.1, 1.0
 
@@ -87,7 +87,19 @@ def check_actions(actions, n):
     return a.reshape(-1, 2)
 
 
-class RaceTrack(Env):
+class LessonSwitch:
+    """``configure``, shared by :class:`RaceTrack` and ``VectorRaceTrack`` (their ``cars``)."""
+
+    def configure(self, *, rays_see, collide_with):
+        """Switch what the rays see and what counts as a crash, from the next step on.
+
+        For a curriculum: ``configure(rays_see=LESSONS[k][0], collide_with=LESSONS[k][1])``
+        with :data:`tinyrl.envs.race_cars.LESSONS` (the thesis's three lessons).
+        """
+        self.cars.configure(rays_see, collide_with)
+
+
+class RaceTrack(LessonSwitch, Env):
     """One car driving laps of a track, sensing walls, obstacles and cars with 16 rays.
 
     ## Action Space
@@ -203,14 +215,6 @@ class RaceTrack(Env):
             "progress": 1.0 if lap_done else float(self.cars.progress()[0]),
         }
         return self._obs[0].astype(np.float32), reward, self._done, False, info
-
-    def configure(self, *, rays_see, collide_with):
-        """Switch what the rays see and what counts as a crash, from the next step on.
-
-        For a curriculum: ``configure(rays_see=LESSONS[k][0], collide_with=LESSONS[k][1])``
-        with :data:`tinyrl.envs.race_cars.LESSONS` (the thesis's three lessons).
-        """
-        self.cars.configure(rays_see, collide_with)
 
     def render(self):
         if self.render_mode is None:

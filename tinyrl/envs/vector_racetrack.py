@@ -26,14 +26,14 @@ import numpy as np
 
 from tinyrl._checks import check_choice, check_int
 from tinyrl.envs.race_cars import CRASH_DISTANCE, RAY_LENGTH, RaceCars
-from tinyrl.envs.racetrack import check_actions, race_reward, resolve_tracks
+from tinyrl.envs.racetrack import LessonSwitch, check_actions, race_reward, resolve_tracks
 from tinyrl.envs.spaces import Box
 from tinyrl.envs.vector import AutoresetMode, VectorEnv, batch_space
 
 __all__ = ["VectorRaceTrack"]
 
 
-class VectorRaceTrack(VectorEnv):
+class VectorRaceTrack(LessonSwitch, VectorEnv):
     """``num_envs`` cars, each its own RaceTrack episode, stepped together.
 
     Parameters
@@ -126,14 +126,6 @@ class VectorRaceTrack(VectorEnv):
             self._obs, _ = cars.sense()
             obs = self._obs.astype(np.float32)
         return obs, reward, terminated, truncated, info
-
-    def configure(self, *, rays_see, collide_with):
-        """Switch what the rays see and what counts as a crash, from the next step on.
-
-        For a curriculum: ``configure(rays_see=LESSONS[k][0], collide_with=LESSONS[k][1])``
-        with :data:`tinyrl.envs.race_cars.LESSONS` (the thesis's three lessons).
-        """
-        self.cars.configure(rays_see, collide_with)
 
     def render(self):
         """A tuple of (400, 400, 3) uint8 frames, one per copy (None without render_mode)."""
