@@ -286,3 +286,15 @@ def test_variants_pass_tinyrl_and_gymnasium_check_env(kwargs):
 
     gymnasium_check_env(GymnasiumEnv(RaceTrack(**kwargs)), skip_render_check=True)
     assert gymnasium  # imported for the skip
+
+
+def test_generated_tracks_are_fixed_by_the_seed():
+    from tinyrl.envs.track_generator import generate_track
+
+    a, b, c = generate_track(11), generate_track(11), generate_track(12)
+    assert np.array_equal(a.segments, b.segments)
+    assert a.segments.shape != c.segments.shape or not np.array_equal(a.segments, c.segments)
+    with pytest.raises(ValueError, match=r"seed: expected an int >= 0"):
+        generate_track(-1)
+    with pytest.raises(ValueError, match=r"n_cells: expected an int >= 2"):
+        generate_track(1, n_cells=1)

@@ -20,8 +20,8 @@ Per car, per step of ``DT = 0.1`` s (the thesis's decision period: 5 physics fra
 ``rays_see`` and ``collide_with`` take kinds from ``("walls", "obstacles", "cars")``: the
 thesis's curriculum lessons are ``LESSONS[0]`` = ``("walls",)`` for both, ``LESSONS[1]`` =
 ``("walls", "obstacles")`` for both, ``LESSONS[2]`` = all three; ``configure`` switches them
-between steps. Cars may be on different tracks; a car sees and hits
-only cars on its own track.
+between steps. Cars may be on different tracks; a car sees and hits only cars on its own
+track.
 """
 
 from __future__ import annotations
