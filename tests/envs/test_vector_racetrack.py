@@ -179,3 +179,20 @@ def test_configure_switches_the_lesson_of_every_car():
     envs.configure(rays_see=LESSONS[2][0], collide_with=LESSONS[2][1])
     assert envs.cars.sense()[0][0, 0] == pytest.approx(1.0)
     assert envs.cars.with_cars  # and the two cars now see each other
+
+
+@pytest.mark.parametrize("see", [("walls", "obstacles"), ("walls", "obstacles", "cars")])
+def test_sensing_some_cars_gives_their_rows_of_sensing_all(see):
+    cars = RaceCars([get_track("track1"), get_track("random2")], 5, rays_see=see)
+    for i in range(5):
+        cars.place(i, i % 2, 0, slot=i)
+    for first_all in (True, False):  # the walls looked up in move() serve the first sense
+        cars.move(np.full(5, 0.5), np.linspace(-0.5, 0.5, 5))
+        if first_all:
+            obs_all, nearest_all = cars.sense()
+            obs, nearest = cars.sense(np.array([3, 1]))
+        else:
+            obs, nearest = cars.sense(np.array([3, 1]))
+            obs_all, nearest_all = cars.sense()
+        np.testing.assert_array_equal(obs, obs_all[[3, 1]])
+        np.testing.assert_array_equal(nearest, nearest_all[[3, 1]])

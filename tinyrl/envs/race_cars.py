@@ -172,17 +172,18 @@ class RaceCars:
         self.needed = self.see_mask | self.collide_mask  # kinds worth casting rays at
         self.with_cars = self.n_cars > 1 and bool(self.needed[CAR])
 
-    def nearby_walls(self):
-        """Each car's wall segments: (C, K, 4).
+    def nearby_walls(self, rows=slice(None)):
+        """The wall segments of each car (of ``rows``, default all): (C, K, 4).
 
         All of its track's walls, or with ``fast`` only those the grid lists for the car's
         cell (the same readings: the others are out of reach).
         """
+        track_id = self.track_id[rows]
         if self.grid is None:
-            return self.walls[self.track_id]
-        points = np.stack([self.x, self.y], axis=1)  # (C, 2)
-        index = self.grid.candidates(points, self.track_id)  # (C, K)
-        return self.walls[self.track_id[:, None], index]
+            return self.walls[track_id]
+        points = np.stack([self.x[rows], self.y[rows]], axis=1)  # (C, 2)
+        index = self.grid.candidates(points, track_id)  # (C, K)
+        return self.walls[track_id[:, None], index]
 
     def place(self, i, track_id, gate=0, *, slot=None):
         """Put car i on track ``track_id`` at ``gate`` (0 = start line), heading along the road.
@@ -212,27 +213,31 @@ class RaceCars:
         )  # (C, 4C): bodies of the other cars on the same track
         return np.broadcast_to(edges.reshape(1, 4 * c, 4), (c, 4 * c, 4)), ~other
 
-    def distances(self):
+    def distances(self, ids=None):
         """Ray readings per kind (walls, obstacles, cars): ndarray of shape (C, R, 3), <= 20.
 
-        A kind that is neither seen nor collided with is not cast at (it reads 20).
+        For the cars ``ids`` only (an index array) if given. A kind that is neither seen nor
+        collided with is not cast at (it reads 20).
         """
-        c, r = self.n_cars, len(self.ray_angles)
+        rows = slice(None) if ids is None else np.asarray(ids)
         near, self._near = self._near, None  # the last move's lookup serves one sense()
+        x, y, heading = self.x[rows], self.y[rows], self.heading[rows]
+        c, r = len(x), len(self.ray_angles)
         groups = [
-            (near if near is not None else self.nearby_walls())
+            (near[rows] if near is not None else self.nearby_walls(rows))
             if self.needed[0]
             else np.zeros((c, 0, 4)),
-            self.obstacles[self.track_id] if self.needed[1] else np.zeros((c, 0, 4)),
+            self.obstacles[self.track_id[rows]] if self.needed[1] else np.zeros((c, 0, 4)),
         ]
         ignore = None
         if self.with_cars:
             bodies, ignore = self._bodies()
-            groups.append(bodies)
+            groups.append(bodies[rows])
+            ignore = ignore[rows]
         ends = np.cumsum([0] + [g.shape[1] for g in groups])  # where each kind's columns end
         segments = np.concatenate(groups, axis=1)  # (C, S, 4)
-        angles = self.heading[:, None] - self.ray_angles[None, :]  # (C, R), + = to the right
-        p = np.stack([self.x, self.y], axis=1)[:, None, None, :]  # (C, 1, 1, 2)
+        angles = heading[:, None] - self.ray_angles[None, :]  # (C, R), + = to the right
+        p = np.stack([x, y], axis=1)[:, None, None, :]  # (C, 1, 1, 2)
         d = unit_vectors(angles)[:, :, None, :]  # (C, R, 1, 2)
         t = ray_segment_distance(p, d, segments[:, None, :, 0:2], segments[:, None, :, 2:4])
         if ignore is not None:
@@ -242,10 +247,10 @@ class RaceCars:
             per_kind[:, :, k] = np.min(t[:, :, ends[k] : ends[k + 1]], axis=-1, initial=RAY_LENGTH)
         return per_kind  # (C, R, 3)
 
-    def sense(self):
+    def sense(self, ids=None):
         """``(obs, nearest)``: readings of the kinds in ``rays_see`` (C, R) and, per car, the
-        nearest thing of a kind in ``collide_with`` (C,)."""
-        per_kind = self.distances()  # (C, R, 3)
+        nearest thing of a kind in ``collide_with`` (C,); for the cars ``ids`` if given."""
+        per_kind = self.distances(ids)  # (C, R, 3)
         obs = per_kind[:, :, self.see_mask].min(axis=-1)  # (C, R)
         nearest = per_kind[:, :, self.collide_mask].min(axis=(1, 2))  # (C,)
         return obs, nearest

@@ -123,7 +123,10 @@ class VectorRaceTrack(LessonSwitch, VectorEnv):
                     self.steps[i] = 0
                 else:
                     self._fresh_lap(i)
-            self._obs, _ = cars.sense()
+            if cars.with_cars:  # a car put back changes what the others see
+                self._obs, _ = cars.sense()
+            else:  # the other cars' readings stand
+                self._obs[done] = cars.sense(np.flatnonzero(done))[0]
             obs = self._obs.astype(np.float32)
         return obs, reward, terminated, truncated, info
 
