@@ -196,3 +196,13 @@ def test_sensing_some_cars_gives_their_rows_of_sensing_all(see):
             obs_all, nearest_all = cars.sense()
         np.testing.assert_array_equal(obs, obs_all[[3, 1]])
         np.testing.assert_array_equal(nearest, nearest_all[[3, 1]])
+
+
+def test_render_gives_one_frame_per_copy():
+    envs = VectorRaceTrack(2, track=["track1", "random3"], render_mode="rgb_array")
+    with pytest.raises(ValueError, match="call reset"):
+        envs.render()
+    envs.reset(seed=0)
+    frames = envs.render()
+    assert len(frames) == 2 and all(f.shape == (400, 400, 3) for f in frames)
+    assert VectorRaceTrack(1).render() is None  # no render_mode
