@@ -298,3 +298,14 @@ def test_generated_tracks_are_fixed_by_the_seed():
         generate_track(-1)
     with pytest.raises(ValueError, match=r"n_cells: expected an int >= 2"):
         generate_track(1, n_cells=1)
+
+
+def test_a_lap_finished_in_the_step_of_a_crash_counts_and_starts_a_fresh_lap():
+    env = RaceTrack(track="track1")  # respawn="checkpoint"
+    env.reset(seed=0)
+    env.cars.next_gate[0] = 12  # every checkpoint passed: the start line is next
+    _place(env, -0.5, 2.8, 0.0)  # 1.2 from the wall after the step, across the line
+    _, reward, terminated, _, info = env.step(np.array([1.0, 0.0]))
+    assert info["lap"] and info["crash"] and reward == pytest.approx(1.0 - 0.5 + 0.005)
+    _, info = env.reset()
+    assert info["progress"] == 0.0 and env.cars.x[0] == 0.0  # not back at a checkpoint

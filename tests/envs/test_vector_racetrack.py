@@ -206,3 +206,13 @@ def test_render_gives_one_frame_per_copy():
     frames = envs.render()
     assert len(frames) == 2 and all(f.shape == (400, 400, 3) for f in frames)
     assert VectorRaceTrack(1).render() is None  # no render_mode
+
+
+def test_vector_copies_that_lap_and_crash_in_one_step_start_a_fresh_lap():
+    envs = VectorRaceTrack(2, track="track1")  # respawn="checkpoint"
+    envs.reset(seed=0)
+    envs.cars.next_gate[0] = 12  # 16a's crash: gate 12 does not exist on track1 (0..11)
+    envs.cars.x[0], envs.cars.y[0], envs.cars.heading[0] = -0.5, 2.8, 0.0
+    _, reward, terminated, _, info = envs.step(np.array([[1.0, 0.0], [0.0, 0.0]]))
+    assert info["lap"][0] and info["crash"][0] and terminated.tolist() == [True, False]
+    assert envs.cars.next_gate[0] == 1 and envs.cars.x[0] == 0.0

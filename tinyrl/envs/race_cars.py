@@ -30,7 +30,7 @@ import math
 
 import numpy as np
 
-from tinyrl._checks import fail
+from tinyrl._checks import check_index, fail
 from tinyrl.envs.raycast import ray_segment_distance, segments_intersect, unit_vectors
 from tinyrl.envs.raycast_grid import SegmentGrid
 
@@ -193,7 +193,7 @@ class RaceCars:
         of each other; ``slot=None`` puts it on the centre line at the gate.
         """
         track = self.tracks[track_id]
-        index = track.gate_index[gate]
+        index = track.gate_index[check_index("gate", gate, track.n_checkpoints + 1)]
         lateral = 0.0
         if self.with_cars and slot is not None:
             index -= 3 * (slot // 2) + 1

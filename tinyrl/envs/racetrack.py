@@ -177,7 +177,7 @@ class RaceTrack(LessonSwitch, Env):
         cars = self.cars
         if self._crashed and self.respawn == "checkpoint" and seed is None and not options:
             gate = int(cars.next_gate[0]) - 1  # the last gate passed (0 = the start line)
-            cars.place(0, int(cars.track_id[0]), gate % (self.track.n_checkpoints + 1))
+            cars.place(0, int(cars.track_id[0]), gate)
         else:
             if "track" in options:
                 names = [t.name for t in self.tracks]
@@ -207,7 +207,8 @@ class RaceTrack(LessonSwitch, Env):
         crashed = bool(crossed_wall[0] or nearest[0] < CRASH_DISTANCE)
         lap_done = bool(lap[0])
         reward = float(race_reward(throttle[0], checkpoint[0], lap_done, crashed))
-        self._done, self._crashed = crashed or lap_done, crashed
+        # a lap finished in the crash's step still counts: the next episode is a fresh lap
+        self._done, self._crashed = crashed or lap_done, crashed and not lap_done
         info = {
             "checkpoint": bool(checkpoint[0]),
             "lap": lap_done,

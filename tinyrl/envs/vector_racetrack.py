@@ -117,7 +117,7 @@ class VectorRaceTrack(LessonSwitch, VectorEnv):
         if done.any():  # SAME_STEP autoreset
             info["final_obs"], info["_final_obs"] = obs.copy(), done.copy()
             for i in np.flatnonzero(done):
-                if crashed[i] and self.respawn == "checkpoint":
+                if crashed[i] and not lap[i] and self.respawn == "checkpoint":
                     gate = int(cars.next_gate[i]) - 1  # the last gate passed, progress kept
                     cars.place(i, int(cars.track_id[i]), gate)
                     self.steps[i] = 0
