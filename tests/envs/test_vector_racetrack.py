@@ -216,3 +216,18 @@ def test_vector_copies_that_lap_and_crash_in_one_step_start_a_fresh_lap():
     _, reward, terminated, _, info = envs.step(np.array([[1.0, 0.0], [0.0, 0.0]]))
     assert info["lap"][0] and info["crash"][0] and terminated.tolist() == [True, False]
     assert envs.cars.next_gate[0] == 1 and envs.cars.x[0] == 0.0
+
+
+def test_a_car_put_back_does_not_land_on_another():
+    cars = {
+        "rays_see": ("walls", "obstacles", "cars"),
+        "collide_with": ("walls", "obstacles", "cars"),
+    }
+    envs = VectorRaceTrack(3, track="track1", **cars)
+    envs.reset(seed=0)
+    gaps = np.hypot(*(envs.cars.x[:, None] - envs.cars.x, envs.cars.y[:, None] - envs.cars.y))
+    assert gaps[np.triu_indices(3, 1)].min() >= 4.0  # the starting grid
+    envs.cars.next_gate[:] = 3  # all past checkpoint 2; car 1 waits on its spot
+    envs.cars.place(1, 0, 2)
+    envs.cars.place_clear(0, 0, 2)  # car 0 put back at checkpoint 2: taken, so behind it
+    assert np.hypot(envs.cars.x[0] - envs.cars.x[1], envs.cars.y[0] - envs.cars.y[1]) >= 4.0

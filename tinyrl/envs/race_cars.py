@@ -202,6 +202,20 @@ class RaceCars:
         self.track_id[i] = track_id
         self._near = None
 
+    def place_clear(self, i, track_id, gate=0, *, clearance=4.0):
+        """:meth:`place` car i at ``gate``, or, when cars see or hit each other and another
+        car is within ``clearance`` of that spot, on the first free place of the starting
+        grid behind it (so that a car put back does not land on another one)."""
+        if not self.with_cars:
+            return self.place(i, track_id, gate)
+        others = (np.arange(self.n_cars) != i) & (self.track_id == track_id)
+        for slot in [None, *range(2 * self.n_cars)]:
+            self.place(i, track_id, gate, slot=slot)
+            gaps = np.hypot(self.x[others] - self.x[i], self.y[others] - self.y[i])
+            if gaps.size == 0 or gaps.min() >= clearance:
+                return None
+        return None  # every place taken: the last one tried
+
     def _bodies(self):
         """Edges of every car body (C, 4C, 4) and which a car must ignore (C, 4C) bool."""
         c = self.n_cars

@@ -86,12 +86,13 @@ class VectorRaceTrack(LessonSwitch, VectorEnv):
 
     def _fresh_lap(self, i):
         """Copy i starts a lap at the start line, on a track drawn with ``np_random``."""
-        self.cars.place(i, int(self.np_random.integers(len(self.tracks))), 0, slot=i)
+        self.cars.place_clear(i, int(self.np_random.integers(len(self.tracks))), 0)
         self.cars.next_gate[i] = 1
         self.steps[i] = 0
 
     def reset(self, *, seed=None, options=None):
         self._seed(seed)
+        self.cars.x[:] = self.cars.y[:] = 1e9  # off the map while the grid fills up
         for i in range(self.num_envs):
             self._fresh_lap(i)
         self._obs, _ = self.cars.sense()
@@ -119,7 +120,7 @@ class VectorRaceTrack(LessonSwitch, VectorEnv):
             for i in np.flatnonzero(done):
                 if crashed[i] and not lap[i] and self.respawn == "checkpoint":
                     gate = int(cars.next_gate[i]) - 1  # the last gate passed, progress kept
-                    cars.place(i, int(cars.track_id[i]), gate)
+                    cars.place_clear(i, int(cars.track_id[i]), gate)
                     self.steps[i] = 0
                 else:
                     self._fresh_lap(i)
