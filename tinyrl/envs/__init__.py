@@ -6,8 +6,9 @@
 >>> obs, reward, terminated, truncated, info = env.step(0)    # 0 = up
 
 Registered ids: ``GridWorld-v0`` (kwargs of :class:`GridWorld`), ``CartPole-v1`` (500-step
-limit, solved at 475) and ``CartPole-v0`` (200 steps, solved at 195, as in the tutorial).
-``Pong-v0``: the policy-gradient talk's Pong, 80x80 frames by default (20,000-step limit).
+limit, solved at 475), ``CartPole-v0`` (200 steps, solved at 195, as in the tutorial),
+``Pong-v0`` (the policy-gradient talk's Pong, 80x80 frames by default, 20,000-step limit) and
+``RaceTrack-v0`` (:class:`RaceTrack`, the racing thesis's car on ``track1``, 1000 steps).
 Importing this package registers them in tinyrl's registry only; with gymnasium installed,
 ``import tinyrl.gym`` registers them in gymnasium's too, as ``tinyrl/<id>``.
 """
@@ -24,11 +25,13 @@ from tinyrl.envs.observation_wrappers import (
     TransformObservation,
 )
 from tinyrl.envs.pong import Pong
+from tinyrl.envs.racetrack import RaceTrack
 from tinyrl.envs.registry import EnvSpec, make, register, registry, spec
 from tinyrl.envs.spaces import Box, Discrete, MultiDiscrete
 from tinyrl.envs.vector import AutoresetMode, SyncVectorEnv, VectorEnv
 from tinyrl.envs.vector_cartpole import VectorCartPole
 from tinyrl.envs.vector_pong import VectorPong
+from tinyrl.envs.vector_racetrack import VectorRaceTrack
 from tinyrl.envs.wrappers import ClipReward, RecordEpisodeStatistics, TimeLimit
 
 register("GridWorld-v0", "tinyrl.envs.gridworld:GridWorld", kwargs={"layout": "4x3"})
@@ -39,6 +42,7 @@ register(
     "CartPole-v0", "tinyrl.envs.cartpole:CartPole", max_episode_steps=200, reward_threshold=195.0
 )
 register("Pong-v0", "tinyrl.envs.pong:Pong", max_episode_steps=20_000)
+register("RaceTrack-v0", "tinyrl.envs.racetrack:RaceTrack", max_episode_steps=1000)
 
 __all__ = [
     "make",
@@ -55,6 +59,7 @@ __all__ = [
     "MultiDiscrete",
     "GridWorld",
     "CartPole",
+    "RaceTrack",
     "TimeLimit",
     "RecordEpisodeStatistics",
     "ClipReward",
@@ -67,6 +72,7 @@ __all__ = [
     "VectorCartPole",
     "Pong",
     "VectorPong",
+    "VectorRaceTrack",
     "AutoresetMode",
     "check_env",
     "EnvCheckError",
