@@ -6,7 +6,8 @@
 >>> obs, reward, terminated, truncated, info = env.step(0)    # 0 = up
 
 Registered ids: ``GridWorld-v0`` (kwargs of :class:`GridWorld`), ``CartPole-v1`` (500-step
-limit, solved at 475) and ``CartPole-v0`` (200 steps, solved at 195, as in the tutorial).
+limit, solved at 475), ``CartPole-v0`` (200 steps, solved at 195, as in the tutorial) and
+``Highway-v0`` (DeepTraffic; 240 steps of 0.5 s, scored by :func:`evaluate_highway`).
 Importing this package registers them in tinyrl's registry only; with gymnasium installed,
 ``import tinyrl.gym`` registers them in gymnasium's too, as ``tinyrl/<id>``.
 """
@@ -16,6 +17,9 @@ from tinyrl.envs.cartpole import CartPole
 from tinyrl.envs.checker import EnvCheckError, check_env
 from tinyrl.envs.core import Env, ResetNeeded, Wrapper
 from tinyrl.envs.gridworld import GridWorld
+from tinyrl.envs.highway import Highway
+from tinyrl.envs.highway_score import evaluate_highway
+from tinyrl.envs.highway_vector import VectorHighway
 from tinyrl.envs.observation_wrappers import (
     DiscretizeObservation,
     FrameDifference,
@@ -35,6 +39,7 @@ register(
 register(
     "CartPole-v0", "tinyrl.envs.cartpole:CartPole", max_episode_steps=200, reward_threshold=195.0
 )
+register("Highway-v0", "tinyrl.envs.highway:Highway", max_episode_steps=240)
 
 __all__ = [
     "make",
@@ -51,6 +56,9 @@ __all__ = [
     "MultiDiscrete",
     "GridWorld",
     "CartPole",
+    "Highway",
+    "VectorHighway",
+    "evaluate_highway",
     "TimeLimit",
     "RecordEpisodeStatistics",
     "ClipReward",
