@@ -121,3 +121,24 @@ def test_bad_arguments_are_one_line_and_exit_code_2(argv, message, capsys):
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
     assert err.strip().splitlines()[-1].startswith("tinyrl ")  # argparse's "tinyrl ...: error:"
+
+
+def test_tinyrl_train_dqn_highway_uses_its_preset(tmp_path, monkeypatch, capsys):
+    """Highway-v0 trains with its preset's input and network, prints the lecture's score and
+    writes the model and the curve (a short budget and a short score here)."""
+    import dataclasses
+
+    from tinyrl.agents import DQN, presets
+    from tinyrl.cli import main
+
+    short = dataclasses.replace(
+        presets.PRESETS["Highway-v0"], final_episodes=1, score_runs=2, score_minutes=0.5
+    )
+    monkeypatch.setitem(presets.PRESETS, "Highway-v0", short)
+    out = tmp_path / "run"
+    assert main(["train", "dqn", "Highway-v0", "--steps", "500", "--quiet", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "score" in printed and "median of 2 runs of 0.5 simulated minutes" in printed
+    assert (out / "learning_curve.png").stat().st_size > 0
+    agent = DQN.load(out / "model.npz")
+    assert agent.obs_shape == (203,) and agent.config.hidden == (64, 64)

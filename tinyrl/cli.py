@@ -135,7 +135,9 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
         "env_id", metavar="ENV", type=_dqn_env_id, help="a tinyrl env id, e.g. CartPole-v1"
     )
     p.add_argument(
-        "--steps", type=_positive_int, default=50_000, help="environment steps (default 50000)"
+        "--steps",
+        type=_positive_int,
+        help="environment steps (default 50000; Highway-v0: its preset's 150000)",
     )
     p.add_argument("--seed", type=_seed, default=0, help="seed of agent and env (default 0)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/dqn-ENV-seedS)")
@@ -153,7 +155,8 @@ def _run_train(args) -> int:
     print(run.summary(args.env_id))
     if run.history.episodes == 0:  # a curve needs at least one episode's return
         print(
-            f"saved {run.model_path}; no learning curve: no episode finished in {args.steps} steps"
+            f"saved {run.model_path}; no learning curve: no episode finished in "
+            f"{run.history.total_steps} steps"
         )
         return 0
     curve = save_learning_curve(
@@ -205,8 +208,8 @@ SUBCOMMANDS = (
     Subcommand(
         "train",
         "train a DQN on an environment, save model and curve",
-        "Train a DQN (tinyrl.agents.DQN, default hyper-parameters) with a progress "
-        "bar, stop once an evaluation reaches the environment's reward threshold, "
+        "Train a DQN (tinyrl.agents.DQN, default hyper-parameters or the env's preset) "
+        "with a progress bar, stop once an evaluation reaches the environment's reward threshold, "
         "evaluate 100 greedy episodes, and write DIR/model.npz and "
         "DIR/learning_curve.png.",
         _train_arguments,

@@ -264,3 +264,21 @@ def test_render_shows_the_red_car_and_red_safety_cells():
     assert tuple(frame[51 * 8 + 4, 3 * 24 + 12]) == (200, 0, 0)  # the red car
     assert np.array_equal(frame, highway_frame(env.unwrapped))
     assert Highway().render() is None
+
+
+def test_the_grid_rule_agrees_with_the_env_on_whole_cells():
+    from tinyrl.envs.highway_obs import lane_change_allowed
+
+    env = Highway(n_cars=1)
+    env.reset(seed=0)
+    r = env.roads
+    for other_lane in (2, 4):
+        for x in range(-8, 9):
+            r.lane[:] = [[3, other_lane]]
+            r.x[:] = [[0.0, float(x)]]
+            d, dl, near = H.pairs(r.lane, r.x, r.active)
+            left, right = H.side_free(r.lane, dl, near)
+            grid = env.grid
+            assert lane_change_allowed(grid, 3, -1) == left[0, 0], (other_lane, x)
+            assert lane_change_allowed(grid, 3, +1) == right[0, 0], (other_lane, x)
+    assert not lane_change_allowed(grid, 0, -1) and not lane_change_allowed(grid, 6, +1)

@@ -16,11 +16,12 @@ import time
 from dataclasses import dataclass
 
 from tinyrl.agents.dqn import DQN
+from tinyrl.agents.presets import PRESETS, Preset
 from tinyrl.agents.training import Evaluation, History, evaluate, train
 
 __all__ = ["DQNRun", "train_dqn", "DEFAULT_STEPS"]
 
-DEFAULT_STEPS = 50_000  # environment steps; the benchmark's budget for CartPole-v1
+DEFAULT_STEPS = Preset().steps  # 50,000 environment steps; the benchmark's budget for CartPole-v1
 
 
 @dataclass
@@ -47,6 +48,7 @@ class DQNRun:
     threshold: float | None
     train_time: float
     model_path: pathlib.Path | None
+    score: object = None  # a HighwayScore for Highway-v0 (the lecture's protocol), else None
 
     @property
     def solved(self) -> bool:
@@ -60,10 +62,16 @@ class DQNRun:
             if self.threshold is None
             else f" -> {'SOLVED' if self.solved else 'not solved'} (threshold {self.threshold:g})"
         )
+        score = (
+            ""
+            if self.score is None
+            else f"; score {self.score.median:.2f} mph (median of {len(self.score.speeds)} "
+            f"runs of {self.score.minutes:g} simulated minutes)"
+        )
         return (
             f"{env_id}: mean return {e.mean:.1f} +- {e.std:.1f} over {len(e.returns)} greedy "
             f"episodes after {self.history.total_steps:,} steps "
-            f"({self.agent.updates:,} gradient steps, {self.train_time:.0f} s){verdict}"
+            f"({self.agent.updates:,} gradient steps, {self.train_time:.0f} s){verdict}{score}"
         )
 
 
@@ -76,13 +84,13 @@ def _make(env_id, env_kwargs):
 def train_dqn(
     env_id: str = "CartPole-v1",
     *,
-    steps: int = DEFAULT_STEPS,
+    steps: int | None = None,
     seed: int = 0,
     out=None,
     verbose: int = 1,
-    eval_every: int = 1_000,
-    eval_episodes: int = 10,
-    final_episodes: int = 100,
+    eval_every: int | None = None,
+    eval_episodes: int | None = None,
+    final_episodes: int | None = None,
     stop_at_threshold: bool = True,
     env_kwargs=None,
     **hyperparameters,
@@ -93,18 +101,19 @@ def train_dqn(
     ----------
     env_id : str
         A ``tinyrl.envs.make`` id with Box observations and Discrete actions.
-    steps : int
-        Budget of environment steps.
+    steps : int, optional
+        Budget of environment steps (``DEFAULT_STEPS``, or the env's preset's).
     seed : int
         Seeds the agent, the training episodes and (with ``seed + 1``) the evaluations.
     out : str or path, optional
         Directory to write ``model.npz`` into (created if needed); ``None`` saves nothing.
     verbose : int
         1: a progress bar with the recent return, epsilon and the loss; 0: silent.
-    eval_every, eval_episodes : int
-        A greedy evaluation of ``eval_episodes`` episodes every ``eval_every`` steps.
-    final_episodes : int
-        Episodes of the final evaluation (seeded with ``seed + 1000``, unseen starts).
+    eval_every, eval_episodes : int, optional
+        A greedy evaluation of ``eval_episodes`` episodes every ``eval_every`` steps
+        (default 10 every 1,000).
+    final_episodes : int, optional
+        Episodes of the final evaluation (seeded with ``seed + 1000``, unseen starts; 100).
     stop_at_threshold : bool
         When a periodic evaluation reaches ``reward_threshold``, run the final evaluation;
         stop if it confirms the threshold (its result is then the final evaluation).
@@ -113,10 +122,20 @@ def train_dqn(
     **hyperparameters
         Fields of :class:`~tinyrl.agents.dqn.DQNConfig`.
 
+    An env with a row in :data:`tinyrl.agents.presets.PRESETS` (``Highway-v0``) takes its
+    defaults for all of these from it; arguments given here win.
+
     Returns
     -------
     DQNRun
     """
+    preset = PRESETS.get(env_id, Preset())
+    steps = preset.steps if steps is None else steps
+    eval_every = preset.eval_every if eval_every is None else eval_every
+    eval_episodes = preset.eval_episodes if eval_episodes is None else eval_episodes
+    final_episodes = preset.final_episodes if final_episodes is None else final_episodes
+    env_kwargs = {**preset.env_kwargs, **(env_kwargs or {})}
+    hyperparameters = {**preset.hyperparameters, **hyperparameters}
     env, eval_env = _make(env_id, env_kwargs), _make(env_id, env_kwargs)
     threshold = getattr(getattr(env, "spec", None), "reward_threshold", None)
     agent = DQN(env.observation_space, env.action_space, seed=seed, **hyperparameters)
@@ -156,4 +175,11 @@ def train_dqn(
         model_path = pathlib.Path(out) / "model.npz"
         model_path.parent.mkdir(parents=True, exist_ok=True)
         agent.save(model_path)
-    return DQNRun(agent, history, evaluation, threshold, train_time, model_path)
+    score = None
+    if preset.score == "highway":  # the lecture's protocol, on roads unseen in training
+        from tinyrl.envs.highway_score import evaluate_highway
+
+        score = evaluate_highway(
+            agent, preset.score_runs, preset.score_minutes, seed=seed + 2000, **env_kwargs
+        )
+    return DQNRun(agent, history, evaluation, threshold, train_time, model_path, score)

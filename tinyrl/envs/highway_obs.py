@@ -18,10 +18,11 @@ from tinyrl.envs.highway import (
     MAX_AHEAD,
     MAX_BEHIND,
     MAX_SIDE,
+    SIDE_MARGIN,
     SPEED_LIMIT,
 )
 
-__all__ = ["occupancy_grid", "grid_patch", "InputWindow", "ROWS"]
+__all__ = ["occupancy_grid", "grid_patch", "lane_change_allowed", "InputWindow", "ROWS"]
 
 ROWS = MAX_AHEAD + MAX_BEHIND
 
@@ -55,6 +56,19 @@ def grid_patch(grid, lane, lanes_side, patches_ahead, patches_behind):
     rows = np.arange(MAX_AHEAD - patches_ahead, MAX_AHEAD + patches_behind)
     cols = (lane + MAX_SIDE)[:, None] + np.arange(-lanes_side, lanes_side + 1)  # (roads, W)
     return grid[np.arange(len(lane))[:, None, None], rows[None, :, None], cols[:, None, :]]
+
+
+def lane_change_allowed(grid, lane, direction):
+    """The safety system's lane-change rule read off the (60, 7) grid in mph: the lane
+    ``lane + direction`` (direction -1 left, +1 right) is on the road and its cells beside the
+    red car (rows 50-52), ``SIDE_MARGIN`` rows ahead of its front and behind its tail, are all
+    empty (hold the speed limit). The env applies the same rule to the exact positions, which
+    the grid rounds to whole cells."""
+    target = lane + direction
+    if not 0 <= target < LANES:
+        return False
+    rows = slice(MAX_AHEAD - SIDE_MARGIN, MAX_AHEAD + CAR_LENGTH + SIDE_MARGIN)
+    return bool(np.all(grid[rows, target] == SPEED_LIMIT))
 
 
 class InputWindow:

@@ -20,7 +20,25 @@ from tinyrl._checks import ArgumentTypeError, check_index, check_int, check_numb
 from tinyrl.envs.highway import DT, SPEED_UP, STAY
 from tinyrl.envs.highway_vector import VectorHighway
 
-__all__ = ["HighwayScore", "evaluate_highway", "always", "random_policy", "SPEED_UP", "STAY"]
+__all__ = [
+    "HighwayScore",
+    "protocol_score",
+    "evaluate_highway",
+    "always",
+    "random_policy",
+    "SPEED_UP",
+    "STAY",
+]
+
+
+def protocol_score(speeds):
+    """The lecture's score of ``speeds`` (runs, steps), the red car's speed (mph) at every
+    step of every run: each run's average speed, and their median.
+
+    Returns ``(median, averages)``: a float and an ndarray of shape (runs,).
+    """
+    averages = np.asarray(speeds, dtype=np.float64).mean(axis=1)  # (runs,)
+    return float(np.median(averages)), averages
 
 
 @dataclass
@@ -92,15 +110,15 @@ def evaluate_highway(policy, runs=10, minutes=30, seed=0, **env_options) -> High
     envs = VectorHighway(runs, **env_options)
     obs, _ = envs.reset(seed=seed)
     steps = max(1, round(minutes * 60 / DT))
-    total = np.zeros(runs)
-    for _ in range(steps):
+    speeds = np.zeros((runs, steps))
+    for t in range(steps):
         actions = np.asarray(act(obs))
         if actions.shape != (runs,):
             fail("policy", f"actions of shape ({runs},)", f"shape {actions.shape}")
         obs, _, _, _, info = envs.step(actions.astype(np.int64))
-        total += info["speed"]
-    speeds = total / steps
-    return HighwayScore(float(np.median(speeds)), speeds, float(minutes))
+        speeds[:, t] = info["speed"]
+    median, averages = protocol_score(speeds)
+    return HighwayScore(median, averages, float(minutes))
 
 
 def always(action):

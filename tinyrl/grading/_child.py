@@ -227,7 +227,10 @@ def _restore(saved):
     for mod, names in saved.items():
         current = vars(mod)
         for extra in set(current) - set(names):
-            del current[extra]
+            # a submodule NumPy imported lazily during the call (np.median imports np.ma)
+            # stays: deleting it while it is in sys.modules makes numpy's __getattr__ recurse
+            if type(current[extra]) is not type(sys):
+                del current[extra]
         current.update(names)
 
 

@@ -1,0 +1,250 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 8. DeepTraffic: a DQN drives on a seven-lane highway
+#
+# The first lecture ends with the course's competition (MIT 6.S094, lecture 1, 1:02:50 to
+# 1:20): "a simulation, where the goal is to achieve the highest average speed you can on
+# this seven lane highway full of cars". Students pick what the car sees and the network,
+# train a deep Q-learning agent in the browser, and are scored by the median average speed of
+# 10 runs of about 30 simulated minutes; the target is **65 mph**, the speed limit is 80 and
+# the default network of the demo scores 56.56 mph.
+#
+# tinyrl rebuilds it with NumPy: `tinyrl/envs/highway.py` (the road and the safety system,
+# read the first screen), `highway_obs.py` (the grid and the input patch),
+# `highway_vector.py` (many roads at once), `highway_score.py` (the lecture's score) and the
+# DQN of notebook 06 (`tinyrl/agents/dqn.py`).
+
+# %%
+import os
+import time
+
+import tinyrl
+
+FAST = os.environ.get("TINYRL_FAST") == "1"  # set by the test suite: smaller budgets
+tinyrl.use_single_threaded_blas()  # small networks: one BLAS thread is fastest
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from tinyrl.agents import DQN, train
+from tinyrl.agents.presets import HIGHWAY_DQN, HIGHWAY_INPUT
+from tinyrl.envs import Highway, evaluate_highway, highway as H, make
+from tinyrl.envs.highway_score import always, random_policy
+from tinyrl.plot import frame_strip, plot_training_run, record_episode, show_animation
+
+RUNS, MINUTES = (3, 0.5) if FAST else (10, 30)  # the lecture's protocol: 10 runs of 30 minutes
+STEPS = 1_500 if FAST else 150_000  # DQN training steps of 0.5 simulated seconds
+
+# %% [markdown]
+# ## The grid
+#
+# "There are seven lanes and every single lane is broken up into blocks spatially ... the
+# length of a car is about three blocks." The state is an occupancy grid, but "it's not just
+# a zero one whether there's a car in there": an empty cell holds the speed limit (80 mph), a
+# car's cells hold its speed, and the red car's own cells hold a large value (200 here). Row
+# 0 is 50 cells ahead of the red car's front (row 50); a cell is 5 feet.
+
+# %%
+env = Highway(render_mode="rgb_array", lanes_side=2, patches_ahead=20, patches_behind=4)
+obs, info = env.reset(seed=1)
+for _ in range(12):
+    env.step(H.SPEED_UP)
+print("grid", env.grid.shape, "values:", np.unique(env.grid))
+print(env.grid[38:56].astype(int))
+
+# %% [markdown]
+# The numbers above are the rows 38 to 55 around the red car (the column of 200s): 80 is
+# free road, the other numbers are cars and their speeds. The same moment as a picture,
+# drawn by `render()`: the red car, the other cars in blue, the learning input (cyan frame:
+# 2 lanes to each side, 20 cells ahead, 4 from the front back) and the safety system's
+# cells, yellow where the car may go and red where it may not.
+
+# %%
+plt.figure(figsize=(3, 6))
+plt.imshow(env.render())
+plt.axis("off")
+plt.title("DeepTraffic, the red car")
+plt.show()
+
+# %% [markdown]
+# ## The safety system
+#
+# "This is a system that protects you from yourself ... When it gets close to the car in
+# front, it slows down for you and it doesn't let you run the car to the left of you, to the
+# right of you, off the road." Two small functions of `tinyrl/envs/highway.py` are the whole
+# system: `safe_lane_change` turns a lane change into occupied or off-road cells into "stay",
+# and `safe_speed` caps the speed so that the car moves only into cells that are free now;
+# since the car ahead only moves forward, no two cars ever overlap, whatever the network
+# says. The other cars go through the same system. Random actions on 16 packed roads:
+
+# %%
+from tinyrl.envs import VectorHighway
+
+envs = VectorHighway(16, n_cars=40)
+envs.reset(seed=0)
+rng = np.random.default_rng(0)
+closest = np.inf
+for _ in range(60 if FAST else 600):
+    envs.step(rng.integers(0, 5, 16))
+    r = envs.roads
+    d = np.abs(r.x[:, None, :] - r.x[:, :, None])
+    same = (r.lane[:, None, :] == r.lane[:, :, None]) & ~np.eye(r.x.shape[1], dtype=bool)
+    both = r.active[:, None, :] & r.active[:, :, None]
+    closest = min(closest, d[same & both].min())
+print(f"closest front-to-front distance in one lane: {closest:.2f} cells (a car is 3)")
+
+# %% [markdown]
+# The closest two cars ever came is at least a car's length (3 cells): never a collision.
+# `tests/envs/test_highway.py` also checks the other side: with `safe_speed` switched off,
+# the same random driving overlaps cars within 100 steps.
+#
+# ## What the network sees: the input patch and the temporal window
+#
+# "You can choose how far ahead it sees, behind, how far to the left and right." **lanes
+# side** is the number of lanes to each side, **patches ahead** the cells ahead of the front,
+# **patches behind** the cells from the front back (so they start with the car itself), and
+# the **temporal window** stacks the last inputs and actions. The lecture's example has 135
+# inputs: 1 lane to each side, 10 ahead, 0 behind is 30 cells, and a window of 3 gives
+# $(3 + 1) \cdot 30 + 3 \cdot 5 = 135$.
+
+# %%
+for options in [
+    dict(lanes_side=1, patches_ahead=10, patches_behind=0, temporal_window=3),
+    dict(lanes_side=0, patches_ahead=1, patches_behind=0, temporal_window=0),
+    HIGHWAY_INPUT,
+]:
+    print(options, "->", Highway(**options).observation_space.shape)
+
+# %% [markdown]
+# tinyrl's DQN below uses `HIGHWAY_INPUT` (`tinyrl/agents/presets.py`): one lane to each
+# side, 30 cells ahead, 3 from the front back, a window of 1 and the values divided by 80
+# (`normalize=True`, so that the inputs are near 1 rather than near 80), 203 numbers.
+#
+# ## Baselines
+#
+# The score: the median over 10 runs of the average speed in 30 simulated minutes
+# (`evaluate_highway`, all 10 roads stepped together, so it takes seconds). Three policies
+# that need no learning: always stay, always speed up, and random.
+
+# %%
+baselines = {
+    "always stay": always(H.STAY),
+    "always speed up": always(H.SPEED_UP),
+    "random": random_policy(0),
+}
+scores = {}
+for name, policy in baselines.items():
+    start = time.perf_counter()
+    scores[name] = evaluate_highway(policy, runs=RUNS, minutes=MINUTES, seed=2000)
+    print(f"{name:16s} {scores[name].median:5.1f} mph  ({time.perf_counter() - start:.1f} s)")
+
+# %% [markdown]
+# In the full run: always stay scores 24 mph (the safety system brakes behind the first slow
+# car and "stay" never speeds up again), random 14 mph (a fifth of the steps are "slow
+# down"), and always speed up 56 mph, almost exactly the lecture's default network (56.56):
+# it drives at the speed of the slowest car ahead in its lane, and the safety system keeps it
+# there, far below the limit.
+#
+# ## The network and its training
+#
+# The brain is tinyrl's DQN (notebook 06): a 203-64-64-5 ReLU network, Adam at 5e-4,
+# $\gamma = 0.95$, double DQN, a replay memory of 100,000 steps, epsilon from 1 to 0.02 over
+# 20,000 steps. The reward is the speed over the limit, v / 80, every half second, so the
+# mean reward times 80 is the average speed. An episode is 2 simulated minutes (240 steps).
+
+# %%
+env = make("Highway-v0", **HIGHWAY_INPUT)
+agent = DQN(env.observation_space, env.action_space, seed=0, **HIGHWAY_DQN)
+print(agent.q_network)
+start = time.process_time()
+history = train(env, agent, total_steps=STEPS, seed=0, verbose=0 if FAST else 1)
+train_cpu = time.process_time() - start
+print(f"{history.total_steps:,} steps, {agent.updates:,} gradient steps, {train_cpu:.0f} s of CPU")
+
+# %%
+ax = plot_training_run(history, title="DQN on Highway-v0 (return = 3 x average speed in mph)")
+plt.show()
+
+# %% [markdown]
+# The training return of an episode is 240 steps of v / 80, so 3 times the average speed in
+# mph (a return of 210 is 70 mph). In the full run it climbs from about 115 (random-ish
+# driving at 40 mph while epsilon is high) past the always-speed-up level (170) within
+# 30,000 steps and keeps rising slowly to about 215; exploration (2 % random actions) keeps
+# the training curve below what the greedy policy does.
+#
+# ## The score, by the lecture's protocol
+
+# %%
+scores["DQN"] = evaluate_highway(agent, runs=RUNS, minutes=MINUTES, seed=2000, **HIGHWAY_INPUT)
+names = list(scores)
+plt.figure(figsize=(6, 3))
+for i, name in enumerate(names):
+    plt.scatter(scores[name].speeds, np.full(RUNS, i), alpha=0.6)
+    plt.plot([scores[name].median] * 2, [i - 0.3, i + 0.3], "k")
+plt.axvline(65, color="tab:green", ls="--", label="the students' target, 65 mph")
+plt.axvline(80, color="tab:red", ls=":", label="speed limit")
+plt.yticks(range(len(names)), names)
+plt.xlabel("average speed of a run (mph); bar: the median, the score")
+plt.legend(loc="lower left", fontsize=8)
+plt.show()
+print({name: round(s.median, 2) for name, s in scores.items()})
+
+# %% [markdown]
+# Each dot is one 30-minute run, each bar the score. WRITTEN-FROM-THE-FULL-RUN
+#
+# ## Where it still slows down
+#
+# A two-minute drive of the trained car, with the moments the safety system had to act:
+
+# %%
+env = make("Highway-v0", render_mode="rgb_array", **HIGHWAY_INPUT)
+episode = record_episode(env, agent, seed=3000, max_steps=60 if FAST else 240)
+speeds, braked, refused = [], 0, 0
+obs, _ = env.reset(seed=3000)
+for _ in range(len(episode)):
+    action = agent.act(obs, explore=False)
+    obs, _, _, _, info = env.step(action)
+    speeds.append(info["speed"])
+    refused += info["action"] != action
+speeds = np.array(speeds)
+plt.figure(figsize=(7, 2.5))
+plt.plot(np.arange(len(speeds)) * H.DT, speeds)
+plt.axhline(80, color="tab:red", ls=":")
+plt.xlabel("simulated seconds")
+plt.ylabel("speed (mph)")
+plt.title("the trained car's speed in one episode")
+plt.show()
+print(f"below 79 mph on {np.mean(speeds < 79):.0%} of the steps; lane changes refused: {refused}")
+slow = np.argsort(speeds)[:4]
+frame_strip(episode.frames[np.sort(slow) + 1], n=4, title="its four slowest moments")
+plt.show()
+
+# %% [markdown]
+# WRITTEN-FROM-THE-FULL-RUN-2
+
+# %%
+show_animation(episode, fps=8, max_frames=60 if FAST else 240)
+
+# %% [markdown]
+# ## Try it
+#
+# - Give it more input (`lanes_side=2`, `patches_behind=10`) or a longer window: does it
+#   pass more cars, or just learn more slowly?
+# - The lecture's own network has one hidden layer of 10 units on the 135 inputs: train
+#   `DQN(..., hidden=(10,))` on `make("Highway-v0", normalize=True)` and score it.
+# - From the command line: `tinyrl train dqn Highway-v0` trains this setting with a progress
+#   bar and writes `model.npz` and `learning_curve.png`, and prints the protocol's score.
