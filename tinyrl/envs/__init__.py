@@ -22,6 +22,7 @@ from tinyrl.envs.highway_score import evaluate_highway
 from tinyrl.envs.highway_vector import VectorHighway
 from tinyrl.envs.observation_wrappers import (
     DiscretizeObservation,
+    FlattenObservation,
     FrameDifference,
     FrameStack,
     TransformObservation,
@@ -66,6 +67,7 @@ __all__ = [
     "DiscretizeObservation",
     "FrameStack",
     "FrameDifference",
+    "FlattenObservation",
     "VectorEnv",
     "SyncVectorEnv",
     "VectorCartPole",

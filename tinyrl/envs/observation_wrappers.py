@@ -6,6 +6,8 @@
 - :class:`FrameStack`: the last k observations stacked (DQN on Atari stacks 4 frames).
 - :class:`FrameDifference`: the difference of two consecutive frames (Pong from pixels:
   the difference shows the ball's motion, which one frame cannot).
+- :class:`FlattenObservation`: a Box of any shape as one vector, for an MLP (highway-env's
+  (vehicles, features) kinematics table into tinyrl's DQN).
 """
 
 from __future__ import annotations
@@ -18,7 +20,13 @@ from tinyrl._checks import ArgumentTypeError, check_choice, check_int, fail
 from tinyrl.envs.core import Wrapper
 from tinyrl.envs.spaces import Box, Discrete
 
-__all__ = ["TransformObservation", "DiscretizeObservation", "FrameStack", "FrameDifference"]
+__all__ = [
+    "TransformObservation",
+    "DiscretizeObservation",
+    "FrameStack",
+    "FrameDifference",
+    "FlattenObservation",
+]
 
 
 class _ObservationWrapper(Wrapper):
@@ -237,3 +245,28 @@ class FrameDifference(_ObservationWrapper):
         current = np.asarray(obs, dtype=self.dtype)
         difference, self._previous = current - self._previous, current
         return difference
+
+
+class FlattenObservation(_ObservationWrapper):
+    """Observe ``obs.ravel()`` as float32: a Box of shape (d1, d2, ...) becomes (d1 * d2 * ...,).
+
+    Works on tinyrl's and on gymnasium's envs (any ``observation_space`` with ``low``,
+    ``high`` and ``shape``), e.g. highway-env's ``highway-fast-v0``, whose (5, 5) table of
+    nearby vehicles becomes 25 inputs for :class:`tinyrl.agents.DQN`.
+
+    >>> from tinyrl.envs import CartPole
+    >>> FlattenObservation(CartPole()).observation_space.shape
+    (4,)
+    """
+
+    def __init__(self, env):
+        super().__init__(env)
+        space = env.observation_space
+        if not all(hasattr(space, name) for name in ("low", "high", "shape")):
+            fail("env", "an env with a Box observation space", space, error=ArgumentTypeError)
+        low = np.asarray(space.low, dtype=np.float32).ravel()
+        high = np.asarray(space.high, dtype=np.float32).ravel()
+        self.observation_space = Box(low, high, dtype=np.float32)
+
+    def observation(self, obs):
+        return np.asarray(obs, dtype=np.float32).ravel()  # (n,), a fresh array
