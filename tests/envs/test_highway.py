@@ -282,3 +282,13 @@ def test_the_grid_rule_agrees_with_the_env_on_whole_cells():
             assert lane_change_allowed(grid, 3, -1) == left[0, 0], (other_lane, x)
             assert lane_change_allowed(grid, 3, +1) == right[0, 0], (other_lane, x)
     assert not lane_change_allowed(grid, 0, -1) and not lane_change_allowed(grid, 6, +1)
+
+
+def test_an_episode_animation_through_tinyrl_plot():
+    from tinyrl.plot import animate, record_episode
+
+    env = make("Highway-v0", render_mode="rgb_array", max_episode_steps=6)
+    episode = record_episode(env, always(H.SPEED_UP), seed=0)
+    assert episode.frames.shape == (7, 480, 168, 3) and episode.truncated
+    assert np.allclose(episode.rewards, [62 / 80, 64 / 80, 66 / 80, 68 / 80, 70 / 80, 72 / 80])
+    assert animate(episode, max_frames=3) is not None

@@ -122,12 +122,14 @@ def evaluate_highway(policy, runs=10, minutes=30, seed=0, **env_options) -> High
 
 
 def always(action):
-    """The baseline that always takes ``action`` (``STAY``, ``SPEED_UP``, ...), batched."""
+    """The baseline that always takes ``action`` (``STAY``, ``SPEED_UP``, ...): an int for one
+    observation (n_features,), an array (runs,) for a batch (runs, n_features)."""
     action = check_index("action", action, 5)
-    return lambda obs: np.full(len(obs), action)
+    return lambda obs: action if np.ndim(obs) == 1 else np.full(len(obs), action)
 
 
 def random_policy(seed=0):
-    """The baseline that picks each of the five actions uniformly at random, batched."""
+    """The baseline that picks each of the five actions uniformly at random (one observation
+    or a batch, as :func:`always`)."""
     rng = np.random.default_rng(check_int("seed", seed, low=0))
-    return lambda obs: rng.integers(0, 5, size=len(obs))
+    return lambda obs: int(rng.integers(5)) if np.ndim(obs) == 1 else rng.integers(0, 5, len(obs))
