@@ -44,7 +44,7 @@ from tinyrl.agents import DQN, train
 from tinyrl.agents.presets import HIGHWAY_DQN, HIGHWAY_INPUT
 from tinyrl.envs import Highway, evaluate_highway, highway as H, make
 from tinyrl.envs.highway_score import always, random_policy
-from tinyrl.plot import frame_strip, plot_training_run, record_episode, show_animation
+from tinyrl.plot import plot_training_run, record_episode, show_animation
 
 RUNS, MINUTES = (3, 0.5) if FAST else (10, 30)  # the lecture's protocol: 10 runs of 30 minutes
 STEPS = 1_500 if FAST else 150_000  # DQN training steps of 0.5 simulated seconds
@@ -229,8 +229,13 @@ plt.ylabel("speed (mph)")
 plt.title("the trained car's speed in one episode")
 plt.show()
 print(f"below 79 mph on {np.mean(speeds < 79):.0%} of the steps; lane changes refused: {refused}")
-slow = np.argsort(speeds)[:4]
-frame_strip(episode.frames[np.sort(slow) + 1], n=4, title="its four slowest moments")
+slow = np.sort(np.argsort(speeds)[:4])  # the steps of its four lowest speeds
+fig, axes = plt.subplots(1, 4, figsize=(7, 4))
+for ax, t in zip(axes, slow):
+    ax.imshow(episode.frames[t + 1])  # the frame after step t
+    ax.set_title(f"t = {t * H.DT:.1f} s\n{speeds[t]:.0f} mph", fontsize=9)
+    ax.axis("off")
+fig.suptitle("its four slowest moments")
 plt.show()
 
 # %% [markdown]

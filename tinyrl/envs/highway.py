@@ -65,6 +65,28 @@ AHEAD_ZONE, BEHIND_ZONE = 60.0, 30.0  # the simulated stretch around the red car
 START_SPEED = 60.0  # mph, the red car's at reset
 
 
+# -- the safety system (the lecture: "a system that protects you from yourself") -----------
+def safe_lane_change(action, left_free, right_free):
+    """The safety system, sideways: a lane change into occupied or off-road cells is refused
+    (the car stays in its lane). Arrays of one shape; returns the action taken."""
+    refused = ((action == LEFT) & ~left_free) | ((action == RIGHT) & ~right_free)
+    return np.where(refused, STAY, action)
+
+
+def safe_speed(speed, gap):
+    """The safety system, ahead: the car moves only into cells that are free now, so its speed
+    this step is at most ``gap / CELLS_PER_MPH`` (it slows down behind the car ahead). The car
+    ahead only moves forward, so no two cars can ever overlap."""
+    return np.minimum(speed, gap / CELLS_PER_MPH)
+
+
+def drive(speed, action, top_speed):
+    """The speed asked for: speed up / slow down by ACCELERATION, within [0, top_speed]."""
+    up = np.minimum(speed + ACCELERATION, np.maximum(top_speed, speed))
+    down = np.maximum(speed - ACCELERATION, 0.0)
+    return np.where(action == SPEED_UP, up, np.where(action == SLOW_DOWN, down, speed))
+
+
 # -- the mechanics: arrays of shape (roads, cars), car 0 of each road the red car --------------
 def pairs(lane, x, active):
     """``(d, dl, near)`` of every pair (i, j) of a road, shapes (roads, K, K): d = x_j - x_i,
@@ -91,27 +113,6 @@ def side_free(lane, dl, near):
     left = (lane > 0) & ~np.any(near & (dl == -1), axis=-1)
     right = (lane < LANES - 1) & ~np.any(near & (dl == 1), axis=-1)
     return left, right
-
-
-def safe_lane_change(action, left_free, right_free):
-    """The safety system, sideways: a lane change into occupied or off-road cells is refused
-    (the car stays in its lane). Arrays of one shape; returns the action taken."""
-    refused = ((action == LEFT) & ~left_free) | ((action == RIGHT) & ~right_free)
-    return np.where(refused, STAY, action)
-
-
-def safe_speed(speed, gap):
-    """The safety system, ahead: the car moves only into cells that are free now, so its speed
-    this step is at most ``gap / CELLS_PER_MPH`` (it slows down behind the car ahead). The car
-    ahead only moves forward, so no two cars can ever overlap."""
-    return np.minimum(speed, gap / CELLS_PER_MPH)
-
-
-def drive(speed, action, top_speed):
-    """The speed asked for: speed up / slow down by ACCELERATION, within [0, top_speed]."""
-    up = np.minimum(speed + ACCELERATION, np.maximum(top_speed, speed))
-    down = np.maximum(speed - ACCELERATION, 0.0)
-    return np.where(action == SPEED_UP, up, np.where(action == SLOW_DOWN, down, speed))
 
 
 def traffic_step(lane, x, v, active, top, action, u):
