@@ -153,11 +153,12 @@ for name, policy in baselines.items():
     print(f"{name:16s} {scores[name].median:5.1f} mph  ({time.perf_counter() - start:.1f} s)")
 
 # %% [markdown]
-# In the full run: always stay scores 24 mph (the safety system brakes behind the first slow
-# car and "stay" never speeds up again), random 14 mph (a fifth of the steps are "slow
-# down"), and always speed up 56 mph, almost exactly the lecture's default network (56.56):
-# it drives at the speed of the slowest car ahead in its lane, and the safety system keeps it
-# there, far below the limit.
+# In the full run (and on every other set of 10 roads we tried): always stay scores 21 to 24
+# mph (the safety system brakes behind the first slow car and "stay" never speeds up
+# again), random 14 to 15 mph (a fifth of its steps are "slow down"), and always speed up
+# 56.5 mph, almost exactly the lecture's default network (56.56): it drives at the speed of
+# the slowest car ahead in its lane, and the safety system keeps it there, far below the
+# limit.
 #
 # ## The network and its training
 #
@@ -181,10 +182,11 @@ plt.show()
 
 # %% [markdown]
 # The training return of an episode is 240 steps of v / 80, so 3 times the average speed in
-# mph (a return of 210 is 70 mph). In the full run it climbs from about 115 (random-ish
-# driving at 40 mph while epsilon is high) past the always-speed-up level (170) within
-# 30,000 steps and keeps rising slowly to about 215; exploration (2 % random actions) keeps
-# the training curve below what the greedy policy does.
+# mph (a return of 210 is 70 mph). In the full run (seed 0, about five minutes of CPU) it
+# climbs from about 135 (45 mph, while epsilon is high) to about 185 (61 mph) in the first
+# 20,000 steps, past always speed up's 170, then slowly to about 205 (68 mph) at 150,000
+# steps; exploration (2 % random actions) keeps the training curve below what the greedy
+# policy does.
 #
 # ## The score, by the lecture's protocol
 
@@ -204,7 +206,11 @@ plt.show()
 print({name: round(s.median, 2) for name, s in scores.items()})
 
 # %% [markdown]
-# Each dot is one 30-minute run, each bar the score. WRITTEN-FROM-THE-FULL-RUN
+# Each dot is one run, each bar the score. The trained car of the full run scored 73 mph
+# (its runs from 66 to 75), above the students' 65 mph target and far above the demo's
+# 56.56 and every baseline. Three other seeds scored 63 to 66 mph after 50,000 steps: most of
+# the gain over always speed up comes in the first third of the training, the last few mph
+# take the other 100,000 steps.
 #
 # ## Where it still slows down
 #
@@ -239,7 +245,14 @@ fig.suptitle("its four slowest moments")
 plt.show()
 
 # %% [markdown]
-# WRITTEN-FROM-THE-FULL-RUN-2
+# What to look for: the car speeds up almost every step (in the drive we looked at, 222 of
+# 240 actions) and changes lanes only when a slower car comes close, mostly to the left. It
+# still loses speed in two ways. It reaches a slow car (42 mph in one of our drives) while
+# the lane beside it is taken: the safety system brakes it to that car's speed and refuses
+# the lane change (the red cells in the frames), and the car waits behind until a gap opens.
+# And every such stop costs twice: at 2 mph per half second, getting back from 42 to 80 mph
+# takes ten seconds. A better driver would leave the lane earlier, while the gap beside it
+# is still open, which needs more cells ahead or a longer window.
 
 # %%
 show_animation(episode, fps=8, max_frames=60 if FAST else 240)

@@ -26,6 +26,7 @@ def test_flattened_highway_fast_trains_a_tinyrl_dqn():
         env.action_space,
         hidden=(32,),
         learning_starts=10,
+        batch_size=8,
         train_freq=10,
         gradient_steps=5,
         seed=0,
