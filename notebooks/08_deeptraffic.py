@@ -206,11 +206,11 @@ plt.show()
 print({name: round(s.median, 2) for name, s in scores.items()})
 
 # %% [markdown]
-# Each dot is one run, each bar the score. The trained car of the full run scored 73 mph
+# Each dot is one run, each bar the score. The trained car of the full run scored about 73 mph
 # (its runs from 66 to 75), above the students' 65 mph target and far above the demo's
-# 56.56 and every baseline. Three other seeds scored 63 to 66 mph after 50,000 steps: most of
-# the gain over always speed up comes in the first third of the training, the last few mph
-# take the other 100,000 steps.
+# 56.56 and every baseline. Three other seeds scored 63 to 66 mph after 50,000 steps and 68
+# to 71 after 100,000: most of the gain over always speed up comes in the first third of the
+# training, the last few mph take the rest.
 #
 # ## Where it still slows down
 #
