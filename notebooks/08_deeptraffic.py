@@ -208,9 +208,11 @@ print({name: round(s.median, 2) for name, s in scores.items()})
 # %% [markdown]
 # Each dot is one run, each bar the score. The trained car of the full run scored about 73 mph
 # (its runs from 66 to 75), above the students' 65 mph target and far above the demo's
-# 56.56 and every baseline. Three other seeds scored 63 to 66 mph after 50,000 steps and 68
-# to 71 after 100,000: most of the gain over always speed up comes in the first third of the
-# training, the last few mph take the rest.
+# 56.56 and every baseline. Three other seeds scored 63 to 66 mph after 50,000 steps, 68 to
+# 71 after 100,000 and 64, 69 and 70 after 150,000: most of the gain over always speed up
+# comes in the first third of the training, and DQN's greedy policy does not improve
+# monotonically (one seed lost 6 mph between 100,000 and 150,000 steps), so keep the best
+# network of the periodic evaluations, as `tinyrl train` does for CartPole.
 #
 # ## Where it still slows down
 #
