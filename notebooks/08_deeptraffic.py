@@ -211,8 +211,9 @@ print({name: round(s.median, 2) for name, s in scores.items()})
 # 56.56 and every baseline. Three other seeds scored 63 to 66 mph after 50,000 steps, 68 to
 # 71 after 100,000 and 64, 69 and 70 after 150,000: most of the gain over always speed up
 # comes in the first third of the training, and DQN's greedy policy does not improve
-# monotonically (one seed lost 6 mph between 100,000 and 150,000 steps), so keep the best
-# network of the periodic evaluations, as `tinyrl train` does for CartPole.
+# monotonically (one seed lost 6 mph between 100,000 and 150,000 steps): it pays to score
+# checkpoints and keep the best, as `tinyrl train` stops CartPole once an evaluation
+# confirms it is solved.
 #
 # ## Where it still slows down
 #

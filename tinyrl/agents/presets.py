@@ -5,8 +5,8 @@ here. ``Highway-v0`` (DeepTraffic) does: its network sees a taller patch than th
 example (30 cells ahead, 3 from the front back, one lane to each side, one past input), its
 inputs divided by the speed limit (``normalize``: inputs near 1, not 80), and its result is
 the lecture's score (:func:`~tinyrl.envs.highway_score.evaluate_highway`, median of 10 runs
-of 30 simulated minutes) rather than a mean return. How the setting was found and what it
-scores: ``notebooks/08_deeptraffic.py`` and the closing note of issue 15.
+of 30 simulated minutes) rather than a mean return. What it scores (69-70 mph on two of
+three fresh seeds after 150,000 steps, 64 on the third): ``notebooks/08_deeptraffic.py``.
 
 >>> PRESETS["Highway-v0"].env_kwargs["normalize"]
 True
