@@ -155,7 +155,8 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
         "--steps",
         type=_positive_int,
         default=None,
-        help="environment steps (default 50000 for dqn, 5000000 for reinforce)",
+        help="environment steps (default 50000 for dqn, or the env's preset: Highway-v0 "
+        "150000; 5000000 for reinforce)",
     )
     p.add_argument("--seed", type=_seed, default=0, help="seed of agent and env (default 0)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/dqn-ENV-seedS)")
@@ -171,14 +172,14 @@ def _run_train(args) -> int:
         from tinyrl.agents.run_reinforce import run_command
 
         return run_command(args.env_id, steps=args.steps, seed=args.seed, out=out, quiet=args.quiet)
-    args.steps = args.steps or 50_000
     run = train_dqn(
         args.env_id, steps=args.steps, seed=args.seed, out=out, verbose=0 if args.quiet else 1
     )
     print(run.summary(args.env_id))
     if run.history.episodes == 0:  # a curve needs at least one episode's return
         print(
-            f"saved {run.model_path}; no learning curve: no episode finished in {args.steps} steps"
+            f"saved {run.model_path}; no learning curve: no episode finished in "
+            f"{run.history.total_steps} steps"
         )
         return 0
     curve = save_learning_curve(
@@ -230,8 +231,8 @@ SUBCOMMANDS = (
     Subcommand(
         "train",
         "train a DQN on an environment, save model and curve",
-        "Train a DQN (tinyrl.agents.DQN, default hyper-parameters) with a progress "
-        "bar, stop once an evaluation reaches the environment's reward threshold, "
+        "Train a DQN (tinyrl.agents.DQN, default hyper-parameters or the env's preset) "
+        "with a progress bar, stop once an evaluation reaches the environment's reward threshold, "
         "evaluate 100 greedy episodes, and write DIR/model.npz and "
         "DIR/learning_curve.png.",
         _train_arguments,

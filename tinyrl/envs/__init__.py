@@ -7,8 +7,9 @@
 
 Registered ids: ``GridWorld-v0`` (kwargs of :class:`GridWorld`), ``CartPole-v1`` (500-step
 limit, solved at 475), ``CartPole-v0`` (200 steps, solved at 195, as in the tutorial),
-``Pong-v0`` (the policy-gradient talk's Pong, 80x80 frames by default, 20,000-step limit) and
-``RaceTrack-v0`` (:class:`RaceTrack`, the racing thesis's car on ``track1``, 1000 steps).
+``Pong-v0`` (the policy-gradient talk's Pong, 80x80 frames by default, 20,000-step limit),
+``RaceTrack-v0`` (:class:`RaceTrack`, the racing thesis's car on ``track1``, 1000 steps) and
+``Highway-v0`` (DeepTraffic; 240 steps of 0.5 s, scored by :func:`evaluate_highway`).
 Importing this package registers them in tinyrl's registry only; with gymnasium installed,
 ``import tinyrl.gym`` registers them in gymnasium's too, as ``tinyrl/<id>``.
 """
@@ -18,8 +19,12 @@ from tinyrl.envs.cartpole import CartPole
 from tinyrl.envs.checker import EnvCheckError, check_env
 from tinyrl.envs.core import Env, ResetNeeded, Wrapper
 from tinyrl.envs.gridworld import GridWorld
+from tinyrl.envs.highway import Highway
+from tinyrl.envs.highway_score import evaluate_highway
+from tinyrl.envs.highway_vector import VectorHighway
 from tinyrl.envs.observation_wrappers import (
     DiscretizeObservation,
+    FlattenObservation,
     FrameDifference,
     FrameStack,
     TransformObservation,
@@ -43,6 +48,7 @@ register(
 )
 register("Pong-v0", "tinyrl.envs.pong:Pong", max_episode_steps=20_000)
 register("RaceTrack-v0", "tinyrl.envs.racetrack:RaceTrack", max_episode_steps=1000)
+register("Highway-v0", "tinyrl.envs.highway:Highway", max_episode_steps=240)
 
 __all__ = [
     "make",
@@ -60,6 +66,9 @@ __all__ = [
     "GridWorld",
     "CartPole",
     "RaceTrack",
+    "Highway",
+    "VectorHighway",
+    "evaluate_highway",
     "TimeLimit",
     "RecordEpisodeStatistics",
     "ClipReward",
@@ -67,6 +76,7 @@ __all__ = [
     "DiscretizeObservation",
     "FrameStack",
     "FrameDifference",
+    "FlattenObservation",
     "VectorEnv",
     "SyncVectorEnv",
     "VectorCartPole",
