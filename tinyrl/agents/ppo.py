@@ -34,9 +34,15 @@ import math
 
 import numpy as np
 
-from tinyrl._checks import ArgumentTypeError, check_finite_array, check_int, fail
+from tinyrl._checks import (
+    ArgumentTypeError,
+    check_finite_array,
+    check_int,
+    check_observation,
+    fail,
+)
 from tinyrl.agents.ppo_config import PPOConfig
-from tinyrl.agents.ppo_parts import RunningMeanStd, check_spaces, make_network
+from tinyrl.agents.ppo_parts import RunningMeanStd, check_spaces, flat_parameters, make_network
 from tinyrl.nn.optim import Adam, clip_grad_norm
 
 __all__ = [
@@ -264,16 +270,11 @@ class PPO:
             [d, *c.hidden, self.spec.size], c.activation, 0.01, net_rng, dtype
         )
         self.value = make_network([d, *c.hidden, 1], c.activation, 1.0, net_rng, dtype)
-        self.log_std = np.full(0 if self.spec.discrete else self.spec.size, c.log_std_init)
-        self._params = {f"pi/{k}": v for k, v in self.policy.parameters().items()}
-        self._params.update({f"v/{k}": v for k, v in self.value.parameters().items()})
-        self._grads = {f"pi/{k}": v for k, v in self.policy.gradients().items()}
-        self._grads.update({f"v/{k}": v for k, v in self.value.gradients().items()})
-        if not self.spec.discrete:
-            self._params["log_std"], self._grads["log_std"] = (
-                self.log_std,
-                np.zeros_like(self.log_std),
-            )
+        log_std = np.full(0 if self.spec.discrete else self.spec.size, c.log_std_init)
+        # one vector of all weights and log sigma, one of their gradients (ppo_parts)
+        self.theta, self.grad, self.log_std, self._dlog_std = flat_parameters(
+            [self.policy, self.value], log_std
+        )
         self.optimizer = Adam(lr=c.lr, eps=1e-5)
         self.obs_rms, self.ret_rms = RunningMeanStd(self.obs_shape), RunningMeanStd(())
         self.steps = self.updates = 0
@@ -294,7 +295,16 @@ class PPO:
         return self.obs_rms.normalize(obs) if self.config.normalize_obs else obs
 
     def _check_obs(self, name, obs, n=None):
-        return check_finite_array(name, obs, shape=(n, *self.obs_shape))
+        """obs as a finite array of shape (n, *obs_shape) (any n if None); cheap per step."""
+        obs = np.asarray(obs)
+        if n is None:
+            if obs.ndim != len(self.obs_shape) + 1:
+                shape = ", ".join(map(str, self.obs_shape))
+                raise ValueError(
+                    f"{name}: expected an array of shape (batch, {shape}), got shape {obs.shape}"
+                )
+            n = len(obs)
+        return check_observation(name, obs, (n, *self.obs_shape))
 
     def act_batch(self, obs, explore: bool = True):
         """Actions for a batch of observations (num_envs, n_features).
@@ -467,12 +477,18 @@ class PPO:
         self.updates += 1
         return {**{k: v / count for k, v in sums.items()}, "lr": self.optimizer.lr}
 
-    def _minibatch_step(self, obs, actions, A, R, old_logp) -> dict:
+    def loss_gradient(self, obs, actions, A, R, old_logp) -> tuple[float, dict]:
+        """The loss of one minibatch, its gradient written into ``self.grad``, and its logs.
+
+        loss = -mean L^CLIP - beta H + vf_coef mean (V(s) - R)^2, with A standardised over
+        the minibatch if ``normalize_advantages``. obs (b, n_features), actions (b, act_dim)
+        or (b,), A, R and old_logp (b,).
+        """
         c = self.config
         b = len(A)
         if c.normalize_advantages:
             A = (A - A.mean()) / (A.std() + 1e-8)
-        out = self.policy.forward(obs)  # (b, size)
+        out = self.policy.forward(obs)  # mu or logits, (b, size)
         logp, entropy = self.log_prob_and_entropy(out, actions)
         ratio = np.exp(logp - old_logp)  # r_t(theta), (b,)
         surrogate = clipped_surrogate(ratio, A, c.epsilon)  # L^CLIP, (b,)
@@ -480,20 +496,25 @@ class PPO:
         grad_out, dlog_std = self._policy_output_gradient(out, actions, dloss_dlogp)
         self.policy.backward(grad_out, input_grad=False)
         if dlog_std is not None:
-            self._grads["log_std"][...] = dlog_std
-        v = self.value.forward(obs)[:, 0]  # (b,)
+            self._dlog_std[...] = dlog_std
+        v = self.value.forward(obs)[:, 0]  # V(s), (b,)
         self.value.backward((2.0 * c.vf_coef / b * (v - R))[:, None], input_grad=False)
-        if c.max_grad_norm is not None:
-            clip_grad_norm(self._grads, c.max_grad_norm)
-        self.optimizer.step(self._params, self._grads)
-        log_ratio = logp - old_logp
-        return {
+        logs = {
             "policy_loss": -float(surrogate.mean()),
             "value_loss": float(np.mean((v - R) ** 2)),
             "entropy": entropy,
-            "approx_kl": float(np.mean(ratio - 1.0 - log_ratio)),  # >= 0, unbiased
+            "approx_kl": float(np.mean(ratio - 1.0 - (logp - old_logp))),  # >= 0, unbiased
             "clip_fraction": float(np.mean(np.abs(ratio - 1.0) > c.epsilon)),
         }
+        loss = logs["policy_loss"] - c.beta * entropy + c.vf_coef * logs["value_loss"]
+        return loss, logs
+
+    def _minibatch_step(self, *minibatch) -> dict:
+        _, logs = self.loss_gradient(*minibatch)
+        if self.config.max_grad_norm is not None:
+            clip_grad_norm({"theta": self.grad}, self.config.max_grad_norm)
+        self.optimizer.step({"theta": self.theta}, {"theta": self.grad})
+        return logs
 
     # -- files --------------------------------------------------------------------------
     def save(self, path) -> None:
