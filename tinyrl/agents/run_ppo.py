@@ -1,0 +1,174 @@
+"""A complete PPO job, as ``tinyrl train ppo Pendulum-v1`` runs it: train, evaluate, save.
+
+:func:`train_ppo` builds a vector of ``num_envs`` copies of the environment (tinyrl's own
+envs in tinyrl's vector env; any other id is Gymnasium's, in its ``SyncVectorEnv``, or in its
+``AsyncVectorEnv`` with ``backend="async"``: one process per copy), trains a
+:class:`~tinyrl.agents.ppo.PPO` on it with :func:`~tinyrl.agents.vector_training.train_vector`
+(progress bar, an evaluation every ``eval_every`` steps), evaluates the final greedy policy
+on unseen starts and saves the model. The preset follows the env id (:data:`PRESETS`): the
+Pendulum configuration for ``Pendulum-v1``, the thesis's for ``RaceTrack-v0``, the defaults
+otherwise. The command line only parses its arguments and draws the curve.
+"""
+
+from __future__ import annotations
+
+import pathlib
+import time
+from dataclasses import dataclass
+
+from tinyrl.agents.ppo import PPO, PPOConfig
+from tinyrl.agents.training import Evaluation, History, evaluate
+from tinyrl.agents.vector_training import make_vector_env, train_vector
+
+__all__ = ["PPORun", "train_ppo", "make_env", "PRESETS"]
+
+# env id -> (preset, copies, default budget)
+PRESETS = {
+    "Pendulum-v1": (PPOConfig.pendulum, 4, 200_000),
+    "RaceTrack-v0": (PPOConfig.thesis, 8, 500_000),
+}
+
+
+def is_tinyrl_id(env_id: str) -> bool:
+    """True if ``env_id`` is registered in tinyrl (``"tinyrl/"`` prefix allowed)."""
+    from tinyrl.envs import registry
+
+    return env_id.removeprefix("tinyrl/") in registry
+
+
+def make_env(env_id: str, **kwargs):
+    """One env: tinyrl's ``make`` for a tinyrl id, else ``gymnasium.make`` (Pendulum-v1)."""
+    if is_tinyrl_id(env_id):
+        from tinyrl.envs import make
+
+        return make(env_id.removeprefix("tinyrl/"), **kwargs)
+    try:
+        import gymnasium
+    except ImportError as error:
+        raise ValueError(
+            f"make: {env_id!r} is not a tinyrl env, and gymnasium (for its own envs) is not "
+            f"installed: pip install 'tinyrl[gym]'"
+        ) from error
+    try:
+        return gymnasium.make(env_id, **kwargs)
+    except gymnasium.error.Error as error:
+        raise ValueError(f"make: no tinyrl or gymnasium environment {env_id!r}: {error}") from error
+
+
+@dataclass
+class PPORun:
+    """What :func:`train_ppo` returns: the agent, its ``History``, the final greedy
+    ``Evaluation`` (``final_episodes`` episodes from seed + 1000), seconds of training and
+    the model's path (or None)."""
+
+    agent: PPO
+    history: History
+    evaluation: Evaluation
+    train_time: float
+    model_path: pathlib.Path | None
+
+    def summary(self, env_id: str) -> str:
+        """The one-line result the command prints."""
+        e, a = self.evaluation, self.agent
+        return (
+            f"{env_id}: PPO mean return {e.mean:.1f} +- {e.std:.1f} over {len(e.returns)} greedy "
+            f"episodes after {self.history.total_steps:,} steps from {a.num_envs} copies "
+            f"({a.updates} updates, {self.train_time:.0f} s)"
+        )
+
+
+def train_ppo(
+    env_id: str = "Pendulum-v1",
+    *,
+    steps: int | None = None,
+    seed: int = 0,
+    num_envs: int | None = None,
+    backend: str | None = None,
+    out=None,
+    verbose: int = 1,
+    eval_every: int | None = None,
+    eval_episodes: int = 5,
+    final_episodes: int = 20,
+    env_kwargs=None,
+    config: PPOConfig | None = None,
+    **hyperparameters,
+) -> PPORun:
+    """Train PPO on ``env_id`` from ``num_envs`` parallel copies, evaluate it and save it.
+
+    Parameters
+    ----------
+    env_id : str
+        A tinyrl id (``"RaceTrack-v0"``) or a Gymnasium one (``"Pendulum-v1"``); Box
+        observations, Box or Discrete actions.
+    steps : int, optional
+        Environment steps over all copies (default: the preset's, else 100 000). The
+        learning rate decays linearly to 0 over them.
+    seed : int
+        Seeds the agent and copy i's first reset (seed + i); evaluations use seed + 1 and
+        (the final one) seed + 1000.
+    num_envs : int, optional
+        Copies stepped together (default: the preset's, else 4).
+    backend : {"tinyrl", "sync", "async"}, optional
+        Default "tinyrl" for a tinyrl id, else "sync"; "async" runs each copy in its own
+        process (Gymnasium's ``AsyncVectorEnv``; tinyrl ids as ``tinyrl/<id>``).
+    out : str or path, optional
+        Directory to write ``model.npz`` into; None saves nothing.
+    verbose : int
+        1: a progress bar; 0: silent.
+    eval_every, eval_episodes : int
+        A greedy evaluation every ``eval_every`` steps (None: none) of ``eval_episodes``.
+    final_episodes : int
+    env_kwargs : dict, optional
+        Passed to every copy's ``make``.
+    config : PPOConfig, optional
+        Instead of the preset; ``hyperparameters`` override its fields.
+
+    Returns
+    -------
+    PPORun
+    """
+    preset, default_envs, default_steps = PRESETS.get(
+        env_id.removeprefix("tinyrl/"), (PPOConfig, 4, 100_000)
+    )
+    steps = default_steps if steps is None else steps
+    num_envs = default_envs if num_envs is None else num_envs
+    tinyrl_env = is_tinyrl_id(env_id)
+    backend = backend or ("tinyrl" if tinyrl_env else "sync")
+    vector_id = env_id
+    if backend == "tinyrl":
+        vector_id = env_id.removeprefix("tinyrl/")
+    elif tinyrl_env and not env_id.startswith("tinyrl/"):
+        vector_id = "tinyrl/" + env_id
+    envs = make_vector_env(vector_id, num_envs, backend=backend, **(env_kwargs or {}))
+    eval_env = make_env(env_id, **(env_kwargs or {}))
+    config = config or preset()
+    hyperparameters.setdefault("total_steps", steps)  # the linear decay of lr ends here
+    agent = PPO(
+        envs.single_observation_space,
+        envs.single_action_space,
+        config=config,
+        seed=seed,
+        **hyperparameters,
+    )
+    start = time.perf_counter()
+    try:
+        history = train_vector(
+            envs,
+            agent,
+            total_steps=steps,
+            seed=seed,
+            verbose=verbose,
+            eval_env=eval_env if eval_every else None,
+            eval_every=eval_every,
+            eval_episodes=eval_episodes,
+        )
+    finally:
+        envs.close()
+    train_time = time.perf_counter() - start
+    evaluation = evaluate(eval_env, agent, n_episodes=final_episodes, seed=seed + 1000)
+    model_path = None
+    if out is not None:
+        model_path = pathlib.Path(out) / "model.npz"
+        model_path.parent.mkdir(parents=True, exist_ok=True)
+        agent.save(model_path)
+    return PPORun(agent, history, evaluation, train_time, model_path)
