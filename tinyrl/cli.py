@@ -129,13 +129,43 @@ def _dqn_env_id(text: str) -> str:
     return text
 
 
+def _ppo_env_id(text: str) -> str:
+    """The id of a tinyrl or gymnasium env with spaces PPO can learn on."""
+    from tinyrl.agents.ppo_parts import check_spaces
+    from tinyrl.agents.run_ppo import make_env
+
+    try:
+        env = make_env(text)
+        check_spaces(env.observation_space, env.action_space)
+    except (TypeError, ValueError) as error:
+        raise argparse.ArgumentTypeError(str(error)) from error
+    env.close()
+    return text
+
+
+class _EnvId(argparse.Action):
+    """ENV, checked for the algorithm given before it (DQN: tinyrl ids; PPO: also gymnasium's)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        check = _ppo_env_id if namespace.algorithm == "ppo" else _dqn_env_id
+        try:
+            setattr(namespace, self.dest, check(values))
+        except argparse.ArgumentTypeError as error:
+            parser.error(f"argument ENV: {error}")
+
+
 def _train_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("algorithm", choices=["dqn"], help="the agent (dqn)")
+    p.add_argument("algorithm", choices=["dqn", "ppo"], help="the agent (dqn or ppo)")
     p.add_argument(
-        "env_id", metavar="ENV", type=_dqn_env_id, help="a tinyrl env id, e.g. CartPole-v1"
+        "env_id",
+        metavar="ENV",
+        action=_EnvId,
+        help="a tinyrl env id, e.g. CartPole-v1 (ppo: also gymnasium's, e.g. Pendulum-v1)",
     )
     p.add_argument(
-        "--steps", type=_positive_int, default=50_000, help="environment steps (default 50000)"
+        "--steps",
+        type=_positive_int,
+        help="environment steps (default 50000 for dqn, the env's preset for ppo)",
     )
     p.add_argument("--seed", type=_seed, default=0, help="seed of agent and env (default 0)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/dqn-ENV-seedS)")
@@ -144,20 +174,24 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
 
 def _run_train(args) -> int:
     from tinyrl.agents.run import train_dqn
+    from tinyrl.agents.run_ppo import train_ppo
     from tinyrl.plot.curves import save_learning_curve
 
     out = args.out or os.path.join("runs", f"{args.algorithm}-{args.env_id}-seed{args.seed}")
-    run = train_dqn(
-        args.env_id, steps=args.steps, seed=args.seed, out=out, verbose=0 if args.quiet else 1
-    )
+    job = {"dqn": train_dqn, "ppo": train_ppo}[args.algorithm]
+    budget = {} if args.steps is None else {"steps": args.steps}
+    run = job(args.env_id, **budget, seed=args.seed, out=out, verbose=0 if args.quiet else 1)
     print(run.summary(args.env_id))
     if run.history.episodes == 0:  # a curve needs at least one episode's return
         print(
-            f"saved {run.model_path}; no learning curve: no episode finished in {args.steps} steps"
+            f"saved {run.model_path}; no learning curve: no episode finished in "
+            f"{run.history.total_steps} steps"
         )
         return 0
     curve = save_learning_curve(
-        run.history, os.path.join(out, "learning_curve.png"), title=f"DQN on {args.env_id}"
+        run.history,
+        os.path.join(out, "learning_curve.png"),
+        title=f"{args.algorithm.upper()} on {args.env_id}",
     )
     print(f"saved {run.model_path} and {curve}")
     return 0
@@ -204,11 +238,12 @@ SUBCOMMANDS = (
     ),
     Subcommand(
         "train",
-        "train a DQN on an environment, save model and curve",
+        "train a DQN or PPO agent on an environment, save model and curve",
         "Train a DQN (tinyrl.agents.DQN, default hyper-parameters) with a progress "
         "bar, stop once an evaluation reaches the environment's reward threshold, "
         "evaluate 100 greedy episodes, and write DIR/model.npz and "
-        "DIR/learning_curve.png.",
+        "DIR/learning_curve.png. ppo: PPO (tinyrl.agents.PPO) from parallel copies with "
+        "the env's preset (Pendulum-v1, RaceTrack-v0), 20 greedy episodes.",
         _train_arguments,
         _run_train,
     ),
