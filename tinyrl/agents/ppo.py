@@ -362,7 +362,10 @@ class PPO:
         if self.num_envs is None:
             self._allocate(n)
         if n != self.num_envs:
-            fail(names[0], f"a batch of {self.num_envs} observations (one per copy)", obs.shape)
+            raise ValueError(
+                f"{names[0]}: expected a batch of {self.num_envs} observations (one per copy, as "
+                f"in the first batch), got shape {obs.shape}"
+            )
         next_obs = self._check_obs(names[3], next_obs, n)
         raw = self._check_actions(names[1], actions, n)
         rewards = check_finite_array(names[2], rewards, shape=(n,))
