@@ -165,7 +165,8 @@ def test_bad_input_names_the_argument():
         agent.observe_batch(np.zeros((2, 3)), np.zeros((2, 2)), np.zeros(2), np.zeros((2, 3)),
                             np.zeros(2, bool), np.zeros(2, bool))  # fmt: skip
     with pytest.raises(ValueError, match="actions: expected an array of shape"):
-        PPO(OBS, ACT, seed=0, **small()).observe_batch(np.zeros((2, 3)), np.zeros((2, 1)), np.zeros(2), np.zeros((2, 3)),
+        fresh = PPO(OBS, ACT, seed=0, **small())
+        fresh.observe_batch(np.zeros((2, 3)), np.zeros((2, 1)), np.zeros(2), np.zeros((2, 3)),
                             np.zeros(2, bool), np.zeros(2, bool))  # fmt: skip
     with pytest.raises(ValueError, match="obs: expected an array of shape"):
         agent.act(np.zeros(4))
