@@ -53,6 +53,7 @@ __all__ = [
     "clipped_surrogate",
     "clipped_surrogate_g",
     "clipped_surrogate_gradient",
+    "normalize_advantages",
     "gaussian_log_prob",
     "gaussian_log_prob_gradient",
     "gaussian_entropy",
@@ -138,6 +139,12 @@ def clipped_surrogate_gradient(ratio, A, epsilon):
     :func:`clipped_surrogate`.
     """
     return np.where(ratio * A < g(epsilon, A), A, 0.0)
+
+
+def normalize_advantages(A):
+    """(A - mean A) / (std A + 1e-8) over a minibatch (batch,): the step size of the policy
+    then does not depend on the scale of the rewards."""
+    return (A - A.mean()) / (A.std() + 1e-8)
 
 
 # -- the Gaussian policy (Box actions) -------------------------------------------------------
@@ -490,7 +497,7 @@ class PPO:
         c = self.config
         b = len(A)
         if c.normalize_advantages:
-            A = (A - A.mean()) / (A.std() + 1e-8)
+            A = normalize_advantages(A)
         out = self.policy.forward(obs)  # mu or logits, (b, size)
         logp, entropy = self.log_prob_and_entropy(out, actions)
         ratio = np.exp(logp - old_logp)  # r_t(theta), (b,)
