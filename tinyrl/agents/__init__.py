@@ -14,12 +14,18 @@
 - ``dqn_inputs``   DQN's checks of its observation and action spaces
 - ``run``          ``train_dqn``: the job of ``tinyrl train dqn CartPole-v1``
 - ``vector_training`` ``train_vector`` / ``make_vector_env``: batch agents on vector envs
+- ``ppo``          PPO with GAE (``gae``, ``clipped_surrogate`` and its gradient, the Gaussian
+                   and categorical log-probabilities first, then the agent); ``ppo_config``
+                   (``PPOConfig.thesis()``), ``ppo_parts``, ``ppo_files``; ``run_ppo``:
+                   ``train_ppo``, the job of ``tinyrl train ppo Pendulum-v1``
 """
 
 from tinyrl.agents.dqn import DQN, DQNConfig
 from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy
+from tinyrl.agents.ppo import PPO, PPOConfig
 from tinyrl.agents.replay import Batch, ReplayBuffer
 from tinyrl.agents.run import DQNRun, train_dqn
+from tinyrl.agents.run_ppo import PPORun, train_ppo
 from tinyrl.agents.schedules import Constant, Exponential, Linear, LogDecay, Polynomial, Schedule
 from tinyrl.agents.tabular import ExpectedSarsa, QLearning, Sarsa, TabularAgent
 from tinyrl.agents.training import EpisodeEnd, Evaluation, History, as_policy, evaluate, train
@@ -52,4 +58,8 @@ __all__ = [
     "train_dqn",
     "make_vector_env",
     "train_vector",
+    "PPO",
+    "PPOConfig",
+    "PPORun",
+    "train_ppo",
 ]
