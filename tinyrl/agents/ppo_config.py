@@ -100,11 +100,13 @@ class PPOConfig:
     def pendulum(cls, **overrides) -> PPOConfig:
         """A configuration for gymnasium's Pendulum-v1, with 4 copies (``num_envs=4``).
 
-        rl-baselines3-zoo's Pendulum-v1 PPO entry without its state-dependent exploration:
-        1024 steps per copy per update, minibatches of 64, 10 epochs, gamma 0.9, lambda
-        0.95, lr 1e-3 decaying linearly, no entropy bonus, rewards scaled by the running std
-        of the discounted return (Pendulum's -16 per step would otherwise make the value
-        targets hundreds large).
+        rl-baselines3-zoo's Pendulum-v1 PPO entry without its state-dependent exploration
+        (gSDE): 1024 steps per copy per update, minibatches of 64, 10 epochs, gamma 0.9,
+        lambda 0.95, lr 1e-3 decaying linearly, no entropy bonus; observations normalised.
+        Chosen on seeds 0 and 1 at 100k steps: with rewards also scaled
+        by the running std of the return, seed 1 stalled near -650; without, it reached
+        -211 (8 copies of 256 steps instead: -228; lr 3e-4: -235). Results on fresh seeds
+        are in ``benchmarks/bench_ppo.py``'s docstring.
         """
         pendulum = dict(
             buffer_size=4096,
@@ -114,7 +116,6 @@ class PPOConfig:
             lam=0.95,
             lr=1e-3,
             beta=0.0,
-            normalize_rewards=True,
         )
         return cls(**{**pendulum, **overrides})
 

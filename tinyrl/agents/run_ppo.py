@@ -22,11 +22,21 @@ from tinyrl.agents.vector_training import make_vector_env, train_vector
 
 __all__ = ["PPORun", "train_ppo", "make_env", "PRESETS"]
 
-# env id -> (preset, copies, default budget)
+# env id -> (preset, copies, default budget, training env kwargs, evaluation env kwargs)
 PRESETS = {
-    "Pendulum-v1": (PPOConfig.pendulum, 4, 200_000),
-    "RaceTrack-v0": (PPOConfig.thesis, 8, 500_000),
+    "Pendulum-v1": (PPOConfig.pendulum, 4, 200_000, {}, {}),
+    # the thesis trains on seen tracks; the final evaluation drives the unseen ones
+    "RaceTrack-v0": (PPOConfig.thesis, 16, 1_000_000, {"track": "seen"}, {"track": "unseen"}),
 }
+
+
+def _native_vector_env(env_id, num_envs, kwargs):
+    """A batched tinyrl env for ``env_id`` (all copies in one set of NumPy operations), or None."""
+    if env_id == "RaceTrack-v0":
+        from tinyrl.envs import VectorRaceTrack
+
+        return VectorRaceTrack(num_envs, **kwargs)
+    return None
 
 
 def is_tinyrl_id(env_id: str) -> bool:
@@ -109,8 +119,9 @@ def train_ppo(
     num_envs : int, optional
         Copies stepped together (default: the preset's, else 4).
     backend : {"tinyrl", "sync", "async"}, optional
-        Default "tinyrl" for a tinyrl id, else "sync"; "async" runs each copy in its own
-        process (Gymnasium's ``AsyncVectorEnv``; tinyrl ids as ``tinyrl/<id>``).
+        Default "tinyrl" for a tinyrl id (RaceTrack-v0: the batched
+        :class:`~tinyrl.envs.VectorRaceTrack`), else "sync"; "async" runs each copy in its
+        own process (Gymnasium's ``AsyncVectorEnv``; tinyrl ids as ``tinyrl/<id>``).
     out : str or path, optional
         Directory to write ``model.npz`` into; None saves nothing.
     verbose : int
@@ -119,7 +130,8 @@ def train_ppo(
         A greedy evaluation every ``eval_every`` steps (None: none) of ``eval_episodes``.
     final_episodes : int
     env_kwargs : dict, optional
-        Passed to every copy's ``make``.
+        Passed to every copy's ``make`` and to the evaluation env's; default the preset's
+        (RaceTrack-v0: training on the seen tracks, the final evaluation on the unseen).
     config : PPOConfig, optional
         Instead of the preset; ``hyperparameters`` override its fields.
 
@@ -127,9 +139,11 @@ def train_ppo(
     -------
     PPORun
     """
-    preset, default_envs, default_steps = PRESETS.get(
-        env_id.removeprefix("tinyrl/"), (PPOConfig, 4, 100_000)
+    preset, default_envs, default_steps, train_kwargs, eval_kwargs = PRESETS.get(
+        env_id.removeprefix("tinyrl/"), (PPOConfig, 4, 100_000, {}, {})
     )
+    if env_kwargs is not None:  # the caller's choice replaces the preset's
+        train_kwargs = eval_kwargs = env_kwargs
     steps = default_steps if steps is None else steps
     num_envs = default_envs if num_envs is None else num_envs
     tinyrl_env = is_tinyrl_id(env_id)
@@ -139,8 +153,10 @@ def train_ppo(
         vector_id = env_id.removeprefix("tinyrl/")
     elif tinyrl_env and not env_id.startswith("tinyrl/"):
         vector_id = "tinyrl/" + env_id
-    envs = make_vector_env(vector_id, num_envs, backend=backend, **(env_kwargs or {}))
-    eval_env = make_env(env_id, **(env_kwargs or {}))
+    envs = _native_vector_env(vector_id, num_envs, train_kwargs) if backend == "tinyrl" else None
+    if envs is None:
+        envs = make_vector_env(vector_id, num_envs, backend=backend, **train_kwargs)
+    eval_env = make_env(env_id, **eval_kwargs)
     config = config or preset()
     hyperparameters.setdefault("total_steps", steps)  # the linear decay of lr ends here
     agent = PPO(

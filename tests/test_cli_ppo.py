@@ -1,0 +1,48 @@
+"""``tinyrl train ppo ENV``: gymnasium's Pendulum and tinyrl's RaceTrack, files, bad ENV."""
+
+import numpy as np
+import pytest
+
+from tinyrl.agents import PPO
+from tinyrl.cli import main
+
+
+def test_train_ppo_pendulum_writes_model_and_curve(tmp_path, capsys):
+    pytest.importorskip("gymnasium")
+    assert main(["train", "ppo", "Pendulum-v1", "--steps", "800", "--quiet", "--out",
+                 str(tmp_path)]) == 0  # fmt: skip
+    out = capsys.readouterr().out
+    assert "Pendulum-v1: PPO mean return" in out and "from 4 copies" in out
+    assert (tmp_path / "learning_curve.png").stat().st_size > 1000
+    agent = PPO.load(tmp_path / "model.npz")
+    assert agent.steps == 800 and not agent.spec.discrete
+
+
+def test_train_ppo_racetrack_uses_the_thesis_preset_and_the_batched_env(tmp_path):
+    from tinyrl.agents import train_ppo
+
+    kwargs = {"track": "seen", "max_episode_steps": 20}  # short episodes: a quick test
+    run = train_ppo("RaceTrack-v0", steps=480, verbose=0, final_episodes=1, env_kwargs=kwargs,
+                    out=tmp_path)  # fmt: skip
+    agent = PPO.load(run.model_path)
+    assert agent.config.buffer_size == 10240 and agent.config.hidden == (128, 128)
+    assert agent.steps == 480 and run.agent.num_envs == 16 and run.history.episodes >= 16
+    action = agent.act(np.full(16, 20.0, dtype=np.float32), explore=False)
+    assert action.shape == (2,) and np.all(np.abs(action) <= 1)
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["train", "ppo", "GridWorld-v0"], "ENV: PPO needs a Box observation space"),
+        (["train", "ppo", "NoSuchEnv-v9"], "ENV: make: no tinyrl or gymnasium environment"),
+        (["train", "dqn", "Pendulum-v1"], "ENV: make: no environment registered"),
+    ],
+)
+def test_bad_env_for_the_algorithm_is_one_line_and_exit_code_2(argv, message, capsys):
+    pytest.importorskip("gymnasium")
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
