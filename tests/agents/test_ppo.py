@@ -85,7 +85,7 @@ def test_box_actions_are_clipped_and_scored_unclipped():
     agent2 = PPO(OBS, ACT, log_std_init=1.5, seed=0, **small())
     a2 = agent2.act_batch(obs[:1])
     agent2.observe_batch(obs[:1], a2, np.zeros(1), obs[:1], np.array([False]), np.array([False]))
-    np.testing.assert_array_equal(agent2._actions[0, 0], agent2._last_raw[0])
+    np.testing.assert_array_equal(agent2.rollout.actions[0, 0], agent2._last_raw[0])
     mu = agent.act_batch(obs, explore=False)
     np.testing.assert_array_equal(mu, np.clip(agent.policy.forward(obs), -2, 2).astype(np.float32))
     assert np.isfinite(gaussian_log_prob(raw, agent.policy.forward(obs), agent.log_std)).all()

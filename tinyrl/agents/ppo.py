@@ -43,6 +43,7 @@ from tinyrl._checks import (
 )
 from tinyrl.agents.ppo_config import PPOConfig
 from tinyrl.agents.ppo_parts import RunningMeanStd, check_spaces, flat_parameters, make_network
+from tinyrl.agents.ppo_rollout import Rollout
 from tinyrl.nn.optim import Adam, clip_grad_norm
 
 __all__ = [
@@ -283,9 +284,9 @@ class PPO:
             [self.policy, self.value], log_std
         )
         self.optimizer = Adam(lr=c.lr, eps=1e-5)
-        self.obs_rms, self.ret_rms = RunningMeanStd(self.obs_shape), RunningMeanStd(())
+        self.obs_rms = RunningMeanStd(self.obs_shape)  # frozen during a rollout
         self.steps = self.updates = 0
-        self.num_envs = None  # set by the first observe_batch
+        self.num_envs = self.rollout = None  # set by the first observe_batch
         self._last_raw = None  # the unclipped Gaussian sample of the last act_batch
 
     def __repr__(self):
@@ -381,35 +382,28 @@ class PPO:
             if f.shape != (n,) or f.dtype != np.bool_:
                 fail(name, f"a bool array of shape ({n},)", f, error=ArgumentTypeError)
         terminated, truncated = flags
-        t, c = self._t, self.config
-        self._raw_obs[t] = obs
-        self._obs[t], self._next_obs[t] = self.normalize(obs), self.normalize(next_obs)
-        self._actions[t] = raw
-        self._rewards[t] = self._scale_rewards(rewards, terminated | truncated)
-        self._age += 1  # steps of the current time horizon of each copy
-        cut = np.zeros(n, dtype=bool) if c.time_horizon is None else self._age >= c.time_horizon
-        self._terminated[t], self._truncated[t] = terminated, (truncated | cut) & ~terminated
-        self._age[terminated | truncated | cut] = 0
-        self._t += 1
+        rollout = self.rollout
+        rollout.add(obs, self.normalize(obs), self.normalize(next_obs), raw, rewards, *flags)
         self.steps += n
-        if self._t < len(self._obs):
+        if not rollout.full:
             return {}
-        self._t = 0
+        rollout.t = 0
         return self.update()
 
     def _allocate(self, n):
-        c = self.config
-        if c.buffer_size % n:
-            fail("buffer_size", f"a multiple of the number of copies num_envs = {n}", c.buffer_size)
-        T, d, dtype = c.buffer_size // n, self.obs_shape, np.dtype(c.dtype)
+        c, spec = self.config, self.spec
+        self.rollout = Rollout(
+            n,
+            c.buffer_size,
+            self.obs_shape,
+            () if spec.discrete else (spec.size,),
+            np.int64 if spec.discrete else np.float64,
+            dtype=np.dtype(c.dtype),
+            gamma=c.gamma,
+            time_horizon=c.time_horizon,
+            normalize_rewards=c.normalize_rewards,
+        )
         self.num_envs = n
-        self._raw_obs = np.zeros((T, n, *d))
-        self._obs, self._next_obs = np.zeros((T, n, *d), dtype), np.zeros((T, n, *d), dtype)
-        a_shape = (T, n) if self.spec.discrete else (T, n, self.spec.size)
-        self._actions = np.zeros(a_shape, np.int64 if self.spec.discrete else np.float64)
-        self._rewards = np.zeros((T, n))
-        self._terminated, self._truncated = np.zeros((T, n), bool), np.zeros((T, n), bool)
-        self._t, self._age, self._return = 0, np.zeros(n, np.int64), np.zeros(n)
 
     def _check_actions(self, name, actions, n):
         spec = self.spec
@@ -426,15 +420,6 @@ class PPO:
             if np.array_equal(np.clip(last, spec.low, spec.high).astype(spec.dtype), a):
                 return last  # the action act_batch sampled, before clipping: what pi scored
         return a
-
-    def _scale_rewards(self, rewards, done):
-        """r / std of the running discounted return, if ``normalize_rewards``; else r."""
-        if not self.config.normalize_rewards:
-            return rewards
-        self._return = self._return * self.config.gamma + rewards
-        self.ret_rms.update(self._return)
-        self._return[done] = 0.0
-        return np.clip(rewards / np.sqrt(self.ret_rms.var + 1e-8), -10.0, 10.0)
 
     def log_prob_and_entropy(self, out, actions):
         """(log pi(a|s) of shape (batch,), mean entropy) from the policy output ``out``."""
@@ -454,17 +439,16 @@ class PPO:
     def update(self) -> dict:
         """Learn from the full buffer: GAE, then ``epochs`` passes of minibatch Adam steps."""
         c = self.config
-        T, n = self._rewards.shape
+        ro = self.rollout
+        T, n = ro.rewards.shape
         B = T * n
-        obs = self._obs.reshape(B, -1)
+        obs = ro.obs.reshape(B, -1)
         values = self.value.forward(obs)[:, 0].reshape(T, n)  # V_old(s_t)
-        next_values = self.value.forward(self._next_obs.reshape(B, -1))[:, 0].reshape(T, n)
-        adv = gae(
-            self._rewards, values, next_values, self._terminated, self._truncated, c.gamma, c.lam
-        )
+        next_values = self.value.forward(ro.next_obs.reshape(B, -1))[:, 0].reshape(T, n)
+        adv = gae(ro.rewards, values, next_values, ro.terminated, ro.truncated, c.gamma, c.lam)
         returns = (adv + values).reshape(B)  # R_t, the value targets
         adv = adv.reshape(B)
-        actions = self._actions.reshape(B, *self._actions.shape[2:])
+        actions = ro.actions.reshape(B, *ro.actions.shape[2:])
         old_logp, _ = self.log_prob_and_entropy(self.policy.forward(obs), actions)  # pi_old
         if c.lr_schedule == "linear" and c.total_steps is not None:
             self.optimizer.lr = c.lr * max(1.0 - self.steps / c.total_steps, 0.0)
@@ -483,7 +467,7 @@ class PPO:
                     sums[k] += logs[k]
                 count += 1
         if c.normalize_obs:  # the statistics move only between rollouts
-            self.obs_rms.update(self._raw_obs.reshape(B, -1))
+            self.obs_rms.update(ro.raw_obs.reshape(B, -1))
         self.updates += 1
         return {**{k: v / count for k, v in sums.items()}, "lr": self.optimizer.lr}
 

@@ -2,7 +2,7 @@
 
 The file holds ``__ppo__`` (the config, the action space, step counts, seed as JSON), the
 observation space's bounds, the flat parameter vector ``theta`` (both networks and log
-sigma) and the observation / return statistics; it is read by
+sigma) and the observation statistics; it is read by
 :func:`tinyrl.nn.serialization.load_npz` (``allow_pickle=False``, its checks), and any file
 that is not such an ``.npz`` is one ``ValueError`` naming it. The rollout in progress and
 Adam's moments are not saved: a loaded agent acts like the saved one.
@@ -20,7 +20,7 @@ from tinyrl.nn.serialization import load_npz, save_npz
 
 __all__ = ["save", "load"]
 
-_STATS = ("obs_rms", "ret_rms")
+_STATS = ("obs_rms",)
 
 
 def save(agent, path) -> None:
