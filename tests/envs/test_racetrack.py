@@ -218,3 +218,51 @@ def test_a_track_that_does_not_close_is_refused():
 def test_bad_constructor_arguments_name_the_argument(kwargs, match):
     with pytest.raises(ValueError, match=match):
         RaceTrack(**kwargs)
+
+
+def test_bad_track_arguments_name_the_argument():
+    pieces = [("S", 40), ("L", 90, 14), ("S", 14), ("L", 90, 14)] * 2
+    with pytest.raises(ValueError, match=r"obstacles: expected a sequence of \(arclength, side\)"):
+        track_from_pieces("t", pieces, n_checkpoints=5, obstacles=[5])
+    with pytest.raises(ValueError, match=r"obstacles: expected pairs .* side \+1 or -1"):
+        track_from_pieces("t", pieces, n_checkpoints=5, obstacles=[(5, 0.5)])
+    with pytest.raises(ValueError, match=r"n_checkpoints: expected at most 96 on a track"):
+        track_from_pieces("t", pieces, n_checkpoints=500)
+    with pytest.raises(ValueError, match=r"pieces: expected pieces \('S', length\)"):
+        track_from_pieces("t", [("U", 3)], n_checkpoints=5)
+
+
+def test_a_bool_action_is_refused():
+    env = RaceTrack()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"action: expected an array of numbers"):
+        env.step(np.array([True, False]))
+
+
+def test_the_thesis_lessons_switch_what_is_seen_and_what_crashes():
+    from tinyrl.envs.race_cars import LESSONS
+
+    env = RaceTrack(track="track1")
+    env.reset(seed=0)
+    box = env.track.obstacle_squares[0]  # the first obstacle, 2 left of the centre line
+    facing = (box[:, 0].min() - 1.0, box[:, 1].mean(), 0.0)  # 1.0 before its face
+    readings = {}
+    for lesson, (see, collide) in LESSONS.items():
+        env.configure(rays_see=see, collide_with=collide)
+        readings[lesson] = _place(env, *facing)[0]
+        _, _, terminated, _, info = env.step(np.array([0.0, 0.0]))
+        assert terminated == (lesson > 0) and info["crash"] == (lesson > 0)
+        env.reset(seed=0)
+    assert readings[0] == 20.0  # lesson 0: the rays pass through obstacles
+    assert readings[1] == readings[2] == pytest.approx(1.0)
+
+
+def test_a_checkpoint_crossed_backwards_does_not_count():
+    env = RaceTrack(track="track1", respawn="start")
+    env.reset(seed=0)
+    gate = env.track.points[env.track.gate_index[1]]  # checkpoint 1, on the first straight
+    _place(env, gate[0] + 0.5, 0.0, 0.0)  # just past it, facing along the road
+    _, reward, _, _, info = env.step(np.array([-1.0, 0.0]))  # reverse through it
+    assert not info["checkpoint"] and reward == 0.0
+    _, reward, _, _, info = env.step(np.array([1.0, 0.0]))  # and forward again
+    assert info["checkpoint"] and reward == pytest.approx(0.105)

@@ -14,12 +14,13 @@ Per car, per step of ``DT = 0.1`` s (the thesis's decision period: 5 physics fra
 - **Crash**: a reading below 1.3 for a kind in ``collide_with`` (or the step's path crossing
   a wall or obstacle, so nothing thin is driven through between two rays).
 - **Laps**: gate 0 is the start line, gates 1..n the checkpoints; a car must cross them in
-  order. Crossing the next checkpoint counts one; crossing the start line after the last
-  checkpoint is a lap.
+  order, in the direction of travel (driving backwards earns nothing). Crossing the next
+  checkpoint counts one; crossing the start line after the last checkpoint is a lap.
 
 ``rays_see`` and ``collide_with`` take kinds from ``("walls", "obstacles", "cars")``: the
-thesis's curriculum lessons are ``("walls",)`` / ``("walls",)``, then ``("walls",
-"obstacles")`` twice, then all three. Cars may be on different tracks; a car sees and hits
+thesis's curriculum lessons are ``LESSONS[0]`` = ``("walls",)`` for both, ``LESSONS[1]`` =
+``("walls", "obstacles")`` for both, ``LESSONS[2]`` = all three; ``configure`` switches them
+between steps. Cars may be on different tracks; a car sees and hits
 only cars on its own track.
 """
 
@@ -41,6 +42,7 @@ __all__ = [
     "MAX_TURN_RATE_DEG",
     "DT",
     "KINDS",
+    "LESSONS",
     "car_step",
     "car_corners",
     "check_kinds",
@@ -57,6 +59,12 @@ MAX_TURN_RATE_DEG = 100.0
 DT = 0.1
 CAR_LENGTH, CAR_WIDTH = 2.0, 1.0
 KINDS = ("walls", "obstacles", "cars")
+# The thesis's curriculum (chapter 3.3.3), config_number -> (rays_see, collide_with)
+LESSONS = {
+    0: (("walls",), ("walls",)),  # rays see walls; hitting obstacles and cars is ignored
+    1: (("walls", "obstacles"), ("walls", "obstacles")),  # car collisions ignored
+    2: (KINDS, KINDS),  # everything seen, every collision counts
+}
 CAR = 2  # segment kind of a car body (walls 0 and obstacles 1 come from tracks.py)
 
 
@@ -122,12 +130,7 @@ class RaceCars:
     def __init__(self, tracks, n_cars, *, rays_see=KINDS, collide_with=KINDS, fast=True):
         self.tracks = list(tracks)
         self.n_cars = int(n_cars)
-        self.rays_see = check_kinds("rays_see", rays_see)
-        self.collide_with = check_kinds("collide_with", collide_with)
-        self.see_mask = np.array([k in self.rays_see for k in KINDS])
-        self.collide_mask = np.array([k in self.collide_with for k in KINDS])
-        self.needed = self.see_mask | self.collide_mask  # kinds worth casting rays at
-        self.with_cars = self.n_cars > 1 and bool(self.needed[CAR])
+        self.configure(rays_see, collide_with)
         n_tracks = len(self.tracks)
         n_walls = max(len(t.walls) for t in self.tracks)
         n_obstacles = max(len(t.obstacle_segments) for t in self.tracks)
@@ -137,11 +140,13 @@ class RaceCars:
         self.obstacles = np.zeros((n_tracks, n_obstacles, 4))  # (T, O, 4)
         n_gates = max(t.n_checkpoints for t in self.tracks) + 1
         self.gates = np.zeros((n_tracks, n_gates, 4))  # (T, G, 4)
+        self.gate_forward = np.zeros((n_tracks, n_gates, 2))  # (T, G, 2) direction of travel
         self.n_checkpoints = np.array([t.n_checkpoints for t in self.tracks])  # (T,)
         for k, track in enumerate(self.tracks):
             self.walls[k, : len(track.walls)] = track.walls
             self.obstacles[k, : len(track.obstacle_segments)] = track.obstacle_segments
             self.gates[k, : len(track.gates)] = track.gates
+            self.gate_forward[k, : len(track.gates)] = track.tangents[track.gate_index]
         self.grid = None
         if fast:  # the side module: only the walls within reach of each cell, where the
             # reach covers a ray from anywhere the car gets to in one step (<= 10 * 0.1)
@@ -157,6 +162,15 @@ class RaceCars:
         self.x, self.y, self.heading = np.zeros(c), np.zeros(c), np.zeros(c)
         self.track_id = np.zeros(c, dtype=np.int64)
         self.next_gate = np.ones(c, dtype=np.int64)
+
+    def configure(self, rays_see, collide_with):
+        """Set what the rays see and what counts as a crash (e.g. a curriculum lesson)."""
+        self.rays_see = check_kinds("rays_see", rays_see)
+        self.collide_with = check_kinds("collide_with", collide_with)
+        self.see_mask = np.array([k in self.rays_see for k in KINDS])
+        self.collide_mask = np.array([k in self.collide_with for k in KINDS])
+        self.needed = self.see_mask | self.collide_mask  # kinds worth casting rays at
+        self.with_cars = self.n_cars > 1 and bool(self.needed[CAR])
 
     def nearby_walls(self):
         """Each car's wall segments: (C, K, 4).
@@ -254,8 +268,13 @@ class RaceCars:
             hits = segments_intersect(start, end, segments[..., 0:2], segments[..., 2:4])
             crossed_wall = hits.any(axis=1)
         n_checkpoints = self.n_checkpoints[self.track_id]  # (C,)
-        gates = self.gates[self.track_id, self.next_gate % (n_checkpoints + 1)]  # (C, 4)
-        crossed = segments_intersect(start[:, 0], end[:, 0], gates[:, 0:2], gates[:, 2:4])
+        gate = self.next_gate % (n_checkpoints + 1)  # (C,) index of the gate to cross
+        gates = self.gates[self.track_id, gate]  # (C, 4)
+        forward = self.gate_forward[self.track_id, gate]  # (C, 2)
+        step = end[:, 0] - start[:, 0]  # (C, 2)
+        crossed = segments_intersect(start[:, 0], end[:, 0], gates[:, 0:2], gates[:, 2:4]) & (
+            (step * forward).sum(axis=1) > 0
+        )  # through the gate in the direction of travel
         lap = crossed & (self.next_gate == n_checkpoints + 1)
         checkpoint = crossed & ~lap
         self.next_gate = np.where(crossed, self.next_gate + 1, self.next_gate)

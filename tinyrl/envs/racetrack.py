@@ -77,7 +77,7 @@ def check_actions(actions, n):
     name = "action" if n is None else "actions"
     shape = (2,) if n is None else (n, 2)
     a = np.asarray(actions)
-    if a.shape != shape or a.dtype.kind not in "biuf":
+    if a.shape != shape or a.dtype.kind not in "iuf":  # no bools: True is not a throttle
         fail(name, f"an array of numbers of shape {shape} (throttle, steering)", actions)
     a = a.astype(np.float64)
     ok = np.abs(a) <= 1.0  # False for NaN too
@@ -144,7 +144,10 @@ class RaceTrack(Env):
         self._check_render_mode(render_mode)
         self.tracks = resolve_tracks(track)
         self.respawn = check_choice("respawn", respawn, ["checkpoint", "start"])
-        self.cars = RaceCars(self.tracks, 1, rays_see=rays_see, collide_with=collide_with)
+        # one car: the grid lookup of nearby walls costs about what it saves (the benchmark)
+        self.cars = RaceCars(
+            self.tracks, 1, rays_see=rays_see, collide_with=collide_with, fast=False
+        )
         self.action_space = Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         self.observation_space = Box(0.0, RAY_LENGTH, shape=(16,), dtype=np.float32)
         self._done, self._crashed, self._started = True, False, False
@@ -196,6 +199,14 @@ class RaceTrack(Env):
             "progress": 1.0 if lap_done else float(self.cars.progress()[0]),
         }
         return self._obs[0].astype(np.float32), reward, self._done, False, info
+
+    def configure(self, *, rays_see, collide_with):
+        """Switch what the rays see and what counts as a crash, from the next step on.
+
+        For a curriculum: ``configure(rays_see=LESSONS[k][0], collide_with=LESSONS[k][1])``
+        with :data:`tinyrl.envs.race_cars.LESSONS` (the thesis's three lessons).
+        """
+        self.cars.configure(rays_see, collide_with)
 
     def render(self):
         if self.render_mode is None:
