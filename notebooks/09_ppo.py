@@ -39,7 +39,7 @@ tinyrl.use_single_threaded_blas()  # 64-64 networks: BLAS threads would only wai
 import matplotlib.pyplot as plt
 import numpy as np
 
-from tinyrl.agents import PPO, PPOConfig, evaluate, make_vector_env, train_ppo
+from tinyrl.agents import PPO, PPOConfig, make_vector_env, train_ppo
 from tinyrl.agents.ppo import (
     clipped_surrogate,
     clipped_surrogate_gradient,
@@ -277,19 +277,35 @@ plt.show()
 #
 # ## Seen and unseen tracks
 
+# %% [markdown]
+# The thesis's metrics (chapter 4), over 7 laps of each track: lap time, the share of the lap
+# at full (0.9-1), medium (0.5-0.9) and low (0.1-0.5) throttle, and crashes per lap; during
+# this evaluation a crash restarts the car at its last checkpoint and the lap's clock runs on.
+# The scripted centre-line driver (`CentreLineDriver`, the stand-in for the thesis's human
+# player) is the yardstick.
+
 # %%
-rows = []
-for name in ("track1", "track2", "track3", "random8", "random9", "random10"):
-    track_env = make("RaceTrack-v0", track=name)
-    result = evaluate(
-        track_env, car.agent, n_episodes=1 if FAST else 7, seed=0, max_steps=20 if FAST else 1000
-    )
-    laps = int(np.sum(result.returns > 1.0))  # a lap ends the episode with +1
-    rows.append((name, "unseen" if name in ("track3", "random8", "random9", "random10") else "seen",
-                 laps, len(result.returns), result.mean, result.lengths.mean()))  # fmt: skip
-print(f"{'track':9s} {'split':7s} {'laps':>9s} {'mean return':>12s} {'mean steps':>11s}")
-for name, split, laps, n, mean, length in rows:
-    print(f"{name:9s} {split:7s} {laps:4d} of {n:<2d} {mean:12.2f} {length:11.0f}")
+from tinyrl.agents.race_metrics import race_table
+from tinyrl.envs.race_driver import CentreLineDriver
+
+laps = 1 if FAST else 7
+max_lap = 30 if FAST else 3000  # steps before an unfinished lap stops the race
+
+
+def show(rows, who):
+    print(f"{who}:")
+    print(f"  {'track':9s} {'laps':>4s} {'lap time s':>10s} {'full':>6s} {'medium':>7s} "
+          f"{'low':>6s} {'crashes/lap':>11s}")  # fmt: skip
+    for r in rows:
+        print(f"  {r['track']:9s} {r['laps']:4d} {r['lap_time']:10.1f} {r['full_throttle']:6.0%} "
+              f"{r['medium_throttle']:7.0%} {r['low_throttle']:6.0%} "
+              f"{r['crashes_per_lap']:11.2f}")  # fmt: skip
+
+
+for split in ("seen", "unseen"):
+    show(race_table(car.agent, split, laps=laps, max_lap_steps=max_lap), f"PPO car, {split} tracks")
+show(race_table(CentreLineDriver(), "unseen", laps=laps, max_lap_steps=max_lap),
+     "centre-line driver, unseen tracks")  # fmt: skip
 
 # %% [markdown]
 # **What you should see:** TABLE_TEXT

@@ -115,11 +115,15 @@ def _run_exercises(args) -> int:
 
 
 # -- tinyrl train --------------------------------------------------------------------------
-def _dqn_env_id(text: str) -> str:
-    """argparse type: the id of a registered tinyrl env with spaces a DQN can learn."""
-    from tinyrl.agents.dqn_inputs import check_spaces
-    from tinyrl.envs import make
-
+def _env_id(text: str, algorithm: str) -> str:
+    """The id of an env whose spaces ``algorithm`` can learn on: for DQN a tinyrl id, for
+    PPO also a gymnasium one (Pendulum-v1). Else an ``argparse.ArgumentTypeError``."""
+    if algorithm == "ppo":
+        from tinyrl.agents.ppo_parts import check_spaces
+        from tinyrl.agents.run_ppo import make_env as make
+    else:
+        from tinyrl.agents.dqn_inputs import check_spaces
+        from tinyrl.envs import make
     try:
         env = make(text)
         check_spaces(env.observation_space, env.action_space)
@@ -129,27 +133,12 @@ def _dqn_env_id(text: str) -> str:
     return text
 
 
-def _ppo_env_id(text: str) -> str:
-    """The id of a tinyrl or gymnasium env with spaces PPO can learn on."""
-    from tinyrl.agents.ppo_parts import check_spaces
-    from tinyrl.agents.run_ppo import make_env
-
-    try:
-        env = make_env(text)
-        check_spaces(env.observation_space, env.action_space)
-    except (TypeError, ValueError) as error:
-        raise argparse.ArgumentTypeError(str(error)) from error
-    env.close()
-    return text
-
-
 class _EnvId(argparse.Action):
-    """ENV, checked for the algorithm given before it (DQN: tinyrl ids; PPO: also gymnasium's)."""
+    """ENV, checked for the algorithm given before it (argparse has set it by then)."""
 
     def __call__(self, parser, namespace, values, option_string=None):
-        check = _ppo_env_id if namespace.algorithm == "ppo" else _dqn_env_id
         try:
-            setattr(namespace, self.dest, check(values))
+            setattr(namespace, self.dest, _env_id(values, namespace.algorithm))
         except argparse.ArgumentTypeError as error:
             parser.error(f"argument ENV: {error}")
 
