@@ -85,7 +85,6 @@ ax.axvline(2, color="k", lw=0.8, ls="--")
 ax.set_xlabel("action a (Pendulum's torque, bounds +-2)")
 ax.legend(fontsize=8)
 plt.tight_layout()
-plt.savefig("09_gaussian.png", dpi=80)
 plt.show()
 print(f"entropy {gaussian_entropy(log_std):.3f} nats; share of samples clipped to 2: "
       f"{np.mean(samples > 2):.1%}")  # fmt: skip
@@ -124,7 +123,6 @@ ax.set_xlabel("step t (crash at t = 5, time limit at t = 11)")
 ax.set_ylabel("$A_t$")
 ax.legend(fontsize=8)
 plt.tight_layout()
-plt.savefig("09_gae.png", dpi=80)
 plt.show()
 
 # %% [markdown]
@@ -158,7 +156,6 @@ for ax, A in zip(axes, (1.0, -1.0)):
     ax.set_xlabel("ratio r")
 axes[0].legend(fontsize=8)
 plt.tight_layout()
-plt.savefig("09_clip.png", dpi=80)
 plt.show()
 
 # %% [markdown]
@@ -197,7 +194,6 @@ ax.set_xlabel("environment steps (all copies)")
 ax.set_ylabel("episode return")
 ax.set_title("PPO on Pendulum-v1 (seed 11)")
 plt.tight_layout()
-plt.savefig("09_pendulum.png", dpi=80)
 plt.show()
 
 # %% [markdown]
@@ -244,7 +240,6 @@ plt.figure(figsize=(4, 4))
 plt.imshow(env.render())
 plt.axis("off")
 plt.title("track1 and the car's rays after 30 steps")
-plt.savefig("09_rays.png", dpi=80)
 plt.show()
 print("ray readings:", np.round(obs, 1))
 
@@ -259,8 +254,9 @@ print("ray readings:", np.round(obs, 1))
 
 # %%
 print(PPOConfig.thesis())
-car_steps = 1_024 if FAST else 1_000_000
-car = train_ppo("RaceTrack-v0", steps=car_steps, seed=0, verbose=0, final_episodes=1 if FAST else 8)
+car_steps = 1_024 if FAST else 500_000
+fast = {"env_kwargs": {"track": "seen", "max_episode_steps": 50}} if FAST else {}
+car = train_ppo("RaceTrack-v0", steps=car_steps, seed=0, verbose=0, final_episodes=4, **fast)
 print(car.summary("RaceTrack-v0"))
 h = car.history
 fig, ax = plt.subplots(figsize=(6, 3))
@@ -269,7 +265,6 @@ ax.set_xlabel("environment steps (16 cars)")
 ax.set_ylabel("episode return (mean of 100)")
 ax.set_title("PPO on RaceTrack-v0, seen tracks")
 plt.tight_layout()
-plt.savefig("09_car_curve.png", dpi=80)
 plt.show()
 
 # %% [markdown]
@@ -317,7 +312,6 @@ lap_env = make("RaceTrack-v0", track="track3", render_mode="rgb_array")
 episode = record_episode(lap_env, car.agent, seed=0, max_steps=60 if FAST else 1000)
 print(episode)
 frame_strip(episode, n=6, title="the PPO car on track3 (unseen)")
-plt.savefig("09_lap.png", dpi=80)
 plt.show()
 show_animation(episode, fps=20, max_frames=20 if FAST else 150, title="PPO car, track3")
 
