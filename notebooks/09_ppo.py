@@ -82,6 +82,7 @@ fig, ax = plt.subplots(figsize=(6, 3))
 ax.plot(a[:, 0], density, label=r"$\pi(a|s)$: $\mu = 1.5$, $\sigma = 0.6$")
 ax.hist(np.clip(samples, -2, 2), bins=80, density=True, alpha=0.4, label="clip(sample, -2, 2)")
 ax.axvline(2, color="k", lw=0.8, ls="--")
+ax.set_ylim(0, 1.5)  # the spike of clipped samples at 2 goes far higher
 ax.set_xlabel("action a (Pendulum's torque, bounds +-2)")
 ax.legend(fontsize=8)
 plt.tight_layout()
@@ -91,8 +92,8 @@ print(f"entropy {gaussian_entropy(log_std):.3f} nats; share of samples clipped t
 
 # %% [markdown]
 # **What you should see:** the bell curve centred at 1.5, and the clipped samples piling up in a
-# spike at the bound 2 (about 20 % of them): the environment gets 2, the policy's gradient still
-# sees where the sample really fell.
+# spike at the bound 2 (cut off at the top of the plot; about 20 % of them): the environment
+# gets 2, the policy's gradient still sees where the sample really fell.
 #
 # ## Generalised advantage estimation
 #
@@ -127,9 +128,11 @@ plt.show()
 
 # %% [markdown]
 # **What you should see:** with $\lambda = 0$ only the crash step is negative ($-0.5 - 0.5 =
-# -1$); with $\lambda = 0.95$ or 1 the steps before it share the blame, more the closer they are.
-# After the crash the advantages are small and positive (0.1 + 0.99 * 0.5 - 0.5); none of the
-# crash leaks into them, because the trace stops at an episode's end.
+# -1$) and every other step has the small TD error $0.1 + 0.99 \cdot 0.5 - 0.5 = 0.095$; with
+# $\lambda = 0.95$ or 1 the steps before the crash share the blame, more the closer they are.
+# After the crash the advantages are positive, the 0.095s of the later steps added up along
+# the trace, which ends at the time limit (step 11 is its own delta again); none of the crash
+# leaks into them, because the trace stops at an episode's end.
 #
 # ## The clipped objective
 #

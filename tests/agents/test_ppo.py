@@ -181,3 +181,16 @@ def test_bad_input_names_the_argument():
         discrete.observe(obs, 2, 0.0, obs, *flags)
     with pytest.raises(TypeError, match="PPO needs a Box action space"):
         PPO(OBS, Box(-1.0, 1.0, shape=(2, 2)))
+
+
+def test_time_horizon_cuts_the_trace_where_it_ends_and_restarts_after_episode_ends():
+    agent = PPO(OBS, ACT, seed=0, hidden=(4,), buffer_size=40, batch_size=40, time_horizon=4)
+    rng = np.random.default_rng(0)
+    for t in range(10):
+        obs, a, r, nxt, term, trunc = transitions(rng, agent, 2)
+        term[1] = t == 5  # copy 1's episode ends at step 5: its horizon restarts there
+        agent.observe_batch(obs, a, r, nxt, term, trunc)
+    ro = agent.rollout
+    np.testing.assert_array_equal(np.flatnonzero(ro.truncated[:10, 0]), [3, 7])
+    np.testing.assert_array_equal(np.flatnonzero(ro.truncated[:10, 1]), [3, 9])
+    np.testing.assert_array_equal(np.flatnonzero(ro.terminated[:10, 1]), [5])
