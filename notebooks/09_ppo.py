@@ -200,7 +200,12 @@ plt.tight_layout()
 plt.show()
 
 # %% [markdown]
-# **What you should see:** PENDULUM_TEXT
+# **What you should see:** the returns start near $-1200$ (the pendulum hangs and spins at
+# random) and climb as the policy learns to swing up. Not every seed gets there: of five fresh
+# seeds (11-15, 200,000 steps each, `note-16a.md`), seed 13 passed $-200$ after 80,000 steps
+# (greedy mean $-182$ over 20 episodes), while seed 11, the one run here, climbs to about $-500$
+# by 50,000 steps and then stays near $-570$ to the end: a local optimum that PPO's small,
+# clipped steps do not leave. The dashed line is $-200$.
 #
 # ## Parallel actors: copies in processes
 #
@@ -224,7 +229,12 @@ for backend in ("sync",) if FAST else ("sync", "async"):  # FAST: no processes t
               f"{rate:7.0f} steps/s")  # fmt: skip
 
 # %% [markdown]
-# **What you should see:** THROUGHPUT_TEXT
+# **What you should see:** in one process, two copies take about twice as long per vector step
+# as one, so the steps per second hardly change; with processes the copies step at the same
+# time, but each step now crosses a process boundary (pickling the action and the
+# observation), which for an environment as cheap as Pendulum costs more than it saves. Parallel
+# actors pay off when one environment step is expensive (a physics engine, a game), and only
+# when the cores are free: on a busy machine the processes wait for a core.
 #
 # ## The car: 16 rays, throttle and steering
 #
@@ -271,7 +281,13 @@ plt.tight_layout()
 plt.show()
 
 # %% [markdown]
-# **What you should see:** CAR_TEXT
+# **What you should see:** the mean return rises from about $-0.2$ (cars crash within a few
+# checkpoints) to above 1 after 250,000 steps: more and more episodes end with a lap. But look
+# at how little has been learned *per step*: the thesis's configuration makes 30 gradient steps
+# per 10,240 environment steps (3 epochs of 10 batches of 1024), so 300,000 steps are only 870
+# Adam steps at a learning rate of at most 3e-4, and $\log\sigma$ has hardly moved from 0. The
+# driving still comes from the noise: the *mean* action (what `explore=False` plays) barely
+# presses the throttle. The thesis trained for 1.5 million steps per brain.
 #
 # ## Seen and unseen tracks
 
@@ -306,7 +322,10 @@ show(race_table(CentreLineDriver(), "unseen", laps=laps, max_lap_steps=max_lap),
      "centre-line driver, unseen tracks")  # fmt: skip
 
 # %% [markdown]
-# **What you should see:** TABLE_TEXT
+# **What you should see:** after 300,000 steps with the thesis's configuration, the greedy car
+# (the mean of the Gaussian) finishes no lap on any unseen track: it barely moves, so each race
+# stops at the 3,000-step limit (NaN lap times). The centre-line driver laps every track. See
+# `note-16a.md` for the runs with more gradient steps per sample.
 #
 # ## A lap
 
