@@ -50,11 +50,13 @@ EVAL_EPISODES = 20
 
 
 def run_tinyrl(seed, steps, config):
+    cpu = time.process_time()
     run = train_ppo(
         "Pendulum-v1", steps=steps, seed=seed, num_envs=4, config=config, verbose=0,
         final_episodes=EVAL_EPISODES,
     )  # fmt: skip
-    return run.train_time, run.evaluation.mean
+    cpu = time.process_time() - cpu  # includes the final evaluation (a few percent)
+    return run.train_time, cpu, run.evaluation.mean
 
 
 def run_sb3(seed, steps, c: PPOConfig):
@@ -93,9 +95,9 @@ def run_sb3(seed, steps, c: PPOConfig):
         device="cpu",
         verbose=0,
     )
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     model.learn(steps)
-    train_time = time.perf_counter() - start
+    train_time, cpu = time.perf_counter() - start, time.process_time() - cpu
     env.training = False
     eval_env = gymnasium.make("Pendulum-v1")
 
@@ -103,28 +105,30 @@ def run_sb3(seed, steps, c: PPOConfig):
         action, _ = model.predict(env.normalize_obs(obs[None]), deterministic=True)
         return action[0]
 
-    return train_time, evaluate(eval_env, policy, EVAL_EPISODES, seed=1000 + seed).mean
+    return train_time, cpu, evaluate(eval_env, policy, EVAL_EPISODES, seed=1000 + seed).mean
 
 
 def learning(args):
     config = PPOConfig.pendulum()
     print(f"Pendulum-v1, {args.steps:,} steps per seed, 4 copies, PPOConfig.pendulum():")
     print(f"  {config}\n")
-    print("seed   tinyrl s   SB3 s   ratio   tinyrl return   SB3 return")
-    ratios, ours, theirs = [], [], []
+    print("seed   tinyrl s (cpu)   SB3 s (cpu)   ratio (cpu)   tinyrl return   SB3 return")
+    ratios, cpu_ratios, ours, theirs = [], [], [], []
     for seed in range(args.first_seed, args.first_seed + args.seeds):
-        t_ours, r_ours = run_tinyrl(seed, args.steps, config)
-        t_sb3, r_sb3 = run_sb3(seed, args.steps, config)
+        t_ours, c_ours, r_ours = run_tinyrl(seed, args.steps, config)
+        t_sb3, c_sb3, r_sb3 = run_sb3(seed, args.steps, config)
         ratios.append(t_sb3 / t_ours)
+        cpu_ratios.append(c_sb3 / c_ours)
         ours.append(r_ours)
         theirs.append(r_sb3)
         print(
-            f"{seed:4d} {t_ours:10.1f} {t_sb3:7.1f} {t_sb3 / t_ours:7.2f}x {r_ours:14.1f} "
-            f"{r_sb3:12.1f}",
+            f"{seed:4d} {t_ours:8.1f} ({c_ours:5.1f}) {t_sb3:7.1f} ({c_sb3:5.1f}) "
+            f"{t_sb3 / t_ours:6.2f}x ({c_sb3 / c_ours:4.2f}x) {r_ours:12.1f} {r_sb3:12.1f}",
             flush=True,
         )
     print(
-        f"\nmedian ratio {np.median(ratios):.2f}x (SB3 time / tinyrl time); mean return "
+        f"\nmedian ratio {np.median(ratios):.2f}x wall clock, {np.median(cpu_ratios):.2f}x CPU "
+        f"time (SB3 / tinyrl); mean return "
         f"tinyrl {np.mean(ours):.1f}, SB3 {np.mean(theirs):.1f}; seeds at -200 or better: "
         f"tinyrl {sum(r >= -200 for r in ours)}/{len(ours)}, "
         f"SB3 {sum(r >= -200 for r in theirs)}/{len(theirs)}"
