@@ -229,12 +229,15 @@ for backend in ("sync",) if FAST else ("sync", "async"):  # FAST: no processes t
               f"{rate:7.0f} steps/s")  # fmt: skip
 
 # %% [markdown]
-# **What you should see:** in one process, two copies take about twice as long per vector step
-# as one, so the steps per second hardly change; with processes the copies step at the same
-# time, but each step now crosses a process boundary (pickling the action and the
-# observation), which for an environment as cheap as Pendulum costs more than it saves. Parallel
-# actors pay off when one environment step is expensive (a physics engine, a game), and only
-# when the cores are free: on a busy machine the processes wait for a core.
+# **What you should see:** two copies in *one* process give nearly twice the steps per second
+# of one copy (320 -> 622 in the run written up in `note-16a.md`): Pendulum's step is so cheap
+# that most of the time goes into the policy's forward pass and Python's overhead, paid once per
+# vector step whatever the number of copies. Two *processes* gave no gain here (316 steps/s): each
+# step now sends the actions and observations between processes, which costs more than
+# Pendulum's step. Processes pay when one environment step is expensive: for RaceTrack (16 rays
+# cast against every wall, a few milliseconds per step) two processes ran 1.6x faster than one
+# (196 against 123 steps/s, `benchmarks/bench_ppo.py --throughput`), on a machine whose cores
+# were shared with other jobs.
 #
 # ## The car: 16 rays, throttle and steering
 #
