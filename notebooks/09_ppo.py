@@ -260,17 +260,23 @@ plt.show()
 print("ray readings:", np.round(obs, 1))
 
 # %% [markdown]
-# ## Training the car with the thesis's configuration
+# ## Training the car
 #
 # `PPOConfig.thesis()` is the thesis's `trainer_config.yaml`: batch 1024, buffer 10240,
 # $\epsilon$ 0.2, $\beta$ 1e-3, $\lambda$ 0.95, $\gamma$ 0.99, learning rate 3e-4 decaying
-# linearly, 3 epochs, two hidden layers of 128, time horizon 64, normalised inputs. Sixteen
-# cars drive at once (`VectorRaceTrack`, one set of NumPy operations for all of them), on the
-# seen tracks; the evaluation drives tracks the car has never seen.
+# linearly, 3 epochs, two hidden layers of 128, time horizon 64, normalised inputs. It makes only
+# 30 gradient steps per 10,240 environment steps (3 epochs of 10 batches of 1024): after 300,000
+# steps, 870 Adam steps at a learning rate of at most 3e-4, its $\log\sigma$ had hardly moved
+# from 0 and its mean action barely pressed the throttle (the thesis trained 1.5 million steps
+# per brain). `tinyrl train ppo RaceTrack-v0` therefore uses PPO's usual defaults
+# (`PPOConfig()`: buffer 2048, minibatches of 64, 10 epochs, 320 gradient steps per buffer).
+# Sixteen cars drive at once (`VectorRaceTrack`, one set of NumPy operations for all of them)
+# on the seen tracks; the evaluation drives tracks the car has never seen.
 
 # %%
-print(PPOConfig.thesis())
-car_steps = 1_024 if FAST else 500_000
+print("the thesis's:", PPOConfig.thesis())
+print("used here:   ", PPOConfig())
+car_steps = 1_024 if FAST else 150_000
 fast = {"env_kwargs": {"track": "seen", "max_episode_steps": 50}} if FAST else {}
 car = train_ppo("RaceTrack-v0", steps=car_steps, seed=0, verbose=0, final_episodes=4, **fast)
 print(car.summary("RaceTrack-v0"))
@@ -284,13 +290,10 @@ plt.tight_layout()
 plt.show()
 
 # %% [markdown]
-# **What you should see:** the mean return rises from about $-0.2$ (cars crash within a few
-# checkpoints) to above 1 after 250,000 steps: more and more episodes end with a lap. But look
-# at how little has been learned *per step*: the thesis's configuration makes 30 gradient steps
-# per 10,240 environment steps (3 epochs of 10 batches of 1024), so 300,000 steps are only 870
-# Adam steps at a learning rate of at most 3e-4, and $\log\sigma$ has hardly moved from 0. The
-# driving still comes from the noise: the *mean* action (what `explore=False` plays) barely
-# presses the throttle. The thesis trained for 1.5 million steps per brain.
+# **What you should see:** the mean return of the episodes rises from about 0 (cars crash after
+# a few checkpoints) to almost 3 by 125,000 steps, when about 3 in 4 episodes end with a lap
+# (+1, plus 0.1 per checkpoint); $\log\sigma$ of the steering falls to about $-0.3$ while that of
+# the throttle stays near 0.
 #
 # ## Seen and unseen tracks
 
@@ -325,20 +328,21 @@ show(race_table(CentreLineDriver(), "unseen", laps=laps, max_lap_steps=max_lap),
      "centre-line driver, unseen tracks")  # fmt: skip
 
 # %% [markdown]
-# **What you should see:** after 300,000 steps with the thesis's configuration, the greedy car
-# (the mean of the Gaussian) finishes no lap on any unseen track: it barely moves, so each race
-# stops at the 3,000-step limit (NaN lap times). The centre-line driver laps every track. See
-# `note-16a.md` for the runs with more gradient steps per sample.
+# **What you should see:** the greedy car (the mean of the Gaussian) laps three of the four unseen
+# tracks in about 30 s a lap, 91-98 % of it at full throttle, with 0 to 1 crashes per lap; on
+# track3, the hand-made one with tight turns, it does not finish a lap. The centre-line driver
+# is slower (30-40 s) but never crashes. (3-lap races, from the 150,000-step run of seed 0;
+# `note-16a.md` has the numbers.)
 #
 # ## A lap
 
 # %%
-lap_env = make("RaceTrack-v0", track="track3", render_mode="rgb_array")
+lap_env = make("RaceTrack-v0", track="random8", render_mode="rgb_array")
 episode = record_episode(lap_env, car.agent, seed=0, max_steps=60 if FAST else 1000)
 print(episode)
-frame_strip(episode, n=6, title="the PPO car on track3 (unseen)")
+frame_strip(episode, n=6, title="the PPO car on random8 (unseen)")
 plt.show()
-show_animation(episode, fps=20, max_frames=20 if FAST else 150, title="PPO car, track3")
+show_animation(episode, fps=20, max_frames=20 if FAST else 150, title="PPO car, random8")
 
 # %% [markdown]
 # **Try it:** `PPOConfig.thesis(beta=0)` (no entropy bonus), `time_horizon=None`, or

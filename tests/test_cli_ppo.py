@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from tinyrl.agents import PPO
+from tinyrl.agents import PPO, PPOConfig
 from tinyrl.cli import main
 
 
@@ -18,14 +18,14 @@ def test_train_ppo_pendulum_writes_model_and_curve(tmp_path, capsys):
     assert agent.steps == 800 and not agent.spec.discrete
 
 
-def test_train_ppo_racetrack_uses_the_thesis_preset_and_the_batched_env(tmp_path):
+def test_train_ppo_racetrack_uses_its_preset_and_the_batched_env(tmp_path):
     from tinyrl.agents import train_ppo
 
     kwargs = {"track": "seen", "max_episode_steps": 20}  # short episodes: a quick test
     run = train_ppo("RaceTrack-v0", steps=480, verbose=0, final_episodes=1, env_kwargs=kwargs,
                     out=tmp_path)  # fmt: skip
     agent = PPO.load(run.model_path)
-    assert agent.config.buffer_size == 10240 and agent.config.hidden == (128, 128)
+    assert agent.config == PPOConfig(total_steps=480)
     assert agent.steps == 480 and run.agent.num_envs == 16 and run.history.episodes >= 16
     action = agent.act(np.full(16, 20.0, dtype=np.float32), explore=False)
     assert action.shape == (2,) and np.all(np.abs(action) <= 1)

@@ -6,8 +6,9 @@ envs in tinyrl's vector env; any other id is Gymnasium's, in its ``SyncVectorEnv
 :class:`~tinyrl.agents.ppo.PPO` on it with :func:`~tinyrl.agents.vector_training.train_vector`
 (progress bar, an evaluation every ``eval_every`` steps), evaluates the final greedy policy
 on unseen starts and saves the model. The preset follows the env id (:data:`PRESETS`): the
-Pendulum configuration for ``Pendulum-v1``, the thesis's for ``RaceTrack-v0``, the defaults
-otherwise. The command line only parses its arguments and draws the curve.
+Pendulum configuration for ``Pendulum-v1``, the defaults otherwise (:data:`PRESETS` says why
+not the thesis's for ``RaceTrack-v0``). The command line only parses its arguments and
+draws the curve.
 """
 
 from __future__ import annotations
@@ -25,8 +26,18 @@ __all__ = ["PPORun", "train_ppo", "make_env", "PRESETS"]
 # env id -> (preset, copies, default budget, training env kwargs, evaluation env kwargs)
 PRESETS = {
     "Pendulum-v1": (PPOConfig.pendulum, 4, 200_000, {}, {}),
-    # the thesis trains on seen tracks; the final evaluation drives the unseen ones
-    "RaceTrack-v0": (PPOConfig.thesis, 16, 1_000_000, {"track": "seen"}, {"track": "unseen"}),
+    # 16 cars on the seen tracks; the final evaluation drives the unseen ones. PPOConfig's
+    # defaults, not the thesis's: with 30 gradient steps per 10,240 samples the thesis's
+    # configuration had not learned to drive after 300k steps (note-16a.md), the defaults
+    # lap unseen tracks after 150k. respawn="start": after a crash the next episode starts
+    # at the start line (VectorRaceTrack's checkpoint respawn failed once, issue 16b).
+    "RaceTrack-v0": (
+        PPOConfig,
+        16,
+        150_000,
+        {"track": "seen", "respawn": "start"},
+        {"track": "unseen"},
+    ),  # fmt: skip
 }
 
 
