@@ -105,8 +105,10 @@ class PPOConfig:
         lambda 0.95, lr 1e-3 decaying linearly, no entropy bonus; observations normalised.
         Chosen on seeds 0 and 1 at 100k steps: with rewards also scaled
         by the running std of the return, seed 1 stalled near -650; without, it reached
-        -211 (8 copies of 256 steps instead: -228; lr 3e-4: -235). Results on fresh seeds
-        are in ``benchmarks/bench_ppo.py``'s docstring.
+        -211 (8 copies of 256 steps instead: -228; lr 3e-4: -235). On fresh seeds 11-15,
+        with a 200k-step budget, 3 of 5 reached a 20-episode greedy mean of -200 (seeds 13,
+        14, 12 after 80k, 90k, 150k steps); seeds 11 and 15 stayed on a plateau near -570
+        and -590 from 50k steps on.
         """
         pendulum = dict(
             buffer_size=4096,
