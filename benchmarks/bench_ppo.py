@@ -21,6 +21,13 @@ What differs, and cannot be made equal: SB3 updates its observation statistics a
 (tinyrl after each rollout, so that a rollout is scored by the policy that collected it) and
 samples in PyTorch; so the two runs of a seed are different runs of the same algorithm.
 
+Measured (``--seeds 2 --steps 40960``, the 2-core machine at load ~2-5, one run): seed 0
+tinyrl 16.3 s (16.8 s CPU, with its final evaluation) vs SB3 72.7 s (55.8 s CPU); seed 1 30.2 s
+(14.7 s) vs 78.7 s (63.2 s): median **3.53x wall clock, 3.81x CPU time**. Returns after 40,960
+steps: tinyrl -1061.6 / -942.1, SB3 -809.5 / -658.2: at this budget SB3 had learned more on
+both seeds (one difference: SB3 normalises observations with statistics updated at every
+step, tinyrl from the second rollout on). The 200k-step, 5-seed comparison was not run.
+
 **Throughput** (``--throughput``): environment steps per second of collecting experience with
 tinyrl's PPO (``act_batch`` on a batch of observations, then a vector step), on Pendulum-v1 in
 Gymnasium's ``SyncVectorEnv`` (in this process) and ``AsyncVectorEnv`` (one process per
