@@ -131,11 +131,15 @@ def _run_exercises(args) -> int:
 
 
 # -- tinyrl train --------------------------------------------------------------------------
-def _dqn_env_id(text: str) -> str:
-    """argparse type: the id of a registered tinyrl env with spaces a DQN can learn."""
-    from tinyrl.agents.dqn_inputs import check_spaces
-    from tinyrl.envs import make
-
+def _env_id(text: str, algorithm: str) -> str:
+    """The id of an env whose spaces ``algorithm`` can learn on: for DQN a tinyrl id, for
+    PPO also a gymnasium one (Pendulum-v1). Else an ``argparse.ArgumentTypeError``."""
+    if algorithm == "ppo":
+        from tinyrl.agents.ppo_parts import check_spaces
+        from tinyrl.agents.run_ppo import make_env as make
+    else:
+        from tinyrl.agents.dqn_inputs import check_spaces
+        from tinyrl.envs import make
     try:
         env = make(text)
         if len(getattr(env.observation_space, "shape", ()) or ()) < 2:  # frames: REINFORCE's
@@ -146,17 +150,32 @@ def _dqn_env_id(text: str) -> str:
     return text
 
 
+class _EnvId(argparse.Action):
+    """ENV, checked for the algorithm given before it (argparse has set it by then)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        try:
+            setattr(namespace, self.dest, _env_id(values, namespace.algorithm))
+        except argparse.ArgumentTypeError as error:
+            parser.error(f"argument ENV: {error}")
+
+
 def _train_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("algorithm", choices=["dqn", "reinforce"], help="the agent (dqn, reinforce)")
     p.add_argument(
-        "env_id", metavar="ENV", type=_dqn_env_id, help="a tinyrl env id, e.g. CartPole-v1"
+        "algorithm", choices=["dqn", "reinforce", "ppo"], help="the agent (dqn, reinforce or ppo)"
+    )
+    p.add_argument(
+        "env_id",
+        metavar="ENV",
+        action=_EnvId,
+        help="a tinyrl env id, e.g. CartPole-v1 (ppo: also gymnasium's, e.g. Pendulum-v1)",
     )
     p.add_argument(
         "--steps",
         type=_positive_int,
         default=None,
-        help="environment steps (default 50000 for dqn, or the env's preset: Highway-v0 "
-        "150000; 5000000 for reinforce)",
+        help="environment steps (default: dqn 50000 or the env's preset, Highway-v0 150000; "
+        "reinforce 5000000; ppo the env's preset)",
     )
     p.add_argument("--seed", type=_seed, default=0, help="seed of agent and env (default 0)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/dqn-ENV-seedS)")
@@ -165,16 +184,17 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
 
 def _run_train(args) -> int:
     from tinyrl.agents.run import train_dqn
+    from tinyrl.agents.run_ppo import train_ppo
     from tinyrl.plot.curves import save_learning_curve
 
     out = args.out or os.path.join("runs", f"{args.algorithm}-{args.env_id}-seed{args.seed}")
-    if args.algorithm == "reinforce":
+    if args.algorithm == "reinforce":  # its own summary and points-per-game curve
         from tinyrl.agents.run_reinforce import run_command
 
         return run_command(args.env_id, steps=args.steps, seed=args.seed, out=out, quiet=args.quiet)
-    run = train_dqn(
-        args.env_id, steps=args.steps, seed=args.seed, out=out, verbose=0 if args.quiet else 1
-    )
+    job = {"dqn": train_dqn, "ppo": train_ppo}[args.algorithm]
+    budget = {} if args.steps is None else {"steps": args.steps}
+    run = job(args.env_id, **budget, seed=args.seed, out=out, verbose=0 if args.quiet else 1)
     print(run.summary(args.env_id))
     if run.history.episodes == 0:  # a curve needs at least one episode's return
         print(
@@ -183,7 +203,9 @@ def _run_train(args) -> int:
         )
         return 0
     curve = save_learning_curve(
-        run.history, os.path.join(out, "learning_curve.png"), title=f"DQN on {args.env_id}"
+        run.history,
+        os.path.join(out, "learning_curve.png"),
+        title=f"{args.algorithm.upper()} on {args.env_id}",
     )
     print(f"saved {run.model_path} and {curve}")
     return 0
@@ -230,11 +252,13 @@ SUBCOMMANDS = (
     ),
     Subcommand(
         "train",
-        "train a DQN on an environment, save model and curve",
+        "train a DQN, REINFORCE or PPO agent on an environment, save model and curve",
         "Train a DQN (tinyrl.agents.DQN, default hyper-parameters or the env's preset) "
         "with a progress bar, stop once an evaluation reaches the environment's reward threshold, "
         "evaluate 100 greedy episodes, and write DIR/model.npz and "
-        "DIR/learning_curve.png.",
+        "DIR/learning_curve.png. ppo: PPO (tinyrl.agents.PPO) from parallel copies with "
+        "the env's preset (Pendulum-v1, RaceTrack-v0), 20 greedy episodes. reinforce: "
+        "REINFORCE on Pong-v0 from 50 games at once, until it wins more points than it loses.",
         _train_arguments,
         _run_train,
     ),
