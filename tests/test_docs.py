@@ -31,6 +31,8 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 SCREENSHOTS = ROOT / "docs" / "_build" / "screenshots"
 EXECUTED = "05_q_learning"
 
+pytestmark = pytest.mark.xdist_group("docs")  # one worker builds the site, once
+
 needs_chromium = pytest.mark.skipif(
     CHROMIUM is None, reason="no chromium on PATH (Debian: apt-get install chromium)"
 )

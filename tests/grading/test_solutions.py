@@ -20,6 +20,9 @@ HEADER = re.compile(r"^# expect: fails=(\S+) mistake=(\S+)", re.MULTILINE)
 MUTANT_FILES = sorted(glob.glob(os.path.join(MUTANTS, "[0-9][0-9]_*.py")))
 
 
+pytestmark = pytest.mark.xdist_group("graded-reports")  # one worker grades them, once
+
+
 def _mutant_cases():
     return [pytest.param(p, id=os.path.basename(p)[:-3]) for p in MUTANT_FILES]
 
