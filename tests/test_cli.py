@@ -111,9 +111,13 @@ def test_train_with_fewer_steps_than_an_episode_saves_the_model_and_says_no_curv
         (["train", "dqn", "NoSuchEnv-v0"], "ENV: make: no environment registered with id="),
         (["train", "dqn", "GridWorld-v0"], "ENV: DQN needs a Box observation space"),
         (["digits", "--seed", "-1"], "--seed: must be an integer >= 0; got -1"),
+        (["train", "dqn", "Pong-v0", "--steps", "10"], "ENV: DQN needs a Box observation space"),
+        (["train", "ppo", "Pong-v0"], "ENV: PPO needs a Box observation space of shape"),
+        (["train", "reinforce", "RaceTrack-v0"], "ENV: reinforce: expected Pong-v0"),
     ],
-    ids=["seed", "steps", "unknown-env", "discrete-env", "digits-seed"],
-)
+    ids=["seed", "steps", "unknown-env", "discrete-env", "digits-seed", "dqn-frames",
+         "ppo-frames", "reinforce-not-pong"],
+)  # fmt: skip
 def test_bad_arguments_are_one_line_and_exit_code_2(argv, message, capsys):
     with pytest.raises(SystemExit) as info:
         main(argv)  # --seed -1 used to end in numpy's traceback, after the env was made
@@ -142,3 +146,12 @@ def test_tinyrl_train_dqn_highway_uses_its_preset(tmp_path, monkeypatch, capsys)
     assert (out / "learning_curve.png").stat().st_size > 0
     agent = DQN.load(out / "model.npz")
     assert agent.obs_shape == (203,) and agent.config.hidden == (64, 64)
+
+
+def test_train_out_that_is_a_file_is_one_line_and_exit_code_2(tmp_path, capsys):
+    target = tmp_path / "a-file"
+    target.write_text("not a folder")
+    assert main(["train", "dqn", "CartPole-v1", "--steps", "10", "--out", str(target)]) == 2
+    err = capsys.readouterr().err
+    assert f"--out: expected a folder, got the file {target}" in err and "Traceback" not in err
+    assert target.read_text() == "not a folder"

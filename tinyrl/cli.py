@@ -134,6 +134,13 @@ def _run_exercises(args) -> int:
 def _env_id(text: str, algorithm: str) -> str:
     """The id of an env whose spaces ``algorithm`` can learn on: for DQN a tinyrl id, for
     PPO also a gymnasium one (Pendulum-v1). Else an ``argparse.ArgumentTypeError``."""
+    if algorithm == "reinforce":  # its job is the talk's: Pong from pixels
+        if text != "Pong-v0":
+            raise argparse.ArgumentTypeError(
+                f"reinforce: expected Pong-v0 (the job trains REINFORCE from Pong's pixels), "
+                f"got {text}"
+            )
+        return text
     if algorithm == "ppo":
         from tinyrl.agents.ppo_parts import check_spaces
         from tinyrl.agents.run_ppo import make_env as make
@@ -142,8 +149,7 @@ def _env_id(text: str, algorithm: str) -> str:
         from tinyrl.envs import make
     try:
         env = make(text)
-        if len(getattr(env.observation_space, "shape", ()) or ()) < 2:  # frames: REINFORCE's
-            check_spaces(env.observation_space, env.action_space)
+        check_spaces(env.observation_space, env.action_space)
     except (TypeError, ValueError) as error:
         raise argparse.ArgumentTypeError(str(error)) from error
     env.close()
@@ -178,7 +184,7 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
         "reinforce 5000000; ppo the env's preset)",
     )
     p.add_argument("--seed", type=_seed, default=0, help="seed of agent and env (default 0)")
-    p.add_argument("--out", metavar="DIR", help="output folder (default runs/dqn-ENV-seedS)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default runs/ALGORITHM-ENV-seedS)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -188,6 +194,9 @@ def _run_train(args) -> int:
     from tinyrl.plot.curves import save_learning_curve
 
     out = args.out or os.path.join("runs", f"{args.algorithm}-{args.env_id}-seed{args.seed}")
+    if os.path.exists(out) and not os.path.isdir(out):
+        print(f"tinyrl train: --out: expected a folder, got the file {out}", file=sys.stderr)
+        return 2
     if args.algorithm == "reinforce":  # its own summary and points-per-game curve
         from tinyrl.agents.run_reinforce import run_command
 
