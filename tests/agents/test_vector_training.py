@@ -158,3 +158,18 @@ def test_native_next_step_env_is_named_in_the_error():
 def test_docstring_examples():
     result = doctest.testmod(vector_training_module)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_a_gymnasium_backend_without_gymnasium_says_how_to_get_it(monkeypatch):
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_gymnasium(name, *args, **kwargs):
+        if name == "gymnasium":
+            raise ImportError("No module named 'gymnasium'")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_gymnasium)
+    with pytest.raises(ModuleNotFoundError, match=r'needs gymnasium \(pip install "\.\[gym\]"'):
+        make_vector_env("CartPole-v1", 2, backend="async")

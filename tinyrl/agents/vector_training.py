@@ -93,8 +93,13 @@ def make_vector_env(env_id: str, num_envs: int, *, backend: str = "tinyrl", **kw
             [lambda: make(env_id, **kwargs) for _ in range(num_envs)],
             autoreset_mode=AutoresetMode.SAME_STEP,
         )
-    import gymnasium
-
+    try:
+        import gymnasium
+    except ImportError as error:
+        raise ModuleNotFoundError(
+            f'backend: "{backend}" is Gymnasium\'s vector env and needs gymnasium '
+            f'(pip install ".[gym]" from a clone); backend="tinyrl" needs nothing more'
+        ) from error
     if env_id.startswith("tinyrl/"):  # gymnasium imports the plugin named before the ":"
         env_id = "tinyrl.gym:" + env_id
     fns = [lambda: gymnasium.make(env_id, **kwargs) for _ in range(num_envs)]
