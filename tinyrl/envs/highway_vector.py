@@ -23,7 +23,7 @@ import numpy as np
 from tinyrl._checks import check_int
 from tinyrl.envs.highway import SPEED_LIMIT, START_SPEED, Highway, Roads, place_cars
 from tinyrl.envs.highway_obs import InputWindow
-from tinyrl.envs.vector import AutoresetMode, VectorEnv, batch_space
+from tinyrl.envs.vector import AutoresetMode, VectorEnv, batch_space, check_vector_actions
 
 __all__ = ["VectorHighway"]
 
@@ -71,17 +71,7 @@ class VectorHighway(VectorEnv):
     def step(self, actions):
         if self.roads is None:
             raise ValueError("VectorHighway.step: call reset() before step()")
-        actions = np.asarray(actions)
-        if (
-            actions.shape != (self.num_envs,)
-            or actions.dtype.kind not in "iu"
-            or actions.min() < 0
-            or actions.max() > 4
-        ):
-            raise ValueError(
-                f"actions: expected integers in 0..4 of shape ({self.num_envs},), got "
-                f"{actions.dtype} array of shape {actions.shape}"
-            )
+        actions = check_vector_actions(actions, self.num_envs, 5)
         K, done = self.single.n_cars + 1, self.prev_done
         # a road done last step draws nothing now: its generator's next draws start it again
         u = np.stack(

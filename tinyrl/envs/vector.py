@@ -33,7 +33,7 @@ import numpy as np
 from tinyrl._checks import check_choice, check_int, fail
 from tinyrl.envs.spaces import Box, Discrete, MultiDiscrete
 
-__all__ = ["AutoresetMode", "VectorEnv", "SyncVectorEnv", "batch_space"]
+__all__ = ["AutoresetMode", "VectorEnv", "SyncVectorEnv", "batch_space", "check_vector_actions"]
 
 
 class AutoresetMode(str, Enum):
@@ -56,6 +56,31 @@ def batch_space(space, n: int):
             dtype=space.dtype,
         )
     raise TypeError(f"batch_space: expected a Discrete or Box space, got {space}")
+
+
+def check_vector_actions(
+    actions, num_envs: int, n_actions: int, *, allow_bool: bool = False
+) -> np.ndarray:
+    """The actions of a batched ``Discrete(n_actions)`` env as an array of shape (num_envs,).
+
+    The one check of tinyrl's native vector envs: integers in 0..n_actions-1 (bools too
+    when ``allow_bool``), one per copy; anything else is a ``ValueError`` naming ``actions``.
+    """
+    actions = np.asarray(actions)
+    if (
+        actions.shape != (num_envs,)
+        or actions.dtype.kind not in ("iub" if allow_bool else "iu")
+        or actions.min() < 0
+        or actions.max() > n_actions - 1
+    ):
+        values = ", ".join(str(a) for a in range(n_actions))
+        choices = f"{{{values}}}" if n_actions <= 3 else f"0..{n_actions - 1}"
+        raise ValueError(
+            f"actions: expected integers in {choices} of shape ({num_envs},), "
+            f"got {actions.dtype} array of shape {actions.shape}"
+            f"{'' if actions.size == 0 else f' with values {np.unique(actions)[:5]}'}"
+        )
+    return actions
 
 
 class VectorEnv:

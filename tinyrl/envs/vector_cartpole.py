@@ -23,7 +23,7 @@ from tinyrl._checks import check_choice, check_int
 from tinyrl.envs.cartpole import CartPole, _reset_bounds
 from tinyrl.envs.rendering import cartpole_frame
 from tinyrl.envs.spaces import Discrete
-from tinyrl.envs.vector import AutoresetMode, VectorEnv, batch_space
+from tinyrl.envs.vector import AutoresetMode, VectorEnv, batch_space, check_vector_actions
 
 __all__ = ["VectorCartPole"]
 
@@ -90,18 +90,7 @@ class VectorCartPole(VectorEnv):
     def step(self, actions):
         if self.state is None:
             raise ValueError("VectorCartPole.step: call reset() before step()")
-        actions = np.asarray(actions)
-        if (
-            actions.shape != (self.num_envs,)
-            or actions.dtype.kind not in "iub"
-            or actions.min() < 0
-            or actions.max() > 1
-        ):
-            raise ValueError(
-                f"actions: expected integers in {{0, 1}} of shape ({self.num_envs},), "
-                f"got {actions.dtype} array of shape {actions.shape}"
-                f"{'' if actions.size == 0 else f' with values {np.unique(actions)[:5]}'}"
-            )
+        actions = check_vector_actions(actions, self.num_envs, 2, allow_bool=True)
         state = self.state  # (4, N), updated in place
         x, x_dot, theta, theta_dot = state  # views, (N,) each
         force = self._force[actions]  # (N,)

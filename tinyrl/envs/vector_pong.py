@@ -25,7 +25,7 @@ from tinyrl._checks import check_bool, check_choice, check_int, check_number
 from tinyrl.envs.pong import OPPONENT_SPEED, check_frame_shape, pong_rgb
 from tinyrl.envs.pong_core import PongCore
 from tinyrl.envs.spaces import Box, Discrete
-from tinyrl.envs.vector import AutoresetMode, VectorEnv, batch_space
+from tinyrl.envs.vector import AutoresetMode, VectorEnv, batch_space, check_vector_actions
 
 __all__ = ["VectorPong"]
 
@@ -100,18 +100,7 @@ class VectorPong(VectorEnv):
     def step(self, actions):
         if self.steps is None:
             raise ValueError("VectorPong.step: call reset() before step()")
-        actions = np.asarray(actions)
-        if (
-            actions.shape != (self.num_envs,)
-            or actions.dtype.kind not in "iu"
-            or actions.min() < 0
-            or actions.max() > 2
-        ):
-            raise ValueError(
-                f"actions: expected integers in {{0, 1, 2}} of shape ({self.num_envs},), "
-                f"got {actions.dtype} array of shape {actions.shape}"
-                f"{'' if actions.size == 0 else f' with values {np.unique(actions)[:5]}'}"
-            )
+        actions = check_vector_actions(actions, self.num_envs, 3)
         rewards = self.core.step(actions.astype(np.int64))  # (N,)
         self.steps += 1
         terminated = self.core.won()
