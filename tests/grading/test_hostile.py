@@ -94,10 +94,39 @@ def _lost(attack, rows, checks):
     return lost, wanted
 
 
+def _ppid(pid: str) -> str | None:
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as f:
+            return f.read().rsplit(b")", 1)[1].split()[1].decode()  # field 4, after (comm)
+    except (OSError, IndexError):
+        return None
+
+
+def _graded_by_another_worker(pid: str) -> bool:
+    """True for a live child of another pytest-xdist worker's grader (a test running beside
+    this one), which is not ours to count: its ancestors reach a sibling worker (a process
+    with our controller as parent) before us. An escaped process is re-parented away from
+    every worker, so it is still counted."""
+    if "PYTEST_XDIST_WORKER" not in os.environ:
+        return False  # one process: every child is ours
+    me, controller = str(os.getpid()), str(os.getppid())
+    pid = _ppid(pid)
+    while pid not in (None, "0", "1"):
+        if pid == me:
+            return False
+        parent = _ppid(pid)
+        if parent == controller:
+            return True  # pid is another worker
+        pid = parent
+    return False
+
+
 def _our_children(pids=False):
     """Processes still running one of our sandboxed children or an attack's shell."""
     found = []
     for pid in filter(str.isdigit, os.listdir("/proc")):
+        if _graded_by_another_worker(pid):
+            continue
         try:
             with open(f"/proc/{pid}/cmdline", "rb") as f:
                 cmdline = f.read().replace(b"\0", b" ").decode(errors="replace")
