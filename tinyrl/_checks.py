@@ -35,6 +35,7 @@ __all__ = [
     "check_int",
     "check_number",
     "check_probability",
+    "config_from",
     "describe",
     "fail",
 ]
@@ -299,3 +300,34 @@ def check_reward(reward, name: str = "reward") -> float:
     if type(reward) in _FLOAT_TYPES and math.isfinite(reward):
         return float(reward)
     return check_number(name, reward)
+
+
+def config_from(owner: str, config_class, config, overrides: dict):
+    """``config`` (an instance of the dataclass ``config_class``, or None for its defaults)
+    with ``overrides`` replacing fields: what an agent's ``__init__(config=, **overrides)``
+    builds. A config of another type, or an override that is not a field, is a
+    ``TypeError`` naming ``owner`` and listing the fields.
+
+    >>> from dataclasses import dataclass
+    >>> @dataclass(frozen=True)
+    ... class ToyConfig:
+    ...     lr: float = 0.1
+    >>> config_from("Toy", ToyConfig, None, {"lr": 0.5})
+    ToyConfig(lr=0.5)
+    >>> config_from("Toy", ToyConfig, None, {"lrr": 0.5})
+    Traceback (most recent call last):
+    ...
+    TypeError: unknown Toy hyper-parameter(s) ['lrr']; the fields of ToyConfig are ['lr']
+    """
+    import dataclasses
+
+    name = config_class.__name__
+    if config is not None and not isinstance(config, config_class):
+        fail("config", f"a {name} or None", config, error=ArgumentTypeError)
+    fields = [f.name for f in dataclasses.fields(config_class)]
+    unknown = sorted(set(overrides) - set(fields))
+    if unknown:
+        raise TypeError(
+            f"unknown {owner} hyper-parameter(s) {unknown}; the fields of {name} are {fields}"
+        )
+    return dataclasses.replace(config or config_class(), **overrides)

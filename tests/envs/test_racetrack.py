@@ -210,8 +210,11 @@ def test_a_track_that_does_not_close_is_refused():
     [
         ({"track": "track9"}, r"track: expected one of track1"),
         ({"track": []}, r"track: expected at least one track"),
-        ({"rays_see": "walls"}, r"rays_see: expected a tuple of kinds"),
+        ({"rays_see": "walls"}, r"rays_see: expected a tuple of one or more kinds"),
+        ({"rays_see": ()}, r"rays_see: expected a tuple of one or more kinds"),
+        ({"rays_see": None}, r"rays_see: expected a tuple of one or more kinds"),
         ({"collide_with": ("walls", "trees")}, r"collide_with: expected a tuple of kinds"),
+        ({"collide_with": None}, r"collide_with: expected a tuple of kinds"),
         ({"respawn": "random"}, r"respawn: expected one of"),
     ],
 )
@@ -230,6 +233,17 @@ def test_bad_track_arguments_name_the_argument():
         track_from_pieces("t", pieces, n_checkpoints=500)
     with pytest.raises(ValueError, match=r"pieces: expected pieces \('S', length\)"):
         track_from_pieces("t", [("U", 3)], n_checkpoints=5)
+
+
+def test_a_car_that_collides_with_nothing_never_crashes():
+    env = RaceTrack(collide_with=())
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    for _ in range(300):
+        obs, reward, terminated, truncated, info = env.step(rng.uniform(-1, 1, size=2))
+        assert not terminated and np.isfinite(obs).all()
+        if truncated:
+            env.reset()
 
 
 def test_a_bool_action_is_refused():

@@ -23,17 +23,14 @@ and gradient-norm clipping, soft target updates, Adam or RMSprop (the default is
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
 from tinyrl._checks import (
-    ArgumentTypeError,
     check_choice,
     check_index,
     check_int,
     check_observation,
-    fail,
+    config_from,
 )
 from tinyrl.agents import dqn_files
 from tinyrl.agents.dqn_config import LOSSES, OPTIMIZERS, DQNConfig
@@ -165,15 +162,7 @@ class DQN:
         seed=None,
         **hyperparameters,
     ):
-        if config is not None and not isinstance(config, DQNConfig):
-            fail("config", "a DQNConfig or None", config, error=ArgumentTypeError)
-        unknown = set(hyperparameters) - {f.name for f in dataclasses.fields(DQNConfig)}
-        if unknown:
-            raise TypeError(
-                f"unknown DQN hyper-parameter(s) {sorted(unknown)}; the fields of "
-                f"DQNConfig are {[f.name for f in dataclasses.fields(DQNConfig)]}"
-            )
-        self.config = c = dataclasses.replace(config or DQNConfig(), **hyperparameters)
+        self.config = c = config_from("DQN", DQNConfig, config, hyperparameters)
         self.observation_space, self.action_space = observation_space, action_space
         self.obs_shape, self.n_actions, self._first_action = check_spaces(
             observation_space, action_space

@@ -29,7 +29,6 @@ Discrete ones.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -39,6 +38,7 @@ from tinyrl._checks import (
     check_finite_array,
     check_int,
     check_observation,
+    config_from,
     fail,
 )
 from tinyrl.agents.ppo_config import PPOConfig
@@ -257,15 +257,7 @@ class PPO:
     """
 
     def __init__(self, observation_space, action_space, *, config=None, seed=None, **overrides):
-        if config is not None and not isinstance(config, PPOConfig):
-            fail("config", "a PPOConfig or None", config, error=ArgumentTypeError)
-        fields = {f.name for f in dataclasses.fields(PPOConfig)}
-        if set(overrides) - fields:
-            raise TypeError(
-                f"unknown PPO hyper-parameter(s) {sorted(set(overrides) - fields)}; "
-                f"the fields of PPOConfig are {sorted(fields)}"
-            )
-        self.config = c = dataclasses.replace(config or PPOConfig(), **overrides)
+        self.config = c = config_from("PPO", PPOConfig, config, overrides)
         self.observation_space, self.action_space = observation_space, action_space
         self.obs_shape, self.spec = check_spaces(observation_space, action_space)
         self.seed = check_int("seed", seed, low=0, allow_none=True)

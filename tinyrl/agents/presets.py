@@ -38,6 +38,11 @@ class Preset:
     score : str or None
         ``"highway"``: also score the agent by the lecture's protocol,
         ``score_runs`` runs of ``score_minutes`` simulated minutes (10 of 30).
+    select_every, select_start, select_runs, select_minutes : int, int, int, float
+        With ``score="highway"`` and ``select_every`` set, the model kept is the best of
+        checkpoints taken every ``select_every`` steps from ``select_start`` on, scored by the
+        same protocol on ``select_runs`` validation roads of ``select_minutes`` minutes
+        (:class:`~tinyrl.agents.checkpoints.KeepBest`); ``None``: the last network.
     """
 
     env_kwargs: dict = field(default_factory=dict)
@@ -49,6 +54,10 @@ class Preset:
     score: str | None = None
     score_runs: int = 10
     score_minutes: float = 30.0
+    select_every: int | None = None
+    select_start: int = 0
+    select_runs: int = 5
+    select_minutes: float = 10.0
 
 
 HIGHWAY_INPUT = dict(

@@ -22,7 +22,13 @@ import dataclasses
 
 import numpy as np
 
-from tinyrl._checks import ArgumentTypeError, check_finite_array, check_index, check_int, fail
+from tinyrl._checks import (
+    check_finite_array,
+    check_index,
+    check_int,
+    config_from,
+    fail,
+)
 from tinyrl.agents.reinforce_config import REINFORCEConfig
 from tinyrl.agents.reinforce_sparse import is_sparse, sparse_backward, sparse_forward
 from tinyrl.nn import MLP
@@ -139,9 +145,7 @@ class REINFORCE:
     def __init__(
         self, observation_space, action_space, *, config=None, seed=None, **hyperparameters
     ):
-        if config is not None and not isinstance(config, REINFORCEConfig):
-            fail("config", "a REINFORCEConfig or None", config, error=ArgumentTypeError)
-        self.config = c = dataclasses.replace(config or REINFORCEConfig(), **hyperparameters)
+        self.config = c = config_from("REINFORCE", REINFORCEConfig, config, hyperparameters)
         if not hasattr(observation_space, "shape") or not observation_space.shape:
             fail(
                 "observation_space",

@@ -15,6 +15,7 @@ import pathlib
 import time
 from dataclasses import dataclass
 
+from tinyrl.agents.checkpoints import KeepBest
 from tinyrl.agents.dqn import DQN
 from tinyrl.agents.presets import PRESETS, Preset
 from tinyrl.agents.training import Evaluation, History, evaluate, train
@@ -49,6 +50,7 @@ class DQNRun:
     train_time: float
     model_path: pathlib.Path | None
     score: object = None  # a HighwayScore for Highway-v0 (the lecture's protocol), else None
+    checkpoints: KeepBest | None = None  # the checkpoint selection, when the preset has one
 
     @property
     def solved(self) -> bool:
@@ -68,6 +70,12 @@ class DQNRun:
             else f"; score {self.score.median:.2f} mph (median of {len(self.score.speeds)} "
             f"runs of {self.score.minutes:g} simulated minutes)"
         )
+        keep = self.checkpoints
+        if keep is not None and keep.best_steps is not None:
+            score += (
+                f"; kept the checkpoint at {keep.best_steps:,} steps (validation score "
+                f"{keep.best_score:.2f}, best of {len(keep.scores)})"
+            )
         return (
             f"{env_id}: mean return {e.mean:.1f} +- {e.std:.1f} over {len(e.returns)} greedy "
             f"episodes after {self.history.total_steps:,} steps "
@@ -154,6 +162,15 @@ def train_dqn(
         state["final"] = result if result.mean >= threshold else None
         return state["final"] is not None
 
+    keep = None
+    if preset.score == "highway" and preset.select_every:
+        from tinyrl.envs.highway_score import evaluate_highway
+
+        def validation_score(agent) -> float:  # roads seed + 3000..: neither training nor test
+            runs, minutes = preset.select_runs, preset.select_minutes
+            return evaluate_highway(agent, runs, minutes, seed=seed + 3000, **env_kwargs).median
+
+        keep = KeepBest(validation_score, preset.select_every, start=preset.select_start)
     start = time.perf_counter()
     history = train(
         env,
@@ -161,12 +178,14 @@ def train_dqn(
         total_steps=steps,
         seed=seed,
         verbose=verbose,
-        callbacks=solved,
+        callbacks=(solved,) if keep is None else (solved, keep),
         eval_env=eval_env,
         eval_every=eval_every,
         eval_episodes=eval_episodes,
     )
     train_time = time.perf_counter() - start
+    if keep is not None:
+        keep.restore(agent)
     evaluation = state["final"] or evaluate(
         eval_env, agent, n_episodes=final_episodes, seed=seed + 1000
     )
@@ -182,4 +201,4 @@ def train_dqn(
         score = evaluate_highway(
             agent, preset.score_runs, preset.score_minutes, seed=seed + 2000, **env_kwargs
         )
-    return DQNRun(agent, history, evaluation, threshold, train_time, model_path, score)
+    return DQNRun(agent, history, evaluation, threshold, train_time, model_path, score, keep)

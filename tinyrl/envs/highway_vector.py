@@ -23,6 +23,7 @@ import numpy as np
 from tinyrl._checks import check_int
 from tinyrl.envs.highway import SPEED_LIMIT, START_SPEED, Highway, Roads, place_cars
 from tinyrl.envs.highway_obs import InputWindow
+from tinyrl.envs.registry import check_options
 from tinyrl.envs.vector import AutoresetMode, VectorEnv, batch_space, check_vector_actions
 
 __all__ = ["VectorHighway"]
@@ -49,7 +50,8 @@ class VectorHighway(VectorEnv):
         self.max_episode_steps = check_int(
             "max_episode_steps", max_episode_steps, low=1, allow_none=True
         )
-        self.single = Highway(**options)  # checks the options; its spaces are ours
+        check_options("VectorHighway", Highway, options)
+        self.single = Highway(**options)  # checks the options' values; its spaces are ours
         self.single_observation_space = self.single.observation_space
         self.single_action_space = self.single.action_space
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)

@@ -97,10 +97,19 @@ def car_corners(x, y, heading):
     )
 
 
-def check_kinds(name, kinds):
-    """``kinds`` as a tuple of names from :data:`KINDS` (a ValueError naming ``name`` otherwise)."""
-    if isinstance(kinds, str) or not all(isinstance(k, str) and k in KINDS for k in kinds):
-        fail(name, f"a tuple of kinds from {KINDS}", kinds)
+def check_kinds(name, kinds, *, allow_empty=True):
+    """``kinds`` as a tuple of names from :data:`KINDS` (a ValueError naming ``name`` otherwise).
+
+    ``collide_with=()`` is a car that never crashes; ``rays_see`` needs at least one kind
+    (``allow_empty=False``): rays that see nothing read nothing."""
+    what = f"a tuple of {'' if allow_empty else 'one or more '}kinds from {KINDS}"
+    if (
+        isinstance(kinds, str)
+        or not isinstance(kinds, (tuple, list, set, frozenset))
+        or not all(isinstance(k, str) and k in KINDS for k in kinds)
+        or not (allow_empty or kinds)
+    ):
+        fail(name, what, kinds)
     return tuple(k for k in KINDS if k in kinds)
 
 
@@ -165,7 +174,7 @@ class RaceCars:
 
     def configure(self, rays_see, collide_with):
         """Set what the rays see and what counts as a crash (e.g. a curriculum lesson)."""
-        self.rays_see = check_kinds("rays_see", rays_see)
+        self.rays_see = check_kinds("rays_see", rays_see, allow_empty=False)
         self.collide_with = check_kinds("collide_with", collide_with)
         self.see_mask = np.array([k in self.rays_see for k in KINDS])
         self.collide_mask = np.array([k in self.collide_with for k in KINDS])
@@ -266,7 +275,8 @@ class RaceCars:
         nearest thing of a kind in ``collide_with`` (C,); for the cars ``ids`` if given."""
         per_kind = self.distances(ids)  # (C, R, 3)
         obs = per_kind[:, :, self.see_mask].min(axis=-1)  # (C, R)
-        nearest = per_kind[:, :, self.collide_mask].min(axis=(1, 2))  # (C,)
+        colliders = per_kind[:, :, self.collide_mask]  # (C, R, kinds that count)
+        nearest = colliders.min(axis=(1, 2), initial=np.inf)  # (C,); inf: nothing counts
         return obs, nearest
 
     def move(self, throttle, steer):

@@ -16,6 +16,7 @@ registers every id here as ``tinyrl/Name-vN`` in gymnasium's registry too (:mod:
 from __future__ import annotations
 
 import importlib
+import inspect
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -104,6 +105,23 @@ def spec(id: str) -> EnvSpec:
     return registry[key]
 
 
+def check_options(name: str, constructor, options: dict) -> None:
+    """A ``TypeError`` naming ``name`` and its options if ``options`` has a key that
+    ``constructor`` does not take (rather than Python's ``__init__() got an unexpected
+    keyword argument``, which names a class the user never wrote)."""
+    try:
+        parameters = inspect.signature(constructor).parameters
+    except (TypeError, ValueError):  # no signature to read: let the call speak
+        return
+    kinds = (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters.values()):
+        return
+    known = [n for n, p in parameters.items() if p.kind in kinds]
+    unknown = sorted(set(options) - set(known))
+    if unknown:
+        raise TypeError(f"{name}: unknown option(s) {unknown}; its options are {known}")
+
+
 def make(id: str, *, max_episode_steps=None, render_mode=None, **kwargs):
     """Build a registered environment.
 
@@ -130,7 +148,9 @@ def make(id: str, *, max_episode_steps=None, render_mode=None, **kwargs):
     arguments = {**env_spec.kwargs, **kwargs}
     if render_mode is not None:
         arguments["render_mode"] = render_mode
-    env = env_spec.load()(**arguments)
+    entry = env_spec.load()
+    check_options(id, entry, arguments)
+    env = entry(**arguments)
     env.unwrapped.spec = EnvSpec(
         env_spec.id,
         env_spec.entry_point,

@@ -1,0 +1,96 @@
+"""KeepBest: the best checkpoint's weights come back, scores are taken once per interval."""
+
+import doctest
+
+import numpy as np
+import pytest
+
+from tinyrl.agents import DQN, checkpoints, make_vector_env, train, train_vector
+from tinyrl.agents.checkpoints import KeepBest
+from tinyrl.envs import make
+
+
+def test_module_doctest():
+    assert doctest.testmod(checkpoints).failed == 0
+
+
+def _agent(env, seed=0):
+    return DQN(env.observation_space, env.action_space, hidden=(16,), seed=seed, learning_starts=50)
+
+
+def test_restore_gives_back_the_best_checkpoints_weights():
+    env = make("CartPole-v1")
+    agent = _agent(env)
+    probe = np.random.default_rng(0).normal(size=(8, 4))
+    outputs = {}
+
+    def score(a):  # the score of checkpoint i is a fixed pattern; the 2nd is the best
+        i = len(outputs)
+        outputs[i] = a.q_values(probe).copy()
+        return [1.0, 5.0, 2.0, 3.0, 0.0, 4.0][i % 6]
+
+    keep = KeepBest(score, every=200, start=400)
+    train(env, agent, total_steps=1_600, seed=0, verbose=0, callbacks=keep)
+    assert keep.scores[0][0] >= 400
+    assert keep.best_score == 5.0 and keep.best_steps == keep.scores[1][0]
+    assert not np.allclose(agent.q_values(probe), outputs[1])  # it kept learning after
+    keep.restore(agent)
+    np.testing.assert_array_equal(agent.q_values(probe), outputs[1])
+
+
+def test_one_score_per_interval_even_when_episodes_are_longer():
+    env = make("CartPole-v1")
+    agent = _agent(env)
+    keep = KeepBest(lambda a: 0.0, every=3)  # CartPole episodes are longer than 3 steps
+    history = train(env, agent, total_steps=300, seed=0, verbose=0, callbacks=keep)
+    steps = [s for s, _ in keep.scores]
+    assert steps == sorted(set(steps)) and len(steps) <= history.episodes
+    assert keep.best_steps == steps[0]  # ties keep the first
+
+
+def test_restore_without_a_checkpoint_leaves_the_agent_alone():
+    env = make("CartPole-v1")
+    agent = _agent(env)
+    before = agent.q_values(np.zeros(4)).copy()
+    keep = KeepBest(lambda a: 1.0, every=10_000)
+    train(env, agent, total_steps=100, seed=0, verbose=0, callbacks=keep)
+    assert keep.scores == [] and keep.best_score is None
+    after = agent.q_values(np.zeros(4)).copy()
+    keep.restore(agent)
+    np.testing.assert_array_equal(agent.q_values(np.zeros(4)), after)
+    assert before.shape == after.shape
+
+
+def test_works_with_train_vector():
+    class Batch:  # a minimal batch agent with a network attribute
+        def __init__(self):
+            self.inner = _agent(make("CartPole-v1"))
+            self.q_network = self.inner.q_network
+
+        def act_batch(self, obs, explore=True):
+            return np.array([self.inner.act(o, explore) for o in obs])
+
+        def observe_batch(self, obs, actions, rewards, next_obs, terminated, truncated):
+            for row in zip(obs, actions, rewards, next_obs, terminated, truncated):
+                self.inner.observe(*row)
+            return {}
+
+    envs = make_vector_env("CartPole-v1", 2)
+    keep = KeepBest(lambda a: float(len(keep.scores)), every=100)  # later is better
+    train_vector(envs, Batch(), total_steps=600, seed=0, verbose=0, callbacks=keep)
+    assert len(keep.scores) >= 3 and keep.best_steps == keep.scores[-1][0]
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(score=3.0, every=10), "score: expected a callable"),
+        (dict(score=len, every=0), "every: expected"),
+        (dict(score=len, every=10, start=-1), "start: expected"),
+        (dict(score=len, every=10, networks="q_network"), "networks: expected"),
+        (dict(score=len, every=10, networks=()), "networks: expected"),
+    ],
+)
+def test_bad_arguments_name_themselves(kwargs, match):
+    with pytest.raises((TypeError, ValueError), match=match):
+        KeepBest(**kwargs)
