@@ -1,5 +1,7 @@
 """``tinyrl train ppo ENV``: gymnasium's Pendulum and tinyrl's RaceTrack, files, bad ENV."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -12,7 +14,8 @@ def test_train_ppo_pendulum_writes_model_and_curve(tmp_path, capsys):
     assert main(["train", "ppo", "Pendulum-v1", "--steps", "800", "--quiet", "--out",
                  str(tmp_path)]) == 0  # fmt: skip
     out = capsys.readouterr().out
-    assert "Pendulum-v1: PPO mean return" in out and "from 4 copies" in out
+    assert "Pendulum-v1: PPO mean return" in out and " steps of 4 copies, " in out
+    assert re.search(r"updates, \d+ s; the evaluation \d+ s\)", out)
     assert (tmp_path / "learning_curve.png").stat().st_size > 1000
     agent = PPO.load(tmp_path / "model.npz")
     assert agent.steps == 800 and not agent.spec.discrete

@@ -163,6 +163,27 @@ def test_vector_env_equals_single_envs_step_by_step():
             assert reward[i] == r and truncated[i] == tr and not terminated[i]
 
 
+def test_vector_env_renders_each_road_as_the_single_env_does():
+    envs = VectorHighway(3, render_mode="rgb_array", lanes_side=2)
+    singles = [Highway(render_mode="rgb_array", lanes_side=2) for _ in range(3)]
+    assert envs.render() is None  # nothing to draw before the first reset
+    envs.reset(seed=4)
+    for i, e in enumerate(singles):
+        e.reset(seed=4 + i)
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        actions = rng.integers(0, 5, 3)
+        envs.step(actions)
+        for e, a in zip(singles, actions):
+            e.step(int(a))
+    frames = envs.render()
+    assert len(frames) == 3 and frames[0].shape == (480, 168, 3) and frames[0].dtype == np.uint8
+    for frame, e in zip(frames, singles):
+        assert np.array_equal(frame, e.render())
+    assert not np.array_equal(frames[0], frames[1])
+    assert VectorHighway(2).render() is None  # no render_mode
+
+
 def test_always_speed_up_stays_below_the_limit_because_of_the_safety_system():
     crowded = evaluate_highway(always(H.SPEED_UP), runs=4, minutes=3, seed=0)
     empty = evaluate_highway(always(H.SPEED_UP), runs=2, minutes=3, seed=0, n_cars=0)

@@ -79,22 +79,25 @@ def make_env(env_id: str, **kwargs):
 @dataclass
 class PPORun:
     """What :func:`train_ppo` returns: the agent, its ``History``, the final greedy
-    ``Evaluation`` (``final_episodes`` episodes from seed + 1000), seconds of training and
-    the model's path (or None)."""
+    ``Evaluation`` (``final_episodes`` episodes from seed + 1000), seconds of training, the
+    model's path (or None) and seconds of the final evaluation."""
 
     agent: PPO
     history: History
     evaluation: Evaluation
     train_time: float
     model_path: pathlib.Path | None
+    eval_time: float = 0.0
 
     def summary(self, env_id: str) -> str:
         """The one-line result the command prints."""
         e, a = self.evaluation, self.agent
         return (
             f"{env_id}: PPO mean return {e.mean:.1f} +- {e.std:.1f} over {len(e.returns)} greedy "
-            f"episodes after {self.history.total_steps:,} steps from {a.num_envs} copies "
-            f"({a.updates} updates, {self.train_time:.0f} s)"
+            f"episodes after {self.history.total_steps:,} steps "
+            f"({self.history.total_steps // a.num_envs:,} steps of {a.num_envs} copies, "
+            f"{a.updates} updates, {self.train_time:.0f} s; the evaluation "
+            f"{self.eval_time:.0f} s)"
         )
 
 
@@ -193,9 +196,10 @@ def train_ppo(
         envs.close()
     train_time = time.perf_counter() - start
     evaluation = evaluate(eval_env, agent, n_episodes=final_episodes, seed=seed + 1000)
+    eval_time = time.perf_counter() - start - train_time
     model_path = None
     if out is not None:
         model_path = pathlib.Path(out) / "model.npz"
         model_path.parent.mkdir(parents=True, exist_ok=True)
         agent.save(model_path)
-    return PPORun(agent, history, evaluation, train_time, model_path)
+    return PPORun(agent, history, evaluation, train_time, model_path, eval_time)

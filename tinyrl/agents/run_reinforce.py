@@ -194,7 +194,8 @@ def run_command(env_id: str, *, steps, seed: int, out, quiet: bool) -> int:
     run = train_reinforce(steps=steps or DEFAULT_STEPS, seed=seed, out=out, verbose=int(not quiet))
     print(run.summary())
     if len(run.won) == 0:
-        print(f"saved {out}/model.npz; no learning curve: no game finished in {steps} steps")
+        moves = run.history.total_steps
+        print(f"saved {out}/model.npz; no learning curve: no game finished in {moves:,} moves")
         return 0
     curve = save_points_curve(run.won, os.path.join(out, "learning_curve.png"))
     print(f"saved {out}/model.npz and {curve}")

@@ -212,6 +212,13 @@ class Roads:
         respawn(self.lane, self.x, self.v, self.active, self.top, self.behind_side, u)
         return taken
 
+    def select(self, i: int) -> Roads:
+        """Road ``i`` alone, as a ``Roads`` of one road (arrays (1, K), copies)."""
+        road = object.__new__(Roads)
+        for name in ("lane", "x", "top", "v", "active", "behind_side"):
+            setattr(road, name, getattr(self, name)[i : i + 1].copy())
+        return road
+
     def patch(self, lanes_side, patches_ahead, patches_behind):
         """Each red car's input patch, flattened: (B, S)."""
         from tinyrl.envs.highway_obs import grid_patch, occupancy_grid  # it imports this module

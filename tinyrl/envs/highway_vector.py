@@ -18,6 +18,8 @@ the roads run forever, as the lecture's 30-minute evaluation needs.
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
 from tinyrl._checks import check_int
@@ -57,6 +59,21 @@ class VectorHighway(VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.roads = None
+
+    def render(self):
+        """Every road's picture as :meth:`Highway.render` draws it: a tuple of ``num_envs``
+        (480, 168, 3) uint8 frames; None unless made with ``render_mode="rgb_array"`` (and
+        before the first reset)."""
+        if self.single.render_mode is None or self.roads is None:
+            return None
+        from tinyrl.envs.highway_render import highway_frame
+
+        view = copy.copy(self.single)  # its options; one road at a time
+        frames = []
+        for i in range(self.num_envs):
+            view.roads = self.roads.select(i)
+            frames.append(highway_frame(view))
+        return tuple(frames)
 
     def reset(self, *, seed=None, options=None):
         """Road i is seeded with ``seed + i`` (its own generator, as ``Highway(seed=seed + i)``)."""
