@@ -194,3 +194,19 @@ def test_time_horizon_cuts_the_trace_where_it_ends_and_restarts_after_episode_en
     np.testing.assert_array_equal(np.flatnonzero(ro.truncated[:10, 0]), [3, 7])
     np.testing.assert_array_equal(np.flatnonzero(ro.truncated[:10, 1]), [3, 9])
     np.testing.assert_array_equal(np.flatnonzero(ro.terminated[:10, 1]), [5])
+
+
+def test_act_errors_describe_the_users_observation_not_the_internal_batch():
+    from tinyrl.envs import make
+    from tinyrl.envs.spaces import Box, Discrete
+
+    env = make("CartPole-v1")
+    agent = PPO(env.observation_space, env.action_space, seed=0)
+    with pytest.raises(
+        ValueError, match=r"obs: expected an array of shape \(4,\), got shape \(3,\)"
+    ):
+        agent.act(np.zeros(3))
+    with pytest.raises(ValueError, match=r"obs: expected an array of shape \(4,\), got shape \(\)"):
+        agent.act("abc")
+    with pytest.raises(ValueError, match=r"action_space.n: expected an int >= 2"):
+        PPO(Box(-1, 1, shape=(2,)), Discrete(1))

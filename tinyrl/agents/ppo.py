@@ -329,8 +329,8 @@ class PPO:
 
     def act(self, obs, explore: bool = True):
         """One action for one observation (n_features,): an int, or an (act_dim,) array."""
-        obs = self._check_obs("obs", np.asarray(obs)[None] if np.ndim(obs) == 1 else obs, 1)
-        a = self.act_batch(obs, explore)[0]
+        obs = check_observation("obs", obs, self.obs_shape)  # names the user's shape
+        a = self.act_batch(obs[None], explore)[0]
         return int(a) if self.spec.discrete else a
 
     # -- learning -----------------------------------------------------------------------

@@ -55,7 +55,7 @@ def check_spaces(observation_space, action_space) -> tuple[tuple, ActionSpec]:
             f"PPO needs a Box observation space of shape (n_features,), got {observation_space!r}"
         )
     if getattr(action_space, "n", None) is not None and getattr(action_space, "shape", ()) == ():
-        n = check_int("action_space.n", action_space.n, low=1)
+        n = check_int("action_space.n", action_space.n, low=2)  # one action: nothing to learn
         start = check_int("action_space.start", getattr(action_space, "start", 0))
         return tuple(shape), ActionSpec(True, n, start, dtype=np.int64)
     a_shape = getattr(action_space, "shape", None)
