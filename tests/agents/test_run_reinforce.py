@@ -25,3 +25,19 @@ def test_the_command(tmp_path, capsys):
     agent = REINFORCE.load(tmp_path / "model.npz")
     won, lost = play_games(agent, 2, seed=1, points_to_win=3)
     assert np.all(np.maximum(won, lost) == 3)
+
+
+def test_the_stop_rule_needs_fresh_games_to_confirm_the_training_window():
+    from tinyrl.agents.run_reinforce import train_reinforce
+
+    easy = {"points_to_win": 1, "opponent_speed": 0.0}  # one-point games, a still opponent
+    kwargs = dict(steps=6_000, num_envs=8, frame_shape=(20, 20), window=4, verbose=0)
+    run = train_reinforce(seed=0, confirm_games=4, pong_kwargs=easy, hidden=(8,), **kwargs)
+    assert run.confirmations, "the window was never won: the test's env is not easy enough"
+    games_between = np.diff([m for m, _ in run.confirmations])
+    assert np.all(games_between > 0)
+    if run.beaten_at is not None:  # it stopped on a confirmation that won more than half
+        assert run.beaten_at[0] == run.confirmations[-1][0] and run.confirmations[-1][1] > 0.5
+    assert all(f <= 0.5 for _, f in run.confirmations[:-1])  # failed ones did not stop it
+    alone = train_reinforce(seed=0, confirm_games=0, pong_kwargs=easy, hidden=(8,), **kwargs)
+    assert alone.confirmations == [] and alone.beaten_at is not None  # the window alone

@@ -2,10 +2,13 @@
 
 :func:`train_reinforce` plays ``num_envs`` games of :class:`~tinyrl.envs.VectorPong` at once
 (frame differences, 40x40 by default), trains a :class:`~tinyrl.agents.REINFORCE` with the
-shared :func:`~tinyrl.agents.train_vector` loop, and stops once the agent has won more than
-half of the points of the last ``window`` games (the tracking opponent is beaten) or the
-step budget is spent. It then plays ``eval_games`` fresh games with the sampled policy and
-saves the model, the per-game points and the learning curve.
+shared :func:`~tinyrl.agents.train_vector` loop, and stops once the opponent is beaten or the
+step budget is spent. Beaten means twice: the agent has won more than half of the points of
+its last ``window`` training games, *and* then of ``confirm_games`` fresh games played with
+its sampled moves (a lucky window of training games alone stopped runs whose fresh games
+won 43-47 % of the points). A failed confirmation is retried after ``window`` more games.
+It then plays ``eval_games`` other fresh games with the sampled policy and saves the model,
+the per-game points and the learning curve.
 """
 
 from __future__ import annotations
@@ -14,7 +17,7 @@ import json
 import os
 import pathlib
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -26,10 +29,11 @@ from tinyrl.envs import VectorPong
 
 __all__ = ["REINFORCERun", "train_reinforce", "points_per_game", "play_games", "DEFAULT_STEPS"]
 
-DEFAULT_STEPS = 5_000_000  # moves; the 3 fresh seeds of the notebook beat the opponent sooner
-# The job's REINFORCE settings (notebook 07). sparse_input=True is what the three recorded
-# seeds ran with (it keeps them reproducible bit for bit); BLAS acts ~1.5x faster here.
-JOB_DEFAULTS = {"batch_moves": 5000, "lr": 3e-3, "sparse_input": True}
+DEFAULT_STEPS = 8_000_000  # moves; the 3 fresh seeds of notebook 07 beat the opponent sooner
+# The job's REINFORCE settings (notebook 07). The dense first layer (sparse_input=False) is
+# 1.27x faster here than the sparse one on 40x40 frame differences (60,000 moves: 7.5 s
+# against 9.5 s of CPU); the two compute the same thing (tests/agents/test_reinforce_sparse.py).
+JOB_DEFAULTS = {"batch_moves": 5000, "lr": 3e-3, "sparse_input": False}
 
 
 def points_per_game(returns, points_to_win: int = 21):
@@ -72,7 +76,10 @@ class REINFORCERun:
     won, lost : ndarray of shape (games,)
         Points of each training game.
     beaten_at : (moves, seconds) or None
-        When the last ``window`` games first had more points won than lost.
+        When the opponent was beaten: the last ``window`` games and then ``confirm_games``
+        fresh games had more points won than lost.
+    confirmations : list of (moves, fraction)
+        Every confirmation played: when, and the fraction of its points won.
     eval_won, eval_lost : ndarray of shape (eval_games,)
         Points of the fresh evaluation games (sampled moves, as in training).
     train_time : float
@@ -86,6 +93,7 @@ class REINFORCERun:
     eval_won: np.ndarray
     eval_lost: np.ndarray
     train_time: float
+    confirmations: list = field(default_factory=list)
 
     @property
     def eval_fraction(self) -> float:
@@ -113,9 +121,11 @@ def train_reinforce(
     num_envs: int = 50,
     frame_shape=(40, 40),
     window: int = 10,
+    confirm_games: int = 10,
     eval_games: int = 10,
     stop_when_beaten: bool = True,
     max_seconds: float | None = None,
+    pong_kwargs: dict | None = None,
     out=None,
     verbose: int = 1,
     **hyperparameters,
@@ -126,26 +136,45 @@ def train_reinforce(
     ``result.json`` (also written every 25 games while training runs);
     ``max_seconds`` stops training after that much wall-clock time; ``hyperparameters``
     override :data:`JOB_DEFAULTS` and the fields of :class:`~tinyrl.agents.REINFORCEConfig`.
+    Confirmation games are seeded ``seed + 30_000 + 100 k`` (the k-th), the evaluation games
+    ``seed + 10_000``; ``confirm_games=0`` stops on the training window alone.
+    ``pong_kwargs`` (e.g. ``points_to_win``, ``opponent_speed``) go to every game: training,
+    confirmation and evaluation.
     """
+    pong_kwargs = dict(pong_kwargs or {})
     steps = check_int("steps", steps, low=1)
     window = check_int("window", window, low=1)
-    envs = VectorPong(num_envs, frame_shape=frame_shape, frame_difference=True)
+    confirm_games = check_int("confirm_games", confirm_games, low=0)
+    envs = VectorPong(num_envs, frame_shape=frame_shape, frame_difference=True, **pong_kwargs)
+    points_to_win = pong_kwargs.get("points_to_win", 21)
     agent = REINFORCE(
         envs.single_observation_space,
         envs.single_action_space,
         seed=seed,
         **{**JOB_DEFAULTS, **hyperparameters},
     )
-    beaten = []
+    beaten, confirmations = [], []
     start = time.perf_counter()
+    next_try = {"game": window}  # the first game count at which the window may be checked
+
+    def confirmed(moves) -> bool:
+        if confirm_games == 0:
+            return True
+        seed_k = seed + 30_000 + 100 * len(confirmations)
+        won, lost = play_games(agent, confirm_games, seed=seed_k, **pong_kwargs)
+        confirmations.append((moves, float(won.sum() / max(won.sum() + lost.sum(), 1))))
+        return won.sum() > lost.sum()
 
     def beaten_yet(event) -> bool:
-        won, lost = points_per_game(event.history.returns[-window:])
+        won, lost = points_per_game(event.history.returns[-window:], points_to_win)
+        games = event.episode + 1
+        if not beaten and games >= next_try["game"] and won.sum() > lost.sum():
+            next_try["game"] = games + window  # a failed confirmation waits `window` games
+            if confirmed(event.total_steps):
+                beaten.append((event.total_steps, time.perf_counter() - start))
         elapsed = time.perf_counter() - start
-        if not beaten and len(won) >= window and won.sum() > lost.sum():
-            beaten.append((event.total_steps, elapsed))
         if out is not None and event.episode % 25 == 24:
-            _save(out, seed, event.history, beaten, elapsed, agent=None)
+            _save(out, seed, event.history, beaten, elapsed, None, confirmations, points_to_win)
         return (bool(beaten) and stop_when_beaten) or (
             max_seconds is not None and elapsed > max_seconds
         )
@@ -154,21 +183,31 @@ def train_reinforce(
         envs, agent, total_steps=steps, seed=seed, callbacks=[beaten_yet], verbose=verbose
     )
     train_time = time.perf_counter() - start
-    won, lost = points_per_game(history.returns)
-    eval_won, eval_lost = play_games(agent, eval_games, seed=seed + 10_000)
+    won, lost = points_per_game(history.returns, points_to_win)
+    eval_won, eval_lost = play_games(agent, eval_games, seed=seed + 10_000, **pong_kwargs)
     run = REINFORCERun(
-        agent, history, won, lost, beaten[0] if beaten else None, eval_won, eval_lost, train_time
+        agent,
+        history,
+        won,
+        lost,
+        beaten[0] if beaten else None,
+        eval_won,
+        eval_lost,
+        train_time,
+        confirmations,
     )
     if out is not None:
-        _save(out, seed, history, beaten, train_time, agent, eval_won, eval_lost)
+        _save(out, seed, history, beaten, train_time, agent, confirmations, points_to_win,
+              eval_won, eval_lost)  # fmt: skip
     return run
 
 
-def _save(out, seed, history, beaten, train_time, agent, eval_won=(), eval_lost=()):
+def _save(out, seed, history, beaten, train_time, agent, confirmations, points_to_win,
+          eval_won=(), eval_lost=()):  # fmt: skip
     """Write games.npz and result.json (and model.npz when ``agent`` is given) into ``out``."""
     out = pathlib.Path(out)
     os.makedirs(out, exist_ok=True)
-    won, lost = points_per_game(history.returns)
+    won, lost = points_per_game(history.returns, points_to_win)
     if agent is not None:
         agent.save(out / "model.npz")
     np.savez(out / "games.npz", won=won, lost=lost, lengths=history.lengths,
@@ -180,6 +219,7 @@ def _save(out, seed, history, beaten, train_time, agent, eval_won=(), eval_lost=
         "beaten_at_seconds": beaten[0][1] if beaten else None,
         "eval_fraction": float(np.sum(eval_won)) / evaluated if evaluated else None,
         "games": len(won), "finished": agent is not None,
+        "confirmations": [[int(m), f] for m, f in confirmations],
     }  # fmt: skip
     (out / "result.json").write_text(json.dumps(result, indent=1))
 
