@@ -40,14 +40,18 @@ tinyrl.use_single_threaded_blas()  # small networks: one BLAS thread is fastest
 import matplotlib.pyplot as plt
 import numpy as np
 
-from tinyrl.agents import DQN, train
-from tinyrl.agents.presets import HIGHWAY_DQN, HIGHWAY_INPUT
+from tinyrl.agents import DQN, KeepBest, train
+from tinyrl.agents.presets import HIGHWAY_DQN, HIGHWAY_INPUT, PRESETS
 from tinyrl.envs import Highway, evaluate_highway, highway as H, make
 from tinyrl.envs.highway_score import always, random_policy
 from tinyrl.plot import plot_training_run, record_episode, show_animation
 
 RUNS, MINUTES = (3, 0.5) if FAST else (10, 30)  # the lecture's protocol: 10 runs of 30 minutes
-STEPS = 1_500 if FAST else 150_000  # DQN training steps of 0.5 simulated seconds
+PRESET = PRESETS["Highway-v0"]  # what `tinyrl train dqn Highway-v0` runs
+STEPS = 1_500 if FAST else PRESET.steps  # DQN training steps of 0.5 simulated seconds
+# checkpoints every SELECT_EVERY steps, scored on VALIDATION roads (not the test roads 2000..)
+SELECT_EVERY, SELECT_START = (500, 500) if FAST else (PRESET.select_every, PRESET.select_start)
+VAL_RUNS, VAL_MINUTES = (2, 0.5) if FAST else (PRESET.select_runs, PRESET.select_minutes)
 
 # %% [markdown]
 # ## The grid
@@ -171,13 +175,34 @@ for name, policy in baselines.items():
 env = make("Highway-v0", **HIGHWAY_INPUT)
 agent = DQN(env.observation_space, env.action_space, seed=0, **HIGHWAY_DQN)
 print(agent.q_network)
+
+
+def validation_score(agent):
+    """The protocol's median on roads 3000.. (neither training roads nor the test roads)."""
+    return evaluate_highway(agent, VAL_RUNS, VAL_MINUTES, seed=3000, **HIGHWAY_INPUT).median
+
+
+keep = KeepBest(validation_score, every=SELECT_EVERY, start=SELECT_START)
 start = time.process_time()
-history = train(env, agent, total_steps=STEPS, seed=0, verbose=0 if FAST else 1)
+history = train(env, agent, total_steps=STEPS, seed=0, verbose=0 if FAST else 1, callbacks=keep)
 train_cpu = time.process_time() - start
+last_score = validation_score(agent)
+keep.restore(agent)  # the best checkpoint's weights
 print(f"{history.total_steps:,} steps, {agent.updates:,} gradient steps, {train_cpu:.0f} s of CPU")
+print(f"kept the checkpoint at {keep.best_steps:,} steps (validation: {keep.best_score:.2f} mph)")
+print(f"(the last network, at {history.total_steps:,} steps, scored {last_score:.2f} mph there)")
 
 # %%
 ax = plot_training_run(history, title="DQN on Highway-v0 (return = 3 x average speed in mph)")
+plt.show()
+steps_at, val_scores = zip(*keep.scores)
+plt.figure(figsize=(6, 2.6))
+plt.plot(steps_at, val_scores, "o-", label="checkpoint's validation score")
+plt.plot(keep.best_steps, keep.best_score, "r*", ms=14, label="kept")
+plt.axhline(65, color="tab:green", ls="--", label="65 mph target")
+plt.xlabel("training steps")
+plt.ylabel("mph")
+plt.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=8)
 plt.show()
 
 # %% [markdown]

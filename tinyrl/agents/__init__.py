@@ -6,6 +6,7 @@
                    ``sarsa_update``, ``expected_sarsa_update`` first, then the agents)
 - ``training``     ``train`` / ``evaluate`` and the agent protocol (see its docstring)
 - ``history``      what they return: ``History``, ``Evaluation``, ``EpisodeEnd`` (callbacks)
+- ``checkpoints``  ``KeepBest``: a callback that keeps the best-scoring network of a run
 - ``replay``       the replay memory of DQN: a ring buffer with seeded uniform sampling
 - ``dqn``          deep Q-learning on a tinyrl.nn MLP, with a target network (``td_target``,
                    ``double_td_target``, ``q_loss_gradient`` first, then the agent)
@@ -22,6 +23,7 @@
                    ``train_ppo``, the job of ``tinyrl train ppo Pendulum-v1``
 """
 
+from tinyrl.agents.checkpoints import KeepBest
 from tinyrl.agents.dqn import DQN, DQNConfig
 from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy
 from tinyrl.agents.ppo import PPO, PPOConfig
@@ -48,6 +50,7 @@ __all__ = [
     "Sarsa",
     "TabularAgent",
     "EpisodeEnd",
+    "KeepBest",
     "Evaluation",
     "History",
     "as_policy",

@@ -69,10 +69,12 @@ PRESETS = {
     "Highway-v0": Preset(
         env_kwargs=HIGHWAY_INPUT,
         hyperparameters=HIGHWAY_DQN,
-        steps=150_000,
+        steps=200_000,
         eval_every=10_000,
         eval_episodes=2,
         final_episodes=10,
         score="highway",
+        select_every=10_000,
+        select_start=30_000,
     ),
 }
