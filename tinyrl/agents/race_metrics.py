@@ -28,7 +28,7 @@ from tinyrl.agents.training import as_policy
 from tinyrl.envs.race_cars import DT, KINDS
 from tinyrl.envs.racetrack import RaceTrack, resolve_tracks
 
-__all__ = ["RaceMetrics", "throttle_bins", "race_metrics", "race_table"]
+__all__ = ["RaceMetrics", "throttle_bins", "driver_policy", "race_metrics", "race_table"]
 
 BINS = ("full", "medium", "low", "other")
 
@@ -73,6 +73,14 @@ class RaceMetrics:
         return row
 
 
+def driver_policy(driver, env):
+    """obs -> action of a driver on ``env``: its ``act_env(env)`` (it reads the car's state)
+    if it has one, else its greedy ``act`` or the callable itself (``as_policy``)."""
+    if callable(getattr(driver, "act_env", None)):
+        return lambda _obs: driver.act_env(env)
+    return as_policy(driver)
+
+
 def race_metrics(
     driver,
     track,
@@ -104,13 +112,7 @@ def race_metrics(
         fail("track", "one track (race_table measures several)", track)
     track = tracks[0]
     env = RaceTrack(track=track, rays_see=rays_see, collide_with=collide_with)
-    if callable(getattr(driver, "act_env", None)):
-
-        def act(_obs):
-            return driver.act_env(env)
-
-    else:
-        act = as_policy(driver)
+    act = driver_policy(driver, env)
     lap_times = np.full(laps, np.nan)
     shares = np.zeros((laps, 4))
     crashes = np.zeros(laps, dtype=np.int64)
