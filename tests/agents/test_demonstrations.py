@@ -121,3 +121,20 @@ def test_a_file_missing_arrays_is_refused(tmp_path):
     np.savez(path, observations=np.zeros((3, 16)), format="tinyrl-demonstrations-1")
     with pytest.raises(ValueError, match=r"path: expected the arrays .* \(missing \['actions'"):
         load_demonstrations(path)
+
+
+def test_noise_moves_the_car_but_not_the_labels():
+    """With noise the env gets a perturbed action; the pair keeps the expert's own."""
+    from tinyrl.envs.race_driver import CentreLineDriver
+
+    plain = record_demonstrations(laps=1, track="track1", max_steps=60)
+    noisy = record_demonstrations(laps=1, track="track1", max_steps=60, noise=0.3, seed=0)
+    np.testing.assert_array_equal(plain.observations[0], noisy.observations[0])
+    assert not np.array_equal(plain.observations[30], noisy.observations[30])
+    env = RaceTrack(track="track1")  # each label is what the expert does in that state
+    env.reset(seed=0)
+    driver = CentreLineDriver()
+    assert np.all(np.abs(noisy.actions) <= 1.0) and np.all(noisy.actions[:, 0] > 0.15)
+    np.testing.assert_allclose(noisy.actions[0], driver.act_env(env))
+    with pytest.raises(ValueError, match="noise: expected"):
+        record_demonstrations(laps=1, noise=-0.1)

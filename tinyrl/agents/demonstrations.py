@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tinyrl._checks import check_finite_array, check_int, fail
+from tinyrl._checks import check_finite_array, check_int, check_number, fail
 from tinyrl.agents.race_metrics import driver_policy
 from tinyrl.envs.race_cars import KINDS
 from tinyrl.envs.racetrack import RaceTrack, resolve_tracks
@@ -121,6 +121,7 @@ def record_demonstrations(
     rays_see=KINDS,
     collide_with=KINDS,
     max_steps=None,
+    noise=0.0,
 ) -> Demonstrations:
     """Drive ``laps`` laps of ``track`` with ``driver`` and record every (s_t, a_t).
 
@@ -138,6 +139,11 @@ def record_demonstrations(
     max_steps : int, optional
         Stop recording after this many steps even if the laps are not done (default
         ``3000 * laps``); ``Demonstrations.laps`` says how many were.
+    noise : float >= 0, default 0 (the thesis's plain recording)
+        Standard deviation of Gaussian noise added to the action the *env* receives,
+        while the pair records the driver's own action (noise injection, Laskey et al.,
+        2017, "DART"): the car wanders off the expert's line and the recording shows how
+        the expert steers back, the states a clone reaches once it makes an error.
 
     Returns
     -------
@@ -154,13 +160,18 @@ def record_demonstrations(
     env = RaceTrack(track=tracks[0], rays_see=rays_see, collide_with=collide_with)
     act = driver_policy(CentreLineDriver() if driver is None else driver, env)
     low, high = env.action_space.low.astype(np.float64), env.action_space.high.astype(np.float64)
+    noise = check_number("noise", noise, low=0)
+    seed = check_int("seed", seed, low=0)
+    rng = np.random.default_rng(seed)
     observations, actions = [], []
-    obs, _ = env.reset(seed=check_int("seed", seed, low=0))
+    obs, _ = env.reset(seed=seed)
     done_laps = 0
     while done_laps < laps and len(actions) < max_steps:
         action = np.clip(np.asarray(act(obs), dtype=np.float64), low, high)  # (act_dim,)
         observations.append(obs)
         actions.append(action)
+        if noise:
+            action = np.clip(action + noise * rng.standard_normal(action.shape), low, high)
         obs, _, terminated, truncated, info = env.step(action)
         done_laps += bool(info["lap"])
         if terminated or truncated:
