@@ -97,6 +97,15 @@ class PPOConfig:
         return cls(**{**thesis, **overrides})
 
     @classmethod
+    def thesis_gail(cls, **overrides) -> PPOConfig:
+        """The thesis's GAIL configuration (its ``GAIL.yaml``, ``CAIL``): :meth:`thesis`
+        with beta 5e-3 and observations not normalised. (Its ``memory_size`` 256 belongs to
+        a recurrent policy, which ``use_recurrent: false`` switches off.) The GAIL reward
+        signal's own settings are :meth:`tinyrl.agents.gail.GAILConfig.thesis`.
+        """
+        return cls.thesis(**{"beta": 5e-3, "normalize_obs": False, **overrides})
+
+    @classmethod
     def pendulum(cls, **overrides) -> PPOConfig:
         """A configuration for gymnasium's Pendulum-v1, with 4 copies (``num_envs=4``).
 
