@@ -20,10 +20,21 @@
                    and categorical log-probabilities first, then the agent); ``ppo_config``
                    (``PPOConfig.thesis()``), ``ppo_parts``, ``ppo_files``; ``run_ppo``:
                    ``train_ppo``, the job of ``tinyrl train ppo Pendulum-v1``
+- ``demonstrations`` recorded (observation, action) pairs of a driver, as ``.npz``
+- ``behavioural_cloning`` ``BehaviouralCloning`` (``bc_loss`` first): regression on them
+- ``gail``         the discriminator's loss and the GAIL reward, ``Discriminator``,
+                   ``GAILConfig``; ``gail_agent``: ``GAIL``, PPO with the GAIL reward
+- ``curriculum``   ``Curriculum``: lessons switched on a smoothed measure (``smooth``,
+                   ``next_lesson`` first), a ``train_vector`` callback
 """
 
+from tinyrl.agents.behavioural_cloning import BehaviouralCloning
+from tinyrl.agents.curriculum import Curriculum
+from tinyrl.agents.demonstrations import Demonstrations, load_demonstrations, record_demonstrations
 from tinyrl.agents.dqn import DQN, DQNConfig
 from tinyrl.agents.exploration import Boltzmann, EpsilonGreedy
+from tinyrl.agents.gail import GAILConfig
+from tinyrl.agents.gail_agent import GAIL
 from tinyrl.agents.ppo import PPO, PPOConfig
 from tinyrl.agents.reinforce import REINFORCE, REINFORCEConfig
 from tinyrl.agents.replay import Batch, ReplayBuffer
@@ -67,4 +78,11 @@ __all__ = [
     "PPOConfig",
     "PPORun",
     "train_ppo",
+    "Demonstrations",
+    "load_demonstrations",
+    "record_demonstrations",
+    "BehaviouralCloning",
+    "GAIL",
+    "GAILConfig",
+    "Curriculum",
 ]
