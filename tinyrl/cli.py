@@ -134,6 +134,13 @@ def _run_exercises(args) -> int:
 def _env_id(text: str, algorithm: str) -> str:
     """The id of an env whose spaces ``algorithm`` can learn on: for DQN a tinyrl id, for
     PPO also a gymnasium one (Pendulum-v1). Else an ``argparse.ArgumentTypeError``."""
+    if algorithm in ("bc", "gail", "curriculum"):  # issue 17: tinyrl/agents/run_imitation.py
+        from tinyrl.agents.run_imitation import check_env_id
+
+        try:
+            return check_env_id(text)
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(str(error)) from error
     if algorithm == "reinforce":  # its job is the talk's: Pong from pixels
         if text != "Pong-v0":
             raise argparse.ArgumentTypeError(
@@ -168,7 +175,9 @@ class _EnvId(argparse.Action):
 
 def _train_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
-        "algorithm", choices=["dqn", "reinforce", "ppo"], help="the agent (dqn, reinforce or ppo)"
+        "algorithm",
+        choices=["dqn", "reinforce", "ppo", "bc", "gail", "curriculum"],
+        help="the agent (dqn, reinforce or ppo; bc, gail or curriculum on RaceTrack-v0)",
     )
     p.add_argument(
         "env_id",
@@ -201,6 +210,12 @@ def _run_train(args) -> int:
         from tinyrl.agents.run_reinforce import run_command
 
         return run_command(args.env_id, steps=args.steps, seed=args.seed, out=out, quiet=args.quiet)
+    if args.algorithm in ("bc", "gail", "curriculum"):  # record, train, race (issue 17)
+        from tinyrl.agents.run_imitation import run_command
+
+        return run_command(
+            args.algorithm, args.env_id, steps=args.steps, seed=args.seed, out=out, quiet=args.quiet
+        )
     job = {"dqn": train_dqn, "ppo": train_ppo}[args.algorithm]
     budget = {} if args.steps is None else {"steps": args.steps}
     run = job(args.env_id, **budget, seed=args.seed, out=out, verbose=0 if args.quiet else 1)
