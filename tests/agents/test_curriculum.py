@@ -88,6 +88,14 @@ def test_configure_race_sets_the_thesis_lessons():
         assert all(e.unwrapped.cars.collide_with == LESSONS[k][1] for e in sync.envs)
     with pytest.raises(TypeError, match="envs: expected a RaceTrack"):
         configure_race(object(), 1)
+    with pytest.raises(ValueError, match=r"config_number: expected one of \[0, 1, 2\]"):
+        configure_race(env, 3)
+    c = Curriculum((0, 1, 5), total_steps=10, min_lesson_length=0)
+    c.apply(env)
+    event = type("Event", (), {"env": env, "total_steps": 10, "episode_return": 0.0})()
+    c(event)  # lesson 1: config_number 1
+    with pytest.raises(ValueError, match="config_number: expected one of"):
+        c(event)  # lesson 2: config_number 5
 
 
 def test_train_vector_switches_the_envs_lessons():

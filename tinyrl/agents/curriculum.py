@@ -57,6 +57,8 @@ def next_lesson(lesson, measure, thresholds, episodes_in_lesson, min_lesson_leng
 def configure_race(envs, config_number):
     """Set the thesis's lesson ``config_number`` (0, 1 or 2) on a RaceTrack, a
     VectorRaceTrack or a vector env of RaceTracks (each copy's ``configure``)."""
+    if isinstance(config_number, bool) or config_number not in LESSONS:
+        fail("config_number", f"one of {sorted(LESSONS)} (race_cars.LESSONS)", config_number)
     rays_see, collide_with = LESSONS[int(config_number)]
     targets = [envs] if callable(getattr(envs, "configure", None)) else None
     if targets is None and hasattr(envs, "envs"):  # e.g. tinyrl's SyncVectorEnv
