@@ -129,3 +129,22 @@ def test_bad_input():
         bc.act_batch(np.zeros((3, 4)))
     with pytest.raises(ValueError, match="obs: expected finite values"):
         bc.act_batch(np.full((2, 16), np.nan))
+
+
+def test_save_and_load(tmp_path):
+    demos = toy_demonstrations(200)
+    bc = BehaviouralCloning(*spaces(), hidden=(8, 4), activation="relu", epochs=3, seed=0)
+    bc.fit(demos)
+    bc.save(tmp_path / "bc.npz")
+    back = BehaviouralCloning.load(tmp_path / "bc.npz")
+    np.testing.assert_array_equal(
+        back.act_batch(demos.observations), bc.act_batch(demos.observations)
+    )
+    with np.load(tmp_path / "bc.npz", allow_pickle=False) as data:
+        assert all(data[k].dtype != object for k in data.files)
+    Demonstrations(demos.observations, demos.actions).save(tmp_path / "demos.npz")
+    with pytest.raises(ValueError, match="path: expected a file written by BehaviouralCloning"):
+        BehaviouralCloning.load(tmp_path / "demos.npz")
+    (tmp_path / "junk.npz").write_text("junk")
+    with pytest.raises(ValueError, match="path: expected a file written by BehaviouralCloning"):
+        BehaviouralCloning.load(tmp_path / "junk.npz")

@@ -5,6 +5,7 @@ import json
 import numpy as np
 import pytest
 
+from tinyrl.agents.behavioural_cloning import BehaviouralCloning
 from tinyrl.agents.run_imitation import train_imitation
 from tinyrl.cli import main
 
@@ -16,6 +17,9 @@ def test_the_bc_job_records_fits_races_and_writes_its_result(tmp_path):
     result = json.loads((tmp_path / "result.json").read_text())
     assert result["algorithm"] == "bc" and result["pairs"] > 2000
     assert (tmp_path / "demonstrations.npz").exists()
+    clone = BehaviouralCloning.load(tmp_path / "model.npz")
+    obs = np.zeros((2, 16)) + 5.0
+    np.testing.assert_array_equal(clone.act_batch(obs), run.driver.act_batch(obs))
 
 
 @pytest.mark.parametrize("algorithm", ["gail", "curriculum"])

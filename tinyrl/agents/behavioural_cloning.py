@@ -24,18 +24,21 @@ error grows (compounding errors), and it may drive well only on the track it was
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
 
 import numpy as np
 from tqdm.auto import tqdm
 
-from tinyrl._checks import check_int, check_number, check_observation
+from tinyrl._checks import check_int, check_number, check_observation, fail
 from tinyrl.agents.demonstrations import check_fits
 from tinyrl.agents.ppo_parts import check_spaces
 from tinyrl.nn import MLP, Standardiser, minibatches
 from tinyrl.nn.optim import Adam
 
 __all__ = ["BehaviouralCloning", "BCHistory", "bc_loss", "bc_loss_gradient", "bc_step"]
+
+FORMAT = "tinyrl-behavioural-cloning-1"
 
 
 def bc_loss(pred, actions) -> float:
@@ -136,6 +139,7 @@ class BehaviouralCloning:
         self.val = check_number("val", val, low=0, high=1, low_open=True, high_open=True)
         self.patience = check_int("patience", patience, low=1)
         self.normalize_obs = bool(normalize_obs)
+        self.hidden, self.activation = hidden, activation
         self.seed = check_int("seed", seed, low=0, allow_none=True)
         net_seed, batch_seed = np.random.SeedSequence(self.seed).spawn(2)
         self.net = MLP(
@@ -214,3 +218,45 @@ class BehaviouralCloning:
         """pi_theta(s) for one observation (n_features,): an (act_dim,) array."""
         obs = check_observation("obs", obs, self.obs_shape)
         return self.act_batch(obs[None])[0]
+
+    # -- files ----------------------------------------------------------------------------
+    def save(self, path) -> None:
+        """Write the spaces, architecture, scaler and weights to ``path`` (``.npz``, no pickle)."""
+        meta = {
+            "format": FORMAT,
+            "hidden": list(self.hidden),
+            "activation": self.activation,
+            "spaces": [
+                [np.asarray(s.low).tolist(), np.asarray(s.high).tolist()]
+                for s in (self.observation_space, self.action_space)
+            ],
+        }
+        arrays = {f"param/{k}": v for k, v in self.net.parameters().items()}
+        if self.scaler is not None:
+            arrays["scaler/mean"], arrays["scaler/scale"] = self.scaler.mean_, self.scaler.scale_
+        np.savez(path, meta=np.array(json.dumps(meta)), **arrays)
+
+    @classmethod
+    def load(cls, path) -> BehaviouralCloning:
+        """A clone saved by :meth:`save`; any other file is a ``ValueError`` naming ``path``."""
+        from tinyrl.envs.spaces import Box
+
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                arrays = {key: data[key] for key in data.files}
+            meta = json.loads(str(arrays.pop("meta")))
+            if meta.get("format") != FORMAT:
+                raise ValueError(f"format {meta.get('format')!r}")
+            spaces = [
+                Box(np.array(lo), np.array(hi), dtype=np.float32) for lo, hi in meta["spaces"]
+            ]
+            clone = cls(*spaces, hidden=tuple(meta["hidden"]), activation=meta["activation"])
+            clone.net.set_parameters(
+                {k.removeprefix("param/"): v for k, v in arrays.items() if k.startswith("param/")}
+            )
+        except (OSError, ValueError, KeyError, TypeError, AttributeError) as error:
+            fail("path", f"a file written by BehaviouralCloning.save ({error})", str(path))
+        if "scaler/mean" in arrays:
+            clone.scaler = Standardiser()
+            clone.scaler.mean_, clone.scaler.scale_ = arrays["scaler/mean"], arrays["scaler/scale"]
+        return clone

@@ -14,8 +14,9 @@ GAIL and the curriculum train as ``tinyrl train ppo RaceTrack-v0`` does (its pre
 :data:`tinyrl.agents.run_ppo.PRESETS`: 16 cars on the seen tracks, 150k steps, PPOConfig's
 defaults; not the thesis's PPO configuration, which had not learned to drive after 300k
 steps). Every job then races the driver 3 laps of a seen track (random1) and of an unseen
-one (track3) with :func:`race_metrics` and writes ``DIR/result.json`` (and ``model.npz``
-for the PPO-based ones, ``demonstrations.npz`` where it recorded them).
+one (track3) with :func:`race_metrics` and writes ``DIR/result.json``, ``DIR/model.npz``
+(``PPO.load`` reads gail's and curriculum's, ``BehaviouralCloning.load`` bc's) and
+``DIR/demonstrations.npz`` where it recorded them.
 """
 
 from __future__ import annotations
@@ -149,9 +150,7 @@ def train_imitation(
         out.mkdir(parents=True, exist_ok=True)
         if demos is not None:
             demos.save(out / "demonstrations.npz")
-        ppo = getattr(driver, "ppo", driver)
-        if isinstance(ppo, PPO):
-            ppo.save(out / "model.npz")
+        getattr(driver, "ppo", driver).save(out / "model.npz")  # PPO's, or the clone's
         result = {
             "algorithm": algorithm,
             "env_id": env_id,
