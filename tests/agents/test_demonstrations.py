@@ -80,6 +80,9 @@ def test_demonstrations_of_another_env_are_refused(tmp_path):
     bad = Demonstrations(np.zeros((5, 16), np.float32), np.zeros((5, 3)))
     with pytest.raises(ValueError, match=r"demonstrations: expected actions of shape \(n, 2\)"):
         check_fits("demonstrations", bad, env.observation_space, env.action_space)
+    empty = Demonstrations(np.zeros((0, 16), np.float32), np.zeros((0, 2)))
+    with pytest.raises(ValueError, match="demonstrations: expected at least one pair"):
+        check_fits("demonstrations", empty, env.observation_space, env.action_space)
     outside = Demonstrations(np.zeros((5, 16), np.float32), np.full((5, 2), 1.5))
     with pytest.raises(ValueError, match=r"demonstrations: expected actions inside"):
         check_fits("demonstrations", outside, env.observation_space, env.action_space)

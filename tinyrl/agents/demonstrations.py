@@ -100,6 +100,12 @@ def check_fits(name, demos, observation_space, action_space) -> Demonstrations:
                 f"the env's {'observation' if what[0] == 'o' else 'action'} space {shape}, "
                 f"got {what} of shape {array.shape}"
             )
+    if len(demos.observations) == 0 or len(demos.actions) != len(demos.observations):
+        fail(
+            name,
+            "at least one pair, as many actions as observations",
+            f"{len(demos.observations)} observations and {len(demos.actions)} actions",
+        )
     low, high = np.asarray(action_space.low), np.asarray(action_space.high)
     outside = (demos.actions < low) | (demos.actions > high)
     if outside.any():
