@@ -86,6 +86,8 @@ def test_use_single_threaded_blas_leaves_a_chosen_thread_count_alone():
 
 
 def test_use_single_threaded_blas_after_numpy():
+    import numpy  # noqa: F401  (the case under test; run alone, nothing had loaded it yet)
+
     if importlib.util.find_spec("threadpoolctl") is None:
         with pytest.warns(RuntimeWarning, match="NumPy is already imported"):
             assert tinyrl.use_single_threaded_blas() == "unchanged"
