@@ -14,6 +14,7 @@ go stale whenever the library changes; students run them), which a test below en
 """
 
 import pathlib
+import re
 
 import pytest
 
@@ -25,6 +26,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 LECTURES = sorted((ROOT / "notebooks").glob("*.ipynb"))
 SOLUTIONS = sorted((ROOT / "solutions").glob("*.ipynb"))
 CELL_TIMEOUT = 300  # seconds per cell; FAST mode needs a few at most
+WIDGET = "application/vnd.jupyter.widget-view+json"  # saved without its state: "0% 0/30"
+REMOTE = re.compile(r"""<(?:link|script|img)\b[^>]*\b(?:href|src)\s*=\s*["']?(?:https?:)?//""")
 
 
 def _ids(paths):
@@ -65,6 +68,17 @@ def test_notebook_runs_top_to_bottom(path, tmp_path, monkeypatch):
     nb = _execute(path, tmp_path)
     n_code = sum(cell.cell_type == "code" for cell in nb.cells)
     assert n_code > 0, f"{path.name} has no code cells"
+    outputs = [(i, out) for i, cell in enumerate(nb.cells) for out in cell.get("outputs", [])]
+    widgets = [i for i, out in outputs if WIDGET in out.get("data", {})]
+    assert not widgets, (
+        f"{path.name}: cells {widgets} show a widget, which a saved notebook keeps as "
+        f"'0% 0/30': progress bars must be tqdm's text bar (from tqdm import tqdm)"
+    )
+    remote = [i for i, out in outputs if REMOTE.search(out.get("data", {}).get("text/html", ""))]
+    assert not remote, (
+        f"{path.name}: cells {remote} load a file from the network (a CDN), which breaks "
+        f"offline use: animations go through tinyrl.plot.show_animation (offline player)"
+    )
     if path.parent.name == "notebooks":
         images = sum(
             "image/png" in out.get("data", {})

@@ -55,7 +55,7 @@ import time
 from collections.abc import Callable
 
 import numpy as np
-from tqdm.auto import tqdm
+from tqdm import tqdm  # a text bar: it renders offline and in a saved notebook
 
 from tinyrl._checks import ArgumentTypeError, check_choice, check_int, fail
 from tinyrl.agents.history import EpisodeEnd, Evaluation, History
@@ -165,7 +165,7 @@ def check_loop_options(callbacks, verbose, eval_env, eval_every, eval_episodes) 
 
 
 class ProgressBar:
-    """The ``tqdm.auto`` bar of a training loop, refreshed at most five times a second."""
+    """The tqdm text bar of a training loop, refreshed at most five times a second."""
 
     def __init__(self, total: int, unit: str, verbose: int):
         self.verbose = verbose
@@ -215,7 +215,7 @@ def train(
         Each is called as ``callback(EpisodeEnd(...))`` after every episode; returning
         ``True`` stops training.
     verbose : int
-        1 shows a ``tqdm.auto`` progress bar with the mean return of the last 100 episodes,
+        1 shows a tqdm text progress bar with the mean return of the last 100 episodes,
         epsilon and the agent's scalars; 0 shows nothing (graded cells: tqdm writes to stderr).
     eval_env : environment, optional
         A separate environment for periodic greedy evaluation.

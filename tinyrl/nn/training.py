@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from tqdm.auto import tqdm
+from tqdm import tqdm  # a text bar: it renders offline and in a saved notebook
 
 from tinyrl._checks import ArgumentTypeError, check_finite_array, check_int, fail
 from tinyrl.nn import losses as losses_module
@@ -186,7 +186,7 @@ def fit(
                 if val_acc is not None:
                     history.val_accuracy.append(val_acc)
                     postfix["val_acc"] = f"{val_acc:.3f}"
-            bar.set_postfix(postfix)
+            bar.set_postfix(postfix, refresh=False)  # redrawn at most every 0.1 s
     finally:
         bar.close()
         net.train(was_training)
