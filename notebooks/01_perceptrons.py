@@ -121,10 +121,11 @@ ax.legend()
 plt.show()
 
 # %% [markdown]
-# **What you should see:** NAND and OR reach 0 mistakes within a few epochs (and training
-# stops there); XOR keeps making mistakes in every epoch (here all four), however long it trains. One
-# perceptron cannot represent XOR; a *layer* of them (like the NAND circuit above) can, but
-# this rule trains a single neuron only. We need a way to train layers.
+# **What you should see:** OR reaches 0 mistakes in its 4th epoch and NAND in its 6th (and
+# training stops there). XOR never does: from the 3rd epoch on it gets all four inputs wrong
+# in every one of the 50 epochs, and it ends with w = (-1, 0), b = 1. One perceptron cannot
+# represent XOR; a *layer* of them (like the NAND circuit above) can, but this rule trains a
+# single neuron only. We need a way to train layers.
 
 # %% [markdown]
 # ## Step versus sigmoid: small changes in weights, small changes in output
@@ -170,7 +171,7 @@ for w in (-1.05, -0.95):
 
 # %% [markdown]
 # **What you should see:** on the right, moving $w_2$ by 0.1 across -1 flips the step output
-# from 0 to 1 (a jump, no hint beforehand), while the sigmoid output moves from 0.49 to 0.51.
+# from 0 to 1 (a jump, no hint beforehand), while the sigmoid output moves from 0.488 to 0.512.
 # With a sigmoid the output is a differentiable function of every weight, so we can ask "in
 # which direction should each weight move?" and answer it with a derivative. That is
 # backpropagation, the topic of notebook 2.

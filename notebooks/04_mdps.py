@@ -114,18 +114,21 @@ V = bellman_backup(mdp, V, gamma=1.0)
 print("V_1:", V.round(3), " (one step: the living reward, or an exit's reward next to it)")
 
 sweeps = (0, 1, 2, 3, 5, 10, 20)
-fig, axes = plt.subplots(1, len(sweeps), figsize=(3.0 * len(sweeps), 2.6))
-for ax, k in zip(axes, sweeps):
+fig, axes = plt.subplots(2, 4, figsize=(12, 6.2))
+for ax, k in zip(axes.flat, sweeps):
     V_k = value_iteration(mdp, gamma=1.0, max_iterations=k).V if k else np.zeros(mdp.n_states)
     plot_values(room, V_k, ax=ax, title=f"$V_{{{k}}}$")
-fig.suptitle("Value iteration, sweep by sweep: value flows back from the exits", y=1.04)
+axes.flat[-1].axis("off")  # 7 sweeps in a 2 x 4 grid
+fig.suptitle("Value iteration, sweep by sweep: value flows back from the exits")
+fig.tight_layout()
 plt.show()
 
 # %% [markdown]
-# **What you should see:** after one sweep only the cells next to the exits know about them;
-# each sweep carries the information one more step back towards the start, and after about
-# 20 sweeps the values hardly change any more. The start cell's value climbs from -0.04
-# towards about 0.7.
+# **What you should see:** after one sweep only the cell next to the +1 knows about it
+# ($0.76 = 0.8 \cdot 1 - 0.04$); the cells next to the -1 simply step away from it and keep
+# -0.04. Each sweep carries the information one step further back: the start cell (bottom
+# left) is still -0.12 after 3 sweeps, then 0.16 after 5, 0.68 after 10 and 0.71 after 20,
+# when the values hardly change any more.
 
 # %%
 solution = value_iteration(mdp, gamma=1.0, tol=1e-8)
@@ -145,8 +148,9 @@ plot_values(
 plt.show()
 
 # %% [markdown]
-# **What you should see:** on the left, the largest change per sweep falls geometrically
-# (a straight line on the log scale) until it passes the tolerance. On the right, the values
+# **What you should see:** on the left, the largest change per sweep falls from about 1,
+# unevenly for the first 15 sweeps and then geometrically (a straight line on the log
+# scale), until it passes the tolerance of 1e-8 at sweep 34. On the right, the values
 # of Russell & Norvig's Fig. 17.3 (0.812, 0.868, 0.918 along the top row, 0.705 at the
 # start) and the optimal policy. Note the bottom-right cell (0.388): it points *left*,
 # the long way round, rather than up past the -1, where a 10% slip would cost 1.
@@ -206,9 +210,12 @@ plt.show()
 # %% [markdown]
 # **What you should see:**
 # - **-2**: every step hurts more than the -1 exit, so the robot takes the nearest exit,
-#   even the -1 ("I'll walk through a -1 if I have to").
-# - **-0.1**: it heads for +1 by the short way, taking a small risk next to the -1.
-# - **-0.04**: a longer, safer detour around the -1 (the policy above).
+#   even the -1 ("I'll walk through a -1 if I have to"): the whole bottom row and the cell
+#   left of the -1 head straight into it.
+# - **-0.1**: it heads for +1 by the short way, taking a small risk next to the -1 (the
+#   middle of the bottom row goes right, then up past the -1).
+# - **-0.04**: a longer, safer detour around the -1 (the policy above): the bottom row
+#   goes left, back to the start column.
 # - **+0.01**: living is rewarding, so it never leaves: it avoids both exits forever. With
 #   $\gamma = 1$ the values grow without bound; value iteration detects this and says so
 #   in the panel's title.
@@ -233,8 +240,10 @@ for regime in regimes:
 
 # %% [markdown]
 # (Each line lists the action of the states in order: top row, middle row, bottom row,
-# exits as dots.) Several small regimes lie between the lecture's four examples: the
-# policy does not jump from "short way" to "detour" everywhere at once, cell by cell.
+# exits as dots.) Between -2 and 0 there are nine policies, not the lecture's four: the
+# policy does not jump from "short way" to "detour" everywhere at once but cell by cell
+# (e.g. the bottom-right cell stops heading up past the -1 at about -0.45, the cell next to
+# the start turns back towards it at about -0.085). From 0 upwards the values diverge.
 
 # %% [markdown]
 # ## The effect of the discount
@@ -244,7 +253,8 @@ for regime in regimes:
 # -0.04, three discounts; and the +0.01 room, which *has* values once $\gamma < 1$.
 
 # %%
-fig, axes = plt.subplots(1, 4, figsize=(18, 3.3))
+fig, axes = plt.subplots(2, 2, figsize=(9, 6.4))
+axes = axes.ravel()
 for ax, gamma in zip(axes, (1.0, 0.9, 0.5)):
     sol = value_iteration(mdp, gamma=gamma)
     plot_values(room, sol.V, sol.policy, ax=ax, title=f"R = -0.04, $\\gamma$ = {gamma}")
@@ -255,10 +265,11 @@ plt.show()
 
 # %% [markdown]
 # **What you should see:** as $\gamma$ falls, all values shrink (a +1 that is far away counts
-# less) and the policy changes: at $\gamma = 0.9$ the bottom row takes the short way past the
-# -1 instead of the detour, since a long safe path is worth less when the future is
-# discounted; at $\gamma = 0.5$ the bottom-right cell just bumps into the wall ("down")
-# rather than go anywhere near the -1. In the +0.01 room, $\gamma = 0.9$ makes living forever
+# less: the start is worth 0.71, 0.35 and -0.05) and the policy changes: at $\gamma = 0.9$
+# the second cell of the bottom row goes right and up past the -1 instead of back to the
+# start column, since a long safe path is worth less when the future is discounted; at
+# $\gamma = 0.5$ the bottom-right cell just bumps into the wall ("down") rather than go
+# anywhere near the -1. In the +0.01 room, $\gamma = 0.9$ makes living forever
 # worth at most $0.01 / (1 - 0.9) = 0.1$, less than the +1 exit, so the robot heads for +1
 # again: discounting undoes "never leave".
 #
