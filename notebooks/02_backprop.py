@@ -49,20 +49,30 @@ from tinyrl.plot import digit_grid, misclassified_grid, weight_images
 # An image is a vector of pixel intensities (scaled to [0, 1]). Its ground truth
 # $y(x)$ is a 10-dimensional vector with a 1 at the true digit and 0 elsewhere ("for a 6,
 # only the 6th value is a 1").
+#
+# The images are cut into three sets: the network learns from the **training** set; we
+# watch the **validation** set during training to choose settings (epochs, learning rate,
+# optimiser); the **test** set is used once, at the end, to say how well the chosen network
+# does on images nobody has looked at. (Choosing settings by the test set would make its
+# estimate optimistic.)
 
 # %%
 mnist = Path("mnist")
 if mnist.is_dir() and not FAST:
-    X_train, y_train = load_mnist(mnist, kind="train")  # (60000, 784) in [0, 1]
+    X, y = load_mnist(mnist, kind="train")  # (60000, 784) in [0, 1]
+    (X_train, y_train), (X_val, y_val) = (X[:50000], y[:50000]), (X[50000:], y[50000:])
     X_test, y_test = load_mnist(mnist, kind="test")  # (10000, 784)
     image_shape = (28, 28)
 else:
     X, y = load_digits()  # (1797, 64), (1797,)
-    split = train_val_test_split(X, y, test=397, seed=0)
-    (X_train, y_train), (X_test, y_test) = split.train, split.test
+    split = train_val_test_split(X, y, val=300, test=397, seed=0)
+    (X_train, y_train), (X_val, y_val), (X_test, y_test) = split.train, split.val, split.test
     image_shape = (8, 8)
 n_in = X_train.shape[1]
-print(f"{len(X_train)} training and {len(X_test)} test images of {n_in} pixels")
+print(
+    f"{len(X_train)} training, {len(X_val)} validation and {len(X_test)} test images "
+    f"of {n_in} pixels"
+)
 print(
     "ground truth y(x) of the first training image, a", y_train[0], ":", one_hot(y_train[:1], 10)[0]
 )
@@ -150,7 +160,7 @@ for name, error in errors.items():
 # Training repeats: take a mini-batch of 10 images, backpropagate, move every weight a step
 # against its gradient, $w \leftarrow w - \eta \, \partial C / \partial w$, with learning rate
 # $\eta = 3$ (Nielsen's setting for this network). One pass over the training set is an
-# epoch. The bar shows the progress.
+# epoch. The bar shows the progress; the validation set is measured after every epoch.
 
 # %%
 epochs = 3 if FAST else 30
@@ -162,30 +172,105 @@ history = net.fit(
     batch_size=10,
     optimizer=optim.SGD(lr=3.0),
     loss="quadratic",
-    validation_data=(X_test, y_test),
+    validation_data=(X_val, y_val),
     seed=0,
 )
-test_accuracy = net.accuracy(X_test, y_test)
-print(f"test accuracy after {epochs} epochs: {test_accuracy:.1%}")
+print(f"validation accuracy after {epochs} epochs: {history.val_accuracy[-1]:.1%}")
 
 # %%
 epoch_axis = np.arange(1, epochs + 1)
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.2))
 axes[0].plot(epoch_axis, history.train_loss, label="training")
-axes[0].plot(epoch_axis, history.val_loss, label="test")
+axes[0].plot(epoch_axis, history.val_loss, label="validation")
 axes[0].set(xlabel="epoch", ylabel="squared error C", title="Loss")
 axes[1].plot(epoch_axis, history.train_accuracy, label="training")
-axes[1].plot(epoch_axis, history.val_accuracy, label="test")
+axes[1].plot(epoch_axis, history.val_accuracy, label="validation")
 axes[1].set(xlabel="epoch", ylabel="accuracy", title="Accuracy")
 for ax in axes:
     ax.legend()
 plt.show()
 
 # %% [markdown]
-# **What you should see:** the loss falls quickly in the first epochs and then slowly; the
-# accuracy climbs above 90% within a few epochs and ends around 95-97% on the test images.
-# The test curve stays close to the training curve: 15 hidden units on over a thousand
-# images do not overfit much (notebook 3 makes a network that does).
+# **What you should see:** the loss falls quickly in the first five epochs (from 0.35 to
+# about 0.07) and then slowly; the accuracy passes 90% in the third or fourth epoch and
+# ends at 99% on the training images and 96.7% on the validation images. The validation
+# curve stays within a few points of the training curve: 15 hidden units on 1100 images do
+# not overfit much (notebook 3 makes a network that does).
+
+# %% [markdown]
+# ## One step size for every weight, or one each: SGD and RMSprop
+#
+# SGD moves every weight by $\eta$ times its gradient, so a weight whose gradient is always
+# small (a rarely inked corner pixel) learns slowly, and one large $\eta$ must suit them all.
+# **RMSprop** divides each weight's step by a running root-mean-square of *its own*
+# gradients, $w \leftarrow w - \eta\, g / (\sqrt{\overline{g^2}} + \epsilon)$ with
+# $\overline{g^2} \leftarrow \rho\, \overline{g^2} + (1 - \rho)\, g^2$
+# (`tinyrl/nn/optim.py`): every weight moves about $\eta$ per step, whatever the scale of
+# its gradient. Same network, five seeds each (initial weights and batch order):
+
+# %%
+seeds = range(1 if FAST else 5)
+optimisers = {
+    "SGD, eta = 3": lambda: optim.SGD(lr=3.0),
+    "RMSprop, eta = 0.01": lambda: optim.RMSprop(lr=0.01),
+}
+val_curves = {}
+for name, make_optimiser in optimisers.items():
+    val_curves[name] = np.array(
+        [
+            MLP([n_in, 15, 10], activation="sigmoid", output_activation="sigmoid", seed=seed)
+            .fit(
+                X_train,
+                y_train,
+                epochs=epochs,
+                batch_size=10,
+                optimizer=make_optimiser(),
+                loss="quadratic",
+                validation_data=(X_val, y_val),
+                seed=seed,
+                verbose=0,
+            )
+            .val_accuracy
+            for seed in seeds
+        ]
+    )  # (seeds, epochs)
+fig, ax = plt.subplots(figsize=(8, 3.4))
+for name, values in val_curves.items():
+    q1, median, q3 = np.percentile(values, [25, 50, 75], axis=0)
+    (line,) = ax.plot(epoch_axis, median, label=name)
+    ax.fill_between(epoch_axis, q1, q3, color=line.get_color(), alpha=0.25, linewidth=0)
+ax.set(
+    xlabel="epoch",
+    ylabel="validation accuracy",
+    ylim=(0.8, 1.0),
+    title=f"Median and inter-quartile range of {len(seeds)} seeds",
+)
+ax.grid(alpha=0.3)
+ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1))
+plt.show()
+for name, values in val_curves.items():
+    print(
+        f"{name:20s} after 1 epoch {np.median(values[:, 0]):.1%}, after {epochs}: "
+        f"{np.median(values[:, -1]):.1%}"
+    )
+
+# %% [markdown]
+# **What you should see:** RMSprop starts faster: after one epoch its median validation
+# accuracy is 74.7% against SGD's 56.7%, since every weight moves by about $\eta$ from the
+# first step on, whatever the size of its gradient. From the fifth epoch on the two curves
+# overlap, and both end near 96%. For this small network, SGD with a learning rate tuned by
+# hand (Nielsen's 3) is as good in the end: RMSprop's gain here is the start, not the
+# final accuracy.
+
+# %% [markdown]
+# ## The test set, once
+#
+# The settings are chosen; now, and only now, the test images. Expect a number within a
+# point or so of the validation accuracy (96.7% here): a few hundred images measure an
+# accuracy to about that precision.
+
+# %%
+print(f"test accuracy of the SGD network: {net.accuracy(X_test, y_test):.1%}")
 
 # %% [markdown]
 # ## What does it get wrong?
@@ -196,9 +281,10 @@ misclassified_grid(X_test, y_test, predictions, image_shape=image_shape)
 plt.show()
 
 # %% [markdown]
-# **What you should see:** a few percent of the test images (caption: true digit /
-# network's answer). Several are badly written or thick-stroked digits a person would
-# hesitate over too; others (an 8 read as a 1) show what 15 neurons on 8 x 8 pixels miss.
+# **What you should see:** 15 of the 397 test images (3.8%; caption: true digit / network's
+# answer). Several are badly written or thick-stroked digits a person would hesitate over
+# too; six are read as a 1, three of them 8s: thin, upright strokes are what 15 neurons on
+# 8 x 8 pixels confuse most.
 
 # %% [markdown]
 # ## What did the hidden neurons learn?
