@@ -64,6 +64,8 @@ def test_inputs_depend_on_the_student_and_repeat_for_the_same_one():
                 c.inputs(np.random.default_rng([derive_seed(exercise.id, s), i]))
                 for s in ("alice", "bob")
             ]
+            if draws == [(), ()]:  # an analysis question (exercise 41): nothing to vary
+                continue
             flat = [
                 np.concatenate(
                     [np.ravel(np.asarray(a, dtype=object)).astype(str) for a in _leaves(d)]
