@@ -18,11 +18,14 @@ the roads run forever, as the lecture's 30-minute evaluation needs.
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
 from tinyrl._checks import check_int
 from tinyrl.envs.highway import SPEED_LIMIT, START_SPEED, Highway, Roads, place_cars
 from tinyrl.envs.highway_obs import InputWindow
+from tinyrl.envs.registry import check_options
 from tinyrl.envs.vector import AutoresetMode, VectorEnv, batch_space, check_vector_actions
 
 __all__ = ["VectorHighway"]
@@ -49,12 +52,28 @@ class VectorHighway(VectorEnv):
         self.max_episode_steps = check_int(
             "max_episode_steps", max_episode_steps, low=1, allow_none=True
         )
-        self.single = Highway(**options)  # checks the options; its spaces are ours
+        check_options("VectorHighway", Highway, options)
+        self.single = Highway(**options)  # checks the options' values; its spaces are ours
         self.single_observation_space = self.single.observation_space
         self.single_action_space = self.single.action_space
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.roads = None
+
+    def render(self):
+        """Every road's picture as :meth:`Highway.render` draws it: a tuple of ``num_envs``
+        (480, 168, 3) uint8 frames; None unless made with ``render_mode="rgb_array"`` (and
+        before the first reset)."""
+        if self.single.render_mode is None or self.roads is None:
+            return None
+        from tinyrl.envs.highway_render import highway_frame
+
+        view = copy.copy(self.single)  # its options; one road at a time
+        frames = []
+        for i in range(self.num_envs):
+            view.roads = self.roads.select(i)
+            frames.append(highway_frame(view))
+        return tuple(frames)
 
     def reset(self, *, seed=None, options=None):
         """Road i is seeded with ``seed + i`` (its own generator, as ``Highway(seed=seed + i)``)."""
