@@ -244,6 +244,12 @@ for regime in regimes:
 # policy does not jump from "short way" to "detour" everywhere at once but cell by cell
 # (e.g. the bottom-right cell stops heading up past the -1 at about -0.45, the cell next to
 # the start turns back towards it at about -0.085). From 0 upwards the values diverge.
+#
+# **Exercise 41** (`exercises/41_policy_regimes.ipynb`, graded like the others with
+# `tinyrl grade`) turns this around, after Berkeley CS188: you pick the living reward, the
+# discount and the noise that make an agent cross a narrow bridge, take a close or a distant
+# exit by the risky or the safe path, or never leave; the grader solves the grid your numbers
+# define and checks the path its optimal policy takes.
 
 # %% [markdown]
 # ## The effect of the discount
