@@ -262,5 +262,5 @@ plt.show()
 # worth at most $0.01 / (1 - 0.9) = 0.1$, less than the +1 exit, so the robot heads for +1
 # again: discounting undoes "never leave".
 #
-# **Try it:** set `slip=1.0` (deterministic moves) in `make(...)`: what happens to the
+# **Try it:** set `success_prob=1.0` (deterministic moves) in `make(...)`: what happens to the
 # detour?

@@ -17,7 +17,10 @@ from tinyrl.envs import (
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        ({"slip": "0.8"}, r"slip: expected a number in \[0, 1\], got str '0.8'"),  # was parsed
+        (  # was parsed
+            {"success_prob": "0.8"},
+            r"success_prob: expected a number in \[0, 1\], got str '0.8'",
+        ),
         ({"living_reward": True}, "living_reward: expected a finite number, got bool True"),
         ({"cliff_reward": "-100"}, "cliff_reward: expected a finite number, got str '-100'"),
         ({"living_reward": float("nan")}, "living_reward: expected a finite number, got nan"),

@@ -13,14 +13,14 @@ def reference_model(env):
     """P (S, A, S) and expected rewards (S, A), written as plain loops over cells."""
     grid, S = env.layout, env.n_states
     P, expected = np.zeros((S, 4, S)), np.zeros((S, 4))
-    side = (1 - env.slip) / 2
+    side = (1 - env.success_prob) / 2
     for s in range(S):
         r, c = env.cell_of(s)
         if grid[r][c] in EXIT:
             P[s, :, s] = 1.0
             continue
         for a in range(4):
-            for d, p in ((a, env.slip), ((a + 1) % 4, side), ((a - 1) % 4, side)):
+            for d, p in ((a, env.success_prob), ((a + 1) % 4, side), ((a - 1) % 4, side)):
                 nr, nc = r + STEP[d][0], c + STEP[d][1]
                 if not (0 <= nr < len(grid) and 0 <= nc < len(grid[0])) or grid[nr][nc] == "#":
                     nr, nc, reward = r, c, env.living_reward
@@ -43,7 +43,7 @@ def value_iteration(P, R, sweeps=2000):
 def test_room_is_the_lectures_4x3_world():
     env = make("GridWorld-v0", layout="4x3").unwrapped
     assert env.shape == (3, 4) and env.n_states == 11
-    assert (env.living_reward, env.slip) == (-0.04, 0.8)
+    assert (env.living_reward, env.success_prob) == (-0.04, 0.8)
     # R&N's (x, y), 1-based from the bottom left, is (row, col) = (3 - y, x - 1) here
     assert env.cell_of(env.start_state) == (2, 0)  # (1, 1)
     assert env.grid.is_wall[1, 1] and env.state_index[1, 1] == -1  # wall at (2, 2)
@@ -57,8 +57,8 @@ def test_room_is_the_lectures_4x3_world():
     [
         dict(layout="4x3"),
         dict(layout="cliff"),
-        dict(layout="cliff", slip=0.7),
-        dict(layout=["S.#.", ".C.+", "..-G"], slip=0.6, living_reward=0.3),
+        dict(layout="cliff", success_prob=0.7),
+        dict(layout=["S.#.", ".C.+", "..-G"], success_prob=0.6, living_reward=0.3),
     ],
 )
 def test_model_matches_the_slip_model_cell_by_cell(kwargs):
@@ -106,7 +106,7 @@ def test_values_are_russell_and_norvigs_utilities():
 
 def test_cliff_is_sutton_and_bartos_example_6_6():
     env = GridWorld(layout="cliff")
-    assert env.shape == (4, 12) and env.slip == 1.0 and env.n_states == 4 * 12 - 10
+    assert env.shape == (4, 12) and env.success_prob == 1.0 and env.n_states == 4 * 12 - 10
     mdp = env.mdp()
     V = value_iteration(mdp.transitions, mdp.rewards, sweeps=200)
     assert V[env.start_state] == pytest.approx(-13.0)  # up, 11 x right, down
@@ -165,13 +165,34 @@ def test_malformed_maps_name_the_row_and_column():
         r"or a list of strings, got str 'room'",
     ):
         GridWorld(layout="room")
-    with pytest.raises(ValueError, match=r"slip: expected a number in \[0, 1\], got 1.5"):
-        GridWorld(slip=1.5)
+    with pytest.raises(ValueError, match=r"success_prob: expected a number in \[0, 1\], got 1.5"):
+        GridWorld(success_prob=1.5)
     with pytest.raises(ValueError, match="exit_rewards: expected keys that are single characters"):
         GridWorld(layout=["S.+"], exit_rewards={"#": 1.0})
     assert GridWorld(layout=["S.T"], exit_rewards={"T": 10.0}).mdp().rewards[
         1, 1, 2
     ] == pytest.approx(9.96)
+
+
+def test_slip_is_the_deprecated_name_of_success_prob_and_still_works():
+    """slip= was the probability of *success*; the old name works one more release."""
+    with pytest.warns(DeprecationWarning, match=r"slip= is deprecated, use success_prob="):
+        old = GridWorld(layout="cliff", slip=0.7)
+    assert old.success_prob == 0.7
+    np.testing.assert_array_equal(
+        old.mdp().transitions, GridWorld(layout="cliff", success_prob=0.7).mdp().transitions
+    )
+    with pytest.warns(DeprecationWarning, match="success_prob="):
+        assert old.slip == 0.7
+    with pytest.warns(DeprecationWarning, match="success_prob="):
+        assert make("GridWorld-v0", slip=1.0).unwrapped.success_prob == 1.0
+    with (
+        pytest.warns(DeprecationWarning),
+        pytest.raises(ValueError, match=r"slip: expected a number in \[0, 1\], got 2"),
+    ):
+        GridWorld(slip=2)  # the message names the argument that was written
+    with pytest.raises(ValueError, match=r"slip: expected nothing when success_prob is given"):
+        GridWorld(slip=0.8, success_prob=0.8)
 
 
 def test_errors_on_bad_actions_cells_and_finished_episodes():
@@ -200,7 +221,7 @@ def test_errors_on_bad_actions_cells_and_finished_episodes():
 
 
 def test_open_grid_sparse_model_is_the_dense_one():
-    env = GridWorld.open_grid(6, 7, slip=0.8)
+    env = GridWorld.open_grid(6, 7, success_prob=0.8)
     assert env.shape == (6, 7) and env.cell_of(env.start_state) == (5, 0)
     np.testing.assert_allclose(env.mdp(sparse=True).to_dense().transitions, env.mdp().transitions)
     big = GridWorld.open_grid(200).mdp(sparse=True)

@@ -30,7 +30,7 @@ def test_make_applies_the_registered_time_limit():
 def test_register_and_unknown_ids():
     register("TinyRoom-v0", lambda **kw: GridWorld(layout=["S+"], **kw), max_episode_steps=7)
     try:
-        env = make("TinyRoom-v0", slip=1.0)
+        env = make("TinyRoom-v0", success_prob=1.0)
         env.reset(seed=0)
         assert env.step(1)[1:3] == (pytest.approx(0.96), True)
     finally:

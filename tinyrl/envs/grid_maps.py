@@ -44,11 +44,11 @@ DEFAULT_EXIT_REWARDS = {"+": 1.0, "-": -1.0, "G": 0.0}
 BASIC_CELLS = "S.#C"
 
 LAYOUTS = {
-    "4x3": {"layout": ["...+", ".#.-", "S..."], "living_reward": -0.04, "slip": 0.8},
+    "4x3": {"layout": ["...+", ".#.-", "S..."], "living_reward": -0.04, "success_prob": 0.8},
     "cliff": {
         "layout": ["............", "............", "............", "SCCCCCCCCCCG"],
         "living_reward": -1.0,
-        "slip": 1.0,
+        "success_prob": 1.0,
         "cliff_reward": -100.0,
     },
 }

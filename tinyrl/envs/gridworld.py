@@ -15,6 +15,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from tinyrl._checks import check_int, check_number, check_probability, fail
@@ -29,7 +31,7 @@ __all__ = ["GridWorld"]
 # two perpendicular directions of action a are (a + 1) % 4 and (a + 3) % 4)
 MOVES = np.array([[-1, 0], [0, 1], [1, 0], [0, -1]])
 LABEL_LIMIT = 100_000  # states; above it the models carry no state_labels (memory)
-LAYOUT_DEFAULTS = {"living_reward": -0.04, "slip": 0.8, "cliff_reward": -100.0}  # of a map
+LAYOUT_DEFAULTS = {"living_reward": -0.04, "success_prob": 0.8, "cliff_reward": -100.0}  # a map's
 DENSE_LIMIT = 2000  # states; one (S, A, S) float64 array is 128 MB at 2000 states
 
 # rgb_array colours
@@ -43,11 +45,12 @@ EXIT_GOOD, EXIT_BAD, EXIT_ZERO, AGENT, LINE = (
 )
 
 
-def slip_model(slip):
+def slip_model(success_prob):
     """The lecture's slip model: the outcomes of one move as turns and their probabilities.
 
-    The intended direction with probability ``slip``, each perpendicular one with
-    ``(1 - slip) / 2`` (0.8 / 0.1 / 0.1 in the lecture); one outcome when ``slip == 1``.
+    The intended direction with probability ``success_prob``, each perpendicular one with
+    ``(1 - success_prob) / 2`` (0.8 / 0.1 / 0.1 in the lecture); one outcome when
+    ``success_prob == 1``.
 
     Returns
     -------
@@ -55,10 +58,27 @@ def slip_model(slip):
         Added to the action, modulo 4: 0 = as intended, 1 = clockwise, 3 = anticlockwise.
     probabilities : ndarray of shape (K,)
     """
-    if slip == 1.0:
+    if success_prob == 1.0:
         return np.array([0]), np.array([1.0])
-    side = (1.0 - slip) / 2
-    return np.array([0, 1, 3]), np.array([slip, side, side])
+    side = (1.0 - success_prob) / 2
+    return np.array([0, 1, 3]), np.array([success_prob, side, side])
+
+
+def _deprecated_slip(slip, success_prob):
+    """``(name, value)`` of the success probability given: ``slip=`` (its old name, with a
+    DeprecationWarning, and named in error messages) or ``success_prob=``."""
+    if slip is None:
+        return "success_prob", success_prob
+    if success_prob is not None:
+        fail("slip", "nothing when success_prob is given (slip is its deprecated name)", slip)
+    warnings.warn(_SLIP_DEPRECATED, DeprecationWarning, stacklevel=3)
+    return "slip", slip
+
+
+_SLIP_DEPRECATED = (
+    "GridWorld: slip= is deprecated, use success_prob= (the same number: the probability "
+    "that a move goes where intended); slip= goes in the next release"
+)
 
 
 class GridWorld(Env):
@@ -74,8 +94,9 @@ class GridWorld(Env):
     ``(row, col)``, ``state_of((row, col))`` the index.
 
     ## Transitions
-    The intended move happens with probability ``slip``; each of the two perpendicular
-    moves with probability ``(1 - slip) / 2`` (the lecture: 0.8 / 0.1 / 0.1). A move into a
+    The intended move happens with probability ``success_prob``; each of the two
+    perpendicular moves with probability ``(1 - success_prob) / 2`` (the lecture: 0.8 /
+    0.1 / 0.1). A move into a
     wall or off the grid leaves the agent where it is. A move into a cliff cell puts the
     agent back on the start cell.
 
@@ -95,13 +116,17 @@ class GridWorld(Env):
     living_reward : float, optional
         Reward of every step; default the layout's (-0.04 for "4x3", -1 for "cliff",
         -0.04 for a map given as strings).
-    slip : float in [0, 1], optional
-        Probability of the intended move; default the layout's (0.8, or 1.0 for "cliff").
+    success_prob : float in [0, 1], optional
+        Probability that a move goes where intended (1.0: deterministic moves); default the
+        layout's (0.8, or 1.0 for "cliff").
     cliff_reward : float, optional
         Reward for entering a cliff cell; default -100.
     exit_rewards : dict of str to float, optional
         Extra terminal characters of the map and their exit rewards.
     render_mode : {None, "ansi", "rgb_array"}
+    slip : float in [0, 1], optional
+        Deprecated old name of ``success_prob`` (it was the probability of success, not of
+        a slip); still accepted in this release, with a ``DeprecationWarning``.
     """
 
     metadata = {"render_modes": ["ansi", "rgb_array"], "render_fps": 4}
@@ -113,10 +138,11 @@ class GridWorld(Env):
         layout="4x3",
         *,
         living_reward=None,
-        slip=None,
+        success_prob=None,
         cliff_reward=None,
         exit_rewards=None,
         render_mode=None,
+        slip=None,
     ):
         self._check_render_mode(render_mode)
         if isinstance(layout, str):
@@ -130,19 +156,24 @@ class GridWorld(Env):
         else:
             defaults = {"layout": list(layout)}
         self.layout = list(defaults["layout"])
-        given = {"living_reward": living_reward, "slip": slip, "cliff_reward": cliff_reward}
+        success_name, success_prob = _deprecated_slip(slip, success_prob)
+        given = {
+            "living_reward": living_reward,
+            "success_prob": success_prob,
+            "cliff_reward": cliff_reward,
+        }
         settings = {
             **LAYOUT_DEFAULTS,
             **defaults,
             **{name: value for name, value in given.items() if value is not None},
         }
         self.living_reward = check_number("living_reward", settings["living_reward"])
-        self.slip = check_probability("slip", settings["slip"])
+        self.success_prob = check_probability(success_name, settings["success_prob"])
         self.cliff_reward = check_number("cliff_reward", settings["cliff_reward"])
         self.grid = parse_map(self.layout, exit_rewards)
         self.shape = self.grid.shape
         self._build_tables()
-        turns, probabilities = slip_model(self.slip)  # (K,), (K,)
+        turns, probabilities = slip_model(self.success_prob)  # (K,), (K,)
         # (turn, c_k) with c_k the cumulative probability: step() takes the first turn with
         # u < c_k; the last c_k is inf, so round-off in the sum cannot leave u unmatched
         below = np.cumsum(probabilities).tolist()[:-1] + [np.inf]
@@ -151,6 +182,13 @@ class GridWorld(Env):
         self.action_space = Discrete(4)
         self.state = None
         self._done = True
+
+    @property
+    def slip(self) -> float:
+        """Deprecated: :attr:`success_prob` (the probability that a move goes where
+        intended), under its old name; warns."""
+        warnings.warn(_SLIP_DEPRECATED, DeprecationWarning, stacklevel=2)
+        return self.success_prob
 
     @classmethod
     def open_grid(cls, n: int, m: int | None = None, **kwargs) -> GridWorld:
@@ -216,7 +254,7 @@ class GridWorld(Env):
             shape (S, A, S) (at most ``DENSE_LIMIT`` states). True: a
             :class:`tinyrl.mdp.SparseMDP` with ``successors``, ``probabilities`` and
             ``rewards`` of shape (S, A, K), one slot per slip outcome (K = 3, or 1 when
-            ``slip == 1``); two slots may name the same successor.
+            ``success_prob == 1``); two slots may name the same successor.
 
         Notes
         -----
@@ -229,7 +267,7 @@ class GridWorld(Env):
         """
         from tinyrl.mdp import SparseMDP
 
-        turns, probabilities = slip_model(self.slip)  # (K,), (K,)
+        turns, probabilities = slip_model(self.success_prob)  # (K,), (K,)
         directions = (np.arange(4)[:, None] + turns) % 4  # (A, K)
         successors = self.move_next[:, directions]  # (S, A, K)
         rewards = self.move_reward[:, directions]  # (S, A, K)
