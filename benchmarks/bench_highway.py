@@ -1,8 +1,8 @@
 """Benchmark: tinyrl's Highway (DeepTraffic) single and vectorised, against highway-env.
 
 Run ``python benchmarks/bench_highway.py`` (``--quick`` for a shorter run). Not a test.
-highway-env (``pip install "tinyrl[highway]"``) is optional: without it the last line is
-skipped.
+highway-env (``pip install ".[highway]"`` from the repository's root) is optional: without
+it the last line is skipped.
 
 What is timed (process CPU seconds, best of ``--repeat``), with uniformly random actions
 drawn beforehand:
@@ -86,7 +86,7 @@ def main(argv=None) -> None:
         import gymnasium
         import highway_env
     except ImportError:
-        print("highway-env not installed (pip install 'tinyrl[highway]'): no comparison")
+        print('highway-env not installed (pip install ".[highway]" from a clone): no comparison')
         return
     gymnasium.register_envs(highway_env)
     env = gymnasium.make("highway-fast-v0")

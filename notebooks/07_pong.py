@@ -314,8 +314,8 @@ plt.show()
 # %% [markdown]
 # ## The same agent on the real Atari Pong
 #
-# `tinyrl.envs.atari.make_atari_pong()` (needs `pip install "tinyrl[atari]"`: ale-py ships
-# the game) turns `ALE/Pong-v5`'s 210x160 colour frames into the same grey 80x80 (or 40x40)
+# `tinyrl.envs.atari.make_atari_pong()` (needs `pip install ".[atari]"` from the
+# repository's root: ale-py ships the game) turns `ALE/Pong-v5`'s 210x160 colour frames into the same grey 80x80 (or 40x40)
 # frames and maps moves 0, 1, 2 to the paddle's up, stay and down, so
 # `FrameDifference(make_atari_pong(frame_shape=(40, 40)))` trains with the same
 # `REINFORCE` (one game at a time: Atari ran 144 steps/s here, 123x slower than the 64

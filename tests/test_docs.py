@@ -21,10 +21,12 @@ import urllib.parse
 
 import pytest
 
-pytest.importorskip("sphinx")
-pytest.importorskip("myst_nb")
-pytest.importorskip("pydata_sphinx_theme")
-playwright_api = pytest.importorskip("playwright.sync_api")
+DOCS_EXTRA = 'the course website\'s build: pip install ".[docs]" (everything CI runs: ".[ci]")'
+for module in ("sphinx", "myst_nb", "pydata_sphinx_theme", "numpydoc", "sphinx-mathjax-offline"):
+    pytest.importorskip(module, reason=f"{module}: {DOCS_EXTRA}")
+playwright_api = pytest.importorskip(
+    "playwright.sync_api", reason='playwright (the browser test): pip install ".[ci]"'
+)
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")

@@ -13,6 +13,7 @@ matrices run fastest on one thread, and BLAS reads its thread count once, when N
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 from collections.abc import Callable
@@ -21,9 +22,25 @@ from dataclasses import dataclass
 import tinyrl
 
 
+def _integer(text: str, what: str) -> int:
+    """``text`` as an integer: ``50000``, ``50_000`` or an integral ``5e4``; else an
+    ``argparse.ArgumentTypeError`` saying ``what`` was expected."""
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value.is_integer()):
+        raise argparse.ArgumentTypeError(f"must be {what}; got {text!r}")
+    return int(value)
+
+
 def _positive_int(text: str) -> int:
     """argparse type: an integer >= 1."""
-    value = int(text)
+    value = _integer(text, "a positive integer")
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be a positive integer; got {value}")
     return value
@@ -31,10 +48,38 @@ def _positive_int(text: str) -> int:
 
 def _seed(text: str) -> int:
     """argparse type: a seed, an integer >= 0 (what NumPy's generators take)."""
-    value = int(text)
+    value = _integer(text, "an integer >= 0")
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be an integer >= 0; got {value}")
     return value
+
+
+def _positive_number(text: str) -> float:
+    """argparse type: a finite number > 0 (seconds)."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a number > 0; got {text!r}")
+    return value
+
+
+MAX_HIDDEN = 10_000  # units; more is a typo, and 10^9 would ask NumPy for 477 GiB
+
+
+def _hidden_units(text: str) -> int:
+    """argparse type: a hidden-layer width in [1, MAX_HIDDEN]."""
+    value = _positive_int(text)
+    if value > MAX_HIDDEN:
+        raise argparse.ArgumentTypeError(f"must be at most {MAX_HIDDEN:,}; got {value}")
+    return value
+
+
+def _usage_error(command: str, message: str) -> int:
+    """Print the one line of a user error, as argparse's :meth:`_Parser.error` does; 2."""
+    print(f"tinyrl {command}: error: {message}", file=sys.stderr)
+    return 2
 
 
 # -- tinyrl digits -------------------------------------------------------------------------
@@ -43,7 +88,9 @@ def _digits_arguments(p: argparse.ArgumentParser) -> None:
         "--epochs", type=_positive_int, default=30, help="passes over the data (default 30)"
     )
     p.add_argument("--seed", type=_seed, default=0, help="seed of split, weights, order (0)")
-    p.add_argument("--hidden", type=_positive_int, default=30, help="hidden units (default 30)")
+    p.add_argument(
+        "--hidden", type=_hidden_units, default=15, help="hidden units (default 15, the lecture's)"
+    )
 
 
 def _run_digits(args) -> int:
@@ -63,7 +110,9 @@ def _run_digits(args) -> int:
 def _grade_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("path", help="a .ipynb or .py submission, or a folder of them")
     p.add_argument("--exercise", help="exercise id, e.g. 01 (default: from the notebook)")
-    p.add_argument("--timeout", type=float, help="seconds per case (default: the exercise's)")
+    p.add_argument(
+        "--timeout", type=_positive_number, help="seconds per case (default: the exercise's)"
+    )
     p.add_argument(
         "--gradescope",
         metavar="JSON",
@@ -71,13 +120,17 @@ def _grade_arguments(p: argparse.ArgumentParser) -> None:
         "(for a folder: a directory of one JSON per submission)",
     )
     p.add_argument("--csv", metavar="CSV", help="write a CSV summary, one row per submission")
-    p.add_argument("--jobs", type=int, default=1, help="submissions graded at once (default 1)")
+    p.add_argument(
+        "--jobs", type=_positive_int, default=1, help="submissions graded at once (default 1)"
+    )
     p.add_argument("--student-id", help="seeds the inputs (default: the file name)")
     p.add_argument(
         "--secret", help="salts the inputs (or --secret-file, or $TINYRL_GRADING_SECRET)"
     )
     p.add_argument("--secret-file", help="a file whose first line is the secret")
-    p.add_argument("--budget", type=float, default=120.0, help="seconds per submission (120)")
+    p.add_argument(
+        "--budget", type=_positive_number, default=120.0, help="seconds per submission (120)"
+    )
     p.add_argument("--require-sandbox", action="store_true", help="refuse to grade without bwrap")
     p.add_argument("--similarity", action="store_true", help="flag copied code (no score change)")
 
@@ -85,8 +138,6 @@ def _grade_arguments(p: argparse.ArgumentParser) -> None:
 def _run_grade(args) -> int:
     from tinyrl.grading.commands import grade_command
 
-    if args.jobs < 1:
-        raise SystemExit(f"tinyrl grade: --jobs must be >= 1; got {args.jobs}")
     return grade_command(
         args.path,
         exercise=args.exercise,
@@ -117,8 +168,12 @@ def _run_exercises(args) -> int:
     from tinyrl.grading.commands import exercises_command
 
     if args.action == "export" and not (args.tool and args.out):
-        raise SystemExit(
-            "tinyrl exercises export: needs --tool nbgrader|otter|gradescope and --out DIR"
+        return _usage_error(
+            "exercises", "export needs --tool nbgrader|otter|gradescope and --out DIR"
+        )
+    if args.action != "export" and not os.path.isdir(args.solutions):  # e.g. not in the clone
+        return _usage_error(
+            "exercises", f"--solutions: expected a folder of NN_*.ipynb, got {args.solutions!r}"
         )
     return exercises_command(
         args.action,
@@ -131,38 +186,15 @@ def _run_exercises(args) -> int:
 
 
 # -- tinyrl train --------------------------------------------------------------------------
-def _env_id(text: str, algorithm: str) -> str:
-    """The id of an env whose spaces ``algorithm`` can learn on: for DQN a tinyrl id, for
-    PPO also a gymnasium one (Pendulum-v1). Else an ``argparse.ArgumentTypeError``."""
-    if algorithm == "reinforce":  # its job is the talk's: Pong from pixels
-        if text != "Pong-v0":
-            raise argparse.ArgumentTypeError(
-                f"reinforce: expected Pong-v0 (the job trains REINFORCE from Pong's pixels), "
-                f"got {text}"
-            )
-        return text
-    if algorithm == "ppo":
-        from tinyrl.agents.ppo_parts import check_spaces
-        from tinyrl.agents.run_ppo import make_env as make
-    else:
-        from tinyrl.agents.dqn_inputs import check_spaces
-        from tinyrl.envs import make
-    try:
-        env = make(text)
-        check_spaces(env.observation_space, env.action_space)
-    except (TypeError, ValueError) as error:
-        raise argparse.ArgumentTypeError(str(error)) from error
-    env.close()
-    return text
-
-
 class _EnvId(argparse.Action):
     """ENV, checked for the algorithm given before it (argparse has set it by then)."""
 
     def __call__(self, parser, namespace, values, option_string=None):
+        from tinyrl.agents.train_envs import check_env_id
+
         try:
-            setattr(namespace, self.dest, _env_id(values, namespace.algorithm))
-        except argparse.ArgumentTypeError as error:
+            setattr(namespace, self.dest, check_env_id(values, namespace.algorithm))
+        except ValueError as error:
             parser.error(f"argument ENV: {error}")
 
 
@@ -174,7 +206,7 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
         "env_id",
         metavar="ENV",
         action=_EnvId,
-        help="a tinyrl env id, e.g. CartPole-v1 (ppo: also gymnasium's, e.g. Pendulum-v1)",
+        help="an env id, e.g. CartPole-v1 (the list per agent is below)",
     )
     p.add_argument(
         "--steps",
@@ -186,6 +218,13 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=_seed, default=0, help="seed of agent and env (default 0)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/ALGORITHM-ENV-seedS)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.epilog_function = _train_epilog  # made when the help is shown: it makes every env
+
+
+def _train_epilog() -> str:
+    from tinyrl.agents.train_envs import help_text
+
+    return help_text()
 
 
 def _run_train(args) -> int:
@@ -193,10 +232,15 @@ def _run_train(args) -> int:
     from tinyrl.agents.run_ppo import train_ppo
     from tinyrl.plot.curves import save_learning_curve
 
+    if args.out == "":
+        return _usage_error("train", "--out: expected a folder, got ''")
     out = args.out or os.path.join("runs", f"{args.algorithm}-{args.env_id}-seed{args.seed}")
     if os.path.exists(out) and not os.path.isdir(out):
-        print(f"tinyrl train: --out: expected a folder, got the file {out}", file=sys.stderr)
-        return 2
+        return _usage_error("train", f"--out: expected a folder, got the file {out}")
+    try:  # before training, not after it: an unwritable --out would waste the run
+        os.makedirs(out, exist_ok=True)
+    except OSError as error:
+        return _usage_error("train", f"--out: cannot create the folder {out}: {error.strerror}")
     if args.algorithm == "reinforce":  # its own summary and points-per-game curve
         from tinyrl.agents.run_reinforce import run_command
 
@@ -235,7 +279,7 @@ class Subcommand:
 SUBCOMMANDS = (
     Subcommand(
         "digits",
-        "train a 64-30-10 sigmoid MLP on the digits by SGD",
+        "train a 64-15-10 sigmoid MLP on the digits by SGD",
         "Train the lecture's sigmoid MLP (squared error, SGD, lr 3.0, minibatches of "
         "10) on the shipped 8x8 digits and print its accuracy on the 397 test images.",
         _digits_arguments,
@@ -274,16 +318,50 @@ SUBCOMMANDS = (
 )
 
 
+class _Formatter(argparse.HelpFormatter):
+    """argparse's help layout, but each line of a description or epilog is its own
+    paragraph (the env list of ``tinyrl train --help`` keeps one agent per line)."""
+
+    def _fill_text(self, text, width, indent):
+        lines = []
+        for line in text.splitlines():
+            margin = line[: len(line) - len(line.lstrip())]  # kept as the line's indent
+            lines.append(super()._fill_text(line, width, indent + margin))
+        return "\n".join(lines)
+
+
+class _Parser(argparse.ArgumentParser):
+    """A user error is one line on stderr and exit code 2 (argparse prints the usage too);
+    ``epilog_function``, if set, makes the epilog when the help is shown."""
+
+    epilog_function: Callable[[], str] | None = None
+
+    def error(self, message):
+        line = " ".join(str(message).split())
+        self.exit(2, f"{self.prog}: error: {line} (see {self.prog} --help)\n")
+
+    def format_help(self):
+        if self.epilog_function is not None:
+            self.epilog = self.epilog_function()
+        return super().format_help()
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand of :data:`SUBCOMMANDS`."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="tinyrl",
+        formatter_class=_Formatter,
         description="tinyrl: the course's command line (train agents, grade exercises).",
     )
     parser.add_argument("--version", action="version", version=f"tinyrl {tinyrl.__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for command in SUBCOMMANDS:
-        p = subparsers.add_parser(command.name, help=command.help, description=command.description)
+        p = subparsers.add_parser(
+            command.name,
+            help=command.help,
+            description=command.description,
+            formatter_class=_Formatter,
+        )
         command.arguments(p)
         p.set_defaults(func=command.run)
     return parser

@@ -1,6 +1,7 @@
 """highway-env's highway-fast-v0 through FlattenObservation: tinyrl's DQN trains on it.
 
-Needs the optional extra ``highway`` (``pip install "tinyrl[highway]"``); skipped without it.
+Needs the optional extra ``highway`` (``pip install ".[highway]"`` from the repository's
+root); skipped without it.
 """
 
 import numpy as np

@@ -101,7 +101,7 @@ def test_without_gymnasium_tinyrl_works_and_tinyrl_gym_says_what_to_install():
     )
     assert out.splitlines() == [
         "(4,)",
-        "tinyrl.envs.interop needs gymnasium: pip install 'tinyrl[gym]'",
+        'tinyrl.envs.interop needs gymnasium: pip install ".[gym]" from a clone',
     ]
 
 

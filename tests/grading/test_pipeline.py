@@ -91,7 +91,7 @@ def test_markers_in_markdown_are_refused():
 
 @pytest.mark.parametrize("path", SOLUTIONS, ids=IDS)
 def test_nbgrader_clear_solutions_gives_our_stubs(path):
-    pytest.importorskip("nbgrader")
+    pytest.importorskip("nbgrader", reason='nbgrader: in the ci extra (pip install ".[ci]")')
     import nbformat
     from nbgrader.preprocessors import ClearSolutions
 
@@ -113,7 +113,7 @@ def test_nbgrader_clear_solutions_gives_our_stubs(path):
 
 @pytest.mark.parametrize("path", SOLUTIONS, ids=IDS)
 def test_otter_parses_the_markers(path):
-    pytest.importorskip("otter")
+    pytest.importorskip("otter", reason='otter-grader: in the ci extra (pip install ".[ci]")')
     from otter.assign.solutions import replace_solutions
 
     for cell in read_notebook(path)["cells"]:
@@ -130,7 +130,7 @@ def test_otter_parses_the_markers(path):
 
 
 def test_otter_assign_builds_the_student_notebook_and_an_autograder_that_works(tmp_path):
-    pytest.importorskip("otter")
+    pytest.importorskip("otter", reason='otter-grader: in the ci extra (pip install ".[ci]")')
     assert (
         main(
             [

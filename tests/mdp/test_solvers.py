@@ -163,7 +163,9 @@ def test_solver_errors_name_the_argument(call, error, match):
 
 
 def test_span_rule_matches_pymdptoolbox_value_iteration():
-    mdptoolbox = pytest.importorskip("mdptoolbox.mdp")
+    mdptoolbox = pytest.importorskip(
+        "mdptoolbox.mdp", reason='pymdptoolbox: a reference, in the ci extra (pip install ".[ci]")'
+    )
     for seed in range(5):
         mdp = random_mdp(30, 3, seed=seed, n_successors=5, discount=0.9)
         ref = mdptoolbox.ValueIteration(

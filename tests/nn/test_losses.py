@@ -9,6 +9,9 @@ rng = np.random.default_rng(0)
 Z = rng.normal(size=(8, 5)) * 3
 LABELS = rng.integers(0, 5, 8)
 
+# PyTorch is a reference for these checks only; it is in the benchmarks' extra, not the tests'
+TORCH_ONLY = 'torch: only a reference for this check (pip install ".[bench]")'
+
 
 def test_quadratic_is_the_lectures_half_squared_error():
     a, y = np.array([[0.2, 0.9]]), np.array([[0.0, 1.0]])
@@ -56,7 +59,7 @@ def test_cross_entropy_is_stable_for_huge_logits():
 
 def _torch_reference(name, z, y):
     """Value and gradient from PyTorch, with tinyrl's reduction (sum over units, batch mean)."""
-    torch = pytest.importorskip("torch")
+    torch = pytest.importorskip("torch", reason=TORCH_ONLY)
     F = torch.nn.functional
     n = len(z)
     fn = {

@@ -5,6 +5,9 @@ import pytest
 
 from tinyrl.nn import MLP, optim
 
+# PyTorch is a reference for these checks only; it is in the benchmarks' extra, not the tests'
+TORCH_ONLY = 'torch: only a reference for this check (pip install ".[bench]")'
+
 
 def test_closed_form_first_steps_without_torch():
     g = np.array([2.0, -0.5])
@@ -49,7 +52,7 @@ def test_closed_form_first_steps_without_torch():
     ],
 )
 def test_matches_torch_over_several_steps(ours, theirs):
-    torch = pytest.importorskip("torch")
+    torch = pytest.importorskip("torch", reason=TORCH_ONLY)
     rng = np.random.default_rng(0)
     start = {"w": rng.normal(size=(3, 4)), "b": rng.normal(size=4)}
     params = {k: v.copy() for k, v in start.items()}

@@ -68,12 +68,12 @@ def make_env(env_id: str, **kwargs):
     except ImportError as error:
         raise ValueError(
             f"make: {env_id!r} is not a tinyrl env, and gymnasium (for its own envs) is not "
-            f"installed: pip install 'tinyrl[gym]'"
+            f'installed: pip install ".[gym]" from a clone'
         ) from error
     try:
         return gymnasium.make(env_id, **kwargs)
     except gymnasium.error.Error as error:
-        raise ValueError(f"make: no tinyrl or gymnasium environment {env_id!r}: {error}") from error
+        raise ValueError(f"make: gymnasium cannot make {env_id!r}: {error}") from error
 
 
 @dataclass

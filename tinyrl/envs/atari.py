@@ -1,7 +1,8 @@
 """The real Atari Pong (Gymnasium's ``ALE/Pong-v5``) with tinyrl Pong's frames and moves.
 
-Needs ``ale-py``, which ships the game (``pip install tinyrl[atari]``). The wrapper does
-Karpathy's preprocessing, so the agent that plays :class:`tinyrl.envs.Pong` plays Atari:
+Needs ``ale-py``, which ships the game (``pip install ".[atari]"`` from a clone). The
+wrapper does Karpathy's preprocessing, so the agent that plays :class:`tinyrl.envs.Pong`
+plays Atari:
 
     210x160x3 RGB  ->  crop rows 35..194 (the score and borders go)  ->  every 2nd pixel
     of the red channel (80x80)  ->  0 for the two background colours, 1 for the rest
@@ -86,7 +87,7 @@ def make_atari_pong(*, frame_shape=(80, 80), **kwargs):
     except ImportError as error:
         raise ImportError(
             "make_atari_pong needs gymnasium and ale-py (which ships the Atari ROMs): "
-            "pip install 'tinyrl[atari]'"
+            'pip install ".[atari]" from a clone'
         ) from error
     gymnasium.register_envs(ale_py)
     return AtariPongFrames(gymnasium.make("ALE/Pong-v5", **kwargs), frame_shape=frame_shape)

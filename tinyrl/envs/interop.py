@@ -29,7 +29,9 @@ from __future__ import annotations
 try:
     import gymnasium
 except ImportError as error:  # pragma: no cover - depends on the install
-    raise ImportError("tinyrl.envs.interop needs gymnasium: pip install 'tinyrl[gym]'") from error
+    raise ImportError(
+        'tinyrl.envs.interop needs gymnasium: pip install ".[gym]" from a clone'
+    ) from error
 
 from tinyrl.envs import spaces
 from tinyrl.envs.registry import registry

@@ -15,13 +15,14 @@ registers every id here as ``tinyrl/Name-vN`` in gymnasium's registry too (:mod:
 
 from __future__ import annotations
 
+import difflib
 import importlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from tinyrl._checks import ArgumentTypeError, check_int, check_number, fail
 
-__all__ = ["EnvSpec", "register", "make", "registry", "spec"]
+__all__ = ["EnvSpec", "register", "make", "registry", "spec", "closest_id"]
 
 
 @dataclass
@@ -89,6 +90,25 @@ def register(
     return registry[id]
 
 
+def closest_id(text: str, ids) -> str | None:
+    """The id of ``ids`` that ``text`` most likely meant: the same up to case, else the
+    nearest by :func:`difflib.get_close_matches` on lower case; None if none is close.
+
+    >>> closest_id("cartpole-v1", ["CartPole-v0", "CartPole-v1", "GridWorld-v0"])
+    'CartPole-v1'
+    >>> closest_id("Gridworld-v1", ["CartPole-v1", "GridWorld-v0"])
+    'GridWorld-v0'
+    """
+    lower = {}
+    for name in ids:
+        lower.setdefault(name.lower(), name)
+    key = text.lower()
+    if key in lower:
+        return lower[key]
+    match = difflib.get_close_matches(key, list(lower), n=1, cutoff=0.6)
+    return lower[match[0]] if match else None
+
+
 def spec(id: str) -> EnvSpec:
     """The :class:`EnvSpec` registered under ``id`` (``"tinyrl/"`` prefix allowed)."""
     key = id.removeprefix("tinyrl/") if isinstance(id, str) else id
@@ -98,6 +118,9 @@ def spec(id: str) -> EnvSpec:
             if isinstance(id, str) and "/" in id and not id.startswith("tinyrl/")
             else ""
         )
+        guess = closest_id(id.removeprefix("tinyrl/"), registry) if isinstance(id, str) else None
+        if guess is not None and not hint:  # a Gymnasium id is not a typo of a tinyrl one
+            hint = f"; did you mean {guess!r}?"
         raise ValueError(
             f"make: no environment registered with id={id!r}; known ids: {sorted(registry)}{hint}"
         )

@@ -1,10 +1,10 @@
 """The lecture's digit classifier, end to end: what ``tinyrl digits`` runs.
 
-A sigmoid network ``64 - hidden - 10`` (the lecture's 784-15-10, on the shipped 8x8 digits)
-with the lecture's squared error, trained by plain SGD as in Nielsen's ``network.py``:
-minibatches of 10, learning rate 3.0, 30 epochs; 1400 training and 397 test images. As in
-Nielsen's book the test images are also measured after every epoch, for the progress bar and
-the history only: nothing is chosen on them.
+A sigmoid network ``64 - hidden - 10``, by default 64-15-10: the lecture's 784-15-10 (15
+hidden units) on the shipped 8x8 digits, with the lecture's squared error, trained by plain
+SGD as in Nielsen's ``network.py``: minibatches of 10, learning rate 3.0, 30 epochs; 1400
+training and 397 test images. As in Nielsen's book the test images are also measured after
+every epoch, for the progress bar and the history only: nothing is chosen on them.
 """
 
 from __future__ import annotations
@@ -30,12 +30,13 @@ class DigitsResult:
     n_test: int
 
 
-def train_digits(*, epochs=30, hidden=30, seed=0, lr=3.0, batch_size=10, verbose=1):
+def train_digits(*, epochs=30, hidden=15, seed=0, lr=3.0, batch_size=10, verbose=1):
     """Train the sigmoid MLP ``64-hidden-10`` on the digits with SGD and test it.
 
     Parameters
     ----------
     epochs, hidden, batch_size : int
+        ``hidden`` is 15 by default, the lecture's hidden layer.
     seed : int
         Seeds the split, the initial weights and the minibatch order.
     lr : float
