@@ -108,7 +108,7 @@ def test_train_with_fewer_steps_than_an_episode_saves_the_model_and_says_no_curv
             "--seed: must be an integer >= 0; got -1",
         ),
         (["train", "dqn", "CartPole-v1", "--steps", "0"], "--steps: must be a positive integer"),
-        (["train", "dqn", "NoSuchEnv-v0"], "ENV: make: no environment registered with id="),
+        (["train", "dqn", "NoSuchEnv-v0"], "ENV: dqn: no environment 'NoSuchEnv-v0'"),
         (["train", "dqn", "GridWorld-v0"], "ENV: DQN needs a Box observation space"),
         (["digits", "--seed", "-1"], "--seed: must be an integer >= 0; got -1"),
         (["train", "dqn", "Pong-v0", "--steps", "10"], "ENV: DQN needs a Box observation space"),

@@ -35,8 +35,8 @@ def test_train_ppo_racetrack_uses_its_preset_and_the_batched_env(tmp_path):
     "argv, message",
     [
         (["train", "ppo", "GridWorld-v0"], "ENV: PPO needs a Box observation space"),
-        (["train", "ppo", "NoSuchEnv-v9"], "ENV: make: no tinyrl or gymnasium environment"),
-        (["train", "dqn", "Pendulum-v1"], "ENV: make: no environment registered"),
+        (["train", "ppo", "NoSuchEnv-v9"], "ENV: ppo: no environment 'NoSuchEnv-v9'"),
+        (["train", "dqn", "Pendulum-v1"], "ENV: dqn: no environment 'Pendulum-v1'"),
     ],
 )
 def test_bad_env_for_the_algorithm_is_one_line_and_exit_code_2(argv, message, capsys):

@@ -228,10 +228,6 @@ def _train_epilog() -> str:
 
 
 def _run_train(args) -> int:
-    from tinyrl.agents.run import train_dqn
-    from tinyrl.agents.run_ppo import train_ppo
-    from tinyrl.plot.curves import save_learning_curve
-
     if args.out == "":
         return _usage_error("train", "--out: expected a folder, got ''")
     out = args.out or os.path.join("runs", f"{args.algorithm}-{args.env_id}-seed{args.seed}")
@@ -241,6 +237,10 @@ def _run_train(args) -> int:
         os.makedirs(out, exist_ok=True)
     except OSError as error:
         return _usage_error("train", f"--out: cannot create the folder {out}: {error.strerror}")
+    from tinyrl.agents.run import train_dqn
+    from tinyrl.agents.run_ppo import train_ppo
+    from tinyrl.plot.curves import save_learning_curve
+
     if args.algorithm == "reinforce":  # its own summary and points-per-game curve
         from tinyrl.agents.run_reinforce import run_command
 
@@ -376,7 +376,11 @@ def main(argv: list[str] | None = None) -> int:
     if getattr(args, "func", None) is None:
         parser.print_help()
         return 2
-    return int(args.func(args) or 0)
+    try:
+        return int(args.func(args) or 0)
+    except KeyboardInterrupt:  # Ctrl-C: one line, not Python's traceback
+        print(f"tinyrl {args.command}: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

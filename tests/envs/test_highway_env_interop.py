@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 gymnasium = pytest.importorskip("gymnasium")
-highway_env = pytest.importorskip("highway_env")
+highway_env = pytest.importorskip("highway_env", reason='highway-env: pip install ".[highway]"')
 
 from tinyrl.agents import DQN, evaluate, train  # noqa: E402 (after the skips)
 from tinyrl.envs import FlattenObservation  # noqa: E402

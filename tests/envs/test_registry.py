@@ -77,3 +77,21 @@ def test_box_and_multidiscrete():
     assert pixels.high.dtype == np.uint8 and pixels.high.max() == 255 and pixels.is_bounded()
     multi = MultiDiscrete([2, 3], seed=0)
     assert multi.contains(multi.sample()) and not multi.contains(np.array([2, 0]))
+
+
+def test_an_unknown_id_suggests_the_closest_one_case_insensitively():
+    from tinyrl.envs.registry import closest_id
+
+    ids = sorted(registry)
+    assert closest_id("cartpole-v1", ids) == "CartPole-v1"
+    assert closest_id("CARTPOLE-V0", ids) == "CartPole-v0"
+    assert closest_id("CartPol-v1", ids) == "CartPole-v1"
+    assert closest_id("gridworld", ids) == "GridWorld-v0"
+    assert closest_id("racetrack-v1", ids) == "RaceTrack-v0"
+    assert closest_id("MountainCarContinuous-v0", ids) is None
+    with pytest.raises(ValueError, match=r"known ids: \[.*\]; did you mean 'CartPole-v1'\?$"):
+        make("cartpole-v1")
+    with pytest.raises(ValueError, match=r"known ids: \[[^\]]*\]$"):
+        make("MountainCarContinuous-v0")  # nothing close: no guess
+    with pytest.raises(ValueError, match=r"gymnasium\.make\)$"):
+        make("ALE/Pong-v5")  # a Gymnasium id is not a typo of Pong-v0

@@ -22,25 +22,20 @@ def digits():
     return X, y
 
 
-def test_sigmoid_mlp_reaches_95_percent_on_the_digits(digits):
-    """Must show: 64-30-10 sigmoid MLP, plain SGD, 1400/397 split, >= 95% in 30 epochs."""
-    parts = train_val_test_split(*digits, test=397, seed=0)
-    (X_train, y_train), (X_test, y_test) = parts.train, parts.test
-    assert (len(X_train), len(X_test)) == (1400, 397)
-    net = MLP([64, 30, 10], activation="sigmoid", output_activation="sigmoid", seed=0)
-    history = net.fit(
-        X_train,
-        y_train,
-        epochs=30,
-        batch_size=10,
-        optimizer=optim.SGD(lr=3.0),
-        loss="quadratic",
-        verbose=0,
-        seed=0,
-    )
-    accuracy = net.accuracy(X_test, y_test)
-    assert accuracy >= 0.95, f"test accuracy {accuracy:.3f}"
-    assert history.epochs == 30 and history.train_loss[-1] < history.train_loss[0] / 5
+def test_sigmoid_mlp_reaches_95_percent_on_the_digits():
+    """Must show: the lecture's 15 hidden units (64-15-10 here, 784-15-10 in the lecture),
+    sigmoid, plain SGD, 1400/397 split, >= 95% in 30 epochs: what `tinyrl digits` runs."""
+    from tinyrl.nn.demo import train_digits
+
+    result = train_digits(seed=0, verbose=0)
+    assert [layer.W.shape for layer in result.net.layers if hasattr(layer, "W")] == [
+        (64, 15),
+        (15, 10),
+    ]
+    assert (result.n_train, result.n_test) == (1400, 397)
+    assert result.test_accuracy >= 0.95, f"test accuracy {result.test_accuracy:.3f}"
+    loss = result.history.train_loss
+    assert result.history.epochs == 30 and loss[-1] < loss[0] / 5
 
 
 def test_default_linear_output_with_cross_entropy_also_learns(digits):
