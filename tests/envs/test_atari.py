@@ -5,7 +5,7 @@ import pytest
 
 from tinyrl.envs.atari import preprocess_atari_frame
 
-ale_py = pytest.importorskip("ale_py", reason='ale-py (the real Atari Pong): pip install ".[atari]"')
+ale_py = pytest.importorskip("ale_py", reason='ale-py (Atari Pong): pip install ".[atari]"')
 
 
 def test_atari_pong_gives_tinyrls_frames_and_moves():
