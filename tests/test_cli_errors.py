@@ -51,6 +51,7 @@ def _one_line_error(argv, capsys):
         ([*CART, "--steps", "inf"], "must be a positive integer; got 'inf'"),
         ([*CART, "--steps"], "argument --steps: expected one argument"),
         ([*CART, "--seed", "x"], "--seed: must be an integer >= 0; got 'x'"),
+        ([*CART, "--seed", "1e30"], "--seed: must be an integer >= 0; got '1e30'"),  # inexact
         ([*CART, "--stpes", "10"], "unrecognized arguments: --stpes 10"),
         ([*CART, "extra"], "unrecognized arguments: extra"),
         (["digits", "--hidden", "0"], "--hidden: must be a positive integer; got 0"),
@@ -173,3 +174,12 @@ def test_the_listed_environments_are_the_ones_the_check_accepts():
 def test_digits_defaults_to_the_lectures_15_hidden_units(capsys):
     assert build_parser().parse_args(["digits"]).hidden == 15
     assert "train a 64-15-10 sigmoid MLP" in _help([], capsys)
+
+
+def test_the_examples_in_the_env_list_module_run():
+    import doctest
+
+    import tinyrl.agents.train_envs
+
+    result = doctest.testmod(tinyrl.agents.train_envs)
+    assert result.attempted == 2 and result.failed == 0

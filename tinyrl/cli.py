@@ -33,8 +33,8 @@ def _integer(text: str, what: str) -> int:
         value = float(text)
     except ValueError:
         value = math.nan
-    if not (math.isfinite(value) and value.is_integer()):
-        raise argparse.ArgumentTypeError(f"must be {what}; got {text!r}")
+    if not (math.isfinite(value) and value.is_integer() and abs(value) <= 2**53):
+        raise argparse.ArgumentTypeError(f"must be {what}; got {text!r}")  # 2^53: exact
     return int(value)
 
 

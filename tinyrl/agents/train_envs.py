@@ -19,8 +19,6 @@ Highway-v0)``.
 
 from __future__ import annotations
 
-import functools
-
 __all__ = ["ALGORITHMS", "trainable_ids", "check_env_id", "help_text"]
 
 ALGORITHMS = ("dqn", "reinforce", "ppo")
@@ -55,24 +53,20 @@ def _fits(env, algorithm) -> str | None:
     return None
 
 
-@functools.cache
-def _tinyrl_trainable(algorithm) -> tuple[str, ...]:
+def trainable_ids(algorithm: str) -> list[str]:
+    """The tinyrl env ids ``tinyrl train ALGORITHM`` learns on (ppo: Gymnasium's too), as
+    registered now: each env is made once (a few milliseconds each)."""
     from tinyrl.envs import make, registry
 
+    if algorithm == "reinforce":
+        return [REINFORCE_ENV]
     ids = []
     for env_id in sorted(registry):
         env = make(env_id)
         if _fits(env, algorithm) is None:
             ids.append(env_id)
         env.close()
-    return tuple(ids)
-
-
-def trainable_ids(algorithm: str) -> list[str]:
-    """The tinyrl env ids ``tinyrl train ALGORITHM`` learns on (ppo: Gymnasium's too)."""
-    if algorithm == "reinforce":
-        return [REINFORCE_ENV]
-    return list(_tinyrl_trainable(algorithm))
+    return ids
 
 
 def _listing(algorithm) -> str:
