@@ -54,17 +54,6 @@ def _seed(text: str) -> int:
     return value
 
 
-def _positive_number(text: str) -> float:
-    """argparse type: a finite number > 0 (seconds)."""
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"must be a number > 0; got {text!r}")
-    return value
-
-
 MAX_HIDDEN = 10_000  # units; more is a typo, and 10^9 would ask NumPy for 477 GiB
 
 
@@ -80,6 +69,18 @@ def _usage_error(command: str, message: str) -> int:
     """Print the one line of a user error, as argparse's :meth:`_Parser.error` does; 2."""
     print(f"tinyrl {command}: error: {message}", file=sys.stderr)
     return 2
+
+
+class _UserError(SystemExit):
+    """A user error found after parsing, raised as argparse's are: exit code 2, and
+    :func:`main` prints its one line (``str()``) on stderr."""
+
+    def __init__(self, command: str, message: str):
+        super().__init__(2)
+        self.line = f"tinyrl {command}: error: {message}"
+
+    def __str__(self):
+        return self.line
 
 
 # -- tinyrl digits -------------------------------------------------------------------------
@@ -110,9 +111,7 @@ def _run_digits(args) -> int:
 def _grade_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("path", help="a .ipynb or .py submission, or a folder of them")
     p.add_argument("--exercise", help="exercise id, e.g. 01 (default: from the notebook)")
-    p.add_argument(
-        "--timeout", type=_positive_number, help="seconds per case (default: the exercise's)"
-    )
+    p.add_argument("--timeout", type=float, help="seconds per case (default: the exercise's)")
     p.add_argument(
         "--gradescope",
         metavar="JSON",
@@ -120,17 +119,13 @@ def _grade_arguments(p: argparse.ArgumentParser) -> None:
         "(for a folder: a directory of one JSON per submission)",
     )
     p.add_argument("--csv", metavar="CSV", help="write a CSV summary, one row per submission")
-    p.add_argument(
-        "--jobs", type=_positive_int, default=1, help="submissions graded at once (default 1)"
-    )
+    p.add_argument("--jobs", type=int, default=1, help="submissions graded at once (default 1)")
     p.add_argument("--student-id", help="seeds the inputs (default: the file name)")
     p.add_argument(
         "--secret", help="salts the inputs (or --secret-file, or $TINYRL_GRADING_SECRET)"
     )
     p.add_argument("--secret-file", help="a file whose first line is the secret")
-    p.add_argument(
-        "--budget", type=_positive_number, default=120.0, help="seconds per submission (120)"
-    )
+    p.add_argument("--budget", type=float, default=120.0, help="seconds per submission (120)")
     p.add_argument("--require-sandbox", action="store_true", help="refuse to grade without bwrap")
     p.add_argument("--similarity", action="store_true", help="flag copied code (no score change)")
 
@@ -138,6 +133,8 @@ def _grade_arguments(p: argparse.ArgumentParser) -> None:
 def _run_grade(args) -> int:
     from tinyrl.grading.commands import grade_command
 
+    if args.jobs < 1:
+        raise SystemExit(f"tinyrl grade: --jobs must be >= 1; got {args.jobs}")
     return grade_command(
         args.path,
         exercise=args.exercise,
@@ -168,11 +165,9 @@ def _run_exercises(args) -> int:
     from tinyrl.grading.commands import exercises_command
 
     if args.action == "export" and not (args.tool and args.out):
-        return _usage_error(
-            "exercises", "export needs --tool nbgrader|otter|gradescope and --out DIR"
-        )
+        raise _UserError("exercises", "export needs --tool nbgrader|otter|gradescope and --out DIR")
     if args.action != "export" and not os.path.isdir(args.solutions):  # e.g. not in the clone
-        return _usage_error(
+        raise _UserError(
             "exercises", f"--solutions: expected a folder of NN_*.ipynb, got {args.solutions!r}"
         )
     return exercises_command(
@@ -378,6 +373,9 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         return int(args.func(args) or 0)
+    except _UserError as error:
+        print(error, file=sys.stderr)
+        raise
     except KeyboardInterrupt:  # Ctrl-C: one line, not Python's traceback
         print(f"tinyrl {args.command}: interrupted", file=sys.stderr)
         return 130
