@@ -13,6 +13,7 @@ matrices run fastest on one thread, and BLAS reads its thread count once, when N
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 from collections.abc import Callable
@@ -21,9 +22,25 @@ from dataclasses import dataclass
 import tinyrl
 
 
+def _integer(text: str, what: str) -> int:
+    """``text`` as an integer: ``50000``, ``50_000`` or an integral ``5e4``; else an
+    ``argparse.ArgumentTypeError`` saying ``what`` was expected."""
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value.is_integer() and abs(value) <= 2**53):
+        raise argparse.ArgumentTypeError(f"must be {what}; got {text!r}")  # 2^53: exact
+    return int(value)
+
+
 def _positive_int(text: str) -> int:
     """argparse type: an integer >= 1."""
-    value = int(text)
+    value = _integer(text, "a positive integer")
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be a positive integer; got {value}")
     return value
@@ -31,10 +48,39 @@ def _positive_int(text: str) -> int:
 
 def _seed(text: str) -> int:
     """argparse type: a seed, an integer >= 0 (what NumPy's generators take)."""
-    value = int(text)
+    value = _integer(text, "an integer >= 0")
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be an integer >= 0; got {value}")
     return value
+
+
+MAX_HIDDEN = 10_000  # units; more is a typo, and 10^9 would ask NumPy for 477 GiB
+
+
+def _hidden_units(text: str) -> int:
+    """argparse type: a hidden-layer width in [1, MAX_HIDDEN]."""
+    value = _positive_int(text)
+    if value > MAX_HIDDEN:
+        raise argparse.ArgumentTypeError(f"must be at most {MAX_HIDDEN:,}; got {value}")
+    return value
+
+
+def _usage_error(command: str, message: str) -> int:
+    """Print the one line of a user error, as argparse's :meth:`_Parser.error` does; 2."""
+    print(f"tinyrl {command}: error: {message}", file=sys.stderr)
+    return 2
+
+
+class _UserError(SystemExit):
+    """A user error found after parsing, raised as argparse's are: exit code 2, and
+    :func:`main` prints its one line (``str()``) on stderr."""
+
+    def __init__(self, command: str, message: str):
+        super().__init__(2)
+        self.line = f"tinyrl {command}: error: {message}"
+
+    def __str__(self):
+        return self.line
 
 
 # -- tinyrl digits -------------------------------------------------------------------------
@@ -43,7 +89,9 @@ def _digits_arguments(p: argparse.ArgumentParser) -> None:
         "--epochs", type=_positive_int, default=30, help="passes over the data (default 30)"
     )
     p.add_argument("--seed", type=_seed, default=0, help="seed of split, weights, order (0)")
-    p.add_argument("--hidden", type=_positive_int, default=30, help="hidden units (default 30)")
+    p.add_argument(
+        "--hidden", type=_hidden_units, default=15, help="hidden units (default 15, the lecture's)"
+    )
 
 
 def _run_digits(args) -> int:
@@ -117,8 +165,10 @@ def _run_exercises(args) -> int:
     from tinyrl.grading.commands import exercises_command
 
     if args.action == "export" and not (args.tool and args.out):
-        raise SystemExit(
-            "tinyrl exercises export: needs --tool nbgrader|otter|gradescope and --out DIR"
+        raise _UserError("exercises", "export needs --tool nbgrader|otter|gradescope and --out DIR")
+    if args.action != "export" and not os.path.isdir(args.solutions):  # e.g. not in the clone
+        raise _UserError(
+            "exercises", f"--solutions: expected a folder of NN_*.ipynb, got {args.solutions!r}"
         )
     return exercises_command(
         args.action,
@@ -131,45 +181,15 @@ def _run_exercises(args) -> int:
 
 
 # -- tinyrl train --------------------------------------------------------------------------
-def _env_id(text: str, algorithm: str) -> str:
-    """The id of an env whose spaces ``algorithm`` can learn on: for DQN a tinyrl id, for
-    PPO also a gymnasium one (Pendulum-v1). Else an ``argparse.ArgumentTypeError``."""
-    if algorithm in ("bc", "gail", "curriculum"):  # issue 17: tinyrl/agents/run_imitation.py
-        from tinyrl.agents.run_imitation import check_env_id
-
-        try:
-            return check_env_id(text)
-        except ValueError as error:
-            raise argparse.ArgumentTypeError(str(error)) from error
-    if algorithm == "reinforce":  # its job is the talk's: Pong from pixels
-        if text != "Pong-v0":
-            raise argparse.ArgumentTypeError(
-                f"reinforce: expected Pong-v0 (the job trains REINFORCE from Pong's pixels), "
-                f"got {text}"
-            )
-        return text
-    if algorithm == "ppo":
-        from tinyrl.agents.ppo_parts import check_spaces
-        from tinyrl.agents.run_ppo import make_env as make
-    else:
-        from tinyrl.agents.dqn_inputs import check_spaces
-        from tinyrl.envs import make
-    try:
-        env = make(text)
-        check_spaces(env.observation_space, env.action_space)
-    except (TypeError, ValueError) as error:
-        raise argparse.ArgumentTypeError(str(error)) from error
-    env.close()
-    return text
-
-
 class _EnvId(argparse.Action):
     """ENV, checked for the algorithm given before it (argparse has set it by then)."""
 
     def __call__(self, parser, namespace, values, option_string=None):
+        from tinyrl.agents.train_envs import check_env_id
+
         try:
-            setattr(namespace, self.dest, _env_id(values, namespace.algorithm))
-        except argparse.ArgumentTypeError as error:
+            setattr(namespace, self.dest, check_env_id(values, namespace.algorithm))
+        except ValueError as error:
             parser.error(f"argument ENV: {error}")
 
 
@@ -183,29 +203,41 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
         "env_id",
         metavar="ENV",
         action=_EnvId,
-        help="a tinyrl env id, e.g. CartPole-v1 (ppo: also gymnasium's, e.g. Pendulum-v1)",
+        help="an env id, e.g. CartPole-v1 (the list per agent is below)",
     )
     p.add_argument(
         "--steps",
         type=_positive_int,
         default=None,
-        help="environment steps (default: dqn 50000 or the env's preset, Highway-v0 150000; "
-        "reinforce 5000000; ppo the env's preset)",
+        help="environment steps (default: dqn 50000 or the env's preset, Highway-v0 200000; "
+        "reinforce 8000000; ppo the env's preset)",
     )
     p.add_argument("--seed", type=_seed, default=0, help="seed of agent and env (default 0)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/ALGORITHM-ENV-seedS)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.epilog_function = _train_epilog  # made when the help is shown: it makes every env
+
+
+def _train_epilog() -> str:
+    from tinyrl.agents.train_envs import help_text
+
+    return help_text()
 
 
 def _run_train(args) -> int:
+    if args.out == "":
+        return _usage_error("train", "--out: expected a folder, got ''")
+    out = args.out or os.path.join("runs", f"{args.algorithm}-{args.env_id}-seed{args.seed}")
+    if os.path.exists(out) and not os.path.isdir(out):
+        return _usage_error("train", f"--out: expected a folder, got the file {out}")
+    try:  # before training, not after it: an unwritable --out would waste the run
+        os.makedirs(out, exist_ok=True)
+    except OSError as error:
+        return _usage_error("train", f"--out: cannot create the folder {out}: {error.strerror}")
     from tinyrl.agents.run import train_dqn
     from tinyrl.agents.run_ppo import train_ppo
     from tinyrl.plot.curves import save_learning_curve
 
-    out = args.out or os.path.join("runs", f"{args.algorithm}-{args.env_id}-seed{args.seed}")
-    if os.path.exists(out) and not os.path.isdir(out):
-        print(f"tinyrl train: --out: expected a folder, got the file {out}", file=sys.stderr)
-        return 2
     if args.algorithm == "reinforce":  # its own summary and points-per-game curve
         from tinyrl.agents.run_reinforce import run_command
 
@@ -250,7 +282,7 @@ class Subcommand:
 SUBCOMMANDS = (
     Subcommand(
         "digits",
-        "train a 64-30-10 sigmoid MLP on the digits by SGD",
+        "train a 64-15-10 sigmoid MLP on the digits by SGD",
         "Train the lecture's sigmoid MLP (squared error, SGD, lr 3.0, minibatches of "
         "10) on the shipped 8x8 digits and print its accuracy on the 397 test images.",
         _digits_arguments,
@@ -289,16 +321,50 @@ SUBCOMMANDS = (
 )
 
 
+class _Formatter(argparse.HelpFormatter):
+    """argparse's help layout, but each line of a description or epilog is its own
+    paragraph (the env list of ``tinyrl train --help`` keeps one agent per line)."""
+
+    def _fill_text(self, text, width, indent):
+        lines = []
+        for line in text.splitlines():
+            margin = line[: len(line) - len(line.lstrip())]  # kept as the line's indent
+            lines.append(super()._fill_text(line, width, indent + margin))
+        return "\n".join(lines)
+
+
+class _Parser(argparse.ArgumentParser):
+    """A user error is one line on stderr and exit code 2 (argparse prints the usage too);
+    ``epilog_function``, if set, makes the epilog when the help is shown."""
+
+    epilog_function: Callable[[], str] | None = None
+
+    def error(self, message):
+        line = " ".join(str(message).split())
+        self.exit(2, f"{self.prog}: error: {line} (see {self.prog} --help)\n")
+
+    def format_help(self):
+        if self.epilog_function is not None:
+            self.epilog = self.epilog_function()
+        return super().format_help()
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand of :data:`SUBCOMMANDS`."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="tinyrl",
+        formatter_class=_Formatter,
         description="tinyrl: the course's command line (train agents, grade exercises).",
     )
     parser.add_argument("--version", action="version", version=f"tinyrl {tinyrl.__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for command in SUBCOMMANDS:
-        p = subparsers.add_parser(command.name, help=command.help, description=command.description)
+        p = subparsers.add_parser(
+            command.name,
+            help=command.help,
+            description=command.description,
+            formatter_class=_Formatter,
+        )
         command.arguments(p)
         p.set_defaults(func=command.run)
     return parser
@@ -313,7 +379,14 @@ def main(argv: list[str] | None = None) -> int:
     if getattr(args, "func", None) is None:
         parser.print_help()
         return 2
-    return int(args.func(args) or 0)
+    try:
+        return int(args.func(args) or 0)
+    except _UserError as error:
+        print(error, file=sys.stderr)
+        raise
+    except KeyboardInterrupt:  # Ctrl-C: one line, not Python's traceback
+        print(f"tinyrl {args.command}: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

@@ -1,13 +1,14 @@
 """highway-env's highway-fast-v0 through FlattenObservation: tinyrl's DQN trains on it.
 
-Needs the optional extra ``highway`` (``pip install "tinyrl[highway]"``); skipped without it.
+Needs the optional extra ``highway`` (``pip install ".[highway]"`` from the repository's
+root); skipped without it.
 """
 
 import numpy as np
 import pytest
 
 gymnasium = pytest.importorskip("gymnasium")
-highway_env = pytest.importorskip("highway_env")
+highway_env = pytest.importorskip("highway_env", reason='highway-env: pip install ".[highway]"')
 
 from tinyrl.agents import DQN, evaluate, train  # noqa: E402 (after the skips)
 from tinyrl.envs import FlattenObservation  # noqa: E402
