@@ -24,8 +24,8 @@ def test_the_maps_have_their_exits_and_a_start():
 
 
 def test_noise_is_one_minus_the_probability_of_the_intended_move():
-    assert analysis_grid("discount", noise=0.2).slip == pytest.approx(0.8)
-    assert analysis_grid("discount", noise=0.0).slip == 1.0
+    assert analysis_grid("discount", noise=0.2).success_prob == pytest.approx(0.8)
+    assert analysis_grid("discount", noise=0.0).success_prob == 1.0
 
 
 def test_follow_policy_stops_at_an_exit_or_at_a_repeated_cell():

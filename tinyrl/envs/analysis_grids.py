@@ -25,7 +25,7 @@ or never leave? Two maps (``ASCII`` format of :mod:`tinyrl.envs.grid_maps`):
 Unlike CS188, an exit pays its reward on *entering* its cell (tinyrl's GridWorld has no
 extra "exit" action), so the discount counts one step fewer and CS188's numbers need not
 work here. **Noise** is CS188's word for the probability that a move does *not* go the
-way intended (split evenly between the two perpendicular moves): ``noise = 1 - slip``.
+way intended (split evenly between the two perpendicular moves): ``noise = 1 - success_prob``.
 
 :func:`optimal_path` solves a grid for one choice of the three parameters and follows the
 optimal policy's *intended* moves from the start (no slips): the path the agent plans.
@@ -106,7 +106,7 @@ def analysis_grid(name: str, *, living_reward: float = 0.0, noise: float = 0.2) 
     return GridWorld(
         grid["layout"],
         living_reward=living_reward,
-        slip=1.0 - noise,  # the probability of the intended move
+        success_prob=1.0 - noise,  # the probability of the intended move
         exit_rewards=grid["exit_rewards"],
     )
 
