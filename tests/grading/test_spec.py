@@ -107,7 +107,11 @@ def test_check_cells_and_the_grader_call_are_skipped():
     assert [is_check_cell(c) for c in cells[:4]] == [False, True, True, False]
     sub = from_cells(cells, "nb")
     assert "check_f" not in sub.source and "# %matplotlib inline" in sub.source
-    assert sub.where(sub.source.split("\n").index("x = 1") + 1) == "cell 3, line 2"
+    # as Jupyter shows them: the 4th code cell (markdown not counted), or its execution count
+    assert sub.where(sub.source.split("\n").index("x = 1") + 1) == "code cell 4, line 2"
+    cells[3]["execution_count"] = 7
+    sub = from_cells(cells, "nb")
+    assert sub.where(sub.source.split("\n").index("x = 1") + 1) == "cell [7], line 2"
 
 
 def test_local_check_prints_the_same_score(capsys):

@@ -252,16 +252,37 @@ class Watch:
         return {"flagged": self.seen, "used": sorted(self.used)}
 
 
-def _error_info(exc):
-    """Type, message and the submission's line where the exception was raised."""
+def _error_info(exc, outermost=False):
+    """Type, message and the submission's line where the exception was raised (``lineno``).
+
+    ``outermost``: ``lineno`` is the line of the outermost frame of the submission, which in
+    a graded call is the graded function's (``xor``, not the ``nand`` it called), and
+    ``inner_lineno``/``inner_name`` say where inside the submission it was raised.
+    """
     line = getattr(exc, "lineno", None) if isinstance(exc, SyntaxError) else None
-    for frame in traceback.extract_tb(exc.__traceback__):
-        if frame.filename == SUBMISSION:
-            line = frame.lineno
+    frames = [f for f in traceback.extract_tb(exc.__traceback__) if f.filename == SUBMISSION]
+    inner = None
+    if frames:
+        line = frames[0].lineno if outermost else frames[-1].lineno
+        if outermost and frames[0].name != frames[-1].name:
+            inner = frames[-1]
     if isinstance(exc, SyntaxError) and exc.filename != SUBMISSION:
         line = None
     message = str(exc) if not isinstance(exc, SyntaxError) else exc.msg
-    return {"type": type(exc).__name__, "message": message[:500], "lineno": line}
+    info = {"type": type(exc).__name__, "message": message[:500], "lineno": line}
+    if inner is not None:
+        info.update(inner_lineno=inner.lineno, inner_name=str(inner.name)[:100])
+    return info
+
+
+def _args_after(args):
+    """The call's arguments as they are after it, encoded (None: no longer encodable)."""
+    try:
+        if _nbytes(args) > MAX_OUTPUT:
+            return None
+        return encode(args)
+    except (TypeError, ValueError, RecursionError):
+        return None
 
 
 def _restore(saved):
@@ -342,7 +363,7 @@ def main(jobdir, fd):
         except BaseException as exc:
             seen = watch.report()
             _restore(saved)
-            send(event="result", k=c["k"], ok=False, **seen, **_error_info(exc))
+            send(event="result", k=c["k"], ok=False, **seen, **_error_info(exc, True))
             continue
         seen = watch.report()
         _restore(saved)  # a patch of numpy lasts one call only
@@ -361,7 +382,8 @@ def main(jobdir, fd):
                 **seen,
             )
             continue
-        send(event="result", k=c["k"], ok=True, output=payload, **seen)
+        after = _args_after(c["args"])
+        send(event="result", k=c["k"], ok=True, output=payload, args_after=after, **seen)
 
 
 if __name__ == "__main__":

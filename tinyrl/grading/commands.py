@@ -38,12 +38,18 @@ def grade_command(
 ) -> int:
     """Grade a notebook, a ``.py`` file or a folder; print tables; write JSON/CSV if asked.
 
-    Returns the exit code: 0 when every submission was graded (whatever its score), 2 when
-    ``path`` does not exist or the secret file cannot be read, 3 when ``require_sandbox``
-    is asked and bubblewrap cannot run.
+    Returns the exit code: 0 when every submission was graded (whatever its score), 2 on a
+    user error, said in one line: ``path`` does not exist, ``exercise`` is no exercise's id,
+    the one file given is no exercise (a lecture notebook, a README) or cannot be read, or
+    the secret file cannot be read; 3 when ``require_sandbox`` is asked and bubblewrap
+    cannot run. In a folder, a file that cannot be graded gets its own row instead.
     """
     if not os.path.exists(path):
         _print(f"tinyrl grade: no such file or folder: {safe(path)}", file=sys.stderr)
+        return 2
+    problem = _not_gradable(path, exercise)
+    if problem:
+        _print(f"tinyrl grade: {safe(problem)}", file=sys.stderr)
         return 2
     try:
         secret = resolve_secret(secret, secret_file)
@@ -66,9 +72,15 @@ def grade_command(
         if os.path.isdir(path):
             reports = grade_folder(path, exercise=exercise, timeout=timeout, jobs=jobs, **options)
         else:
+            folder = os.path.dirname(os.path.abspath(path))  # a failing case's .npz, beside it
             reports = [
                 grade_one(
-                    path, exercise=exercise, student_id=student_id, timeout=timeout, **options
+                    path,
+                    exercise=exercise,
+                    student_id=student_id,
+                    timeout=timeout,
+                    cases_dir=folder if os.access(folder, os.W_OK) else None,
+                    **options,
                 )
             ]
     except SandboxMissing as exc:
@@ -102,6 +114,36 @@ def grade_command(
         with open(csv_path, "w", encoding="utf-8", newline="") as f:
             f.write(csv_summary(reports))
     return 0
+
+
+def _not_gradable(path, exercise) -> str | None:
+    """Why ``tinyrl grade path --exercise exercise`` cannot grade anything, or None."""
+    from tinyrl.grading import source
+    from tinyrl.grading.exercises import discover, infer
+
+    known = discover()
+    if exercise is not None:
+        key = f"{int(exercise):02d}" if str(exercise).isdigit() else str(exercise)
+        if key not in known:
+            return f"--exercise: expected one of {', '.join(known)}; got {exercise!r}"
+    if os.path.isdir(path):
+        return None
+    try:
+        sub = source.load(path)
+    except (OSError, ValueError, UnicodeDecodeError) as exc:
+        return f"{path}: {exc}"
+    if exercise is None and sub.exercise is None:
+        try:
+            infer(sub.source)
+        except ValueError:
+            return (
+                f"{path} is not an exercise: it has no tinyrl exercise metadata and defines "
+                f"none of an exercise's functions (a lecture notebook?); grade "
+                f"exercises/NN_topic.ipynb, or pass --exercise NN"
+            )
+    elif exercise is None and sub.exercise not in known:
+        return f"{path}: its metadata names exercise {sub.exercise!r}, which does not exist"
+    return None
 
 
 def exercises_command(

@@ -20,8 +20,14 @@ import numpy as np
 
 from tinyrl.grading import isolation, sandbox, source
 from tinyrl.grading.exercises import get as get_exercise, infer as infer_exercise
+from tinyrl.grading.feedback import (
+    case_failure,
+    case_lines,
+    changed_arguments,
+    diagnose,
+)
 from tinyrl.grading.sandbox import CallStatus
-from tinyrl.grading.spec import Exercise
+from tinyrl.grading.spec import MUTATES_INPUT, Exercise
 
 SECRET_VARIABLE = "TINYRL_GRADING_SECRET"
 BUDGET = 120.0  # default wall-clock seconds for one whole submission
@@ -136,86 +142,18 @@ class Report:
         return table(self, show_warnings=show_warnings)
 
 
-def _short(value, limit=300) -> str:
-    """A compact, truncated repr of an input or output for feedback."""
-    with np.printoptions(precision=4, threshold=30, edgeitems=3, linewidth=90):
-        if isinstance(value, tuple):
-            text = "(" + ", ".join(_short(v, limit) for v in value) + ")"
-        else:
-            text = repr(value)
-    text = " ".join(text.split())
-    return text if len(text) <= limit else text[:limit] + " ..."
-
-
-def _matches(check, mistake, output, args) -> bool:
-    """Whether ``output`` is what ``mistake`` returns on ``args``."""
-    try:
-        return check.compare(output, check.run(mistake.impl, copy.deepcopy(args))) is None
-    except Exception:  # a mistake may not apply to every input
-        return False
-
-
-@dataclass(frozen=True)
-class CaseFailure:
-    """Why one case failed: the feedback text, and whether the function is still the stub."""
-
-    text: str
-    unimplemented: bool = False
-
-
-def _case_failure(check, outcome, args, expected, submission) -> CaseFailure | None:
-    """Why a case fails (without the expected answer of a hidden check), or None."""
-    if outcome.status is CallStatus.OK:
-        try:
-            reason = check.compare(outcome.output, expected)
-        except Exception as exc:  # whatever the output is, it costs only this case
-            reason = f"the output could not be compared ({type(exc).__name__})"
-        if reason is None:
-            return None
-        text = f"{reason}. Input: {_short(args)}. Your output: {_short(outcome.output)}."
-        return CaseFailure(text + (f" Expected: {_short(expected)}." if not check.hidden else ""))
-    if outcome.status is CallStatus.ERROR:
-        if outcome.type == "NotImplementedError":
-            return CaseFailure(
-                f"{check.function} is not implemented yet (it raises NotImplementedError)",
-                unimplemented=True,
-            )
-        if outcome.type == "Missing":
-            return CaseFailure(f"{outcome.message} (a function or class of that name)")
-        if outcome.type in ("GraderProtocol", "BadOutput"):
-            return CaseFailure(outcome.message)
-        where = submission.where(outcome.lineno)
-        if outcome.type == "MemoryError":
-            outcome.message = "over the grader's memory limit"
-        return CaseFailure(
-            f"{check.function} raised {outcome.type}: {outcome.message}"
-            + (f" ({where})" if where else "")
-            + f". Input: {_short(args)}."
-        )
-    where = submission.where(outcome.lineno)
-    return CaseFailure(outcome.message + (f" (last at {where})" if where else ""))
-
-
-def _mistake(check, failing):
-    """The known mistake that reproduces the most failing outputs, or None."""
-    counts = [sum(_matches(check, m, o.output, a) for o, a in failing) for m in check.mistakes]
-    if not counts or max(counts) == 0:
-        return None
-    return check.mistakes[counts.index(max(counts))]
-
-
-def _score(check, outcomes, cases, expected, submission):
-    passed, first, failing, statuses = 0, None, [], set()
+def _score(check, outcomes, cases, expected, submission, allowed=None, npz_path=None):
+    passed, first, failures, statuses = 0, None, [], set()
     flagged = [o.flagged[0] for o in outcomes if o.flagged]  # the outermost tinyrl call
-    for outcome, args, exp in zip(outcomes, cases, expected):
-        failure = _case_failure(check, outcome, args, exp, submission)
+    allowed = allowed or [()] * len(cases)
+    for outcome, args, exp, free in zip(outcomes, cases, expected, allowed):
+        failure = case_failure(check, outcome, args, exp, submission, free)
         if failure is None:
             passed += 1
             continue
         statuses.add(outcome.status)
-        first = first or failure
-        if outcome.status is CallStatus.OK:
-            failing.append((outcome, args))
+        first = first or (failure, args)
+        failures.append((failure, outcome, args))
     n = check.cases
     if flagged:
         return CheckResult(
@@ -230,10 +168,10 @@ def _score(check, outcomes, cases, expected, submission):
             f"{check.function} runs tinyrl's own implementation "
             f"({flagged[0]}); write it yourself. This check scores 0.",
         )
-    mistake = _mistake(check, failing)
+    mistake = diagnose(check, failures)
     if passed == n:
         status = CheckStatus.PASS
-    elif first.unimplemented:
+    elif first[0].unimplemented:
         status = CheckStatus.UNIMPLEMENTED
     elif passed:
         status = CheckStatus.PARTIAL
@@ -241,9 +179,14 @@ def _score(check, outcomes, cases, expected, submission):
         status = next(
             (worst for call, worst in _WORST_CALL_FIRST if call in statuses), CheckStatus.FAIL
         )
-    feedback = "" if passed == n else f"{n - passed} of {n} cases fail; first: {first.text}"
-    if mistake:
-        feedback += f" It looks like {mistake.message}."
+    feedback = ""
+    if passed < n:
+        feedback = f"{n - passed} of {n} cases fail; first: {first[0].text}"
+        if mistake and mistake.id != MUTATES_INPUT:
+            feedback += f" It looks like {mistake.message}."
+        if not first[0].unimplemented and "defines no" not in first[0].text:
+            feedback += "\nThe first failing case, to paste into a cell:\n"
+            feedback += case_lines(check, first[1], npz_path)
     return CheckResult(
         check.name,
         check.function,
@@ -268,12 +211,16 @@ def grade_submission(
     secret=None,
     budget=BUDGET,
     require_sandbox=False,
+    cases_dir=None,
 ) -> Report:
     """Grade a loaded :class:`~tinyrl.grading.source.Submission` against ``exercise``.
 
     ``secret`` salts the inputs (see :func:`resolve_secret`); ``budget`` caps the wall-clock
     seconds of the whole submission (None: no cap); ``require_sandbox`` raises
     :class:`~tinyrl.grading.sandbox.SandboxMissing` rather than grade without bubblewrap.
+    ``cases_dir``: a folder where the arguments of a failing case too long to show inline
+    are saved (``<submission>_<check>_case.npz``, loaded by the case's first line); None
+    shows them inline in full.
     """
     student_id = student_id or student_id_of(sub.name)
     seed = derive_seed(exercise.id, student_id, secret)
@@ -282,7 +229,11 @@ def grade_submission(
     for i, check in enumerate(exercise.checks):
         rng = np.random.default_rng([seed, i])  # per check: adding one shifts no other
         cases = [tuple(check.inputs(rng)) for _ in range(check.cases)]
-        expected = [check.run(check.reference, copy.deepcopy(args)) for args in cases]
+        expected, allowed = [], []
+        for args in cases:
+            mine = copy.deepcopy(args)
+            expected.append(check.run(check.reference, mine))
+            allowed.append(changed_arguments(check, args, mine))  # the reference's own
         ks = list(range(len(calls), len(calls) + len(cases)))
         driver = check.driver_source()
         calls += [
@@ -291,7 +242,7 @@ def grade_submission(
             )
             for k, args in zip(ks, cases)
         ]
-        plan.append((check, ks, cases, expected))
+        plan.append((check, ks, cases, expected, allowed))
     result = sandbox.run(
         sub.source,
         calls,
@@ -312,7 +263,7 @@ def grade_submission(
             f" ({where})" if where else ""
         )
     used = {}
-    for check, ks, cases, expected in plan:
+    for check, ks, cases, expected, allowed in plan:
         if result.import_failure is not None:
             report.checks.append(
                 CheckResult(
@@ -330,7 +281,10 @@ def grade_submission(
             continue
         outcomes = [result.outcomes[k] for k in ks]
         used[check.name] = {f for o in outcomes for f in o.used}
-        report.checks.append(_score(check, outcomes, cases, expected, sub))
+        npz = None
+        if cases_dir is not None:
+            npz = os.path.join(cases_dir, f"{student_id_of(sub.name)}_{check.name}_case.npz")
+        report.checks.append(_score(check, outcomes, cases, expected, sub, allowed, npz))
     _point_to_helpers(report.checks, used)
     return report
 
@@ -346,7 +300,9 @@ def _point_to_helpers(results, used):
         if r.score < r.points and helpers and r.status is not CheckStatus.UNIMPLEMENTED:
             names = ", ".join(helpers)
             verb = "fails its own check" if len(helpers) == 1 else "fail their own checks"
-            r.feedback += f" It calls your {names}, which {verb}: fix that first."
+            summary, newline, code = r.feedback.partition("\n")
+            r.feedback = f"{summary} It calls your {names}, which {verb}: fix that first."
+            r.feedback += newline + code
 
 
 def grade(
@@ -359,6 +315,7 @@ def grade(
     secret=None,
     budget=BUDGET,
     require_sandbox=False,
+    cases_dir=None,
 ) -> Report:
     """Grade the notebook or ``.py`` file at ``path``.
 
@@ -375,7 +332,7 @@ def grade(
         Seconds per case; by default the exercise's.
     import_timeout : float
         Seconds for running the submission's top-level code (cells), once per child.
-    secret, budget, require_sandbox
+    secret, budget, require_sandbox, cases_dir
         As for :func:`grade_submission`.
     """
     sub = source.load(path)
@@ -389,4 +346,5 @@ def grade(
         secret=secret,
         budget=budget,
         require_sandbox=require_sandbox,
+        cases_dir=cases_dir,
     )

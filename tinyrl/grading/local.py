@@ -47,7 +47,14 @@ def check(path=None, *, exercise=None, student_id=None, timeout=None):
     path = path or _saved_notebook()
     if path is not None:
         print(f"Grading the saved file {path} (save the notebook first).")
-        report = grade(path, exercise=exercise, student_id=student_id, timeout=timeout)
+        folder = os.path.dirname(os.path.abspath(path))  # a failing case's .npz, beside it
+        report = grade(
+            path,
+            exercise=exercise,
+            student_id=student_id,
+            timeout=timeout,
+            cases_dir=folder if os.access(folder, os.W_OK) else None,
+        )
     else:
         shell = _ipython()
         if shell is None:
@@ -55,12 +62,20 @@ def check(path=None, *, exercise=None, student_id=None, timeout=None):
                 "path: expected a notebook or .py file to grade when not "
                 "running inside a notebook; got None"
             )
-        cells = [{"cell_type": "code", "source": s} for s in shell.user_ns.get("In", [])[1:]]
+        history = shell.user_ns.get("In", [])  # In[n] is the cell Jupyter shows as [n]
+        cells = [
+            {"cell_type": "code", "source": s, "execution_count": n}
+            for n, s in enumerate(history[1:], start=1)
+        ]
         sub = source.from_cells(cells, "this notebook")
         exercise_id = exercise or infer(sub.source)
         print(f"Grading the cells this kernel ran, as exercise {exercise_id}.")
         report = grade_submission(
-            sub, get_exercise(exercise_id), student_id=student_id or "local", timeout=timeout
+            sub,
+            get_exercise(exercise_id),
+            student_id=student_id or "local",
+            timeout=timeout,
+            cases_dir=os.getcwd() if os.access(os.getcwd(), os.W_OK) else None,
         )
     print(report.table(show_warnings=False))  # the secret and the sandbox are the grader's
     return report

@@ -80,9 +80,10 @@ def table(report, *, show_warnings=True) -> str:
     failed = [c for c in report.checks if c.feedback]
     if failed:
         lines.append("")
-        for c in failed:
-            text = safe(f"{c.name}: {c.feedback}")
-            lines.append(textwrap.fill(text, 96, subsequent_indent="    "))
+        for c in failed:  # a summary, then the failing case as code, line by line
+            summary, *code = f"{c.name}: {c.feedback}".split("\n")
+            lines.append(textwrap.fill(safe(summary), 96, subsequent_indent="    "))
+            lines += [safe(line) for line in code]
     return "\n".join(lines)
 
 
@@ -94,7 +95,7 @@ def gradescope(report, *, execution_time=None) -> dict:
             "score": c.score,
             "max_score": c.points,
             "status": "passed" if c.status is CheckStatus.PASS else "failed",
-            "output": safe(c.feedback) if c.feedback else "passed",
+            "output": "\n".join(map(safe, c.feedback.split("\n"))) if c.feedback else "passed",
             "visibility": "visible",
         }
         for c in report.checks

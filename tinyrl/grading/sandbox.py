@@ -81,6 +81,9 @@ class Outcome:
     lineno: int | None = None
     flagged: list = field(default_factory=list)
     used: list = field(default_factory=list)
+    inner_lineno: int | None = None  # ERROR: where inside the submission it was raised,
+    inner_name: str = ""  # when that is another function than the graded one
+    args_after: Any = None  # OK: the arguments after the call (None: not readable)
 
 
 @dataclass
@@ -479,12 +482,14 @@ def _serve(child, pending, outcomes, log_path, timeout, end=float("inf")):
 def _outcome(message):
     seen = {key: [str(x) for x in (message.get(key) or [])][:50] for key in ("flagged", "used")}
     if not message.get("ok"):
-        lineno = message.get("lineno")
+        lineno, inner = message.get("lineno"), message.get("inner_lineno")
         return Outcome(
             CallStatus.ERROR,
             type=str(message.get("type")),
             message=str(message.get("message")),
             lineno=lineno if isinstance(lineno, int) else None,
+            inner_lineno=inner if isinstance(inner, int) else None,
+            inner_name=str(message.get("inner_name") or "")[:100],
             **seen,
         )
     try:
@@ -496,4 +501,8 @@ def _outcome(message):
             message=f"the output could not be read: {exc}",
             **seen,
         )
-    return Outcome(CallStatus.OK, output=output, **seen)
+    try:
+        after = decode(message.get("args_after"))
+    except Exception:  # unreadable: counts as changed
+        after = None
+    return Outcome(CallStatus.OK, output=output, args_after=after, **seen)

@@ -35,9 +35,12 @@ class Submission:
         Python source of the graded cells, joined.
     exercise : str or None
         From the notebook's metadata, if there.
-    lines : tuple of (int, int)
-        For each line of ``source`` (1-based index - 1), its cell index and line in that
-        cell; empty for a ``.py`` file, whose lines are its own.
+    lines : tuple of (str, int)
+        For each line of ``source`` (1-based index - 1), its cell as the student sees it
+        (``"cell [7]"``: the execution count Jupyter shows beside a cell that ran;
+        ``"code cell 4"``: the fourth code cell, counting from 1 and skipping markdown, for
+        a cell that never ran) and its line in that cell; empty for a ``.py`` file, whose
+        lines are its own.
     """
 
     name: str
@@ -46,12 +49,13 @@ class Submission:
     lines: tuple = ()
 
     def where(self, lineno):
-        """``"cell 4, line 2"`` (notebook) or ``"line 12"`` for a line of ``source``."""
+        """``"cell [7], line 2"`` or ``"code cell 4, line 2"`` (notebook; see ``lines``) or
+        ``"line 12"`` for a line of ``source``."""
         if lineno is None:
             return ""
         if self.lines and 1 <= lineno <= len(self.lines):
             cell, line = self.lines[lineno - 1]
-            return f"cell {cell}, line {line}" if cell is not None else f"line {lineno}"
+            return f"{cell}, line {line}" if cell is not None else f"line {lineno}"
         return f"line {lineno}"
 
 
@@ -181,15 +185,20 @@ def _problem(notebook) -> str | None:
 
 def from_cells(cells, name, exercise=None) -> Submission:
     """Join the code cells (minus check cells) of a notebook into one Submission."""
-    out, where = [], []
-    for index, cell in enumerate(cells):
-        if cell.get("cell_type") != "code" or is_check_cell(cell):
+    out, where, ordinal = [], [], 0
+    for cell in cells:
+        if cell.get("cell_type") != "code":
             continue
-        out.append(f"# --- cell {index} ---")
+        ordinal += 1
+        if is_check_cell(cell):
+            continue
+        count = cell.get("execution_count")
+        label = f"cell [{count}]" if type(count) is int else f"code cell {ordinal}"
+        out.append(f"# --- {label} ---")
         where.append((None, None))
         for i, line in enumerate(python_lines(cell_source(cell)), start=1):
             out.append(line)
-            where.append((index, i))
+            where.append((label, i))
     return Submission(name, "\n".join(out) + "\n", exercise, tuple(where))
 
 

@@ -32,11 +32,26 @@ class Mistake:
         the activation"``.
     impl : callable
         Same signature as the check's reference; returns what the mistaken code returns.
+    also : tuple of callable
+        Other forms of the same mistake (``keep = rng.random(shape) < p`` and
+        ``keep = rng.random(shape) >= 1 - p`` both read p as the keep probability): the
+        mistake is named when the output is that of ``impl`` or of one of these.
+
+    The grader names a mistake only when it explains every failing case of the check
+    (:func:`tinyrl.grading.grader.diagnose`).
     """
 
     id: str
     message: str
     impl: Callable[..., Any]
+    also: tuple[Callable[..., Any], ...] = ()
+
+    @property
+    def forms(self) -> tuple[Callable[..., Any], ...]:
+        return (self.impl, *self.also)
+
+
+MUTATES_INPUT = "mutates_input"  # the mistake id of a case that changed an argument
 
 
 def allclose(rtol: float = 1e-6, atol: float = 1e-8):
@@ -119,6 +134,22 @@ class Check:
     hidden : bool
         When False, the feedback of a failing case may show the expected answer (it is
         public knowledge, like a truth table); by default it never does.
+    arguments : tuple of str or None
+        The names of the arguments ``inputs`` returns, as the student knows them (feedback
+        uses them). By default the parameters of ``call`` after its first, else those of
+        ``reference``.
+    mutable : tuple of str
+        Arguments the function is meant to change in place (``sgd_step``'s ``params``).
+        Every other argument must be unchanged after the call, or the case fails with
+        "changed its argument"; an argument the reference itself changes is allowed too.
+    present : callable or None
+        ``present(*args) -> {name: value}``: what the feedback shows as the failing case,
+        when the graded arguments are not what the student passes (a network given as
+        sizes and seeds); by default ``arguments`` with ``args``.
+    template : str or None
+        The code after the assignments of the failing case, using their names, e.g.
+        ``"layer = InvertedDropout(p, seed)\nlayer.forward(X)"``; by default
+        ``function(name, ...)`` with the names of ``present`` (or ``arguments``).
     """
 
     name: str
@@ -132,6 +163,10 @@ class Check:
     mistakes: tuple[Mistake, ...] = ()
     call: Callable[..., Any] | None = None
     hidden: bool = True
+    arguments: tuple[str, ...] | None = None
+    mutable: tuple[str, ...] = ()
+    present: Callable[..., dict] | None = None
+    template: str | None = None
 
     def __post_init__(self):
         if not self.name.isidentifier():
@@ -147,6 +182,31 @@ class Check:
                 f"Check {self.name!r}: call must be a top-level def, so that its "
                 f"source can be sent to the student's process"
             )
+
+    def argument_names(self) -> tuple[str, ...]:
+        """The names of the arguments ``inputs`` returns (see ``arguments``)."""
+        if self.arguments is not None:
+            return tuple(self.arguments)
+        target = self.call if self.call is not None else self.reference
+        try:
+            parameters = list(inspect.signature(target).parameters.values())
+        except (TypeError, ValueError):
+            return ()
+        if self.call is not None:
+            parameters = parameters[1:]
+        positional = (inspect.Parameter.POSITIONAL_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD)
+        return tuple(p.name for p in parameters if p.kind in positional)
+
+    def shown(self, args) -> tuple[dict, str]:
+        """The failing case as the student sees it: ``({name: value}, code after them)``."""
+        if self.present is not None:
+            values = dict(self.present(*args))
+        else:
+            names = self.argument_names()
+            if len(names) != len(args):
+                names = tuple(f"arg{i}" for i in range(len(args)))
+            values = dict(zip(names, args))
+        return values, self.template or f"{self.function}({', '.join(values)})"
 
     def driver_source(self) -> str | None:
         """The driver's source code, as the student's process will run it."""

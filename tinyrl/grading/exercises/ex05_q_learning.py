@@ -269,7 +269,7 @@ EXERCISE = Exercise(
                                 "(np.argmax); break them at random", _eg_first_of_ties))),
         Check("q_learning_update", "q_learning_update", 3, update_inputs, ref_update,
               description="Q(s,a) += alpha [r + gamma max Q(s',.) - Q(s,a)]; r alone if terminated",
-              call=apply_updates, mistakes=_UPDATE_MISTAKES),
+              call=apply_updates, mistakes=_UPDATE_MISTAKES, mutable=("Q",)),  # in place, or returned
         Check("discretize", "discretize", 2, discretize_inputs, ref_discretize,
               description="equal-width buckets, clipped to the bounds",
               compare=allclose(rtol=0, atol=0), mistakes=_DISCRETIZE_MISTAKES),
