@@ -285,13 +285,15 @@ def grade_submission(
         if cases_dir is not None:
             npz = os.path.join(cases_dir, f"{student_id_of(sub.name)}_{check.name}_case.npz")
         report.checks.append(_score(check, outcomes, cases, expected, sub, allowed, npz))
-    _point_to_helpers(report.checks, used)
+    _point_to_helpers(report.checks, used, exercise)
     return report
 
 
-def _point_to_helpers(results, used):
+def _point_to_helpers(results, used, exercise):
     """Tell a failing check which of the student's functions it called fail their own
-    checks (``xor`` calls ``nand``): that is usually the mistake to fix first."""
+    checks (``xor`` calls ``nand``): that is usually the mistake to fix first. A mistake
+    of the check itself is not named then: a helper's fault can look like one by chance."""
+    messages = {(c.name, m.id): m.message for c in exercise.checks for m in c.mistakes}
     failing = {
         r.function for r in results if r.score < r.points and r.status is not CheckStatus.FLAGGED
     }
@@ -301,6 +303,9 @@ def _point_to_helpers(results, used):
             names = ", ".join(helpers)
             verb = "fails its own check" if len(helpers) == 1 else "fail their own checks"
             summary, newline, code = r.feedback.partition("\n")
+            if (r.name, r.mistake) in messages:
+                summary = summary.replace(f" It looks like {messages[r.name, r.mistake]}.", "")
+                r.mistake = None
             r.feedback = f"{summary} It calls your {names}, which {verb}: fix that first."
             r.feedback += newline + code
 

@@ -19,12 +19,17 @@ from tinyrl.nn import Perceptron, half_adder, nand_perceptron, truth_table, xor_
 
 # -- perceptron_output ---------------------------------------------------------------------
 def _output_inputs(rng):
-    """X of shape (8, 3) bits with a zero row and a row exactly on the threshold."""
+    """X of shape (8, 3) with rows that tell every known mistake from the rule and from
+    each other: z = w.x + b is b (a zero row), 0 (``>=``), 1 + b with w.x = 1 (the bias
+    read as a threshold, ``w.x > b``), and -1 (``np.sign``); the other rows are bits."""
     w = rng.choice([-3.0, -2.0, -1.0, 1.0, 2.0, 3.0], size=3)
+    w[0] = rng.choice([-1.0, 1.0])  # so that x = c w0 e_0 gives w.x = c exactly
+    b = float(rng.choice([-3.0, -2.0, 2.0, 3.0]))
     X = rng.integers(0, 2, size=(8, 3)).astype(float)
-    X[0] = 0.0                                        # z = b: catches a missing bias
-    X[1] = [1.0, 1.0, 0.0] if w[0] + w[1] != 0 else [1.0, 0.0, 0.0]
-    b = -float(X[1] @ w)                              # z = 0 on row 1: catches ">="
+    X[0] = 0.0  # z = b: catches a missing bias
+    X[1] = [-b * w[0], 0.0, 0.0]  # z = 0: catches ">="
+    X[2] = [w[0], 0.0, 0.0]  # w.x = 1 lies between 0 and b or z = 1 + b: "w.x > b"
+    X[3] = [(-1.0 - b) * w[0], 0.0, 0.0]  # z = -1: np.sign gives -1
     return X[rng.permutation(8)], w, b
 
 
@@ -41,23 +46,33 @@ OUTPUT = Check(
                 "only when w.x + b > 0", lambda X, w, b: (X @ w + b >= 0).astype(int)),
         Mistake("no_bias", "the bias b was left out of the weighted sum",
                 lambda X, w, b: _step(X @ w)),
+        Mistake("bias_as_threshold", "the bias was used as a threshold (w.x > b); the "
+                "bias is added to the sum: output 1 when w.x + b > 0, that is w.x > -b",
+                lambda X, w, b: _step(X @ w - b)),
         Mistake("no_step", "the weighted sum w.x + b without the step to 0/1",
                 lambda X, w, b: X @ w + b),
         Mistake("plus_minus_one", "the output is -1/+1; the perceptron outputs 0 or 1",
                 lambda X, w, b: np.where(X @ w + b > 0, 1, -1)),
+        Mistake("sign", "np.sign was used as the step: it gives -1 below the threshold; "
+                "the perceptron outputs 0 there (and 1 only when w.x + b > 0)",
+                lambda X, w, b: np.sign(X @ w + b).astype(int)),
     ))
 
 
 # -- perceptron_update ---------------------------------------------------------------------
-def _update_inputs(rng, misclassified=True):
-    w = rng.integers(-3, 4, size=3).astype(float)
-    b = float(rng.integers(-3, 4))
-    x = rng.integers(0, 2, size=3).astype(float)
-    x[0] = 1.0                                        # a non-zero input moves the weights
-    output = int(x @ w + b > 0)
-    y = 1 - output if misclassified else output
-    lr = float(rng.choice([0.1, 0.25, 0.5]))
-    return w, b, x, y, lr
+def _update_inputs(rng):
+    """One misclassified sample whose output changes without the bias (so a rule whose
+    output leaves b out fails), with z = w.x + b not 0 or 1 (so that y - z differs from
+    y - output) and lr (y - z) != y - output (so that it differs from leaving lr out)."""
+    while True:
+        w = rng.integers(-3, 4, size=3).astype(float)
+        b = float(rng.integers(-3, 4))
+        x = rng.integers(0, 2, size=3).astype(float)
+        x[0] = 1.0  # a non-zero input moves the weights
+        z, lr = float(x @ w + b), float(rng.choice([0.1, 0.25, 0.5]))
+        y = 1 - int(z > 0)
+        if (x @ w > 0) != (z > 0) and z not in (0.0, 1.0) and lr * (y - z) != y - (1 - y):
+            return w, b, x, y, lr  # the last: "no lr" and "y - z" give different steps
 
 
 def _rule(w, b, x, y, lr):
@@ -67,9 +82,24 @@ def _rule(w, b, x, y, lr):
     return p.weights, p.bias
 
 
+def _output_rule(output):
+    """The rule with ``output(w, b, x)`` in place of the perceptron's own output."""
+
+    def rule(w, b, x, y, lr):
+        error = y - output(w, b, x)
+        return w + lr * error * x, b + lr * error
+
+    return rule
+
+
 def _error(w, b, x, y):
     return y - int(x @ w + b > 0)
 
+
+UPDATE_WITHOUT_BIAS = Mistake(
+    "update_output_without_bias", "the rule's output leaves out the bias: the error is "
+    "y - output with output = step(w.x + b), not step(w.x)",
+    _output_rule(lambda w, b, x: int(x @ w > 0)))
 
 UPDATE = Check(
     "perceptron_update", "perceptron_update", 2, _update_inputs, _rule, cases=4,
@@ -86,20 +116,42 @@ UPDATE = Check(
                 "output (that is the delta rule, not the perceptron rule)",
                 lambda w, b, x, y, lr: (w + lr * (y - (x @ w + b)) * x,
                                         b + lr * (y - (x @ w + b)))),
+        UPDATE_WITHOUT_BIAS,
     ))
 
 
+def each_sample(f, w, b, X, Y, lr):
+    """Driver: the update from the same (w, b) on each row of X, one call per sample."""
+    return [f(w, b, X[i], int(Y[i]), lr) for i in range(len(X))]
+
+
 def _no_change_inputs(rng):
-    return _update_inputs(rng, misclassified=False)
+    """Two samples that (w, b) already classifies right: one exactly on the threshold
+    (z = 0, output 0, y = 0), one with z > 0 although w.x <= 0 (y = 1)."""
+    w = rng.choice([-3.0, -2.0, -1.0, 1.0, 2.0, 3.0], size=3)
+    w[0] = rng.choice([-1.0, 1.0])
+    b = float(rng.choice([1.0, 2.0, 3.0]))
+    X = np.zeros((2, 3))
+    X[0, 0] = -b * w[0]  # z = 0
+    X[1, 0] = (1.0 - b) * w[0]  # w.x = 1 - b <= 0, z = 1
+    return w, b, X, np.array([0, 1]), float(rng.choice([0.1, 0.25, 0.5]))
 
 
 NO_CHANGE = Check(
     "perceptron_update_correct", "perceptron_update", 1, _no_change_inputs, _rule,
-    description="no change when the sample is already classified right",
+    call=each_sample,
+    description="no change when the sample is already classified right (also at w.x + b = 0)",
+    template="perceptron_update(w, b, X[0], Y[0], lr)  # w.x + b = 0: output 0 = y\n"
+    "perceptron_update(w, b, X[1], Y[1], lr)  # w.x + b > 0: output 1 = y",
     mistakes=(
         Mistake("always_updates", "the weights change although the output was already "
                 "right: the rule moves them by lr (y - output) x, which is 0 then",
                 lambda w, b, x, y, lr: (w + lr * (2 * y - 1) * x, b + lr * (2 * y - 1))),
+        Mistake("update_fires_at_zero", "the rule's output fires at w.x + b = 0 (>=): the "
+                "perceptron outputs 1 only when w.x + b > 0, so a sample exactly on the "
+                "threshold with y = 0 is already right",
+                _output_rule(lambda w, b, x: int(x @ w + b >= 0))),
+        UPDATE_WITHOUT_BIAS,
     ))
 
 
@@ -120,6 +172,40 @@ def _xnor(X):
     return 1 - xor_circuit(X)
 
 
+def _column(gate):
+    return lambda X: gate(X)[:, None]
+
+
+def _typo_circuits():
+    """XOR's four NAND gates with one input typed wrong (one of a, b, n for another),
+    those whose truth table is no other known mistake: the forms of ``inner_gate_typo``."""
+    def nand_(p, q):
+        return 1 - p * q
+
+    def circuit(slots):
+        def xor_typo(X):
+            v = {"a": np.asarray(X, dtype=int)[:, 0], "b": np.asarray(X, dtype=int)[:, 1]}
+            v["n"] = nand_(v[slots[0]], v[slots[1]])
+            return nand_(nand_(v[slots[2]], v[slots[3]]), nand_(v[slots[4]], v[slots[5]]))
+        return xor_typo
+
+    right = ("a", "b", "a", "n", "b", "n")
+    known = {tuple(truth_table(g)[1]) for g in ("XOR", "OR", "NAND", "AND")}
+    known.add(tuple(1 - truth_table("XOR")[1]))
+    rows, forms = truth_table("XOR")[0], {}
+    for i in range(6):
+        for other in "abn":
+            slots = right[:i] + (other,) + right[i + 1:]
+            if other == right[i] or (i < 2 and other == "n"):
+                continue
+            table = tuple(circuit(slots)(rows))
+            if table not in known and table not in forms:
+                forms[table] = circuit(slots)
+    return tuple(forms.values())
+
+
+_TYPOS = _typo_circuits()
+
 NAND = Check(
     "nand", "nand", 1, _gate_inputs, lambda X: nand_perceptron().predict(X), hidden=False,
     description="the NAND perceptron: w = (-2, -2), b = 3",
@@ -128,6 +214,12 @@ NAND = Check(
                 _gate("AND")),
         Mistake("or_gate", "OR: NAND is the perceptron with weights (-2, -2) and bias 3",
                 _gate("OR")),
+        Mistake("nand_no_bias", "the bias 3 is missing: with the weights (-2, -2) alone "
+                "w.x is never above 0, so every output is 0",
+                lambda X: np.zeros(len(X), dtype=int)),
+        Mistake("column_output", "one output per row, but as a column of shape (batch, 1): "
+                "return shape (batch,) (the weights as a vector of shape (2,), not (2, 1))",
+                _column(lambda X: nand_perceptron().predict(X))),
     ))
 
 XOR = Check(
@@ -140,6 +232,9 @@ XOR = Check(
         Mistake("single_nand", "a single NAND gate; XOR is NAND(NAND(a, n), NAND(b, n)) "
                 "with n = NAND(a, b)", _gate("NAND")),
         Mistake("and_circuit", "AND, not XOR: XOR is 1 when exactly one input is 1", _gate("AND")),
+        Mistake("inner_gate_typo", "one gate gets a wrong input (a typo?): XOR(a, b) = "
+                "NAND(NAND(a, n), NAND(b, n)) with n = NAND(a, b); check the two inputs of "
+                "each of the four gates", _TYPOS[0], also=_TYPOS[1:]),
     ))
 
 HALF_ADDER = Check(
@@ -152,6 +247,9 @@ HALF_ADDER = Check(
                 lambda X: (xor_circuit(X), _gate("OR")(X))),
         Mistake("carry_is_nand", "the carry is NAND(a, b); it is its inversion, "
                 "NAND(n, n) with n = NAND(a, b)", lambda X: (xor_circuit(X), _gate("NAND")(X))),
+        Mistake("sum_is_plus", "the sum bit is a + b (2 for 1 + 1); a half adder's sum bit "
+                "is a XOR b, and the carry holds the 2",
+                lambda X: (np.asarray(X)[:, 0] + np.asarray(X)[:, 1], half_adder(X)[1])),
     ))
 
 EXERCISE = Exercise(id="01", title="Perceptrons", references=("tinyrl.nn",),

@@ -20,8 +20,13 @@ from tinyrl.nn.activations import sigmoid as _sigma
 
 
 def _z_inputs(rng):
+    """Z of shape (3..6, 2..5), mostly |z| < 10, and one z above 709 and one below -709,
+    where e^z overflows: a sigmoid written as e^z / (1 + e^z) gives NaN there."""
     shape = (int(rng.integers(3, 7)), int(rng.integers(2, 6)))
-    return (rng.normal(0.0, 3.0, size=shape),)
+    Z = rng.normal(0.0, 3.0, size=shape)
+    Z.flat[rng.choice(Z.size, size=2, replace=False)] = [rng.uniform(710, 1000),
+                                                         -rng.uniform(710, 1000)]
+    return (Z,)
 
 
 def _sigmoid(Z):
@@ -41,6 +46,10 @@ SIGMOID = Check(
                 lambda Z: _sigma(-Z)),
         Mistake("tanh", "tanh(z); the sigmoid is 1 / (1 + exp(-z)) = (1 + tanh(z/2)) / 2",
                 np.tanh),
+        Mistake("overflow", "your sigmoid overflows for large z: e^z / (1 + e^z) is inf / inf "
+                "= NaN once z > 709; 1 / (1 + e^-z) gives 1 there (and e^-z = inf for "
+                "z < -709 gives 1 / inf = 0, as it should)",
+                lambda Z: np.exp(Z) / (1.0 + np.exp(Z))),
     ))
 
 SIGMOID_PRIME = Check(
@@ -54,6 +63,8 @@ SIGMOID_PRIME = Check(
                 _sigma),
         Mistake("one_plus", "sigma(z) (1 + sigma(z)); the factor is (1 - sigma(z))",
                 lambda Z: _sigma(Z) * (1.0 + _sigma(Z))),
+        Mistake("one_minus_z", "sigma(z) (1 - z): the second factor is 1 - sigma(z), not "
+                "1 - z", lambda Z: _sigma(Z) * (1.0 - Z)),
     ))
 
 
@@ -118,14 +129,20 @@ BACKWARD = Check(
 
 # -- SGD -----------------------------------------------------------------------------------
 def update_in_place(f, params, grads, lr):
-    """Driver: the student's step changes the arrays of ``params``; grade what they became."""
+    """Driver: the student's step must change the caller's arrays themselves (an optimiser
+    gets a new dict of the network's arrays each time, ``net.parameters()``): grade the
+    arrays ``params`` held before the call, whatever the dict holds after it."""
+    arrays = dict(params)
     f(params, grads, lr)
-    return params
+    return arrays
 
 
 def _sgd_inputs(rng):
-    params = {"W": rng.normal(size=(3, 2)), "b": rng.normal(size=2)}
-    grads = {"W": rng.normal(size=(3, 2)), "b": rng.normal(size=2)}
+    """Two weight matrices of the same shape and a bias; ``grads`` lists the names in
+    another order than ``params`` (pairing them by position gives wrong updates)."""
+    params = {"W1": rng.normal(size=(3, 2)), "b1": rng.normal(size=2),
+              "W2": rng.normal(size=(3, 2))}
+    grads = {name: rng.normal(size=params[name].shape) for name in ("W2", "b1", "W1")}
     return params, grads, float(rng.choice([0.05, 0.1, 0.5]))
 
 
@@ -148,15 +165,27 @@ def _not_in_place(params, grads, lr):
     pass                                              # p = p - lr * g rebinds a name only
 
 
+def _key_order(params, grads, lr):
+    for p, g in zip(params.values(), grads.values()):
+        p -= lr * g
+
+
 SGD = Check(
-    "sgd_step", "sgd_step", 1, _sgd_inputs, _sgd, call=update_in_place,
-    description="p <- p - lr g, in place, for every parameter",
+    "sgd_step", "sgd_step", 1, _sgd_inputs, _sgd, call=update_in_place, mutable=("params",),
+    description="p <- p - lr g, in place, for every parameter array",
+    template="arrays = dict(params)  # the arrays themselves must change\n"
+    "sgd_step(params, grads, lr)\narrays",
     mistakes=(
         Mistake("ascent", "the gradient was added; descent subtracts lr * gradient", _ascent),
         Mistake("no_learning_rate", "the learning rate lr was left out", _no_lr),
-        Mistake("not_in_place", "the parameters did not change: update the arrays in place "
-                "(p -= lr * g, or params[name] = ...); p = p - lr * g only rebinds a local "
-                "name", _not_in_place),
+        Mistake("not_in_place", "the caller's arrays did not change: update each array in "
+                "place, p -= lr * g (or params[name][...] = ...). p = p - lr * g only "
+                "rebinds a local name, and params[name] = p - lr * g or a new dict returned "
+                "put new arrays where the caller never looks: a network's parameters() "
+                "gives a new dict of its arrays each time", _not_in_place),
+        Mistake("key_order", "parameters and gradients were paired by position (zip of "
+                "the two dicts' values): pair them by name, grads[name], since two dicts "
+                "need not list their names in the same order", _key_order),
     ))
 
 
@@ -181,8 +210,9 @@ def _backprop(X, Y, W1, b1, W2, b2):
                                                  "dense1.b"))
 
 
-def _bp_mistake(*, prime_at_a=False, hidden_prime=True, batch_mean=True):
-    """The four backprop equations with one of them changed."""
+def _bp_mistake(*, prime_at_a=False, hidden_prime=True, batch_mean=True, scale=1.0):
+    """The four backprop equations with one of them changed (``scale``: every gradient
+    multiplied by it, or by ``1/n`` when it is ``"1/n"``)."""
     def backprop(X, Y, W1, b1, W2, b2):
         z1 = X @ W1 + b1
         a1 = _sigma(z1)
@@ -193,7 +223,9 @@ def _bp_mistake(*, prime_at_a=False, hidden_prime=True, batch_mean=True):
         n = len(X) if batch_mean else 1
         delta2 = (a2 - Y) / n * prime(z2, a2)                           # BP1
         delta1 = delta2 @ W2.T * (prime(z1, a1) if hidden_prime else 1)  # BP2
-        return X.T @ delta1, delta1.sum(0), a1.T @ delta2, delta2.sum(0)  # BP3, BP4
+        grads = X.T @ delta1, delta1.sum(0), a1.T @ delta2, delta2.sum(0)  # BP3, BP4
+        factor = 1.0 / len(X) if scale == "1/n" else scale
+        return tuple(g * factor for g in grads)
     return backprop
 
 
@@ -209,6 +241,12 @@ BACKPROP = Check(
         Mistake("summed_cost", "the gradients are n times too large: the quadratic cost "
                 "averages over the batch, C = 1/(2n) sum ||a - y||^2",
                 _bp_mistake(batch_mean=False)),
+        Mistake("mean_twice", "the gradients are n times too small: the 1/n of the mean "
+                "was applied twice (it is in delta2 already, and dense_backward sums over "
+                "the batch)", _bp_mistake(scale="1/n")),
+        Mistake("sign_flipped", "every gradient has the wrong sign: the output error is "
+                "a2 - Y (the derivative of 1/2 (a - y)^2), not Y - a2",
+                _bp_mistake(scale=-1.0)),
     ))
 
 EXERCISE = Exercise(id="02", title="Backprop", references=("tinyrl.nn",),
