@@ -142,7 +142,8 @@ class Report:
         return table(self, show_warnings=show_warnings)
 
 
-def _score(check, outcomes, cases, expected, submission, allowed=None, npz_path=None):
+def score_check(check, outcomes, cases, expected, submission, allowed=None, npz_path=None):
+    """The :class:`CheckResult` of one check from the ``Outcome`` of each of its cases."""
     passed, first, failures, statuses = 0, None, [], set()
     flagged = [o.flagged[0] for o in outcomes if o.flagged]  # the outermost tinyrl call
     allowed = allowed or [()] * len(cases)
@@ -201,6 +202,19 @@ def _score(check, outcomes, cases, expected, submission, allowed=None, npz_path=
     )
 
 
+def draw_cases(check, seed, index):
+    """The cases of the ``index``-th check for this seed: ``(cases, expected, allowed)``,
+    ``allowed`` naming per case the arguments the reference itself changes."""
+    rng = np.random.default_rng([seed, index])  # per check: adding one shifts no other
+    cases = [tuple(check.inputs(rng)) for _ in range(check.cases)]
+    expected, allowed = [], []
+    for args in cases:
+        mine = copy.deepcopy(args)
+        expected.append(check.run(check.reference, mine))
+        allowed.append(changed_arguments(check, args, mine))
+    return cases, expected, allowed
+
+
 def grade_submission(
     sub: source.Submission,
     exercise: Exercise,
@@ -227,13 +241,7 @@ def grade_submission(
     timeout = exercise.timeout if timeout is None else float(timeout)
     calls, plan = [], []
     for i, check in enumerate(exercise.checks):
-        rng = np.random.default_rng([seed, i])  # per check: adding one shifts no other
-        cases = [tuple(check.inputs(rng)) for _ in range(check.cases)]
-        expected, allowed = [], []
-        for args in cases:
-            mine = copy.deepcopy(args)
-            expected.append(check.run(check.reference, mine))
-            allowed.append(changed_arguments(check, args, mine))  # the reference's own
+        cases, expected, allowed = draw_cases(check, seed, i)
         ks = list(range(len(calls), len(calls) + len(cases)))
         driver = check.driver_source()
         calls += [
@@ -284,7 +292,7 @@ def grade_submission(
         npz = None
         if cases_dir is not None:
             npz = os.path.join(cases_dir, f"{student_id_of(sub.name)}_{check.name}_case.npz")
-        report.checks.append(_score(check, outcomes, cases, expected, sub, allowed, npz))
+        report.checks.append(score_check(check, outcomes, cases, expected, sub, allowed, npz))
     _point_to_helpers(report.checks, used, exercise)
     return report
 

@@ -60,19 +60,30 @@ OUTPUT = Check(
 
 
 # -- perceptron_update ---------------------------------------------------------------------
-def _update_inputs(rng):
-    """One misclassified sample whose output changes without the bias (so a rule whose
-    output leaves b out fails), with z = w.x + b not 0 or 1 (so that y - z differs from
-    y - output) and lr (y - z) != y - output (so that it differs from leaving lr out)."""
+def _misclassified(rng, lr, above):
+    """A sample (w, b, x, y) with z = w.x + b above 0 (``above``) or below, that the
+    perceptron gets wrong; its output changes without the bias (so a rule whose output
+    leaves b out fails), z is not 0 or 1 (so y - z differs from y - output), and
+    lr (y - z) != y - output (so that it differs from leaving lr out)."""
     while True:
         w = rng.integers(-3, 4, size=3).astype(float)
         b = float(rng.integers(-3, 4))
         x = rng.integers(0, 2, size=3).astype(float)
         x[0] = 1.0  # a non-zero input moves the weights
-        z, lr = float(x @ w + b), float(rng.choice([0.1, 0.25, 0.5]))
+        z = float(x @ w + b)
         y = 1 - int(z > 0)
-        if (x @ w > 0) != (z > 0) and z not in (0.0, 1.0) and lr * (y - z) != y - (1 - y):
-            return w, b, x, y, lr  # the last: "no lr" and "y - z" give different steps
+        if (z > 0) == above and (x @ w > 0) != (z > 0) and z not in (0.0, 1.0) and (
+            lr * (y - z) != y - (1 - y)
+        ):
+            return w, b, x, y
+
+
+def _update_inputs(rng):
+    """Two misclassified samples, one with w.x + b > 0 (y = 0), one below 0 (y = 1)."""
+    lr = float(rng.choice([0.1, 0.25, 0.5]))
+    rows = [_misclassified(rng, lr, above) for above in (True, False)]
+    W, B, X, Y = (np.array(column) for column in zip(*rows))
+    return W, B.astype(float), X, Y.astype(int), lr
 
 
 def _rule(w, b, x, y, lr):
@@ -96,6 +107,15 @@ def _error(w, b, x, y):
     return y - int(x @ w + b > 0)
 
 
+def each_sample(f, W, B, X, Y, lr):
+    """Driver: one update per row, from weights W[i], bias B[i], on sample X[i], Y[i]."""
+    return [f(W[i], float(B[i]), X[i], int(Y[i]), lr) for i in range(len(X))]
+
+
+_TWO_SAMPLES = ("perceptron_update(W[0], B[0], X[0], Y[0], lr)\n"
+                "perceptron_update(W[1], B[1], X[1], Y[1], lr)")
+
+
 UPDATE_WITHOUT_BIAS = Mistake(
     "update_output_without_bias", "the rule's output leaves out the bias: the error is "
     "y - output with output = step(w.x + b), not step(w.x)",
@@ -103,7 +123,8 @@ UPDATE_WITHOUT_BIAS = Mistake(
 
 UPDATE = Check(
     "perceptron_update", "perceptron_update", 2, _update_inputs, _rule, cases=4,
-    description="one step of the rule on a misclassified sample",
+    call=each_sample, template=_TWO_SAMPLES,
+    description="one step of the rule on a misclassified sample (w.x + b above and below 0)",
     mistakes=(
         Mistake("wrong_sign", "the update has the wrong sign: w <- w + lr (y - output) x",
                 lambda w, b, x, y, lr: (w - lr * _error(w, b, x, y) * x,
@@ -120,11 +141,6 @@ UPDATE = Check(
     ))
 
 
-def each_sample(f, w, b, X, Y, lr):
-    """Driver: the update from the same (w, b) on each row of X, one call per sample."""
-    return [f(w, b, X[i], int(Y[i]), lr) for i in range(len(X))]
-
-
 def _no_change_inputs(rng):
     """Two samples that (w, b) already classifies right: one exactly on the threshold
     (z = 0, output 0, y = 0), one with z > 0 although w.x <= 0 (y = 1)."""
@@ -134,15 +150,16 @@ def _no_change_inputs(rng):
     X = np.zeros((2, 3))
     X[0, 0] = -b * w[0]  # z = 0
     X[1, 0] = (1.0 - b) * w[0]  # w.x = 1 - b <= 0, z = 1
-    return w, b, X, np.array([0, 1]), float(rng.choice([0.1, 0.25, 0.5]))
+    lr = float(rng.choice([0.1, 0.25, 0.5]))
+    return np.array([w, w]), np.array([b, b]), X, np.array([0, 1]), lr
 
 
 NO_CHANGE = Check(
     "perceptron_update_correct", "perceptron_update", 1, _no_change_inputs, _rule,
     call=each_sample,
     description="no change when the sample is already classified right (also at w.x + b = 0)",
-    template="perceptron_update(w, b, X[0], Y[0], lr)  # w.x + b = 0: output 0 = y\n"
-    "perceptron_update(w, b, X[1], Y[1], lr)  # w.x + b > 0: output 1 = y",
+    template="perceptron_update(W[0], B[0], X[0], Y[0], lr)  # w.x + b = 0: output 0 = y\n"
+    "perceptron_update(W[1], B[1], X[1], Y[1], lr)  # w.x + b > 0: output 1 = y",
     mistakes=(
         Mistake("always_updates", "the weights change although the output was already "
                 "right: the rule moves them by lr (y - output) x, which is 0 then",
