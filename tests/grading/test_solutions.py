@@ -11,6 +11,7 @@ from concurrent.futures import ThreadPoolExecutor
 import pytest
 
 from tinyrl.grading.exercises import discover, get
+from tinyrl.grading.spec import MUTATES_INPUT
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MUTANTS = os.path.join(ROOT, "tests", "grading", "mutants")
@@ -95,6 +96,9 @@ def test_mutant_loses_exactly_its_checks_and_is_named(path, reports):
     assert lost == set(header.group(1).split(",")), report.table()
     named = {c.name: c.mistake for c in report.checks if c.name in lost}
     assert header.group(2) in named.values(), report.table()
+    if header.group(2) == MUTATES_INPUT:  # the grader's own diagnosis, for every function
+        assert any("changed its argument" in c.feedback for c in report.checks)
+        return
     mistake = next(
         m for c in get(exercise_id).checks for m in c.mistakes if m.id == header.group(2)
     )

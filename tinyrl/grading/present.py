@@ -122,6 +122,8 @@ def describe(value, limit=OUTPUT) -> str:
     """A short form of an output, with the shape of each array (not exact)."""
     if isinstance(value, tuple):
         return "(" + ", ".join(describe(v, limit) for v in value) + ")"
+    if isinstance(value, list) and len(value) <= 10:
+        return "[" + ", ".join(describe(v, limit) for v in value) + "]"
     if isinstance(value, dict):
         return "{" + ", ".join(f"{k!r}: {describe(v, limit)}" for k, v in value.items()) + "}"
     with np.printoptions(precision=4, threshold=30, edgeitems=3, linewidth=sys.maxsize):

@@ -40,7 +40,12 @@ How to add exercise NN (say 03, regularisation)
    values); ``hidden=False`` lets the feedback show the expected answer when it is public
    (a truth table). Each ``Mistake`` must differ from the reference on the check's inputs
    (a test checks it), and inputs should make it differ: e.g. put a row exactly on a
-   threshold so that ``>`` and ``>=`` disagree.
+   threshold so that ``>`` and ``>=`` disagree. A mistake is named only when it explains
+   every failing case, so make each case tell the mistakes apart (``Mistake(also=...)``
+   adds other forms of the same mistake). Every argument must be unchanged after the call
+   unless it is in ``mutable=`` (or the reference changes it); ``arguments=`` names them
+   when the reference's parameters are not the student's, and ``present=``/``template=``
+   show a failing case when the graded arguments are not what the student passes.
    ``references`` lists the tinyrl modules whose code a graded call may not run (flagged,
    0 points); leave out those a student legitimately calls (``tinyrl.envs`` for a training
    loop). ``allowed`` lists the tinyrl modules the student's code may import: under
@@ -58,9 +63,11 @@ How to add exercise NN (say 03, regularisation)
    inside the student's code pass a seed, never a Generator (only arrays, numbers,
    tuples, lists and dicts travel to the student's process).
 3. **Mutants** ``tests/grading/mutants/03_<mistake>.py``: the one function written wrong,
-   with a header ``# expect: fails=<check>[,<check>] mistake=<mistake id>``; the test
-   appends it to the solution's code and checks that exactly those checks lose points
-   and the mistake is named.
+   with a header ``# expect: fails=<check>[,<check>] mistake=<mistake id>`` (``mutates_input``
+   for one that changes an argument); the test appends it to the solution's code and checks
+   that exactly those checks lose points and the mistake is named, for several student ids
+   (``tests/grading/test_feedback.py``), and that the check cells of those functions fail
+   on it (``tests/grading/test_check_cells.py``).
 4. Run ``tinyrl exercises build`` (writes ``exercises/03_regularisation.ipynb``) and
    ``pytest tests/grading -q``: the solution must grade 100 %, the stub 0, every mutant as
    declared.
