@@ -68,7 +68,7 @@ def test_exception_in_a_notebook_cell_names_the_cell(tmp_path):
     )
     report = grade(str(path))
     assert report.import_error.startswith("NameError: name 'undefined_name' is not defined")
-    assert report.import_error.endswith("(cell 1, line 2)")
+    assert report.import_error.endswith("(code cell 2, line 2)")  # as Jupyter counts them
 
 
 def test_ctypes_segfault_costs_only_its_check(submit):

@@ -188,7 +188,7 @@ def test_partial_credit_per_case(submit):
         "def perceptron_update(w, b, x, y, lr):\n"
         "    _calls.append(1)\n"
         "    w_new, b_new = _update(w, b, x, y, lr)\n"
-        "    return (w_new, b_new) if len(_calls) <= 2 else (w, b)   # right twice\n"
+        "    return (w_new, b_new) if len(_calls) <= 4 else (w, b)   # two cases of 2 samples\n"
     )
     report = grade(submit("partial", code))
     update = next(c for c in report.checks if c.name == "perceptron_update")
@@ -205,7 +205,8 @@ def test_feedback_points_to_a_failing_helper(submit):
         )
     )
     xor = next(c for c in report.checks if c.name == "xor")
-    assert xor.feedback.endswith("It calls your nand, which fails its own check: fix that first.")
+    summary = xor.feedback.split("\n")[0]  # then the failing case as code
+    assert summary.endswith("It calls your nand, which fails its own check: fix that first.")
     nand = next(c for c in report.checks if c.name == "nand")
     assert "calls your" not in nand.feedback
 
