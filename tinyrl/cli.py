@@ -85,8 +85,6 @@ def _grade_arguments(p: argparse.ArgumentParser) -> None:
 def _run_grade(args) -> int:
     from tinyrl.grading.commands import grade_command
 
-    if args.jobs < 1:
-        raise SystemExit(f"tinyrl grade: --jobs must be >= 1; got {args.jobs}")
     return grade_command(
         args.path,
         exercise=args.exercise,

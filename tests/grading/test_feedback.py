@@ -240,6 +240,9 @@ def test_a_notebook_error_is_located_by_the_cell_numbers_jupyter_shows(tmp_path)
         (["solutions", "--exercise", "x1"], "--exercise: expected one of"),
         (["notebooks/01_perceptrons.ipynb"], "is not an exercise"),
         (["README.md"], "must be a .ipynb or .py file"),
+        (["solutions", "--jobs", "0"], "--jobs: expected an integer >= 1, got 0"),
+        (["solutions", "--timeout", "-1"], "--timeout: expected seconds > 0, got -1.0"),
+        (["solutions", "--budget", "nan"], "--budget: expected seconds > 0, got nan"),
     ],
 )
 def test_grade_user_errors_are_one_line_and_exit_2(argv, message, capsys, monkeypatch):

@@ -144,8 +144,8 @@ def test_local_check_grades_the_cells_a_kernel_ran(monkeypatch, capsys):
 def test_cli_errors(tmp_path, capsys):
     assert main(["grade", str(tmp_path / "missing.ipynb")]) == 2
     assert "no such file or folder" in capsys.readouterr().err
-    with pytest.raises(SystemExit, match="--jobs must be >= 1; got 0"):
-        main(["grade", str(tmp_path), "--jobs", "0"])
+    assert main(["grade", str(tmp_path), "--jobs", "0"]) == 2
+    assert "--jobs: expected an integer >= 1, got 0" in capsys.readouterr().err
     with pytest.raises(SystemExit, match="needs --tool"):
         main(["exercises", "export"])
 

@@ -39,7 +39,8 @@ def grade_command(
     """Grade a notebook, a ``.py`` file or a folder; print tables; write JSON/CSV if asked.
 
     Returns the exit code: 0 when every submission was graded (whatever its score), 2 on a
-    user error, said in one line: ``path`` does not exist, ``exercise`` is no exercise's id,
+    user error, said in one line: ``jobs``, ``timeout`` or ``budget`` out of range, ``path``
+    does not exist, ``exercise`` is no exercise's id,
     the one file given is no exercise (a lecture notebook, a README) or cannot be read, or
     the secret file cannot be read; 3 when ``require_sandbox`` is asked and bubblewrap
     cannot run. In a folder, a file that cannot be graded gets its own row instead.
@@ -47,7 +48,7 @@ def grade_command(
     if not os.path.exists(path):
         _print(f"tinyrl grade: no such file or folder: {safe(path)}", file=sys.stderr)
         return 2
-    problem = _not_gradable(path, exercise)
+    problem = _bad_option(jobs, timeout, budget) or _not_gradable(path, exercise)
     if problem:
         _print(f"tinyrl grade: {safe(problem)}", file=sys.stderr)
         return 2
@@ -114,6 +115,16 @@ def grade_command(
         with open(csv_path, "w", encoding="utf-8", newline="") as f:
             f.write(csv_summary(reports))
     return 0
+
+
+def _bad_option(jobs, timeout, budget) -> str | None:
+    """What is wrong with ``--jobs``, ``--timeout`` or ``--budget``, or None."""
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        return f"--jobs: expected an integer >= 1, got {jobs!r}"
+    for name, value in (("--timeout", timeout), ("--budget", budget)):
+        if value is not None and not value > 0:  # NaN too
+            return f"{name}: expected seconds > 0, got {value!r}"
+    return None
 
 
 def _not_gradable(path, exercise) -> str | None:
