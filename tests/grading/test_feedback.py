@@ -250,3 +250,29 @@ def test_grade_user_errors_are_one_line_and_exit_2(argv, message, capsys, monkey
     assert main(["grade", *argv]) == 2
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1 and message in err, err
+
+
+def _add_one_in_place(x):
+    x += 1.0
+    return x
+
+
+def test_an_argument_the_reference_changes_may_change():
+    check = Check("g", "g", 1, lambda rng: (np.zeros(2),), _add_one_in_place, cases=1)
+    _, _, allowed = draw_cases(check, seed=1, index=0)
+    assert allowed == [["x"]]
+
+
+def test_a_check_presents_its_case_in_the_students_terms():
+    check = Check(
+        "net",
+        "train_step",
+        1,
+        lambda rng: ("online", (4, 2), 7),
+        lambda kind, sizes, seed: 0.0,
+        present=lambda kind, sizes, seed: {"W": np.zeros(sizes), "lr": 0.5},
+        template="train_step(W, lr)",
+    )
+    values, call = check.shown(("online", (4, 2), 7))
+    assert list(values) == ["W", "lr"] and call == "train_step(W, lr)"
+    assert check.argument_names() == ("kind", "sizes", "seed")  # what the mutation check uses
