@@ -210,7 +210,8 @@ def _backprop(X, Y, W1, b1, W2, b2):
                                                  "dense1.b"))
 
 
-def _bp_mistake(*, prime_at_a=False, hidden_prime=True, batch_mean=True, scale=1.0):
+def _bp_mistake(*, prime_at_a=False, hidden_prime=True, output_prime=True, batch_mean=True,
+                scale=1.0):
     """The four backprop equations with one of them changed (``scale``: every gradient
     multiplied by it, or by ``1/n`` when it is ``"1/n"``)."""
     def backprop(X, Y, W1, b1, W2, b2):
@@ -221,7 +222,7 @@ def _bp_mistake(*, prime_at_a=False, hidden_prime=True, batch_mean=True, scale=1
         prime = (lambda z, a: a * (1 - a)) if not prime_at_a else \
             (lambda z, a: _sigma(a) * (1 - _sigma(a)))
         n = len(X) if batch_mean else 1
-        delta2 = (a2 - Y) / n * prime(z2, a2)                           # BP1
+        delta2 = (a2 - Y) / n * (prime(z2, a2) if output_prime else 1)  # BP1
         delta1 = delta2 @ W2.T * (prime(z1, a1) if hidden_prime else 1)  # BP2
         grads = X.T @ delta1, delta1.sum(0), a1.T @ delta2, delta2.sum(0)  # BP3, BP4
         factor = 1.0 / len(X) if scale == "1/n" else scale
@@ -238,6 +239,9 @@ BACKPROP = Check(
                 "at z: sigma'(z) = a (1 - a), not sigma'(a)", _bp_mistake(prime_at_a=True)),
         Mistake("no_hidden_prime", "the hidden delta lacks the factor sigma'(z1): "
                 "delta1 = (delta2 W2^T) * sigma'(z1)", _bp_mistake(hidden_prime=False)),
+        Mistake("no_output_prime", "the output delta lacks the factor sigma'(z2): "
+                "delta2 = (a2 - Y) / n * sigma'(z2), the cost's gradient times the output "
+                "sigmoid's derivative", _bp_mistake(output_prime=False)),
         Mistake("summed_cost", "the gradients are n times too large: the quadratic cost "
                 "averages over the batch, C = 1/(2n) sum ||a - y||^2",
                 _bp_mistake(batch_mean=False)),
