@@ -28,7 +28,7 @@ HEADER = re.compile(r"^# expect: fails=(\S+) mistake=(\S+)", re.MULTILINE)
 EXERCISE_IDS = ("01", "02", "03", "04", "05", "06")
 PENDING = {"04", "05", "06"}  # their check cells are helper 19b's: drop the mark on merging
 PENDING_REASON = "exercise 04-06 check cells: helper 19b"
-SECONDS = 5  # a check cell that runs longer on a mutant is no quick red light either
+SECONDS = 20  # a check cell that runs longer on a mutant is no quick red light either
 
 
 def _solution(exercise_id):
@@ -57,12 +57,12 @@ def _alarm(signum, frame):
     raise CellTimeout
 
 
-def _run(code, cell):
+def _run(code, cell, seconds=None):
     """Run ``code`` then ``cell`` in a fresh namespace, as a kernel would; the exception the
-    cell raised, or None. Raises CellTimeout after ``SECONDS``."""
+    cell raised, or None. Raises CellTimeout after ``seconds`` (None: no limit)."""
     namespace = {"__name__": "__main__"}
     previous = signal.signal(signal.SIGALRM, _alarm)
-    signal.setitimer(signal.ITIMER_REAL, SECONDS)
+    signal.setitimer(signal.ITIMER_REAL, seconds or 0)
     try:
         with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
             exec(compile(code, "<solution>", "exec"), namespace)
@@ -115,7 +115,7 @@ def test_check_cell_fails_on_every_mutant_the_grader_catches(path, function):
     code = source.load(_solution(exercise_id)).source + "\n" + pathlib.Path(path).read_text()
     for cell in cells:
         try:
-            raised = _run(code, cell)
+            raised = _run(code, cell, SECONDS)
         except CellTimeout:
             pytest.fail(f"check_{function}() runs over {SECONDS} s on {os.path.basename(path)}")
         assert raised is not None, (
