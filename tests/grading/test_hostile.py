@@ -132,6 +132,8 @@ def _our_children(pids=False):
                 cmdline = f.read().replace(b"\0", b" ").decode(errors="replace")
         except OSError:
             continue
+        if isolation.CHILD_DIR in cmdline and sys.executable not in cmdline:
+            continue  # another checkout's grader on a shared machine (another interpreter)
         if isolation.CHILD_DIR in cmdline or "escaped_" in cmdline:
             if not pids or cmdline.startswith(sys.executable):  # the child's interpreter
                 found.append(pid if pids else cmdline)

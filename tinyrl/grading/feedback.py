@@ -18,6 +18,16 @@ from tinyrl.grading import present
 from tinyrl.grading.sandbox import CallStatus
 from tinyrl.grading.spec import MUTATES_INPUT, Mistake
 
+# Between a check's summary (which may quote the submission: escaped where it is shown, on one
+# line) and the failing case as code (made by the grader from its own inputs, line by line).
+CASE = "\nThe first failing case, to paste into a cell:\n"
+
+
+def split_feedback(text) -> tuple[str, list[str]]:
+    """``(summary, code lines)`` of a check's feedback (no code: an empty list)."""
+    summary, marker, code = str(text).partition(CASE)
+    return summary, (code.split("\n") if marker else [])
+
 
 def _safe(text) -> str:
     """Text the submission controls, on one line (the table splits feedback at newlines)."""

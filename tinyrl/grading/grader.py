@@ -21,6 +21,7 @@ import numpy as np
 from tinyrl.grading import isolation, sandbox, source
 from tinyrl.grading.exercises import get as get_exercise, infer as infer_exercise
 from tinyrl.grading.feedback import (
+    CASE,
     case_failure,
     case_lines,
     changed_arguments,
@@ -186,8 +187,7 @@ def score_check(check, outcomes, cases, expected, submission, allowed=None, npz_
         if mistake and mistake.id != MUTATES_INPUT:
             feedback += f" It looks like {mistake.message}."
         if not first[0].unimplemented and "defines no" not in first[0].text:
-            feedback += "\nThe first failing case, to paste into a cell:\n"
-            feedback += case_lines(check, first[1], npz_path)
+            feedback += CASE + case_lines(check, first[1], npz_path)
     return CheckResult(
         check.name,
         check.function,
@@ -310,7 +310,7 @@ def _point_to_helpers(results, used, exercise):
         if r.score < r.points and helpers and r.status is not CheckStatus.UNIMPLEMENTED:
             names = ", ".join(helpers)
             verb = "fails its own check" if len(helpers) == 1 else "fail their own checks"
-            summary, newline, code = r.feedback.partition("\n")
+            summary, newline, code = r.feedback.partition(CASE)
             if (r.name, r.mistake) in messages:
                 summary = summary.replace(f" It looks like {messages[r.name, r.mistake]}.", "")
                 r.mistake = None

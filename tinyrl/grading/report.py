@@ -12,6 +12,7 @@ import io
 import re
 import textwrap
 
+from tinyrl.grading.feedback import CASE, split_feedback
 from tinyrl.grading.grader import CheckStatus
 
 _MARK = {
@@ -80,11 +81,19 @@ def table(report, *, show_warnings=True) -> str:
     failed = [c for c in report.checks if c.feedback]
     if failed:
         lines.append("")
-        for c in failed:  # a summary, then the failing case as code, line by line
-            summary, *code = f"{c.name}: {c.feedback}".split("\n")
-            lines.append(textwrap.fill(safe(summary), 96, subsequent_indent="    "))
-            lines += [safe(line) for line in code]
+        for c in failed:  # a summary on one line (wrapped), then the failing case as code
+            summary, code = split_feedback(c.feedback)
+            lines.append(textwrap.fill(safe(f"{c.name}: {summary}"), 96, subsequent_indent="    "))
+            lines += [CASE.strip("\n")] + [safe(line) for line in code] if code else []
     return "\n".join(lines)
+
+
+def _output(feedback) -> str:
+    """A check's feedback for Gradescope: the summary on one line, then the case's code."""
+    summary, code = split_feedback(feedback)
+    return "\n".join(
+        [safe(summary)] + ([CASE.strip("\n")] + [safe(x) for x in code] if code else [])
+    )
 
 
 def gradescope(report, *, execution_time=None) -> dict:
@@ -95,7 +104,7 @@ def gradescope(report, *, execution_time=None) -> dict:
             "score": c.score,
             "max_score": c.points,
             "status": "passed" if c.status is CheckStatus.PASS else "failed",
-            "output": "\n".join(map(safe, c.feedback.split("\n"))) if c.feedback else "passed",
+            "output": _output(c.feedback) if c.feedback else "passed",
             "visibility": "visible",
         }
         for c in report.checks
