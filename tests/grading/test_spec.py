@@ -109,7 +109,11 @@ def test_check_cells_and_the_grader_call_are_skipped():
     assert [is_check_cell(c) for c in cells[:4]] == [False, True, True, False]
     sub = from_cells(cells, "nb")
     assert "check_f" not in sub.source and "# %matplotlib inline" in sub.source
-    assert sub.where(sub.source.split("\n").index("x = 1") + 1) == "cell 3, line 2"
+    # as Jupyter shows them: the 4th code cell (markdown not counted), or its execution count
+    assert sub.where(sub.source.split("\n").index("x = 1") + 1) == "code cell 4, line 2"
+    cells[3]["execution_count"] = 7
+    sub = from_cells(cells, "nb")
+    assert sub.where(sub.source.split("\n").index("x = 1") + 1) == "cell [7], line 2"
 
 
 def test_local_check_prints_the_same_score(capsys):
@@ -142,8 +146,8 @@ def test_local_check_grades_the_cells_a_kernel_ran(monkeypatch, capsys):
 def test_cli_errors(tmp_path, capsys):
     assert main(["grade", str(tmp_path / "missing.ipynb")]) == 2
     assert "no such file or folder" in capsys.readouterr().err
-    with pytest.raises(SystemExit, match="--jobs must be >= 1; got 0"):
-        main(["grade", str(tmp_path), "--jobs", "0"])
+    assert main(["grade", str(tmp_path), "--jobs", "0"]) == 2
+    assert "--jobs: expected an integer >= 1, got 0" in capsys.readouterr().err
     with pytest.raises(SystemExit, match="needs --tool"):
         main(["exercises", "export"])
 
@@ -186,7 +190,7 @@ def test_partial_credit_per_case(submit):
         "def perceptron_update(w, b, x, y, lr):\n"
         "    _calls.append(1)\n"
         "    w_new, b_new = _update(w, b, x, y, lr)\n"
-        "    return (w_new, b_new) if len(_calls) <= 2 else (w, b)   # right twice\n"
+        "    return (w_new, b_new) if len(_calls) <= 4 else (w, b)   # two cases of 2 samples\n"
     )
     report = grade(submit("partial", code))
     update = next(c for c in report.checks if c.name == "perceptron_update")
@@ -203,7 +207,8 @@ def test_feedback_points_to_a_failing_helper(submit):
         )
     )
     xor = next(c for c in report.checks if c.name == "xor")
-    assert xor.feedback.endswith("It calls your nand, which fails its own check: fix that first.")
+    summary = xor.feedback.split("\n")[0]  # then the failing case as code
+    assert summary.endswith("It calls your nand, which fails its own check: fix that first.")
     nand = next(c for c in report.checks if c.name == "nand")
     assert "calls your" not in nand.feedback
 

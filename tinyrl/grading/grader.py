@@ -20,8 +20,15 @@ import numpy as np
 
 from tinyrl.grading import isolation, sandbox, source
 from tinyrl.grading.exercises import get as get_exercise, infer as infer_exercise
+from tinyrl.grading.feedback import (
+    CASE,
+    case_failure,
+    case_lines,
+    changed_arguments,
+    diagnose,
+)
 from tinyrl.grading.sandbox import CallStatus
-from tinyrl.grading.spec import Exercise
+from tinyrl.grading.spec import MUTATES_INPUT, Exercise
 
 SECRET_VARIABLE = "TINYRL_GRADING_SECRET"
 BUDGET = 120.0  # default wall-clock seconds for one whole submission
@@ -136,86 +143,19 @@ class Report:
         return table(self, show_warnings=show_warnings)
 
 
-def _short(value, limit=300) -> str:
-    """A compact, truncated repr of an input or output for feedback."""
-    with np.printoptions(precision=4, threshold=30, edgeitems=3, linewidth=90):
-        if isinstance(value, tuple):
-            text = "(" + ", ".join(_short(v, limit) for v in value) + ")"
-        else:
-            text = repr(value)
-    text = " ".join(text.split())
-    return text if len(text) <= limit else text[:limit] + " ..."
-
-
-def _matches(check, mistake, output, args) -> bool:
-    """Whether ``output`` is what ``mistake`` returns on ``args``."""
-    try:
-        return check.compare(output, check.run(mistake.impl, copy.deepcopy(args))) is None
-    except Exception:  # a mistake may not apply to every input
-        return False
-
-
-@dataclass(frozen=True)
-class CaseFailure:
-    """Why one case failed: the feedback text, and whether the function is still the stub."""
-
-    text: str
-    unimplemented: bool = False
-
-
-def _case_failure(check, outcome, args, expected, submission) -> CaseFailure | None:
-    """Why a case fails (without the expected answer of a hidden check), or None."""
-    if outcome.status is CallStatus.OK:
-        try:
-            reason = check.compare(outcome.output, expected)
-        except Exception as exc:  # whatever the output is, it costs only this case
-            reason = f"the output could not be compared ({type(exc).__name__})"
-        if reason is None:
-            return None
-        text = f"{reason}. Input: {_short(args)}. Your output: {_short(outcome.output)}."
-        return CaseFailure(text + (f" Expected: {_short(expected)}." if not check.hidden else ""))
-    if outcome.status is CallStatus.ERROR:
-        if outcome.type == "NotImplementedError":
-            return CaseFailure(
-                f"{check.function} is not implemented yet (it raises NotImplementedError)",
-                unimplemented=True,
-            )
-        if outcome.type == "Missing":
-            return CaseFailure(f"{outcome.message} (a function or class of that name)")
-        if outcome.type in ("GraderProtocol", "BadOutput"):
-            return CaseFailure(outcome.message)
-        where = submission.where(outcome.lineno)
-        if outcome.type == "MemoryError":
-            outcome.message = "over the grader's memory limit"
-        return CaseFailure(
-            f"{check.function} raised {outcome.type}: {outcome.message}"
-            + (f" ({where})" if where else "")
-            + f". Input: {_short(args)}."
-        )
-    where = submission.where(outcome.lineno)
-    return CaseFailure(outcome.message + (f" (last at {where})" if where else ""))
-
-
-def _mistake(check, failing):
-    """The known mistake that reproduces the most failing outputs, or None."""
-    counts = [sum(_matches(check, m, o.output, a) for o, a in failing) for m in check.mistakes]
-    if not counts or max(counts) == 0:
-        return None
-    return check.mistakes[counts.index(max(counts))]
-
-
-def _score(check, outcomes, cases, expected, submission):
-    passed, first, failing, statuses = 0, None, [], set()
+def score_check(check, outcomes, cases, expected, submission, allowed=None, npz_path=None):
+    """The :class:`CheckResult` of one check from the ``Outcome`` of each of its cases."""
+    passed, first, failures, statuses = 0, None, [], set()
     flagged = [o.flagged[0] for o in outcomes if o.flagged]  # the outermost tinyrl call
-    for outcome, args, exp in zip(outcomes, cases, expected):
-        failure = _case_failure(check, outcome, args, exp, submission)
+    allowed = allowed or [()] * len(cases)
+    for outcome, args, exp, free in zip(outcomes, cases, expected, allowed):
+        failure = case_failure(check, outcome, args, exp, submission, free)
         if failure is None:
             passed += 1
             continue
         statuses.add(outcome.status)
-        first = first or failure
-        if outcome.status is CallStatus.OK:
-            failing.append((outcome, args))
+        first = first or (failure, args)
+        failures.append((failure, outcome, args))
     n = check.cases
     if flagged:
         return CheckResult(
@@ -230,10 +170,10 @@ def _score(check, outcomes, cases, expected, submission):
             f"{check.function} runs tinyrl's own implementation "
             f"({flagged[0]}); write it yourself. This check scores 0.",
         )
-    mistake = _mistake(check, failing)
+    mistake = diagnose(check, failures)
     if passed == n:
         status = CheckStatus.PASS
-    elif first.unimplemented:
+    elif first[0].unimplemented:
         status = CheckStatus.UNIMPLEMENTED
     elif passed:
         status = CheckStatus.PARTIAL
@@ -241,9 +181,13 @@ def _score(check, outcomes, cases, expected, submission):
         status = next(
             (worst for call, worst in _WORST_CALL_FIRST if call in statuses), CheckStatus.FAIL
         )
-    feedback = "" if passed == n else f"{n - passed} of {n} cases fail; first: {first.text}"
-    if mistake:
-        feedback += f" It looks like {mistake.message}."
+    feedback = ""
+    if passed < n:
+        feedback = f"{n - passed} of {n} cases fail; first: {first[0].text}"
+        if mistake and mistake.id != MUTATES_INPUT:
+            feedback += f" It looks like {mistake.message}."
+        if not first[0].unimplemented and "defines no" not in first[0].text:
+            feedback += CASE + case_lines(check, first[1], npz_path)
     return CheckResult(
         check.name,
         check.function,
@@ -258,6 +202,19 @@ def _score(check, outcomes, cases, expected, submission):
     )
 
 
+def draw_cases(check, seed, index):
+    """The cases of the ``index``-th check for this seed: ``(cases, expected, allowed)``,
+    ``allowed`` naming per case the arguments the reference itself changes."""
+    rng = np.random.default_rng([seed, index])  # per check: adding one shifts no other
+    cases = [tuple(check.inputs(rng)) for _ in range(check.cases)]
+    expected, allowed = [], []
+    for args in cases:
+        mine = copy.deepcopy(args)
+        expected.append(check.run(check.reference, mine))
+        allowed.append(changed_arguments(check, args, mine))
+    return cases, expected, allowed
+
+
 def grade_submission(
     sub: source.Submission,
     exercise: Exercise,
@@ -268,21 +225,23 @@ def grade_submission(
     secret=None,
     budget=BUDGET,
     require_sandbox=False,
+    cases_dir=None,
 ) -> Report:
     """Grade a loaded :class:`~tinyrl.grading.source.Submission` against ``exercise``.
 
     ``secret`` salts the inputs (see :func:`resolve_secret`); ``budget`` caps the wall-clock
     seconds of the whole submission (None: no cap); ``require_sandbox`` raises
     :class:`~tinyrl.grading.sandbox.SandboxMissing` rather than grade without bubblewrap.
+    ``cases_dir``: a folder where the arguments of a failing case too long to show inline
+    are saved (``<submission>_<check>_case.npz``, loaded by the case's first line); None
+    shows them inline in full.
     """
     student_id = student_id or student_id_of(sub.name)
     seed = derive_seed(exercise.id, student_id, secret)
     timeout = exercise.timeout if timeout is None else float(timeout)
     calls, plan = [], []
     for i, check in enumerate(exercise.checks):
-        rng = np.random.default_rng([seed, i])  # per check: adding one shifts no other
-        cases = [tuple(check.inputs(rng)) for _ in range(check.cases)]
-        expected = [check.run(check.reference, copy.deepcopy(args)) for args in cases]
+        cases, expected, allowed = draw_cases(check, seed, i)
         ks = list(range(len(calls), len(calls) + len(cases)))
         driver = check.driver_source()
         calls += [
@@ -291,7 +250,7 @@ def grade_submission(
             )
             for k, args in zip(ks, cases)
         ]
-        plan.append((check, ks, cases, expected))
+        plan.append((check, ks, cases, expected, allowed))
     result = sandbox.run(
         sub.source,
         calls,
@@ -312,7 +271,7 @@ def grade_submission(
             f" ({where})" if where else ""
         )
     used = {}
-    for check, ks, cases, expected in plan:
+    for check, ks, cases, expected, allowed in plan:
         if result.import_failure is not None:
             report.checks.append(
                 CheckResult(
@@ -330,14 +289,19 @@ def grade_submission(
             continue
         outcomes = [result.outcomes[k] for k in ks]
         used[check.name] = {f for o in outcomes for f in o.used}
-        report.checks.append(_score(check, outcomes, cases, expected, sub))
-    _point_to_helpers(report.checks, used)
+        npz = None
+        if cases_dir is not None:
+            npz = os.path.join(cases_dir, f"{student_id_of(sub.name)}_{check.name}_case.npz")
+        report.checks.append(score_check(check, outcomes, cases, expected, sub, allowed, npz))
+    _point_to_helpers(report.checks, used, exercise)
     return report
 
 
-def _point_to_helpers(results, used):
+def _point_to_helpers(results, used, exercise):
     """Tell a failing check which of the student's functions it called fail their own
-    checks (``xor`` calls ``nand``): that is usually the mistake to fix first."""
+    checks (``xor`` calls ``nand``): that is usually the mistake to fix first. A mistake
+    of the check itself is not named then: a helper's fault can look like one by chance."""
+    messages = {(c.name, m.id): m.message for c in exercise.checks for m in c.mistakes}
     failing = {
         r.function for r in results if r.score < r.points and r.status is not CheckStatus.FLAGGED
     }
@@ -346,7 +310,12 @@ def _point_to_helpers(results, used):
         if r.score < r.points and helpers and r.status is not CheckStatus.UNIMPLEMENTED:
             names = ", ".join(helpers)
             verb = "fails its own check" if len(helpers) == 1 else "fail their own checks"
-            r.feedback += f" It calls your {names}, which {verb}: fix that first."
+            summary, newline, code = r.feedback.partition(CASE)
+            if (r.name, r.mistake) in messages:
+                summary = summary.replace(f" It looks like {messages[r.name, r.mistake]}.", "")
+                r.mistake = None
+            r.feedback = f"{summary} It calls your {names}, which {verb}: fix that first."
+            r.feedback += newline + code
 
 
 def grade(
@@ -359,6 +328,7 @@ def grade(
     secret=None,
     budget=BUDGET,
     require_sandbox=False,
+    cases_dir=None,
 ) -> Report:
     """Grade the notebook or ``.py`` file at ``path``.
 
@@ -375,7 +345,7 @@ def grade(
         Seconds per case; by default the exercise's.
     import_timeout : float
         Seconds for running the submission's top-level code (cells), once per child.
-    secret, budget, require_sandbox
+    secret, budget, require_sandbox, cases_dir
         As for :func:`grade_submission`.
     """
     sub = source.load(path)
@@ -389,4 +359,5 @@ def grade(
         secret=secret,
         budget=budget,
         require_sandbox=require_sandbox,
+        cases_dir=cases_dir,
     )
