@@ -76,9 +76,20 @@ def test_band_over_seeds_is_mean_plus_minus_std(histories):
     assert len(ax.get_lines()) == 3  # mean, single run smoothed, single run raw
     plt.close(ax.figure)
     with pytest.raises(
-        ValueError, match="band: expected one of 'std', 'minmax', None, got str 'iqr'"
+        ValueError, match="band: expected one of 'std', 'minmax', 'iqr', None, got str 'IQR'"
     ):
-        plot_learning_curves(histories, band="iqr")
+        plot_learning_curves(histories, band="IQR")
+
+
+def test_iqr_band_is_the_median_and_the_quartiles(histories):
+    ax = plot_learning_curves({"Q-learning": histories}, window=5, band="iqr")
+    smooth = moving_average(stack_runs(histories), 5)  # (3 seeds, n): the middle seed
+    assert np.allclose(ax.get_lines()[0].get_ydata(), np.sort(smooth, axis=0)[1])
+    band = ax.collections[0].get_paths()[0].vertices[:, 1]
+    low, high = np.percentile(smooth, [25, 75], axis=0)
+    assert np.isclose(band.max(), high.max()) and np.isclose(band.min(), low.min())
+    assert not np.allclose(low, smooth.min(axis=0))  # not the min-max band
+    plt.close(ax.figure)
 
 
 def test_q_vs_value_iteration_marks_the_differences():

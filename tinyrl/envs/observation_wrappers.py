@@ -159,13 +159,20 @@ class DiscretizeObservation(_ObservationWrapper):
         return tuple(int(i) for i in np.unravel_index(int(obs), tuple(self.buckets)))
 
     def observation(self, obs) -> int:
-        x = np.clip(np.asarray(obs, dtype=np.float64), self.low, self.high)  # (d,)
+        return int(self.indices(obs))
+
+    def indices(self, obs) -> np.ndarray:
+        """The flat bucket index of each observation: obs of shape (..., d) -> (...) ints.
+
+        What ``observation`` returns, for a batch at once (e.g. a vector env's (N, d)).
+        """
+        x = np.clip(np.asarray(obs, dtype=np.float64), self.low, self.high)  # (..., d)
         if self.rule == "round":  # tutorial: round((b - 1) * scaling), scaling in [0, 1]
             scaling = (x - self.low) / (self.high - self.low)
             index = np.rint((self.buckets - 1) * scaling).astype(np.int64)
         else:
             index = np.minimum(((x - self.low) / self._width).astype(np.int64), self.buckets - 1)
-        return int(np.ravel_multi_index(index, self.buckets))
+        return np.ravel_multi_index(np.moveaxis(index, -1, 0), self.buckets)
 
 
 class FrameStack(_ObservationWrapper):

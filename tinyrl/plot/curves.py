@@ -2,8 +2,9 @@
 
 A single run of RL is noisy, so the course plots (1) a trailing moving average of the last
 ``window`` episodes and (2) when several seeds were run, their mean with a band: one standard
-deviation either side (``band="std"``) or the range from the worst to the best seed
-(``band="minmax"``).
+deviation either side (``band="std"``), the range from the worst to the best seed
+(``band="minmax"``), or their median with the inter-quartile range (``band="iqr"``: half
+of the seeds inside the band, robust to one seed that fails).
 
 >>> moving_average(np.array([0.0, 2.0, 4.0, 6.0]), window=2)   # the first point averages itself
 array([0., 1., 3., 5.])
@@ -137,8 +138,9 @@ def plot_learning_curves(
         Episodes in the moving average.
     metric : str
         What to plot (:func:`stack_runs`).
-    band : {"std", "minmax", None}
-        Mean +- one standard deviation over seeds, the min-max range, or no band.
+    band : {"std", "minmax", "iqr", None}
+        Mean +- one standard deviation over seeds, the min-max range, the median with the
+        25th to 75th percentiles, or no band (the line: the median for "iqr", else the mean).
     x : {"episode", "steps"}
         The horizontal axis: episode number, or environment steps so far (Histories only;
         several seeds are interpolated onto a common grid of steps).
@@ -151,14 +153,14 @@ def plot_learning_curves(
     -------
     matplotlib Axes
     """
-    check_choice("band", band, ("std", "minmax", None))
+    check_choice("band", band, ("std", "minmax", "iqr", None))
     check_choice("x", x, ("episode", "steps"))
     groups = runs if isinstance(runs, dict) else {None: runs}
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 4))
     for label, group in groups.items():
         xs, smooth, raw = _smoothed(group, metric, window, x)
-        mean = smooth.mean(axis=0)
+        mean = np.median(smooth, axis=0) if band == "iqr" else smooth.mean(axis=0)
         seeds = smooth.shape[0]
         text = label if seeds == 1 or label is None else f"{label} ({seeds} seeds)"
         (line,) = ax.plot(xs, mean, label=text)
@@ -167,6 +169,8 @@ def plot_learning_curves(
         if seeds > 1 and band is not None:
             if band == "std":
                 low, high = mean - smooth.std(axis=0), mean + smooth.std(axis=0)
+            elif band == "iqr":
+                low, high = np.percentile(smooth, [25, 75], axis=0)
             else:
                 low, high = smooth.min(axis=0), smooth.max(axis=0)
             ax.fill_between(xs, low, high, color=line.get_color(), alpha=0.25, linewidth=0)
