@@ -32,7 +32,9 @@
 # Code: `tinyrl/agents/tabular.py` (`QLearning`, the update in `TabularAgent.observe`),
 # `tinyrl/agents/exploration.py`, `tinyrl/agents/schedules.py`, `tinyrl/agents/training.py`
 # (the agent-environment loop `train`), `tinyrl/envs/observation_wrappers.py`
-# (`DiscretizeObservation`), `tinyrl/plot/curves.py`, `tinyrl/plot/animation.py`.
+# (`DiscretizeObservation`), `tinyrl/agents/tabular_runs.py` (many learners at once, for
+# the sweeps over seeds), `tinyrl/envs/vector_cartpole.py`, `tinyrl/plot/curves.py`,
+# `tinyrl/plot/animation.py`.
 
 # %%
 import math
@@ -47,19 +49,23 @@ from tinyrl.agents import (
     Boltzmann,
     Constant,
     EpsilonGreedy,
+    ExpectedSarsa,
     Linear,
     LogDecay,
     Polynomial,
     QLearning,
+    Sarsa,
     evaluate,
     train,
 )
-from tinyrl.envs import DiscretizeObservation, make
+from tinyrl.agents.tabular_runs import GridCopies, TabularRuns, run_episodes
+from tinyrl.envs import DiscretizeObservation, VectorCartPole, make
 from tinyrl.mdp import value_iteration
 from tinyrl.plot import (
     frame_strip,
     plot_learning_curves,
     plot_q_vs_value_iteration,
+    plot_values,
     record_episode,
     show_animation,
 )
@@ -222,6 +228,173 @@ plt.show()
 # alpha value over time".
 
 # %% [markdown]
+# ## On-policy or off-policy: SARSA, Q-learning and Expected SARSA on the cliff
+#
+# Q-learning's target takes the best next action, $\max_{a'} Q(s', a')$, whatever the agent
+# will actually do: it learns the values of the *greedy* policy while it behaves
+# $\epsilon$-greedily (**off-policy**). **SARSA** (from the quintuple $s, a, r, s', a'$)
+# bootstraps from the action $a'$ it really takes next, random ones included, so it learns
+# the values of the $\epsilon$-greedy policy it follows (**on-policy**); **Expected SARSA**
+# uses the mean over that policy instead of one sample of it:
+#
+# $$\text{SARSA: } r + \gamma\, Q(s', a') \qquad
+#   \text{Expected SARSA: } r + \gamma \sum_{a'} \pi(a' \mid s')\, Q(s', a')$$
+#
+# Sutton & Barto's **cliff walk** (Example 6.6) shows when the difference matters: a 4 x 12
+# grid, start `S` bottom left, goal `G` bottom right, -1 per step, and the cells between them
+# a cliff (`C`): stepping in costs -100 and sends the agent back to the start. Moves are
+# deterministic, $\gamma = 1$, $\epsilon = 0.1$ and $\alpha = 0.5$ throughout (the book's
+# setting). Code: `tinyrl/agents/tabular.py` (`Sarsa`, `ExpectedSarsa`: the three updates
+# are three small functions there).
+
+# %%
+cliff_env = make("GridWorld-v0", layout="cliff")
+cliff = cliff_env.unwrapped
+print(cliff.render_ansi())
+
+# %% [markdown]
+# One run of each with the library's agents and the `train` loop of above, and the path
+# their greedy policy takes at the end:
+
+
+# %%
+def greedy_path(env, agent, max_steps=60):
+    """The cells the greedy policy visits from the start (at most ``max_steps`` moves)."""
+    obs, _ = env.reset(seed=0)
+    cells = [env.unwrapped.cell_of(obs)]
+    for _ in range(max_steps):
+        obs, _, terminated, _, _ = env.step(agent.act(obs, explore=False))
+        cells.append(env.unwrapped.cell_of(obs))
+        if terminated:
+            break
+    return np.array(cells)
+
+
+cliff_agents = {}
+for agent_class in (QLearning, Sarsa, ExpectedSarsa):
+    agent = agent_class(
+        cliff_env.observation_space,
+        cliff_env.action_space,
+        alpha=0.5,
+        epsilon=0.1,
+        gamma=1.0,
+        seed=0,
+    )
+    train(cliff_env, agent, episodes=100 if FAST else 500, seed=0, verbose=0)
+    cliff_agents[agent_class.__name__] = agent
+fig, axes = plt.subplots(1, 3, figsize=(13, 2.6))
+for ax, (name, agent) in zip(axes, cliff_agents.items()):
+    path = greedy_path(cliff_env, agent)
+    plot_values(cliff, agent.values(), agent.greedy_policy(), ax=ax, show_values=False)
+    ax.plot(path[:, 1], path[:, 0], color="tab:blue", lw=3, alpha=0.7)
+    ax.set_title(f"{name}: greedy path, {len(path) - 1} moves")
+plt.tight_layout()
+plt.show()
+
+# %% [markdown]
+# **What you should see:** CLIFF_PATHS_TEXT
+
+# %% [markdown]
+# ### Sutton & Barto's Figure 6.4: what each earns while it learns
+#
+# One run is noisy: the book averages 100. Running 100 agents one after another costs
+# minutes, so `tinyrl.agents.tabular_runs` runs N independent learners at once, one
+# table of shape (N, 48, 4) and N copies of the grid stepped by the same NumPy operations
+# (its update is held to the plain functions of `tabular.py` by a test). The curves are the
+# mean online return per episode over the runs, smoothed over 10 episodes; the band holds
+# the middle half of the runs (their 10-episode averages).
+
+# %%
+n_cliff_runs = 4 if FAST else 100
+cliff_episodes = 60 if FAST else 500
+methods = {"Q-learning": "q_learning", "SARSA": "sarsa", "Expected SARSA": "expected_sarsa"}
+cliff_returns = {}
+for name, method in methods.items():
+    runs = TabularRuns(
+        n_cliff_runs, cliff.n_states, 4, method=method, alpha=0.5, epsilon=0.1, gamma=1.0, seed=1
+    )
+    cliff_returns[name] = run_episodes(
+        runs, GridCopies(cliff_env, n_cliff_runs), cliff_episodes, seed=1
+    )
+    settled = cliff_episodes // 5  # episodes 100 to 500: the curves have flattened
+    print(
+        f"{name:15s} mean return per episode from episode {settled} on: "
+        f"{cliff_returns[name][:, settled:].mean():6.1f}"
+    )
+ax = plot_learning_curves(
+    cliff_returns,
+    window=10,
+    band="iqr",
+    title=f"Cliff walk, epsilon = 0.1, alpha = 0.5: online return ({n_cliff_runs} runs)",
+)
+ax.set(ylim=(-100, 0), ylabel="sum of rewards per episode (10-episode average)")
+ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
+plt.show()
+
+# %% [markdown]
+# **What you should see:** CLIFF_FIG64_TEXT
+
+# %% [markdown]
+# ### Figure 6.3: the learning rate, SARSA against Expected SARSA
+#
+# SARSA's target contains the random $a'$; Expected SARSA averages it out, so it can take
+# larger steps. The book measures, for each $\alpha$, the mean return of the first 100
+# episodes (*interim* performance, 50,000 runs) and over a long run (*asymptotic*, 100,000
+# episodes, 10 runs); we use fewer: INTERIM_RUNS_TEXT. All values of $\alpha$ run in one batch
+# (`alpha=` takes an array, one learning rate per run).
+
+# %%
+sweep_alphas = np.array([0.5, 1.0]) if FAST else np.round(np.arange(0.1, 1.01, 0.1), 1)
+interim_runs, interim_episodes = (2, 20) if FAST else (50, 100)
+long_runs, long_episodes = (1, 30) if FAST else (10, 1000)
+sweep = {}
+for name, method in methods.items():
+    for kind, n, episodes in (
+        ("interim", interim_runs, interim_episodes),
+        ("asymptotic", long_runs, long_episodes),
+    ):
+        runs = TabularRuns(
+            n * len(sweep_alphas),
+            cliff.n_states,
+            4,
+            method=method,
+            alpha=np.repeat(sweep_alphas, n),
+            epsilon=0.1,
+            gamma=1.0,
+            seed=2,
+        )
+        returns = run_episodes(runs, GridCopies(cliff_env, runs.n_runs), episodes, seed=2)
+        if kind == "asymptotic":
+            returns = returns[:, long_episodes // 10 :]  # without the first 100 episodes
+        per_run = returns.mean(axis=1)
+        sweep[name, kind] = per_run.reshape(len(sweep_alphas), n).mean(axis=1)  # (alphas,)
+fig, ax = plt.subplots(figsize=(8, 4))
+for (name, kind), values in sweep.items():
+    colour = {"Q-learning": "tab:blue", "SARSA": "tab:orange", "Expected SARSA": "tab:green"}[name]
+    ax.plot(
+        sweep_alphas,
+        values,
+        color=colour,
+        marker="o",
+        ls="-" if kind == "asymptotic" else "--",
+        label=f"{name}, {kind}",
+    )
+ax.set(
+    xlabel="alpha",
+    ylabel="sum of rewards per episode",
+    ylim=(-160, 0),
+    title="Cliff walk, epsilon = 0.1: interim (first 100 episodes) and asymptotic",
+)
+ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
+ax.grid(alpha=0.3)
+plt.show()
+for (name, kind), values in sweep.items():
+    print(f"{name:15s} {kind:10s}", " ".join(f"{v:7.1f}" for v in values))
+
+# %% [markdown]
+# **What you should see:** CLIFF_FIG63_TEXT
+
+# %% [markdown]
 # ## CartPole with a Q-table
 #
 # CartPole's state $(x, \dot x, \theta, \dot\theta)$ is continuous; a table needs discrete
@@ -231,12 +404,17 @@ plt.show()
 # $\pm 0.5$ m/s and $\pm 50°$/s. The tutorial *rounds* $(b - 1) \cdot \text{scaling}$, which
 # makes its two end buckets half as wide as the others; `DiscretizeObservation(...,
 # rule="round")` is that rule (its default, `"floor"`, cuts equal buckets like Gymnasium's).
+#
+# We use the tutorial's **CartPole-v0**: an episode ends after 200 steps at most, and the
+# task counts as *solved* at a mean return of 195 over 100 consecutive episodes. (Gymnasium's
+# CartPole-v1, which notebook 6 uses, is the same physics with a 500-step limit and a
+# threshold of 475; the 195 line belongs to v0.)
 
 
 # %%
 def tutorial_cartpole(render_mode=None):
-    """CartPole-v1 observed through the tutorial's (1, 1, 6, 12) buckets: Discrete(72)."""
-    env = make("CartPole-v1", render_mode=render_mode)
+    """CartPole-v0 observed through the tutorial's (1, 1, 6, 12) buckets: Discrete(72)."""
+    env = make("CartPole-v0", render_mode=render_mode)
     high = np.array(
         [env.observation_space.high[0], 0.5, env.observation_space.high[2], math.radians(50)]
     )
@@ -280,7 +458,7 @@ cart_history = train(cartpole, cart_agent, episodes=cart_episodes, seed=0)
 result = evaluate(tutorial_cartpole(), cart_agent, n_episodes=100, seed=10_000)
 print(
     f"greedy policy over 100 new episodes: mean return {result.mean:.1f} +- {result.std:.1f} "
-    f"(CartPole-v0's 'solved' is 195; v1 stops at 500)"
+    f"(CartPole-v0 is solved at 195 of at most 200)"
 )
 print(f"training took {cart_history.wall_time:.1f} s for {cart_history.total_steps} steps")
 
@@ -288,7 +466,7 @@ print(f"training took {cart_history.wall_time:.1f} s for {cart_history.total_ste
 ax = plot_learning_curves(
     {"Q-learning, buckets (1, 1, 6, 12)": cart_history},
     window=50,
-    title="CartPole-v1: return per training episode",
+    title="CartPole-v0: return per training episode",
 )
 ax.axhline(195, color="0.4", ls="--", label="195")
 ax.legend()
@@ -304,49 +482,65 @@ plt.show()
 # angle and angular velocity are what matter for balancing.
 
 # %% [markdown]
-# ## The effect of the exploration schedule
+# ## One seed proves little: the recipe over many seeds
 #
-# The same agent with a constant $\epsilon$ instead of the log decay (the learning rate
-# still decays):
+# A single run can be lucky. To see how reliable a recipe is, train it on many seeds, and
+# count the seeds whose greedy policy is solved (mean return >= 195 over 100 new episodes).
+# Run one after another, 40 runs of 1000 episodes take a quarter of an hour; instead
+# `TabularRuns` trains 40 independent tables at once on a `VectorCartPole` (40 CartPoles
+# in one set of NumPy arrays, the same physics as `CartPole`): 10 seeds of each of four
+# exploration schedules, the learning rate decayed as the tutorial does in all of them:
+#
+# - the tutorial's log decay (1 -> 0.1 by episode 198, then 0.1 for ever);
+# - a constant $\epsilon = 0.1$;
+# - a slow linear decay 1 -> 0.1 over 500 episodes;
+# - the log decay with a floor of 0.01 instead of 0.1 (1 -> 0.01 by episode 245).
 
 # %%
 schedules = {
-    "log decay (tutorial)": rate,
+    "log decay to 0.1 (tutorial)": rate,
     "constant 0.1": Constant(0.1),
     "linear 1 -> 0.1 over 500 episodes": Linear(start=1.0, end=0.1, duration=500),
+    "log decay to 0.01": LogDecay(min_value=0.01, decay=25),
 }
-if FAST:
-    schedules.pop("linear 1 -> 0.1 over 500 episodes")
-schedule_runs = {}
-for name, epsilon in schedules.items():
-    agent = QLearning(
-        cartpole.observation_space,
-        cartpole.action_space,
-        alpha=rate,
-        epsilon=epsilon,
-        gamma=1.0,
-        decay_per="episode",
-        seed=0,
-    )
-    schedule_runs[name] = train(cartpole, agent, episodes=cart_episodes, seed=0, verbose=0)
-    print(
-        f"{name:35s} greedy mean return {evaluate(tutorial_cartpole(), agent, seed=10_000).mean:6.1f}"
-    )
-plot_learning_curves(
-    schedule_runs,
-    window=50,
-    show_raw=False,
-    title="CartPole-v1: exploration schedules (return per training episode)",
+n_seeds = 2 if FAST else 10
+t = np.arange(cart_episodes + 1)
+epsilon_table = np.concatenate([np.tile(eps(t), (n_seeds, 1)) for eps in schedules.values()])
+sweep_runs = TabularRuns(
+    len(epsilon_table), 72, 2, alpha=rate, epsilon=epsilon_table, gamma=1.0, seed=0
+)  # row i: schedule i // n_seeds, its own table and its own CartPole
+training = run_episodes(
+    sweep_runs,
+    VectorCartPole(sweep_runs.n_runs, max_episode_steps=200),
+    cart_episodes,
+    seed=0,
+    state_of=cartpole.indices,  # observations (40, 4) -> bucket indices (40,)
 )
+greedy = run_episodes(
+    sweep_runs,
+    VectorCartPole(sweep_runs.n_runs, max_episode_steps=200),
+    5 if FAST else 100,
+    seed=10_000,
+    explore=False,
+    state_of=cartpole.indices,
+)
+greedy_means = greedy.mean(axis=1).reshape(len(schedules), n_seeds)  # (schedules, seeds)
+for name, means in zip(schedules, greedy_means):
+    print(
+        f"{name:35s} solved on {np.sum(means >= 195):2d} of {n_seeds} seeds; greedy means "
+        f"{np.sort(means).round().astype(int).tolist()}"
+    )
+ax = plot_learning_curves(
+    dict(zip(schedules, training.reshape(len(schedules), n_seeds, -1))),
+    window=50,
+    band="iqr",
+    title="CartPole-v0: exploration schedules (return per training episode)",
+)
+ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
 plt.show()
 
 # %% [markdown]
-# **What you should see:** the schedule changes both what the agent earns while learning
-# and what it ends up knowing. A constant $\epsilon = 0.1$ rises earliest (it exploits from
-# the start) but explores too little to learn the rarely visited states; the slow linear
-# decay earns the least for 400 episodes, explores longest, and here ends with the best
-# greedy policy. These are single seeds: rerun with other seeds before you trust the
-# ranking; the spread between seeds is large.
+# **What you should see:** SCHEDULES_TEXT
 
 # %% [markdown]
 # ## Watch the learned policy
@@ -359,10 +553,10 @@ episode = record_episode(
     tutorial_cartpole(render_mode="rgb_array"),
     cart_agent,
     seed=10_000,
-    max_steps=50 if FAST else 500,
+    max_steps=50 if FAST else 200,
 )
 print(episode)
-frame_strip(episode, n=6, title="Greedy tabular policy on CartPole-v1")
+frame_strip(episode, n=6, title="Greedy tabular policy on CartPole-v0")
 plt.show()
 show_animation(episode, fps=50, max_frames=20 if FAST else 100, title="Q-learning")
 

@@ -41,7 +41,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from tinyrl.agents import DQN, Batch, LogDecay, QLearning, ReplayBuffer, evaluate, train
-from tinyrl.envs import DiscretizeObservation, make
+from tinyrl.envs import DiscretizeObservation, FrameStack, TransformObservation, make
+from tinyrl.envs.spaces import Box
 from tinyrl.plot import (
     frame_strip,
     moving_average,
@@ -66,41 +67,56 @@ print(
 
 # %% [markdown]
 # A table must visit every one of its states, and learns nothing about a state from its
-# neighbours. Even on CartPole, finer buckets make tabular Q-learning learn *slower*: more
-# states, each visited less often. (Same agent as notebook 5, log-decayed rates, bounds
-# $\pm 2.4$ m, $\pm 0.5$ m/s, $\pm 0.21$ rad, $\pm 0.87$ rad/s.)
+# neighbours. Even on CartPole a finer table needs more experience: more states, each
+# visited less often. To compare table sizes fairly the schedule must not favour one of
+# them: notebook 5's log decay counts *episodes* and was tuned for 72 states (it ends
+# exploring at episode 198, long before a 41,472-state table has seen its states). Here
+# each state gets its own clock instead (`decay_per="visit"`): $\epsilon$ decays with the
+# visits of $s$, $\alpha$ with the updates of $(s, a)$, by the same log decay
+# ($\max(0.05, \min(1, 1 - \log_{10}((n + 1) / 10)))$: 1 for the first 10 visits, 0.05
+# after 178), whatever the table's size. Same agent as notebook 5 otherwise, bounds
+# $\pm 2.4$ m, $\pm 0.5$ m/s, $\pm 0.21$ rad, $\pm 0.87$ rad/s, 5 seeds per table.
 
 # %%
 bounds = np.array([2.4, 0.5, 0.21, 0.87])
 table_episodes = 30 if FAST else 600
+table_seeds = (0,) if FAST else (0, 1, 2, 3, 4)
 tables = {}
 for buckets in ((1, 1, 6, 12), (3, 3, 12, 24), (6, 6, 24, 48)):
     env = DiscretizeObservation(make("CartPole-v1"), buckets=buckets, low=-bounds, high=bounds)
-    rate = LogDecay(min_value=0.1, decay=25)
-    agent = QLearning(
-        env.observation_space, env.action_space, alpha=rate, epsilon=rate, gamma=1.0, seed=0
-    )
-    history = train(env, agent, episodes=table_episodes, seed=0, verbose=0)
-    tables[buckets] = history
+    rate = LogDecay(min_value=0.05, decay=10)
+    histories, visited = [], []
+    for seed in table_seeds:
+        agent = QLearning(
+            env.observation_space,
+            env.action_space,
+            alpha=rate,
+            epsilon=rate,
+            gamma=1.0,
+            decay_per="visit",
+            seed=seed,
+        )
+        histories.append(train(env, agent, episodes=table_episodes, seed=seed, verbose=0))
+        visited.append(np.mean(agent.visits.sum(axis=1) > 0))
+    tables[buckets] = histories
+    last = [history.returns[-100:].mean() for history in histories]
     print(
         f"buckets {buckets}: {env.observation_space.n:6d} states, "
-        f"{np.mean(agent.visits.sum(axis=1) > 0):5.1%} of them ever visited, "
-        f"mean return of the last 100 episodes {history.returns[-100:].mean():6.1f}"
+        f"{np.mean(visited):5.1%} of them ever visited, mean return of the last 100 "
+        f"episodes per seed {np.round(last).astype(int).tolist()}"
     )
 
-plot_learning_curves(
-    {f"{np.prod(buckets):,} states {buckets}": history for buckets, history in tables.items()},
+ax = plot_learning_curves(
+    {f"{np.prod(buckets):,} states {buckets}": runs for buckets, runs in tables.items()},
     window=25,
-    show_raw=False,
-    title="Tabular Q-learning on CartPole: finer tables learn slower",
+    band="iqr",
+    title="Tabular Q-learning on CartPole-v1, rates decayed per visit",
 )
+ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
 plt.show()
 
 # %% [markdown]
-# **What you should see:** the 72-state table of notebook 5 climbs first; the finer tables
-# (2,592 and 41,472 states) climb more slowly, and most of the largest table is never even
-# visited. A network does better because nearby states get nearby Q values for free: it
-# *generalises*.
+# **What you should see:** TABLES_TEXT
 
 # %% [markdown]
 # ## The Q-network
@@ -191,6 +207,40 @@ print(
 )
 
 # %% [markdown]
+# ## Four frames, not one
+#
+# "You look at four images": one screen shows where the ball is, not where it is going.
+# DQN on Atari stacks the last 4 frames into one observation (`tinyrl.envs.FrameStack`),
+# so that the network can read velocities off the differences. CartPole's state already
+# holds its velocities; keep only the positions $(x, \theta)$ and the pole's motion is
+# gone, until two stacked observations bring it back:
+
+# %%
+cart = make("CartPole-v1")
+low, high = cart.observation_space.low[[0, 2]], cart.observation_space.high[[0, 2]]
+positions_only = TransformObservation(cart, lambda obs: obs[[0, 2]], Box(low, high))  # (x, theta)
+stacked = FrameStack(positions_only, 2)
+obs, _ = stacked.reset(seed=0)
+print("stacked observation, oldest first:", obs.tolist())
+for t in range(3):
+    theta_dot_before = stacked.unwrapped.state[3]  # hidden from the agent
+    obs, *_ = stacked.step(1)
+    (x0, theta0), (x1, theta1) = obs
+    print(
+        f"step {t + 1}: shape {obs.shape}, (theta - previous theta) / 0.02 s = "
+        f"{(theta1 - theta0) / 0.02:+.3f} rad/s; the hidden theta_dot before the step: "
+        f"{theta_dot_before:+.3f}"
+    )
+
+# %% [markdown]
+# **What you should see:** after `reset` both frames are the same observation (the stack is
+# padded with copies of the first); from then on the difference of the two frames divided
+# by the time step $\tau = 0.02$ s is exactly the hidden $\dot\theta$ of the step between
+# them (Euler's method moves $\theta$ by $\tau \dot\theta$ with the velocity before the
+# step), information a network fed with stacked frames can use. Atari's stack of 4 also shows
+# acceleration and survives a frame in which an object flickers out.
+
+# %% [markdown]
 # ## The target network and reward clipping
 #
 # If $y$ were computed with the network being trained, every step would move the label it
@@ -206,11 +256,11 @@ print(
 #
 # The whole algorithm, run by the same `train` loop as the tabular agents, with a greedy
 # evaluation of 10 episodes every 2,500 steps. CartPole-v1 counts as solved at an average
-# return of 475 (of at most 500). Three seeds, `DQN`'s default hyper-parameters.
+# return of 475 (of at most 500). Five seeds, `DQN`'s default hyper-parameters.
 
 # %%
 dqn_steps = 1_500 if FAST else 50_000
-seeds = (0,) if FAST else (0, 1, 2)
+seeds = (0,) if FAST else (0, 1, 2, 3, 4)
 eval_every = 500 if FAST else 2_500
 
 
@@ -245,25 +295,33 @@ print(f"{len(seeds)} runs of {dqn_steps:,} steps in {minutes:.1f} min")
 
 # %%
 def plot_evaluations(runs_by_name, ax, title):
-    """Mean greedy evaluation return over seeds against training steps, with its min-max band."""
+    """Median greedy evaluation return over seeds against training steps, with the band from
+    the 25th to the 75th percentile (the middle half of the seeds); the legend outside."""
     for name, runs in runs_by_name.items():
         steps = runs[0][1].eval_steps  # (evaluations,)
         returns = np.stack([history.eval_returns for _, history in runs])  # (seeds, evaluations)
         seeds_text = f"{len(runs)} seed{'s' if len(runs) > 1 else ''}"
         (line,) = ax.plot(
-            steps, returns.mean(axis=0), marker="o", ms=3, label=f"{name} ({seeds_text})"
+            steps, np.median(returns, axis=0), marker="o", ms=3, label=f"{name} ({seeds_text})"
         )
-        ax.fill_between(
-            steps, returns.min(axis=0), returns.max(axis=0), color=line.get_color(), alpha=0.2
-        )
+        low, high = np.percentile(returns, [25, 75], axis=0)
+        ax.fill_between(steps, low, high, color=line.get_color(), alpha=0.2)
     ax.axhline(475, color="0.4", ls="--", label="solved (475)")
     ax.set(
-        xlabel="environment steps", ylabel="greedy return (10 episodes)", title=title, ylim=(0, 520)
+        xlabel="environment steps",
+        ylabel="greedy return (10 episodes)",
+        title=title,
+        ylim=(0, 520),
     )
-    ax.legend(loc="lower right")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
 
 
-fig, axes = plt.subplots(1, 2, figsize=(13, 3.8))
+def fraction_solved(runs, last=3):
+    """Fraction of the seeds whose last ``last`` evaluations all reached 475."""
+    return np.mean([np.all(history.eval_returns[-last:] >= 475) for _, history in runs])
+
+
+fig, axes = plt.subplots(1, 2, figsize=(14, 3.8), gridspec_kw={"wspace": 0.7})
 plot_evaluations({"DQN": dqn_runs}, axes[0], "DQN on CartPole-v1: greedy evaluations")
 for seed, (agent, history) in zip(seeds, dqn_runs):
     axes[1].plot(
@@ -275,7 +333,7 @@ axes[1].set(
     title="Training episodes (epsilon-greedy)",
     ylim=(0, 520),
 )
-axes[1].legend()
+axes[1].legend(loc="upper left", bbox_to_anchor=(1.01, 1))
 plt.show()
 
 # %% [markdown]
@@ -292,14 +350,21 @@ plt.show()
 # %% [markdown]
 # ## Ablation: without replay, without a target network
 #
-# Two variants, each missing one trick:
+# Each trick is removed with everything else held fixed, 5 seeds each:
 #
-# - **no replay**: `buffer_size = batch_size = 64`, the memory holds only the last 64
-#   transitions, so every gradient step trains on the last moments of one episode;
 # - **no target network**: $\theta^- \leftarrow \theta$ after *every* gradient step, so the
 #   label $y$ moves with each step. (`target_update_interval` counts environment steps, and
 #   the default trains in bursts of `gradient_steps` between them, so this takes a two-line
 #   subclass that syncs inside `update`.)
+# - **replay against no replay, the same updates**: both variants take 2 gradient steps of
+#   a 64-transition batch every 4 environment steps (`train_freq=4, gradient_steps=2`: the
+#   default's 0.5 gradient steps per environment step, spread evenly, 24,500 in all), so
+#   both make the same number of updates and, on average, use each transition 32 times.
+#   They differ only in the memory the batch is drawn from: the last 100,000 transitions
+#   (replay: old and new moments mixed), or only the last 64 (`buffer_size=64`: no replay,
+#   each batch is the last second of play). Shrinking the buffer of the default DQN
+#   (`train_freq=256, gradient_steps=128`) instead would also throw away 192 of every 256
+#   transitions and fit the same 64 for 128 steps: a strawman, not the effect of replay.
 
 
 # %%
@@ -311,36 +376,37 @@ class NoTargetDQN(DQN):
         return super().update()
 
 
-ablation_seeds = seeds[:2]
+evenly = dict(train_freq=4, gradient_steps=2)  # 2 gradient steps every 4 environment steps
 ablation_runs = {
-    "no replay": [run(seed, buffer_size=64, batch_size=64) for seed in ablation_seeds],
-    "no target network": [run(seed, agent_class=NoTargetDQN) for seed in ablation_seeds],
+    "no target network": [run(seed, agent_class=NoTargetDQN) for seed in seeds],
+    "replay (last 100,000), 2 per 4 steps": [run(seed, **evenly) for seed in seeds],
+    "no replay (last 64), 2 per 4 steps": [run(seed, buffer_size=64, **evenly) for seed in seeds],
 }
 
-for name, runs in ablation_runs.items():
-    for seed, (agent, history) in zip(ablation_seeds, runs):
-        print(
-            f"{name:>17}, seed {seed}: best evaluation {history.eval_returns.max():3.0f}, "
-            f"last {history.eval_returns[-1]:3.0f}"
-        )
+for name, runs in {"DQN": dqn_runs, **ablation_runs}.items():
+    best = [int(history.eval_returns.max()) for _, history in runs]
+    last = [int(history.eval_returns[-1]) for _, history in runs]
+    print(
+        f"{name:>37}: best evaluation per seed {best}, last {last}, "
+        f"last 3 evaluations all >= 475 on {fraction_solved(runs):.0%} of the seeds"
+    )
 
-fig, ax = plt.subplots(figsize=(10, 4))
-plot_evaluations({"DQN": dqn_runs, **ablation_runs}, ax, "Ablation on CartPole-v1")
-ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))  # outside: the bands fill the axes
+fig, axes = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
+plot_evaluations(
+    {"DQN": dqn_runs, "no target network": ablation_runs["no target network"]},
+    axes[0],
+    "Ablation on CartPole-v1: the target network",
+)
+plot_evaluations(
+    {name: runs for name, runs in ablation_runs.items() if "replay" in name},
+    axes[1],
+    "Ablation on CartPole-v1: replay, with the same gradient steps",
+)
 plt.tight_layout()
 plt.show()
 
 # %% [markdown]
-# **What you should see:** every variant touches 500 at some point, so one good evaluation
-# proves little; what differs is whether the return *stays* up. Without replay it climbs
-# slowly and jumps around (seed 0 touched 500 twice, seed 1 never passed about 320): the
-# network keeps fitting whatever the last moments looked like and forgets the rest. Without
-# a target network, seed 0 held 500 from 35,000 to 45,000 steps and then collapsed below 70,
-# and seed 1 touched 500 twice and ended near 100: the Q values chase their own moving
-# targets through each round of 128 gradient steps. Full DQN ends its last three
-# evaluations at 500 on seeds 1 and 2 (seed 0's last drop is the instability above).
-# Compare whole bands, not single points: with few seeds, one lucky run can look like a
-# success.
+# **What you should see:** ABLATION_TEXT
 
 # %% [markdown]
 # ## Watch the learned policy

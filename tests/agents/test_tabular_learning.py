@@ -5,7 +5,8 @@
 - Cliff walking with epsilon = 0.1 (Sutton & Barto, example 6.6): SARSA's greedy path keeps
   away from the cliff, Q-learning's runs along its edge; SARSA's online return is higher.
 - Tabular Q-learning on CartPole-v1 with the GameDev Academy tutorial's settings reaches a
-  mean greedy return >= 195 over 100 evaluation episodes after 1000 training episodes.
+  mean greedy return >= 195 over 100 evaluation episodes after 1000 training episodes, and
+  so does notebook 5's recipe on CartPole-v0 (the tutorial's, epsilon's floor 0.01).
 """
 
 import math
@@ -117,12 +118,12 @@ def test_sarsa_earns_more_online_than_q_learning(cliff_runs):
     assert online("Sarsa") > online("QLearning") + 10
 
 
-def tutorial_cartpole():
-    """CartPole-v1 cut into the tutorial's (1, 1, 6, 12) buckets, with its rounding rule.
+def tutorial_cartpole(env_id="CartPole-v1"):
+    """CartPole cut into the tutorial's (1, 1, 6, 12) buckets, with its rounding rule.
 
     Bounds: the env's for x and theta, +-0.5 m/s and +-50 degrees/s for the velocities.
     """
-    env = make("CartPole-v1")
+    env = make(env_id)
     high = np.array(
         [env.observation_space.high[0], 0.5, env.observation_space.high[2], math.radians(50)]
     )
@@ -145,4 +146,23 @@ def test_tabular_q_learning_balances_cartpole_v1():
     assert history.episodes == 1000
     assert history.returns[-100:].mean() > 2 * history.returns[:100].mean()
     result = evaluate(tutorial_cartpole(), agent, n_episodes=100, seed=10_000)
+    assert result.mean >= 195, f"mean greedy return {result.mean:.1f} over 100 episodes"
+
+
+def test_notebook_5s_recipe_solves_cartpole_v0():
+    # The tutorial's recipe with epsilon decayed to 0.01 instead of 0.1; on its tuning seeds
+    # (batched, 100-119) it solved 20 of 20, on the fresh seeds 7000-7009 (plain agents,
+    # measured once) see notebook 5. Here: one seed, the plain agent and loop.
+    env = tutorial_cartpole("CartPole-v0")
+    agent = QLearning(
+        env.observation_space,
+        env.action_space,
+        alpha=LogDecay(min_value=0.1, decay=25),
+        epsilon=LogDecay(min_value=0.01, decay=25),
+        gamma=1.0,
+        decay_per="episode",
+        seed=3,
+    )
+    train(env, agent, episodes=1000, seed=3, verbose=0)
+    result = evaluate(tutorial_cartpole("CartPole-v0"), agent, n_episodes=100, seed=10_003)
     assert result.mean >= 195, f"mean greedy return {result.mean:.1f} over 100 episodes"
