@@ -116,7 +116,15 @@ ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
 plt.show()
 
 # %% [markdown]
-# **What you should see:** TABLES_TEXT
+# **What to look at:** which table climbs first, how far each gets in 600 episodes (the
+# bands are over 5 seeds), and, in the printout, how much of the largest table is never
+# visited at all: every state must be learned on its own. A network does better because
+# nearby states get nearby Q values for free: it *generalises*. With notebook 5's
+# per-episode decay for every size instead (the earlier version of this cell), the finer
+# tables stayed near a random policy's returns (means of 45 and 16 over the last 100
+# episodes): that showed that a schedule tuned for 72 states stops exploring too early for
+# 41,472, not how fast each table learns. (This per-visit version has not yet been run in
+# full mode by its author; the printout gives its numbers.)
 
 # %% [markdown]
 # ## The Q-network
@@ -221,7 +229,7 @@ low, high = cart.observation_space.low[[0, 2]], cart.observation_space.high[[0, 
 positions_only = TransformObservation(cart, lambda obs: obs[[0, 2]], Box(low, high))  # (x, theta)
 stacked = FrameStack(positions_only, 2)
 obs, _ = stacked.reset(seed=0)
-print("stacked observation, oldest first:", obs.tolist())
+print("stacked observation, oldest first:", obs.round(4).tolist())
 for t in range(3):
     theta_dot_before = stacked.unwrapped.state[3]  # hidden from the agent
     obs, *_ = stacked.step(1)
@@ -337,12 +345,13 @@ axes[1].legend(loc="upper left", bbox_to_anchor=(1.01, 1))
 plt.show()
 
 # %% [markdown]
-# **What you should see:** on the left, the greedy return wanders between 100 and 300 for
-# the first 30,000 steps, then climbs; in the full run every seed reaches the 500-step limit
-# (above the dashed 475) between 32,500 and 42,500 steps (the band is the range over seeds).
-# Learning is not monotone: seed 0 scored 500 at 32,500 steps, fell to 128, held 500 from
-# 37,500 to 47,500 and fell again to about 120 in the last evaluation, one of DQN's known
-# instabilities (the printout above shows it: 119 over 100 episodes at the end). That is why
+# **What you should see:** on the left, the median greedy return over the 5 seeds (the
+# band holds the middle three) wanders between 100 and 300 for the first 30,000 steps, then
+# climbs to the 500-step limit (above the dashed 475). In the last full run of this
+# notebook with seeds 0-2 every seed got there between 32,500 and 42,500 steps. Learning is
+# not monotone: seed 0 scored 500 at 32,500 steps, fell to 128, held 500 from 37,500 to
+# 47,500 and fell again to about 120 in the last evaluation, one of DQN's known
+# instabilities (the printout above shows each seed's final 100-episode mean). That is why
 # `tinyrl train dqn` stops as soon as an evaluation solves the task and keeps that network.
 # On the right, the training episodes lag behind the greedy ones (they still take random
 # actions with $\epsilon = 0.04$) and swing with the same instabilities.
@@ -406,7 +415,17 @@ plt.tight_layout()
 plt.show()
 
 # %% [markdown]
-# **What you should see:** ABLATION_TEXT
+# **What to look at:** one good evaluation proves little; compare whether the median
+# *stays* above 475 and the printed fraction of seeds whose last three evaluations all
+# solved the task. Top: without a target network, the Q values chase their own moving
+# targets; in the last 2-seed run of this notebook both seeds touched 500 and then
+# collapsed (to below 70 and near 100). Bottom: the two replay variants differ only in the
+# memory the batches are drawn from, with the same number of gradient steps and the same
+# average reuse of every transition, so whatever gap the plot shows is the effect of replay
+# alone: a batch of the last 64 moves is one second of nearly identical states, fitting it
+# pulls the network towards whatever the last moments looked like. (This version of the
+# ablation has not yet been run in full mode by its author: the numbers are in the
+# printout above, the text does not quote them.)
 
 # %% [markdown]
 # ## Watch the learned policy

@@ -150,9 +150,9 @@ def test_tabular_q_learning_balances_cartpole_v1():
 
 
 def test_notebook_5s_recipe_solves_cartpole_v0():
-    # The tutorial's recipe with epsilon decayed to 0.01 instead of 0.1; on its tuning seeds
-    # (batched, 100-119) it solved 20 of 20, on the fresh seeds 7000-7009 (plain agents,
-    # measured once) see notebook 5. Here: one seed, the plain agent and loop.
+    # The tutorial's recipe with epsilon decayed to 0.01 instead of 0.1. Tuned on seeds
+    # 100-119 (batched: 20 of 20 solved, the tutorial's 17 of 20); measured once on the
+    # fresh seeds 7000-7009 with these plain agents: 10 of 10. Here: one more seed.
     env = tutorial_cartpole("CartPole-v0")
     agent = QLearning(
         env.observation_space,
