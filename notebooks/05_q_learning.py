@@ -292,7 +292,12 @@ plt.tight_layout()
 plt.show()
 
 # %% [markdown]
-# **What you should see:** CLIFF_PATHS_TEXT
+# **What you should see:** Q-learning's greedy path runs right along the edge of the cliff
+# (13 moves, the shortest path); SARSA's climbs to the top row, as far from the cliff as the
+# grid allows (17 moves), and Expected SARSA's keeps one row between itself and the edge (15
+# moves). Q-learning learned the best path for an agent that acts greedily; the two
+# on-policy methods learned the best path for the agent they are, one that takes a random
+# action 10% of the time, and next to the edge a single random "down" costs 100.
 
 # %% [markdown]
 # ### Sutton & Barto's Figure 6.4: what each earns while it learns
@@ -300,9 +305,9 @@ plt.show()
 # One run is noisy: the book averages 100. Running 100 agents one after another costs
 # minutes, so `tinyrl.agents.tabular_runs` runs N independent learners at once, one
 # table of shape (N, 48, 4) and N copies of the grid stepped by the same NumPy operations
-# (its update is held to the plain functions of `tabular.py` by a test). The curves are the
-# mean online return per episode over the runs, smoothed over 10 episodes; the band holds
-# the middle half of the runs (their 10-episode averages).
+# (its update is held to the plain functions of `tabular.py` by a test). Each run's online
+# return is averaged over 10 episodes; the line is the median over the runs of that
+# average, the band holds the middle half of the runs; the printout gives plain means.
 
 # %%
 n_cliff_runs = 4 if FAST else 100
@@ -332,7 +337,13 @@ ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
 plt.show()
 
 # %% [markdown]
-# **What you should see:** CLIFF_FIG64_TEXT
+# **What you should see:** the book's Figure 6.4. After a fast rise over the first 50-100
+# episodes the curves stay flat: SARSA near -25 (mean -27.4 from episode 100 on), Q-learning
+# near -50 (mean -50.1), Expected SARSA best (-21.0). Q-learning's band is the widest and
+# its line has dips: walking the edge while exploring, it falls off now and then, and a
+# fall costs 100. The irony is the lesson: the method that learned the optimal path earns
+# the least while learning, because it learned the value of a policy it does not follow.
+# (With $\epsilon$ decayed to 0, Q-learning's path would be the better one.)
 
 # %% [markdown]
 # ### Figure 6.3: the learning rate, SARSA against Expected SARSA
@@ -340,7 +351,8 @@ plt.show()
 # SARSA's target contains the random $a'$; Expected SARSA averages it out, so it can take
 # larger steps. The book measures, for each $\alpha$, the mean return of the first 100
 # episodes (*interim* performance, 50,000 runs) and over a long run (*asymptotic*, 100,000
-# episodes, 10 runs); we use fewer: INTERIM_RUNS_TEXT. All values of $\alpha$ run in one batch
+# episodes, 10 runs); we use 50 runs of 100 episodes for interim and 10 runs of 1000
+# episodes for asymptotic performance (the mean over episodes 100-999). All values of $\alpha$ run in one batch
 # (`alpha=` takes an array, one learning rate per run).
 
 # %%
@@ -392,7 +404,16 @@ for (name, kind), values in sweep.items():
     print(f"{name:15s} {kind:10s}", " ".join(f"{v:7.1f}" for v in values))
 
 # %% [markdown]
-# **What you should see:** CLIFF_FIG63_TEXT
+# **What you should see:** the book's trends. Asymptotically (solid lines) Expected SARSA is
+# flat at about -21 for every $\alpha$ up to 1: its target holds no sampled $a'$, and on this
+# deterministic grid a large step does no harm. SARSA matches it for small $\alpha$ (-24 to
+# -25 up to 0.4) and falls apart as $\alpha \to 1$ (-38 at 0.7, -67 at 0.9, -156 at 1): every
+# update is dragged by one random $a'$. Q-learning stays near -50 for every $\alpha$ (it walks
+# the edge). In the first 100 episodes (dashed) larger steps help all three, since 100
+# episodes is short; Expected SARSA keeps gaining up to $\alpha = 1$ (-44), SARSA flattens
+# at about -70 from $\alpha = 0.5$ on and Q-learning at about -75. (In the book SARSA's
+# interim curve bends down at large $\alpha$; with our 50 runs it only flattens.) Expected
+# SARSA costs one sum over the actions per step and is never worse here.
 
 # %% [markdown]
 # ## CartPole with a Q-table
@@ -473,20 +494,19 @@ ax.legend()
 plt.show()
 
 # %% [markdown]
-# **What you should see:** returns of 10-30 (the pole falls at once) while the agent
-# explores at random for the first ~25 episodes, a steep rise as $\epsilon$ and $\alpha$
-# decay, then many episodes of 200 or more, up to the 500-step limit. The curve does not
-# settle: with $\alpha = 0.1$ and $\epsilon = 0.1$ for ever, the table keeps changing and
-# the average swings between about 150 and 450. The greedy policy, tested on 100 new
-# episodes, reaches a mean above 195 in the full run. 72 states suffice because the pole's
-# angle and angular velocity are what matter for balancing.
+# **What you should see:** returns around 20 (the pole falls at once) while the agent
+# explores at random for the first ~25 episodes, then a steep rise as $\epsilon$ and $\alpha$
+# decay, and from about episode 200 on every training episode reaches v0's 200-step limit
+# (the flat line). The greedy policy, tested on 100 new episodes, scores 200.0 +- 0.0:
+# solved. 72 states suffice because the pole's angle and angular velocity are what matter
+# for balancing. But this is one seed; the next section asks how often that happens.
 
 # %% [markdown]
 # ## One seed proves little: the recipe over many seeds
 #
 # A single run can be lucky. To see how reliable a recipe is, train it on many seeds, and
 # count the seeds whose greedy policy is solved (mean return >= 195 over 100 new episodes).
-# Run one after another, 40 runs of 1000 episodes take a quarter of an hour; instead
+# Run one after another, 40 runs take 40 times as long as the run above; instead
 # `TabularRuns` trains 40 independent tables at once on a `VectorCartPole` (40 CartPoles
 # in one set of NumPy arrays, the same physics as `CartPole`): 10 seeds of each of four
 # exploration schedules, the learning rate decayed as the tutorial does in all of them:
@@ -540,7 +560,23 @@ ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
 plt.show()
 
 # %% [markdown]
-# **What you should see:** SCHEDULES_TEXT
+# **What you should see:** on CartPole-v0 every schedule ends solved, or nearly: the
+# tutorial's log decay and the floor of 0.01 on 10 of 10 seeds, the constant 0.1 and the
+# slow linear decay on 9 of 10 (their misses 194 and 191, just short of 195). What differs
+# is what the agent earns while learning: the constant $\epsilon = 0.1$ exploits from the
+# start and rises first, but its band keeps dipping to about 180 even after 600 episodes
+# (10% random pushes still topple the pole); the slow linear decay earns least for 400
+# episodes; the two log decays overlap and are at 200 by episode 220.
+#
+# **How reliable is the tutorial's recipe?** Ten seeds are not many. On 20 other seeds
+# (100-119, used to pick the recipe) the tutorial's log decay solved 17, the log decay to
+# 0.01 all 20; measured once more on 10 fresh seeds (7000-7009, with the plain `QLearning`
+# and `train` of the single run above) the floor of 0.01 solved 10 of 10. On CartPole-v1,
+# where episodes run to 500 steps, the tutorial's recipe is much less reliable: its greedy
+# mean reached 195 on only 11 of 30 fresh seeds in the course review (issue 18), which is
+# one more reason this notebook uses the tutorial's own v0. **Recipe:** the tutorial's,
+# with $\epsilon$ decayed to 0.01 instead of 0.1 (`LogDecay(min_value=0.01, decay=25)`), on
+# CartPole-v0.
 
 # %% [markdown]
 # ## Watch the learned policy
@@ -562,9 +598,10 @@ show_animation(episode, fps=50, max_frames=20 if FAST else 100, title="Q-learnin
 
 # %% [markdown]
 # **What you should see:** the cart shuffles left and right under the pole and keeps it
-# upright, drifting slowly sideways: the table ignores the cart's position (1 bucket), so
-# nothing stops the drift, and an episode ends when the cart leaves the track or at the
-# 500-step limit.
+# upright for all 200 steps (the printout: truncated, not terminated), staying near the
+# middle in this episode. The table ignores the cart's position (1 bucket), so nothing
+# would stop a slow drift: in longer episodes (v1's 500 steps) that can carry the cart off
+# the track.
 #
 # **Try it:** use 3 buckets for the cart's position, `(3, 1, 6, 12)`, with bounds $\pm 2.4$:
 # does the drift stop?
