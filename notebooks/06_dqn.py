@@ -116,15 +116,17 @@ ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
 plt.show()
 
 # %% [markdown]
-# **What to look at:** which table climbs first, how far each gets in 600 episodes (the
-# bands are over 5 seeds), and, in the printout, how much of the largest table is never
-# visited at all: every state must be learned on its own. A network does better because
-# nearby states get nearby Q values for free: it *generalises*. With notebook 5's
-# per-episode decay for every size instead (the earlier version of this cell), the finer
-# tables stayed near a random policy's returns (means of 45 and 16 over the last 100
-# episodes): that showed that a schedule tuned for 72 states stops exploring too early for
-# 41,472, not how fast each table learns. (This per-visit version has not yet been run in
-# full mode by its author; the printout gives its numbers.)
+# **What you should see:** the 72-state table climbs first and fastest; the 2,592-state
+# table climbs too, more slowly; the 41,472-state table stays at a random policy's returns,
+# and the printout shows that it has not even visited most of its states: every state must
+# be learned on its own. In a check of seed 0 alone (the author's; the 5-seed cell above
+# has not yet been run in full mode), the mean return per 100 episodes was 64, 436, 493,
+# 474, 499, 500 for 72 states (94% visited), 22, 35, 88, 184, 244, 274 for 2,592 (44%
+# visited) and 21-25 throughout for 41,472 (6.5% visited). A network does better because
+# nearby states get nearby Q values for free: it *generalises*. (With notebook 5's
+# per-episode decay for every size instead, the earlier version of this cell, the finer
+# tables stayed near a random policy's returns, 45 and 16: that showed that a schedule
+# tuned for 72 states stops exploring too early for 41,472, not how fast each table learns.)
 
 # %% [markdown]
 # ## The Q-network
