@@ -4,6 +4,7 @@
 - ``exploration``  epsilon-greedy and Boltzmann (softmax) action selection
 - ``tabular``      Q-learning, SARSA and Expected SARSA on a Q-table (``q_learning_update``,
                    ``sarsa_update``, ``expected_sarsa_update`` first, then the agents)
+- ``tabular_runs`` N of those learners at once in one NumPy batch (seed and alpha sweeps)
 - ``training``     ``train`` / ``evaluate`` and the agent protocol (see its docstring)
 - ``history``      what they return: ``History``, ``Evaluation``, ``EpisodeEnd`` (callbacks)
 - ``replay``       the replay memory of DQN: a ring buffer with seeded uniform sampling
