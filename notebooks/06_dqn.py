@@ -418,16 +418,19 @@ plt.show()
 
 # %% [markdown]
 # **What to look at:** one good evaluation proves little; compare whether the median
-# *stays* above 475 and the printed fraction of seeds whose last three evaluations all
-# solved the task. Top: without a target network, the Q values chase their own moving
-# targets; in the last 2-seed run of this notebook both seeds touched 500 and then
+# *stays* above 475, and the printed fraction of seeds whose last three evaluations all
+# solved the task. Top: without a target network the Q values chase their own moving
+# targets; in the last (2-seed) full run of this notebook both seeds touched 500 and then
 # collapsed (to below 70 and near 100). Bottom: the two replay variants differ only in the
-# memory the batches are drawn from, with the same number of gradient steps and the same
-# average reuse of every transition, so whatever gap the plot shows is the effect of replay
-# alone: a batch of the last 64 moves is one second of nearly identical states, fitting it
-# pulls the network towards whatever the last moments looked like. (This version of the
-# ablation has not yet been run in full mode by its author: the numbers are in the
-# printout above, the text does not quote them.)
+# memory the batches are drawn from, with the same gradient steps and the same average
+# reuse of every transition, so the gap between them, whichever way it goes, is the effect
+# of replay alone. Do not expect a landslide on CartPole: in the author's check of seed 0
+# alone (the 5-seed cell above has not yet been run in full mode by the author), the
+# replay variant scored 500 at 22,500 steps, collapsed to 11-46 between 27,500 and 32,500,
+# and ended at 500; the no-replay variant climbed more slowly but steadily and held 500 in
+# its last four evaluations. On CartPole, whose states are few and similar, a batch of the
+# last 64 moves is less harmful than on Atari, where consecutive screens of one level are
+# all the network would see; one seed decides nothing, which is why the cell runs five.
 
 # %% [markdown]
 # ## Watch the learned policy
