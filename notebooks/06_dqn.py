@@ -429,8 +429,8 @@ plt.show()
 # replay variant scored 500 at 22,500 steps, collapsed to 11-46 between 27,500 and 32,500,
 # and ended at 500; the no-replay variant climbed more slowly but steadily and held 500 in
 # its last four evaluations. On CartPole, whose states are few and similar, a batch of the
-# last 64 moves is less harmful than on Atari, where consecutive screens of one level are
-# all the network would see; one seed decides nothing, which is why the cell runs five.
+# last 64 moves may do less harm than on Atari (the DQN paper's case, not measured here);
+# one seed decides nothing, which is why the cell runs five.
 
 # %% [markdown]
 # ## Watch the learned policy
