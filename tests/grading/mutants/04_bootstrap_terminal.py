@@ -1,4 +1,4 @@
-# expect: fails=bellman_backup,value_iteration mistake=bootstrap_terminal
+# expect: fails=bellman_backup,value_iteration,value_iteration_room mistake=bootstrap_terminal
 # Action values that ignore the terminal mask: terminal states get a value from their rows.
 import numpy as np
 

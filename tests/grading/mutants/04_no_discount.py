@@ -1,4 +1,4 @@
-# expect: fails=bellman_backup,value_iteration,policy_iteration mistake=no_discount
+# expect: fails=bellman_backup,value_iteration,value_iteration_room,policy_iteration mistake=no_discount
 # Forgets the discount in the target.
 import numpy as np
 

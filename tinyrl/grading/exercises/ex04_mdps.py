@@ -8,8 +8,10 @@ fills them with random numbers so that code which forgets the mask shows it. The
 references are :mod:`tinyrl.mdp`'s solvers on a :class:`~tinyrl.mdp.TabularMDP` built from
 the same arrays (the model makes terminal states absorb with reward 0).
 
-Graded on random MDPs (:func:`tinyrl.mdp.random_mdp`, discount < 1 so that forgetting it
-shows) and on the lecture's 4x3 room (:class:`tinyrl.envs.GridWorld`, discount 1).
+Graded on random MDPs (:func:`tinyrl.mdp.random_mdp`, discount 0.3 to 0.7) and on the
+lecture's 4x3 room (:class:`tinyrl.envs.GridWorld`) with a random living reward and a
+discount of 0.8 to 0.99: every case has gamma < 1, so that forgetting it shows (the
+notebook's check cells add the published gamma = 1 utilities of the room).
 """
 import numpy as np
 
@@ -42,9 +44,14 @@ def _random_model(rng):
 
 
 def _room_model(rng):
-    """(T, R, gamma = 1, terminal) of the 4x3 room with a random negative living reward."""
+    """(T, R, gamma, terminal) of the 4x3 room with a random negative living reward, a
+    discount in [0.8, 0.99] and noise in the terminal rows (the model's absorb)."""
     mdp = GridWorld(layout="4x3", living_reward=-float(rng.uniform(0.02, 0.5))).mdp()
-    return mdp.transitions, mdp.rewards, 1.0, mdp.terminal
+    T, R, terminal = mdp.transitions.copy(), mdp.rewards.copy(), mdp.terminal
+    S, A = len(terminal), T.shape[1]
+    T[terminal] = rng.dirichlet(np.ones(S), size=(int(terminal.sum()), A))  # (n_term, A, S)
+    R[terminal] = rng.uniform(-1.0, 1.0, size=(int(terminal.sum()), A, S))
+    return T, R, float(rng.uniform(0.8, 0.99)), terminal
 
 
 def backup_inputs(rng):
@@ -99,19 +106,34 @@ def ref_policy_iteration(T, R, gamma, terminal):
                        terminal)
 
 
+def _same_values(V, V_exp):
+    """None when V equals V_exp within TOL (or 1e-9 relative: a diverging mistake's huge
+    values), else why not. A known mistake may diverge: where V_exp is not finite, V must
+    not be finite either (the reference always is)."""
+    if not np.issubdtype(V.dtype, np.number):
+        return "should be finite numbers"
+    finite = np.isfinite(V_exp)
+    if not np.array_equal(np.isfinite(V), finite):
+        return "should be finite numbers"
+    if not np.allclose(V[finite], V_exp[finite], rtol=1e-9, atol=TOL):
+        return "has the right shape but wrong values"
+    return None
+
+
 def values_and_policy(output, expected):
     """Compare ``(V, policy)``: V within TOL, the policy equal on non-terminal states."""
     if not isinstance(output, (tuple, list)) or len(output) != 2:
         return "the output should be a tuple (V, policy)"
     V, policy = (np.asarray(x) for x in output)
-    V_exp, policy_exp = expected
+    V_exp, policy_exp = (np.asarray(x) for x in expected)
     for name, got, want in (("V", V, V_exp), ("policy", policy, policy_exp)):
         if got.shape != want.shape:
             return f"{name} has shape {got.shape}; expected shape {want.shape}"
-    if not np.issubdtype(V.dtype, np.number) or not np.all(np.isfinite(V)):
-        return "V should be finite numbers"
-    if not np.allclose(V, V_exp, rtol=0, atol=TOL):
-        return "V has the right shape but wrong values"
+    reason = _same_values(V, V_exp)
+    if reason:
+        return f"V {reason}"
+    if not np.all(np.isfinite(V_exp)):
+        return None                                   # a diverging mistake: no policy to speak of
     live = policy_exp >= 0
     whole = np.issubdtype(policy.dtype, np.number) and np.all(np.isfinite(policy)) \
         and np.all(policy == np.round(policy))          # 2.0 is action 2 too
@@ -127,78 +149,109 @@ def values(output, expected):
     V = np.asarray(output)
     if V.shape != np.shape(expected):
         return f"the output has shape {V.shape}; expected shape {np.shape(expected)}"
-    if not np.issubdtype(V.dtype, np.number) or not np.all(np.isfinite(V)):
-        return "the output should be finite numbers"
-    if not np.allclose(V, expected, rtol=0, atol=TOL):
-        return "the output has the right shape but wrong values"
-    return None
+    reason = _same_values(V, np.asarray(expected))
+    return f"the output {reason}" if reason else None
 
 
-# -- known mistakes: one backup each, and the solvers built on it ---------------------------
-def _q(T, R, V, gamma, terminal, *, mask=True):
-    """Q(s, a) = sum_s' T(s, a, s') [R(s, a, s') + gamma V(s')], optionally ignoring terminals."""
+# -- known mistakes ------------------------------------------------------------------------
+# Each mistake is written once, as the action values Q (or the policy's values V_pi) it
+# computes; the solvers are then the solution's solvers built on the mistaken part, as a
+# student's notebook builds policy iteration on its own policy_evaluation and q_values.
+def _q(T, R, V, gamma, terminal, *, mask=True, weighted=True):
+    """Q(s, a) = sum_s' T(s, a, s') [R(s, a, s') + gamma V(s')], optionally ignoring the
+    terminal mask or adding up R(s, a, .) without the weights T(s, a, .)."""
     V_next = np.where(terminal, 0.0, V) if mask else V
-    Q = np.einsum("sat,sat->sa", T, R + gamma * V_next)                  # (S, A)
+    if weighted:
+        Q = np.einsum("sat,sat->sa", T, R + gamma * V_next)              # (S, A)
+    else:
+        Q = R.sum(axis=2) + gamma * np.einsum("sat,t->sa", T, V_next)
     return np.where(terminal[:, None], 0.0, Q) if mask else Q
 
 
-def _mistaken(kind):
-    """Backup Q -> V and Q-function of one mistake."""
+def _q_of(kind):
+    """Q(T, R, V, gamma, terminal) as computed with mistake ``kind`` (None: correctly)."""
     def q(T, R, V, gamma, terminal):
-        if kind == "bootstrap_terminal":
-            return _q(T, R, V, gamma, terminal, mask=False)
         g = {"no_discount": 1.0, "reward_only": 0.0}.get(kind, gamma)
-        return _q(T, R, V, g, terminal)
+        return _q(T, R, V, g, terminal, mask=kind != "bootstrap_terminal",
+                  weighted=kind != "reward_not_weighted")
+    return q
+
+
+def _backup_of(kind):
+    q = _q_of(kind)
 
     def backup(T, R, V, gamma, terminal):
         Q = q(T, R, V, gamma, terminal)
         return Q.sum(axis=1) if kind == "sum_over_actions" else Q.max(axis=1)
-    return q, backup
+    return backup
 
 
-def _mistaken_solvers(kind):
-    q, backup = _mistaken(kind)
+def _value_iteration_of(kind):
+    """The solution's value iteration with mistake ``kind`` in its backup; "one_sweep"
+    returns after the first backup (a return indented into the loop)."""
+    q, backup = _q_of(kind), _backup_of(kind)
 
     def value_iteration_(T, R, gamma, terminal, tol=1e-10, max_iterations=2000):
         V = np.zeros(T.shape[0])
-        with np.errstate(all="ignore"):
+        with np.errstate(all="ignore"):                 # a diverging mistake overflows
             for _ in range(max_iterations):
                 V_new = backup(T, R, V, gamma, terminal)
-                if not np.all(np.isfinite(V_new)) or np.max(np.abs(V_new - V)) < 1e-12:
-                    break
+                converged = np.max(np.abs(V_new - V)) < tol
                 V = V_new
-        return V_new, np.where(terminal, -1, q(T, R, V_new, gamma, terminal).argmax(1))
+                if converged or kind == "one_sweep":
+                    break
+            return V, np.where(terminal, -1, q(T, R, V, gamma, terminal).argmax(axis=1))
+    return value_iteration_
+
+
+def _policy_evaluation_of(kind, zero_after=False):
+    """The solution's exact policy evaluation, (I - gamma T_pi) V = r_pi, with mistake
+    ``kind``; ``zero_after``: the terminal mask applied to V only after solving."""
+    def policy_evaluation_(T, R, policy, gamma, terminal):
+        states = np.arange(len(terminal))
+        T_pi, R_pi = T[states, policy], R[states, policy]                 # (S, S) each
+        r_pi = R_pi.sum(axis=1) if kind == "reward_not_weighted" else np.sum(T_pi * R_pi, 1)
+        g = {"no_discount": 1.0, "reward_only": 0.0}.get(kind, gamma)
+        if kind != "bootstrap_terminal":
+            T_pi = np.where(terminal[None, :] | terminal[:, None], 0.0, T_pi)
+            r_pi = np.where(terminal, 0.0, r_pi)
+        V = np.linalg.solve(np.eye(len(terminal)) - g * T_pi, r_pi)
+        return np.where(terminal, 0.0, V) if zero_after else V
+    return policy_evaluation_
+
+
+def _policy_iteration_of(evaluation_kind=None, improvement_kind=None, *, once=False,
+                         re_evaluate=False, zero_after=False):
+    """The solution's policy iteration, with a mistake in its evaluation (``zero_after`` as
+    for :func:`_policy_evaluation_of`), in its improvement step (the Q of the greedy
+    policy), or ``once``: it returns after the first improvement (with V of the old
+    policy, or ``re_evaluate``d for the new one)."""
+    evaluate = _policy_evaluation_of(evaluation_kind, zero_after)
+    q = _q_of(improvement_kind)
 
     def policy_iteration_(T, R, gamma, terminal):
-        """The solution's policy iteration reusing the mistaken part: the evaluation when the
-        mistake is bootstrapping from terminal states, else the Q of the improvement step."""
-        evaluate = policy_evaluation_ if kind == "bootstrap_terminal" else ref_policy_evaluation
-        improve_q = _q if kind == "bootstrap_terminal" else q
         policy = np.zeros(T.shape[0], dtype=int)
         with np.errstate(all="ignore"):
             for _ in range(1000):
                 V = evaluate(T, R, policy, gamma, terminal)
-                Q = improve_q(T, R, V, gamma, terminal)                  # (S, A)
+                Q = q(T, R, V, gamma, terminal)                          # (S, A)
                 keep = Q[np.arange(len(policy)), policy] >= Q.max(axis=1) - 1e-12
                 improved = np.where(keep, policy, Q.argmax(axis=1))
+                if once:
+                    policy = improved
+                    V = evaluate(T, R, policy, gamma, terminal) if re_evaluate else V
+                    break
                 if np.array_equal(improved, policy):
                     break
                 policy = improved
         return V, np.where(terminal, -1, policy)
+    return policy_iteration_
 
-    def policy_evaluation_(T, R, policy, gamma, terminal):
-        S = T.shape[0]
-        V = np.zeros(S)
-        one_action = np.zeros((S, T.shape[1]), dtype=bool)
-        one_action[np.arange(S), policy] = True
-        with np.errstate(all="ignore"):
-            for _ in range(5000):
-                V_new = q(T, R, V, gamma, terminal)[one_action]          # (S,): Q(s, pi(s))
-                if not np.all(np.isfinite(V_new)) or np.max(np.abs(V_new - V)) < 1e-12:
-                    break
-                V = V_new
-        return V_new
-    return value_iteration_, policy_evaluation_, policy_iteration_
+
+def _mistaken_solvers(kind):
+    """(value iteration, policy evaluation, policy iteration) with mistake ``kind``."""
+    return (_value_iteration_of(kind), _policy_evaluation_of(kind),
+            _policy_iteration_of(kind, kind))
 
 
 MESSAGES = {
@@ -209,23 +262,50 @@ MESSAGES = {
     "no_discount": "your backup ignores the discount: the target is R(s,a,s') + gamma V(s')",
     "reward_only": "your backup uses only the reward of the next state, not its value: the "
                    "target is R(s,a,s') + gamma V(s')",
+    "reward_not_weighted": "your expected reward adds up R(s, a, s') over every s' without "
+                           "weighting it by T(s, a, s'): the reward of taking a in s is "
+                           "sum_s' T(s, a, s') R(s, a, s')",
+    "one_sweep": "your value iteration returns after the first backup (is the return "
+                 "inside the loop?): repeat the backup until no value changes by more "
+                 "than tol",
+    "one_improvement": "your policy iteration returns after the first improvement (is the "
+                       "return inside the loop?): evaluate and improve again until the "
+                       "policy no longer changes",
 }
-KINDS = tuple(MESSAGES)
+Q_KINDS = ("bootstrap_terminal", "no_discount", "reward_only", "reward_not_weighted")
 
 
-def _mistakes(which, kinds=KINDS):
-    """Mistake objects for the backup (which=0), value iteration (1), policy evaluation (2)
-    and policy iteration (3)."""
-    found = []
-    for kind in kinds:
-        if which == 0:
-            impl = _mistaken(kind)[1]
-        elif kind == "sum_over_actions" and which in (2, 3):
-            continue                                 # no backup over all actions there
-        else:
-            impl = _mistaken_solvers(kind)[which - 1]
-        found.append(Mistake(kind, MESSAGES[kind], impl))
-    return tuple(found)
+def _mistake(kind, *impls):
+    return tuple(Mistake(kind, MESSAGES[kind], impl) for impl in impls)
+
+
+def _backup_mistakes():
+    return sum((_mistake(k, _backup_of(k)) for k in ("sum_over_actions", *Q_KINDS)), ())
+
+
+def _value_iteration_mistakes():
+    kinds = ("sum_over_actions", *Q_KINDS, "one_sweep")
+    return sum((_mistake(k, _value_iteration_of(k)) for k in kinds), ())
+
+
+def _evaluation_mistakes():
+    found = _mistake("bootstrap_terminal", _policy_evaluation_of("bootstrap_terminal"),
+                     _policy_evaluation_of("bootstrap_terminal", zero_after=True))
+    for kind in Q_KINDS[1:]:
+        found += _mistake(kind, _policy_evaluation_of(kind))
+    return found
+
+
+def _policy_iteration_mistakes():
+    """A mistake in the evaluation, in the improvement's Q, or in both (when the student's
+    evaluation is built on the same q_values), and the early return."""
+    found = _mistake("bootstrap_terminal", _policy_iteration_of("bootstrap_terminal"),
+                     _policy_iteration_of("bootstrap_terminal", zero_after=True))
+    for kind in Q_KINDS[1:]:
+        found += _mistake(kind, _policy_iteration_of(kind), _policy_iteration_of(None, kind),
+                          _policy_iteration_of(kind, kind))
+    return found + _mistake("one_improvement", _policy_iteration_of(once=True),
+                            _policy_iteration_of(once=True, re_evaluate=True))
 
 
 EXERCISE = Exercise(
@@ -237,21 +317,19 @@ EXERCISE = Exercise(
     checks=(
         Check("bellman_backup", "bellman_backup", 2, backup_inputs, ref_backup,
               description="one sweep of V(s) = max_a sum_s' T [R + gamma V(s')] on random MDPs",
-              compare=values, mistakes=_mistakes(0)),
+              compare=values, mistakes=_backup_mistakes()),
         Check("value_iteration", "value_iteration", 2, value_iteration_inputs, ref_value_iteration,
               description="V* and a greedy policy of random MDPs (gamma < 1)",
-              compare=values_and_policy, mistakes=_mistakes(1)),
+              compare=values_and_policy, mistakes=_value_iteration_mistakes()),
         Check("value_iteration_room", "value_iteration", 2, room_inputs, ref_value_iteration,
-              description="V* and the optimal policy of the 4x3 room (gamma = 1)",
-              compare=values_and_policy,
-              # the room's terminal states absorb with reward 0 and gamma is 1: only these show
-              mistakes=_mistakes(1, ("sum_over_actions", "reward_only"))),
+              description="V* and the optimal policy of the 4x3 room (gamma 0.8 to 0.99)",
+              compare=values_and_policy, mistakes=_value_iteration_mistakes()),
         Check("policy_evaluation", "policy_evaluation", 2, evaluation_inputs,
               ref_policy_evaluation, description="V of a fixed policy on random MDPs",
-              compare=values, mistakes=_mistakes(2)),
+              compare=values, mistakes=_evaluation_mistakes()),
         Check("policy_iteration", "policy_iteration", 2, policy_iteration_inputs,
               ref_policy_iteration, cases=4,
               description="V* and a greedy policy of random MDPs by policy iteration",
-              compare=values_and_policy, mistakes=_mistakes(3)),
+              compare=values_and_policy, mistakes=_policy_iteration_mistakes()),
     ),
 )
