@@ -275,8 +275,8 @@ MESSAGES = {
 Q_KINDS = ("bootstrap_terminal", "no_discount", "reward_only", "reward_not_weighted")
 
 
-def _mistake(kind, *impls):
-    return tuple(Mistake(kind, MESSAGES[kind], impl) for impl in impls)
+def _mistake(kind, impl, *also):
+    return (Mistake(kind, MESSAGES[kind], impl, also=also),)
 
 
 def _backup_mistakes():

@@ -10,9 +10,12 @@ buckets)`` and ``q_learning(env, episodes, alpha, gamma, epsilon, seed)``. The r
 Two checks compare behaviour rather than numbers, because a correct student may draw random
 numbers in another order than tinyrl does: epsilon-greedy is graded on the action
 frequencies of many seeded calls, and the training loop on what it learns on the cliff
-world of Sutton & Barto (example 6.6): Q-learning's greedy path runs along the cliff edge
-(return -13) with max_a Q(start, a) = -13, while SARSA's values are those of the cautious
-epsilon-greedy policy, lower than -13.
+world of Sutton & Barto (example 6.6; ``GridWorld(layout="cliff")``, the notebook's env:
+38 states, the 48 cells of the 4 x 12 grid less the 10 of the cliff, which the agent never
+occupies; Gymnasium's CliffWalking numbers all 48 cells): Q-learning's greedy path runs
+along the cliff edge (return -13) with max_a Q(start, a) = -(1 + gamma + ... + gamma^12),
+while SARSA's values are those of the cautious epsilon-greedy policy, lower than that, and
+a loop without the discount learns -13. Every case has gamma < 1.
 """
 import numpy as np
 
@@ -51,6 +54,13 @@ def _eg_never_explores(q_values, epsilon, rng):
 
 def _eg_first_of_ties(q_values, epsilon, rng):
     return int(rng.integers(len(q_values))) if rng.random() < epsilon else int(np.argmax(q_values))
+
+
+def _eg_explores_non_greedy(q_values, epsilon, rng):
+    """Explores only among the actions that are not best."""
+    best = np.flatnonzero(q_values == q_values.max())
+    others = np.flatnonzero(q_values < q_values.max())
+    return int(rng.choice(others if rng.random() < epsilon and len(others) else best))
 
 
 # -- the Q-learning update -----------------------------------------------------------------
@@ -100,6 +110,17 @@ def _no_learning_rate(Q, s, a, r, s_next, terminated, alpha, gamma):
     return Q
 
 
+def _no_discount(Q, s, a, r, s_next, terminated, alpha, gamma):
+    return ref_update(Q, s, a, r, s_next, terminated, alpha, 1.0)
+
+
+def _next_same_action(Q, s, a, r, s_next, terminated, alpha, gamma):
+    Q = Q.copy()
+    target = r if terminated else r + gamma * Q[s_next, a]
+    Q[s, a] += alpha * (target - Q[s, a])
+    return Q
+
+
 _UPDATE_MISTAKES = (
     Mistake("bootstrap_terminated", "your update bootstraps from a terminated state: when "
             "terminated is True the target is r alone, since s' has no future",
@@ -108,6 +129,11 @@ _UPDATE_MISTAKES = (
             "is target - Q(s, a), and Q(s, a) += alpha * TD error", _td_error_sign),
     Mistake("no_learning_rate", "your update replaces Q(s, a) by the target: it should move "
             "it only a step alpha towards it", _no_learning_rate),
+    Mistake("no_discount", "your update ignores the discount: the target is "
+            "r + gamma max_a' Q(s', a')", _no_discount),
+    Mistake("next_same_action", "your target uses Q(s', a) of the action just taken; "
+            "Q-learning bootstraps from the best action in s': r + gamma max_a' Q(s', a')",
+            _next_same_action),
 )
 
 
@@ -150,67 +176,40 @@ _DISCRETIZE_MISTAKES = (
 
 
 # -- the training loop on the cliff world --------------------------------------------------
-def cliff_run(f, episodes, alpha, epsilon, seed):
-    """Train ``f`` on a 4 x 12 cliff world; return (Q, return of the greedy path).
+START = 36                  # GridWorld(layout="cliff").start_state: the bottom left cell
+
+
+def cliff_run(f, episodes, alpha, gamma, epsilon, seed):
+    """Train ``f`` on the cliff world, ``GridWorld(layout="cliff")`` (38 states: the 4 x 12
+    cells less the 10 of the cliff), as the notebook's check does; return (Q, the return
+    of the greedy path from the start, max_a Q*(start, a) = -(1 + gamma + ... + gamma^12)).
 
     Episodes are truncated after 100 steps, so a loop whose updates run away still ends.
     """
+    from tinyrl.envs import GridWorld, TimeLimit
 
-    class Space:
-        """Discrete(n), with what a loop may ask of Gymnasium's space."""
+    def make():
+        return TimeLimit(GridWorld(layout="cliff"), max_episode_steps=100)
 
-        def __init__(self, n):
-            self.n, self.shape, self.start = n, (), 0
-            self.rng = np.random.default_rng(seed)
-
-        def seed(self, value=None):
-            self.rng = np.random.default_rng(value)
-
-        def sample(self):
-            return int(self.rng.integers(self.n))
-
-        def contains(self, x):
-            return isinstance(x, (int, np.integer)) and 0 <= x < self.n
-
-    class CliffWalking:
-        """Sutton & Barto's example 6.6: start bottom left, goal bottom right, the cells
-        between them are the cliff (-100, back to the start); -1 per step."""
-
-        def __init__(self):
-            self.observation_space, self.action_space = Space(48), Space(4)
-            self.state = 36
-
-        def reset(self, *, seed=None, options=None):
-            self.state, self.steps = 36, 0
-            return 36, {}
-
-        def step(self, action):
-            self.steps += 1
-            truncated = self.steps >= 100
-            row, col = divmod(self.state, 12)
-            d_row, d_col = ((-1, 0), (0, 1), (1, 0), (0, -1))[int(action)]
-            row, col = min(max(row + d_row, 0), 3), min(max(col + d_col, 0), 11)
-            if row == 3 and 0 < col < 11:
-                self.state = 36
-                return 36, -100.0, False, truncated, {}
-            self.state = row * 12 + col
-            return self.state, -1.0, self.state == 47, truncated, {}
-
-    Q = np.asarray(f(CliffWalking(), episodes=episodes, alpha=alpha, gamma=1.0,
-                     epsilon=epsilon, seed=seed), dtype=float)
-    env, total = CliffWalking(), 0.0
-    state, _ = env.reset()
-    if Q.shape == (48, 4):
+    Q = np.asarray(f(make(), episodes=episodes, alpha=alpha, gamma=gamma, epsilon=epsilon,
+                     seed=seed), dtype=float)
+    env, total = make(), 0.0
+    state, _ = env.reset(seed=0)
+    if Q.shape == (38, 4) and np.all(np.isfinite(Q)):
         for _ in range(100):
-            state, reward, terminated, _, _ = env.step(int(np.argmax(Q[state])))
+            state, reward, terminated, truncated, _ = env.step(int(np.argmax(Q[state])))
             total += reward
-            if terminated:
+            if terminated or truncated:
                 break
-    return Q, total
+    return Q, total, -float(sum(gamma**k for k in range(13)))
 
 
 def loop_inputs(rng):
-    return 100, float(rng.uniform(0.4, 0.6)), 0.1, int(rng.integers(2**31))
+    """100 episodes, alpha 0.4-0.6, epsilon 0.1, gamma 0.9-0.97: far enough from 1 that a
+    loop without the discount learns other values (-13 at the start), close enough that
+    SARSA's cautious values stay clearly below Q-learning's."""
+    return 100, float(rng.uniform(0.4, 0.6)), float(rng.uniform(0.9, 0.97)), 0.1, \
+        int(rng.integers(2**31))
 
 
 def ref_q_learning(env, *, episodes, alpha, gamma, epsilon, seed):
@@ -228,28 +227,54 @@ def _sarsa_loop(env, *, episodes, alpha, gamma, epsilon, seed):
     return agent.Q
 
 
-def _what_was_learned(Q, greedy_return):
-    best_at_start = float(np.max(Q[36]))
-    if greedy_return == -13 and abs(best_at_start + 13) < 0.5:
+def _undiscounted_loop(env, *, episodes, alpha, gamma, epsilon, seed):
+    return ref_q_learning(env, episodes=episodes, alpha=alpha, gamma=1.0, epsilon=epsilon,
+                          seed=seed)
+
+
+def _what_was_learned(Q, greedy_return, best):
+    """"optimal" (Q-learning), "undiscounted" (the values of gamma = 1), "cautious" (SARSA:
+    the values of the epsilon-greedy policy, below the optimal ones) or "other"."""
+    at_start = float(np.max(Q[START]))
+    if greedy_return == -13 and abs(at_start - best) < 0.25:
         return "optimal"
-    if greedy_return >= -100 and -100 < best_at_start < -13.5:
+    if greedy_return == -13 and abs(at_start + 13) < 0.25:
+        return "undiscounted"
+    if -100 < at_start < best - 0.5:
         return "cautious"
     return "other"
 
 
 def learned_like(output, expected):
     """Same kind of result: Q-learning's optimal values, SARSA-like cautious ones, or else."""
-    Q, greedy_return = output
-    if np.shape(Q) != (48, 4):
-        return f"Q has shape {np.shape(Q)}; expected (n_states, n_actions) = (48, 4)"
+    Q, greedy_return, best = output
+    if np.shape(Q) != (38, 4):
+        return (f"Q has shape {np.shape(Q)}; expected (n_states, n_actions) = (38, 4): the "
+                f"cliff world's states are its 48 cells less the 10 of the cliff")
     if not np.all(np.isfinite(Q)):
         return "Q contains NaN or inf"
-    got, want = _what_was_learned(Q, greedy_return), _what_was_learned(*expected)
+    got, want = _what_was_learned(Q, greedy_return, best), _what_was_learned(*expected)
     if got == want:
         return None
     return (f"after training, the greedy path from the start returns {greedy_return:g} and "
-            f"max_a Q(start, a) = {np.max(Q[36]):.3g}; Q-learning with these settings finds "
-            f"the shortest path along the cliff edge")
+            f"max_a Q(start, a) = {np.max(Q[START]):.3g}; Q-learning with these settings finds "
+            f"the shortest path along the cliff edge, worth -(1 + gamma + ... + gamma^12) = "
+            f"{best:.3g} from the start")
+
+
+# -- how a failing case is shown: the calls a student would make ---------------------------
+FREQUENCIES = """rng = np.random.default_rng(seed)
+actions = [epsilon_greedy(q_values.copy(), epsilon, rng) for _ in range(5000)]
+np.bincount(actions, minlength=len(q_values)) / 5000  # how often each action came out"""
+UPDATES = """for i in range(len(states)):  # the transitions in order, on one table
+    Q = q_learning_update(Q, int(states[i]), int(actions[i]), float(rewards[i]),
+                          int(next_states[i]), bool(terminated[i]), alpha, gamma)
+Q"""
+CLIFF = """from tinyrl.envs import GridWorld, TimeLimit
+
+env = TimeLimit(GridWorld(layout="cliff"), max_episode_steps=100)
+Q = q_learning(env, episodes=episodes, alpha=alpha, gamma=gamma, epsilon=epsilon, seed=seed)
+np.max(Q[env.unwrapped.start_state])  # Q-learning: -(1 + gamma + ... + gamma^12)"""
 
 
 EXERCISE = Exercise(
@@ -262,23 +287,31 @@ EXERCISE = Exercise(
         Check("epsilon_greedy", "epsilon_greedy", 2, epsilon_greedy_inputs, ref_epsilon_greedy,
               description="action frequencies: random with prob. epsilon, ties broken at random",
               call=action_frequencies, compare=allclose(rtol=0, atol=FREQUENCY_TOL),
+              template=FREQUENCIES,
               mistakes=(Mistake("never_explores", "your policy never explores: with "
                                 "probability epsilon it must take a uniformly random action",
                                 _eg_never_explores),
                         Mistake("ties_to_first", "ties always go to the first best action "
-                                "(np.argmax); break them at random", _eg_first_of_ties))),
+                                "(np.argmax); break them at random", _eg_first_of_ties),
+                        Mistake("explores_non_greedy", "your policy explores only among the "
+                                "actions that are not best: with probability epsilon the "
+                                "action is uniformly random among all of them, the best "
+                                "included", _eg_explores_non_greedy))),
         Check("q_learning_update", "q_learning_update", 3, update_inputs, ref_update,
               description="Q(s,a) += alpha [r + gamma max Q(s',.) - Q(s,a)]; r alone if terminated",
-              call=apply_updates, mistakes=_UPDATE_MISTAKES, mutable=("Q",)),  # in place, or returned
+              call=apply_updates, mistakes=_UPDATE_MISTAKES, mutable=("Q",),  # in place, or returned
+              template=UPDATES),
         Check("discretize", "discretize", 2, discretize_inputs, ref_discretize,
               description="equal-width buckets, clipped to the bounds",
               compare=allclose(rtol=0, atol=0), mistakes=_DISCRETIZE_MISTAKES),
         Check("q_learning", "q_learning", 3, loop_inputs, ref_q_learning,
-              description="the training loop learns the optimal cliff path", cases=2,
-              call=cliff_run, compare=learned_like,
+              description="the training loop learns the optimal cliff path (gamma < 1)", cases=2,
+              call=cliff_run, compare=learned_like, template=CLIFF,
               mistakes=(Mistake("sarsa_target", "your loop bootstraps from Q(s', a') of the "
                                 "action it takes next (SARSA's on-policy target, which learns "
                                 "the cautious values of the epsilon-greedy policy); Q-learning "
-                                "bootstraps from max_a' Q(s', a')", _sarsa_loop),)),
+                                "bootstraps from max_a' Q(s', a')", _sarsa_loop),
+                        Mistake("loop_no_discount", "your loop learns the values of gamma = 1: "
+                                "pass gamma on to the update", _undiscounted_loop))),
     ),
 )
