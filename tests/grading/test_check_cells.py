@@ -26,7 +26,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 MUTANTS = os.path.join(ROOT, "tests", "grading", "mutants")
 HEADER = re.compile(r"^# expect: fails=(\S+) mistake=(\S+)", re.MULTILINE)
 EXERCISE_IDS = ("01", "02", "03", "04", "05", "06")
-PENDING = {"06"}  # their check cells are helper 19b's: drop the mark on merging
+PENDING: set = set()  # 04-06 (helper 19b) pass now: no mark left
 PENDING_REASON = "exercise 04-06 check cells: helper 19b"
 SECONDS = 5  # a check cell that runs longer on a mutant is no quick red light either
 

@@ -1,4 +1,4 @@
-# expect: fails=dqn_gradient_step mistake=differentiates_through_target
+# expect: fails=dqn_gradient_step,dqn_updates mistake=differentiates_through_target
 # The target comes from the online network and the step follows the full gradient of
 # (Q(s, a) - r - gamma max_a' Q(s', a'))^2 / 2B, through the target as well.
 import numpy as np

@@ -1,4 +1,4 @@
-# expect: fails=dqn_gradient_step mistake=gradient_all_actions
+# expect: fails=dqn_gradient_step,dqn_updates mistake=gradient_all_actions
 # The error (Q(s, .) - y) / B is sent back for every action, not only the one taken.
 import numpy as np
 

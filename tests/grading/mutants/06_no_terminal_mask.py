@@ -1,4 +1,4 @@
-# expect: fails=td_target,dqn_gradient_step mistake=no_terminal_mask
+# expect: fails=td_target,dqn_gradient_step,dqn_updates mistake=no_terminal_mask
 # Bootstraps from every next state, terminal ones included.
 import numpy as np
 

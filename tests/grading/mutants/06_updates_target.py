@@ -1,4 +1,4 @@
-# expect: fails=dqn_target_fixed mistake=updates_target
+# expect: fails=dqn_target_fixed,dqn_updates mistake=updates_target
 # Right step, then the target network is overwritten with the online weights every step.
 _dqn_gradient_step = dqn_gradient_step
 
