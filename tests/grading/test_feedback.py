@@ -136,18 +136,7 @@ def test_a_changed_argument_fails_the_case_and_is_named():
     assert changed_arguments(check, (x,), (changed,), allowed=("x",)) == []
 
 
-@pytest.mark.parametrize(
-    "exercise_id",
-    [
-        pytest.param(
-            e,
-            marks=[pytest.mark.xfail(strict=False, reason="exercise 06's arguments: helper 19b")]
-            if e == "06"
-            else [],
-        )
-        for e in sorted(discover())
-    ],
-)
+@pytest.mark.parametrize("exercise_id", sorted(discover()))
 def test_every_check_names_its_arguments_as_the_solution_does(exercise_id):
     """The names the mutation check and the failing case use are the solution's own."""
     namespace = {"__name__": "solution"}

@@ -530,6 +530,7 @@ EXERCISE = Exercise(
                                 "field, so a sampled row mixes different transitions: draw one "
                                 "index array and use it for every field", MixesFields))),
         Check("td_target", "td_target", 2, td_inputs, td_target, cases=4,
+              arguments=("rewards", "next_q", "terminated", "gamma"),
               description="y = r + gamma max_a' Q_target(s', a'), y = r when terminated",
               mistakes=TD_MISTAKES),
         Check("dqn_gradient_step", "dqn_gradient_step", 3, step_inputs, ref_gradient_step,
