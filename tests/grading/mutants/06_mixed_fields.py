@@ -8,5 +8,10 @@ class ReplayBuffer(_ReplayBuffer):
         def pick(x):
             return x[rng.integers(0, self.size, size=batch_size)]
 
-        return (pick(self.obs), pick(self.actions), pick(self.rewards), pick(self.next_obs),
-                pick(self.terminated))
+        return (
+            pick(self.obs),
+            pick(self.actions),
+            pick(self.rewards),
+            pick(self.next_obs),
+            pick(self.terminated),
+        )

@@ -8,7 +8,9 @@ def dqn_updates(online, target, batches, gamma, lr, target_every):
     for k, (obs, actions, rewards, next_obs, terminated) in enumerate(batches):
         clipped = np.clip(rewards, -1.0, 1.0)
         losses.append(
-            dqn_gradient_step(online, target, obs, actions, clipped, next_obs, terminated, gamma, lr)
+            dqn_gradient_step(
+                online, target, obs, actions, clipped, next_obs, terminated, gamma, lr
+            )
         )
         if k % target_every == 0:
             sync_target(online, target)
