@@ -26,8 +26,6 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 MUTANTS = os.path.join(ROOT, "tests", "grading", "mutants")
 HEADER = re.compile(r"^# expect: fails=(\S+) mistake=(\S+)", re.MULTILINE)
 EXERCISE_IDS = ("01", "02", "03", "04", "05", "06")
-PENDING: set = set()  # 04-06 (helper 19b) pass now: no mark left
-PENDING_REASON = "exercise 04-06 check cells: helper 19b"
 SECONDS = 20  # a check cell that runs longer on a mutant is no quick red light either
 
 
@@ -81,16 +79,11 @@ def _mutant_cases():
     cases = []
     for exercise_id in EXERCISE_IDS:
         checks = {c.name: c.function for c in get(exercise_id).checks}
-        marks = (
-            [pytest.mark.xfail(strict=False, reason=PENDING_REASON)]
-            if exercise_id in PENDING
-            else []
-        )
         for path in sorted(glob.glob(os.path.join(MUTANTS, f"{exercise_id}_*.py"))):
             header = HEADER.search(pathlib.Path(path).read_text())
             functions = dict.fromkeys(checks[name] for name in header.group(1).split(","))
             name = os.path.basename(path)[:-3]
-            cases += [pytest.param(path, f, id=f"{name}-{f}", marks=marks) for f in functions]
+            cases += [pytest.param(path, f, id=f"{name}-{f}") for f in functions]
     return cases
 
 
