@@ -197,21 +197,30 @@ ax = plot_training_run(history, title="DQN on Highway-v0 (return = 3 x average s
 plt.show()
 steps_at, val_scores = zip(*keep.scores)
 plt.figure(figsize=(6, 2.6))
-plt.plot(steps_at, val_scores, "o-", label="checkpoint's validation score")
-plt.plot(keep.best_steps, keep.best_score, "r*", ms=14, label="kept")
+plt.plot(np.array(steps_at) / 1000, val_scores, "o-", label="checkpoint's validation score")
+plt.plot(keep.best_steps / 1000, keep.best_score, "r*", ms=14, label="kept")
 plt.axhline(65, color="tab:green", ls="--", label="65 mph target")
-plt.xlabel("training steps")
+plt.xlabel("training steps (thousands)")
 plt.ylabel("mph")
 plt.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=8)
 plt.show()
 
 # %% [markdown]
 # The training return of an episode is 240 steps of v / 80, so 3 times the average speed in
-# mph (a return of 210 is 70 mph). In the full run (seed 0, about five minutes of CPU) it
-# climbs from about 135 (45 mph, while epsilon is high) to about 185 (61 mph) in the first
-# 20,000 steps, past always speed up's 170, then slowly to about 205 (68 mph) at 150,000
-# steps; exploration (2 % random actions) keeps the training curve below what the greedy
-# policy does.
+# mph (a return of 210 is 70 mph). In the full run (seed 0, 200,000 steps, 432 s of CPU) it
+# falls from about 150 to 95 while epsilon is high, climbs to about 180 (60 mph) by episode
+# 100 (24,000 steps), past always speed up's 170, to about 200 by episode 200, and stays near
+# 205 (68 mph) for the rest; exploration (2 % random actions) keeps the training curve below
+# what the greedy policy does.
+#
+# The second figure is why the run keeps a checkpoint rather than the last network. Every
+# 10,000 steps from 30,000 on, `KeepBest` scored the greedy car by the protocol on 5
+# validation roads of 10 minutes (roads 3000..3004, used neither for training nor for the
+# score below). The scores swing by up to 18 mph between neighbouring checkpoints (70 at
+# 60,000 steps, 54 at 130,000, 71 at 160,000, 59 at 180,000) although the training curve is
+# flat: DQN's greedy policy does not improve monotonically. The kept one is the 190,000-step
+# network (71.9 mph there; the last network, at 200,000 steps and never a checkpoint, scored
+# 72.1).
 #
 # ## The score, by the lecture's protocol
 
@@ -226,7 +235,7 @@ plt.axvline(65, color="tab:green", ls="--", label="the students' target, 65 mph"
 plt.axvline(80, color="tab:red", ls=":", label="speed limit")
 plt.yticks(range(len(names)), names)
 plt.xlabel("average speed of a run (mph); bar: the median, the score")
-plt.legend(loc="lower left", fontsize=8)
+plt.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
 plt.show()
 print({name: round(s.median, 2) for name, s in scores.items()})
 
@@ -264,7 +273,7 @@ plt.title("the trained car's speed in one episode")
 plt.show()
 print(f"below 79 mph on {np.mean(speeds < 79):.0%} of the steps; lane changes refused: {refused}")
 slow = np.sort(np.argsort(speeds)[:4])  # the steps of its four lowest speeds
-fig, axes = plt.subplots(1, 4, figsize=(7, 4))
+fig, axes = plt.subplots(1, 4, figsize=(7, 4), layout="constrained")
 for ax, t in zip(axes, slow):
     ax.imshow(episode.frames[t + 1])  # the frame after step t
     ax.set_title(f"t = {t * H.DT:.1f} s\n{speeds[t]:.0f} mph", fontsize=9)
@@ -273,14 +282,15 @@ fig.suptitle("its four slowest moments")
 plt.show()
 
 # %% [markdown]
-# What to look for: the car speeds up almost every step (in the drive we looked at, 222 of
-# 240 actions) and changes lanes only when a slower car comes close, mostly to the left. It
-# still loses speed in two ways. It reaches a slow car (42 mph in one of our drives) while
-# the lane beside it is taken: the safety system brakes it to that car's speed and refuses
-# the lane change (the red cells in the frames), and the car waits behind until a gap opens.
-# And every such stop costs twice: at 2 mph per half second, getting back from 42 to 80 mph
-# takes ten seconds. A better driver would leave the lane earlier, while the gap beside it
-# is still open, which needs more cells ahead or a longer window.
+# What to look for (from the full run, seed 0): the car drives at the limit almost all the
+# time (below 79 mph on 12 % of the steps of this drive, most of them its first 5 s from the
+# 62 mph start) and changes lanes when a slower car comes close. It still loses speed in one
+# way. At about 105 s it reaches a slow car in the leftmost lane while the lane to its right
+# is taken: the safety system brakes it to that car's 52 mph and refuses the lane change
+# (the red cells in the frames; 2 refusals in this drive), and the car waits until the gap
+# opens (yellow). Every such stop costs twice: at 2 mph per half second, getting back from
+# 52 to 80 mph takes 7 seconds. A better driver would leave the lane earlier, while the gap
+# beside it is still open, which needs more cells ahead or a longer window.
 
 # %%
 show_animation(episode, fps=8, max_frames=60 if FAST else 240)

@@ -214,14 +214,15 @@ def plot_training_run(
         {"training episodes (epsilon-greedy)": history}, window=window, title=title, ax=ax
     )
     # the episode after which each evaluation ran: the first whose end reaches its step
-    episode = np.searchsorted(np.cumsum(history.lengths), history.eval_steps) + 1  # (evals,)
-    ax.plot(
-        episode,
-        history.eval_returns,
-        "o-",
-        markersize=3,
-        label=f"greedy evaluation ({eval_episodes} episodes)",
-    )
+    if len(history.eval_steps):  # no evaluations: no empty legend entry
+        episode = np.searchsorted(np.cumsum(history.lengths), history.eval_steps) + 1  # (evals,)
+        ax.plot(
+            episode,
+            history.eval_returns,
+            "o-",
+            markersize=3,
+            label=f"greedy evaluation ({eval_episodes} episodes)",
+        )
     ax.set_ylabel(f"return (training: moving average of {window} episodes)")
     ax.legend()
     return ax
