@@ -57,7 +57,8 @@ How to add exercise NN (say 03, regularisation)
    builds the model; the solvers stay out: a parent package of an allowed module gets a
    stand-in ``__init__`` that imports only those). ``tinyrl.grading`` is never mounted.
    If the solution grades 0 with ``ModuleNotFoundError: No module named 'tinyrl.X'``, add
-   ``tinyrl.X`` (or the submodule it needs) to ``allowed``. For a function that updates in place or a class, give ``call=`` a top-level
+   ``tinyrl.X`` (or the submodule it needs) to ``allowed``. For a function that updates in
+   place or a class, give ``call=`` a top-level
    ``def drive(f, *args)`` using only ``np`` (it runs in the student's process), e.g.
    construct, call methods, return the arrays to compare. Inputs that need randomness
    inside the student's code pass a seed, never a Generator (only arrays, numbers,
@@ -72,6 +73,7 @@ How to add exercise NN (say 03, regularisation)
    ``pytest tests/grading -q``: the solution must grade 100 %, the stub 0, every mutant as
    declared.
 """
+
 from __future__ import annotations
 
 import ast
@@ -92,8 +94,7 @@ def discover() -> dict:
         module = importlib.import_module(f"{__name__}.{info.name}")
         exercise = getattr(module, "EXERCISE", None)
         if exercise is None or exercise.id != match.group(1):
-            raise ValueError(f"{module.__name__} must define EXERCISE with id "
-                             f"{match.group(1)!r}")
+            raise ValueError(f"{module.__name__} must define EXERCISE with id {match.group(1)!r}")
         found[exercise.id] = exercise
     return dict(sorted(found.items()))
 
@@ -111,13 +112,19 @@ def infer(source: str) -> str:
     """The id of the exercise whose graded names ``source`` defines most of."""
     try:
         tree = ast.parse(source)
-        defined = {node.name for node in tree.body
-                   if isinstance(node, (ast.FunctionDef, ast.ClassDef))}
+        defined = {
+            node.name for node in tree.body if isinstance(node, (ast.FunctionDef, ast.ClassDef))
+        }
     except SyntaxError:
         defined = set(re.findall(r"^(?:def|class)\s+(\w+)", source, re.MULTILINE))
-    best = max(discover().values(), key=lambda e: len(defined & set(e.functions)) /
-               len(e.functions), default=None)
+    best = max(
+        discover().values(),
+        key=lambda e: len(defined & set(e.functions)) / len(e.functions),
+        default=None,
+    )
     if best is None or not defined & set(best.functions):
-        raise ValueError("exercise: cannot tell which exercise this is (no metadata and no "
-                         "graded function names); pass it, e.g. --exercise 01")
+        raise ValueError(
+            "exercise: cannot tell which exercise this is (no metadata and no "
+            "graded function names); pass it, e.g. --exercise 01"
+        )
     return best.id

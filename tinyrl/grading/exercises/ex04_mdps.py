@@ -13,14 +13,21 @@ lecture's 4x3 room (:class:`tinyrl.envs.GridWorld`) with a random living reward 
 discount of 0.8 to 0.99: every case has gamma < 1, so that forgetting it shows (the
 notebook's check cells add the published gamma = 1 utilities of the room).
 """
+
 import numpy as np
 
 from tinyrl.envs import GridWorld
 from tinyrl.grading.spec import Check, Exercise, Mistake
-from tinyrl.mdp import (TabularMDP, bellman_backup, policy_evaluation, policy_iteration,
-                        random_mdp, value_iteration)
+from tinyrl.mdp import (
+    TabularMDP,
+    bellman_backup,
+    policy_evaluation,
+    policy_iteration,
+    random_mdp,
+    value_iteration,
+)
 
-TOL = 1e-6                  # values agree to this; the solvers converge far below it
+TOL = 1e-6  # values agree to this; the solvers converge far below it
 
 
 # -- inputs --------------------------------------------------------------------------------
@@ -34,7 +41,7 @@ def _random_model(rng):
     """
     S, A = int(rng.integers(12, 20)), int(rng.integers(3, 5))
     T = random_mdp(S, A, seed=int(rng.integers(2**31)), n_successors=2).transitions  # (S, A, S)
-    R = rng.uniform(-0.3, 0.3, size=(S, A, S))                           # R(s, a, s')
+    R = rng.uniform(-0.3, 0.3, size=(S, A, S))  # R(s, a, s')
     terminal = np.zeros(S, dtype=bool)
     goal, pit = rng.choice(S, size=2, replace=False)
     terminal[[goal, pit]] = True
@@ -56,7 +63,7 @@ def _room_model(rng):
 
 def backup_inputs(rng):
     T, R, gamma, terminal = _random_model(rng)
-    V = np.where(terminal, 0.0, rng.normal(size=len(terminal)))          # (S,), 0 when terminal
+    V = np.where(terminal, 0.0, rng.normal(size=len(terminal)))  # (S,), 0 when terminal
     return T, R, V, gamma, terminal
 
 
@@ -66,7 +73,7 @@ def evaluation_inputs(rng):
 
 
 def value_iteration_inputs(rng):
-    return (*_random_model(rng), 1e-10, 2000)         # tol, max_iterations: stop divergence
+    return (*_random_model(rng), 1e-10, 2000)  # tol, max_iterations: stop divergence
 
 
 def room_inputs(rng):
@@ -92,8 +99,9 @@ def ref_backup(T, R, V, gamma, terminal):
 
 
 def ref_value_iteration(T, R, gamma, terminal, tol=1e-10, max_iterations=2000):
-    solution = value_iteration(_model(T, R, gamma, terminal), gamma, tol=1e-12, criterion="sup",
-                               in_place=False)
+    solution = value_iteration(
+        _model(T, R, gamma, terminal), gamma, tol=1e-12, criterion="sup", in_place=False
+    )
     return _policy_out(solution, terminal)
 
 
@@ -102,8 +110,9 @@ def ref_policy_evaluation(T, R, policy, gamma, terminal):
 
 
 def ref_policy_iteration(T, R, gamma, terminal):
-    return _policy_out(policy_iteration(_model(T, R, gamma, terminal), gamma, evaluation="exact"),
-                       terminal)
+    return _policy_out(
+        policy_iteration(_model(T, R, gamma, terminal), gamma, evaluation="exact"), terminal
+    )
 
 
 def _same_values(V, V_exp):
@@ -133,15 +142,20 @@ def values_and_policy(output, expected):
     if reason:
         return f"V {reason}"
     if not np.all(np.isfinite(V_exp)):
-        return None                                   # a diverging mistake: no policy to speak of
+        return None  # a diverging mistake: no policy to speak of
     live = policy_exp >= 0
-    whole = np.issubdtype(policy.dtype, np.number) and np.all(np.isfinite(policy)) \
-        and np.all(policy == np.round(policy))          # 2.0 is action 2 too
+    whole = (
+        np.issubdtype(policy.dtype, np.number)
+        and np.all(np.isfinite(policy))
+        and np.all(policy == np.round(policy))
+    )  # 2.0 is action 2 too
     if not whole:
         return f"policy should hold whole-number actions (got dtype {policy.dtype})"
     if np.any(policy[live] != policy_exp[live]):
-        return (f"V is right but the policy is not greedy in it in "
-                f"{int(np.sum(policy[live] != policy_exp[live]))} non-terminal states")
+        return (
+            f"V is right but the policy is not greedy in it in "
+            f"{int(np.sum(policy[live] != policy_exp[live]))} non-terminal states"
+        )
     return None
 
 
@@ -162,7 +176,7 @@ def _q(T, R, V, gamma, terminal, *, mask=True, weighted=True):
     terminal mask or adding up R(s, a, .) without the weights T(s, a, .)."""
     V_next = np.where(terminal, 0.0, V) if mask else V
     if weighted:
-        Q = np.einsum("sat,sat->sa", T, R + gamma * V_next)              # (S, A)
+        Q = np.einsum("sat,sat->sa", T, R + gamma * V_next)  # (S, A)
     else:
         Q = R.sum(axis=2) + gamma * np.einsum("sat,t->sa", T, V_next)
     return np.where(terminal[:, None], 0.0, Q) if mask else Q
@@ -170,10 +184,19 @@ def _q(T, R, V, gamma, terminal, *, mask=True, weighted=True):
 
 def _q_of(kind):
     """Q(T, R, V, gamma, terminal) as computed with mistake ``kind`` (None: correctly)."""
+
     def q(T, R, V, gamma, terminal):
         g = {"no_discount": 1.0, "reward_only": 0.0}.get(kind, gamma)
-        return _q(T, R, V, g, terminal, mask=kind != "bootstrap_terminal",
-                  weighted=kind != "reward_not_weighted")
+        return _q(
+            T,
+            R,
+            V,
+            g,
+            terminal,
+            mask=kind != "bootstrap_terminal",
+            weighted=kind != "reward_not_weighted",
+        )
+
     return q
 
 
@@ -183,6 +206,7 @@ def _backup_of(kind):
     def backup(T, R, V, gamma, terminal):
         Q = q(T, R, V, gamma, terminal)
         return Q.sum(axis=1) if kind == "sum_over_actions" else Q.max(axis=1)
+
     return backup
 
 
@@ -193,7 +217,7 @@ def _value_iteration_of(kind):
 
     def value_iteration_(T, R, gamma, terminal, tol=1e-10, max_iterations=2000):
         V = np.zeros(T.shape[0])
-        with np.errstate(all="ignore"):                 # a diverging mistake overflows
+        with np.errstate(all="ignore"):  # a diverging mistake overflows
             for _ in range(max_iterations):
                 V_new = backup(T, R, V, gamma, terminal)
                 converged = np.max(np.abs(V_new - V)) < tol
@@ -201,15 +225,17 @@ def _value_iteration_of(kind):
                 if converged or kind == "one_sweep":
                     break
             return V, np.where(terminal, -1, q(T, R, V, gamma, terminal).argmax(axis=1))
+
     return value_iteration_
 
 
 def _policy_evaluation_of(kind, zero_after=False):
     """The solution's exact policy evaluation, (I - gamma T_pi) V = r_pi, with mistake
     ``kind``; ``zero_after``: the terminal mask applied to V only after solving."""
+
     def policy_evaluation_(T, R, policy, gamma, terminal):
         states = np.arange(len(terminal))
-        T_pi, R_pi = T[states, policy], R[states, policy]                 # (S, S) each
+        T_pi, R_pi = T[states, policy], R[states, policy]  # (S, S) each
         r_pi = R_pi.sum(axis=1) if kind == "reward_not_weighted" else np.sum(T_pi * R_pi, 1)
         g = {"no_discount": 1.0, "reward_only": 0.0}.get(kind, gamma)
         if kind != "bootstrap_terminal":
@@ -217,11 +243,13 @@ def _policy_evaluation_of(kind, zero_after=False):
             r_pi = np.where(terminal, 0.0, r_pi)
         V = np.linalg.solve(np.eye(len(terminal)) - g * T_pi, r_pi)
         return np.where(terminal, 0.0, V) if zero_after else V
+
     return policy_evaluation_
 
 
-def _policy_iteration_of(evaluation_kind=None, improvement_kind=None, *, once=False,
-                         re_evaluate=False, zero_after=False):
+def _policy_iteration_of(
+    evaluation_kind=None, improvement_kind=None, *, once=False, re_evaluate=False, zero_after=False
+):
     """The solution's policy iteration, with a mistake in its evaluation (``zero_after`` as
     for :func:`_policy_evaluation_of`), in its improvement step (the Q of the greedy
     policy), or ``once``: it returns after the first improvement (with V of the old
@@ -234,7 +262,7 @@ def _policy_iteration_of(evaluation_kind=None, improvement_kind=None, *, once=Fa
         with np.errstate(all="ignore"):
             for _ in range(1000):
                 V = evaluate(T, R, policy, gamma, terminal)
-                Q = q(T, R, V, gamma, terminal)                          # (S, A)
+                Q = q(T, R, V, gamma, terminal)  # (S, A)
                 keep = Q[np.arange(len(policy)), policy] >= Q.max(axis=1) - 1e-12
                 improved = np.where(keep, policy, Q.argmax(axis=1))
                 if once:
@@ -245,32 +273,36 @@ def _policy_iteration_of(evaluation_kind=None, improvement_kind=None, *, once=Fa
                     break
                 policy = improved
         return V, np.where(terminal, -1, policy)
+
     return policy_iteration_
 
 
 def _mistaken_solvers(kind):
     """(value iteration, policy evaluation, policy iteration) with mistake ``kind``."""
-    return (_value_iteration_of(kind), _policy_evaluation_of(kind),
-            _policy_iteration_of(kind, kind))
+    return (
+        _value_iteration_of(kind),
+        _policy_evaluation_of(kind),
+        _policy_iteration_of(kind, kind),
+    )
 
 
 MESSAGES = {
     "sum_over_actions": "your backup adds up the actions' values; the Bellman optimality "
-                        "backup takes the max over actions a",
+    "backup takes the max over actions a",
     "bootstrap_terminal": "your values bootstrap from terminal states: a terminal state has "
-                          "value 0 (the episode is over), whatever its rows of T and R say",
+    "value 0 (the episode is over), whatever its rows of T and R say",
     "no_discount": "your backup ignores the discount: the target is R(s,a,s') + gamma V(s')",
     "reward_only": "your backup uses only the reward of the next state, not its value: the "
-                   "target is R(s,a,s') + gamma V(s')",
+    "target is R(s,a,s') + gamma V(s')",
     "reward_not_weighted": "your expected reward adds up R(s, a, s') over every s' without "
-                           "weighting it by T(s, a, s'): the reward of taking a in s is "
-                           "sum_s' T(s, a, s') R(s, a, s')",
+    "weighting it by T(s, a, s'): the reward of taking a in s is "
+    "sum_s' T(s, a, s') R(s, a, s')",
     "one_sweep": "your value iteration returns after the first backup (is the return "
-                 "inside the loop?): repeat the backup until no value changes by more "
-                 "than tol",
+    "inside the loop?): repeat the backup until no value changes by more "
+    "than tol",
     "one_improvement": "your policy iteration returns after the first improvement (is the "
-                       "return inside the loop?): evaluate and improve again until the "
-                       "policy no longer changes",
+    "return inside the loop?): evaluate and improve again until the "
+    "policy no longer changes",
 }
 Q_KINDS = ("bootstrap_terminal", "no_discount", "reward_only", "reward_not_weighted")
 
@@ -289,8 +321,11 @@ def _value_iteration_mistakes():
 
 
 def _evaluation_mistakes():
-    found = _mistake("bootstrap_terminal", _policy_evaluation_of("bootstrap_terminal"),
-                     _policy_evaluation_of("bootstrap_terminal", zero_after=True))
+    found = _mistake(
+        "bootstrap_terminal",
+        _policy_evaluation_of("bootstrap_terminal"),
+        _policy_evaluation_of("bootstrap_terminal", zero_after=True),
+    )
     for kind in Q_KINDS[1:]:
         found += _mistake(kind, _policy_evaluation_of(kind))
     return found
@@ -299,13 +334,23 @@ def _evaluation_mistakes():
 def _policy_iteration_mistakes():
     """A mistake in the evaluation, in the improvement's Q, or in both (when the student's
     evaluation is built on the same q_values), and the early return."""
-    found = _mistake("bootstrap_terminal", _policy_iteration_of("bootstrap_terminal"),
-                     _policy_iteration_of("bootstrap_terminal", zero_after=True))
+    found = _mistake(
+        "bootstrap_terminal",
+        _policy_iteration_of("bootstrap_terminal"),
+        _policy_iteration_of("bootstrap_terminal", zero_after=True),
+    )
     for kind in Q_KINDS[1:]:
-        found += _mistake(kind, _policy_iteration_of(kind), _policy_iteration_of(None, kind),
-                          _policy_iteration_of(kind, kind))
-    return found + _mistake("one_improvement", _policy_iteration_of(once=True),
-                            _policy_iteration_of(once=True, re_evaluate=True))
+        found += _mistake(
+            kind,
+            _policy_iteration_of(kind),
+            _policy_iteration_of(None, kind),
+            _policy_iteration_of(kind, kind),
+        )
+    return found + _mistake(
+        "one_improvement",
+        _policy_iteration_of(once=True),
+        _policy_iteration_of(once=True, re_evaluate=True),
+    )
 
 
 EXERCISE = Exercise(
@@ -315,21 +360,56 @@ EXERCISE = Exercise(
     # GridWorld.mdp() builds the model; the solvers of tinyrl.mdp stay out of the sandbox
     allowed=("tinyrl.envs", "tinyrl.mdp.model", "tinyrl.mdp.sparse"),
     checks=(
-        Check("bellman_backup", "bellman_backup", 2, backup_inputs, ref_backup,
-              description="one sweep of V(s) = max_a sum_s' T [R + gamma V(s')] on random MDPs",
-              compare=values, mistakes=_backup_mistakes()),
-        Check("value_iteration", "value_iteration", 2, value_iteration_inputs, ref_value_iteration,
-              description="V* and a greedy policy of random MDPs (gamma < 1)",
-              compare=values_and_policy, mistakes=_value_iteration_mistakes()),
-        Check("value_iteration_room", "value_iteration", 2, room_inputs, ref_value_iteration,
-              description="V* and the optimal policy of the 4x3 room (gamma 0.8 to 0.99)",
-              compare=values_and_policy, mistakes=_value_iteration_mistakes()),
-        Check("policy_evaluation", "policy_evaluation", 2, evaluation_inputs,
-              ref_policy_evaluation, description="V of a fixed policy on random MDPs",
-              compare=values, mistakes=_evaluation_mistakes()),
-        Check("policy_iteration", "policy_iteration", 2, policy_iteration_inputs,
-              ref_policy_iteration, cases=4,
-              description="V* and a greedy policy of random MDPs by policy iteration",
-              compare=values_and_policy, mistakes=_policy_iteration_mistakes()),
+        Check(
+            "bellman_backup",
+            "bellman_backup",
+            2,
+            backup_inputs,
+            ref_backup,
+            description="one sweep of V(s) = max_a sum_s' T [R + gamma V(s')] on random MDPs",
+            compare=values,
+            mistakes=_backup_mistakes(),
+        ),
+        Check(
+            "value_iteration",
+            "value_iteration",
+            2,
+            value_iteration_inputs,
+            ref_value_iteration,
+            description="V* and a greedy policy of random MDPs (gamma < 1)",
+            compare=values_and_policy,
+            mistakes=_value_iteration_mistakes(),
+        ),
+        Check(
+            "value_iteration_room",
+            "value_iteration",
+            2,
+            room_inputs,
+            ref_value_iteration,
+            description="V* and the optimal policy of the 4x3 room (gamma 0.8 to 0.99)",
+            compare=values_and_policy,
+            mistakes=_value_iteration_mistakes(),
+        ),
+        Check(
+            "policy_evaluation",
+            "policy_evaluation",
+            2,
+            evaluation_inputs,
+            ref_policy_evaluation,
+            description="V of a fixed policy on random MDPs",
+            compare=values,
+            mistakes=_evaluation_mistakes(),
+        ),
+        Check(
+            "policy_iteration",
+            "policy_iteration",
+            2,
+            policy_iteration_inputs,
+            ref_policy_iteration,
+            cases=4,
+            description="V* and a greedy policy of random MDPs by policy iteration",
+            compare=values_and_policy,
+            mistakes=_policy_iteration_mistakes(),
+        ),
     ),
 )

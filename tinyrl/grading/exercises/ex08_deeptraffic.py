@@ -12,6 +12,7 @@ row 50 is the red car's front, rows 50-52 its cells, row 0 is 50 cells ahead):
 - ``deeptraffic_score(speeds)``: the median of the runs' average speeds
   (reference :func:`tinyrl.envs.highway_score.protocol_score`).
 """
+
 import numpy as np
 
 from tinyrl.envs.highway_obs import InputWindow, grid_patch, lane_change_allowed
@@ -28,27 +29,26 @@ def random_grid(rng, n_cars=14):
     grid[50:53, lane] = RED_CAR
     for _ in range(n_cars):
         row, other = int(rng.integers(0, 58)), int(rng.integers(0, 7))
-        if np.all(grid[row:row + 3, other] == EMPTY):
-            grid[row:row + 3, other] = 40.0 + 2 * int(rng.integers(0, 16))
+        if np.all(grid[row : row + 3, other] == EMPTY):
+            grid[row : row + 3, other] = 40.0 + 2 * int(rng.integers(0, 16))
     return grid, lane
 
 
 # -- the input patch -----------------------------------------------------------------------
 def patch_inputs(rng):
     grid, lane = random_grid(rng)
-    lane = int(rng.choice([0, 1, 5, 6, lane]))          # near the edges: off-road cells
-    return (grid, lane, int(rng.integers(1, 4)), int(rng.integers(3, 51)),
-            int(rng.integers(1, 11)))
+    lane = int(rng.choice([0, 1, 5, 6, lane]))  # near the edges: off-road cells
+    return (grid, lane, int(rng.integers(1, 4)), int(rng.integers(3, 51)), int(rng.integers(1, 11)))
 
 
 def ref_patch(grid, lane, lanes_side, patches_ahead, patches_behind):
-    padded = np.pad(grid, ((0, 0), (3, 3)))[None]      # off-road columns read 0
+    padded = np.pad(grid, ((0, 0), (3, 3)))[None]  # off-road columns read 0
     return grid_patch(padded, np.array([lane]), lanes_side, patches_ahead, patches_behind)[0]
 
 
 def _patch_off_by_one(grid, lane, lanes_side, patches_ahead, patches_behind):
     padded = np.pad(grid, ((0, 0), (3, 3)))[None]
-    shifted = np.concatenate([padded[:, 1:], padded[:, -1:]], axis=1)   # one row further back
+    shifted = np.concatenate([padded[:, 1:], padded[:, -1:]], axis=1)  # one row further back
     return grid_patch(shifted, np.array([lane]), lanes_side, patches_ahead, patches_behind)[0]
 
 
@@ -84,14 +84,14 @@ def lane_inputs(rng):
     """Twelve situations: free, a car beside, a car's tail just ahead of the front, a car just
     behind the tail, a car well clear ahead or behind, the edge of the road."""
     grids, lanes, directions = [], [], []
-    fronts = [None, 50, 47, 46, 53, 54, 42, 56, None, 51, 47, 55]   # the other car's front row
+    fronts = [None, 50, 47, 46, 53, 54, 42, 56, None, 51, 47, 55]  # the other car's front row
     for i, front in enumerate(fronts):
         grid = np.full((60, 7), EMPTY)
         lane = int(rng.integers(1, 6)) if i != 8 else int(rng.choice([0, 6]))
         direction = int(rng.choice([-1, 1])) if i != 8 else (-1 if lane == 0 else 1)
         grid[50:53, lane] = RED_CAR
         if front is not None:
-            grid[front:front + 3, lane + direction] = 40.0 + 2 * int(rng.integers(0, 16))
+            grid[front : front + 3, lane + direction] = 40.0 + 2 * int(rng.integers(0, 16))
         grids.append(grid)
         lanes.append(lane)
         directions.append(direction)
@@ -100,7 +100,7 @@ def lane_inputs(rng):
 
 def _into_a_tail(grid, lane, direction):
     target = lane + direction
-    return 0 <= target < 7 and bool(np.all(grid[50:55, target] == EMPTY))   # not rows 48-49
+    return 0 <= target < 7 and bool(np.all(grid[50:55, target] == EMPTY))  # not rows 48-49
 
 
 # -- the score -----------------------------------------------------------------------------
@@ -123,33 +123,87 @@ EXERCISE = Exercise(
     title="DeepTraffic: the input patch, the temporal window, the safety check, the score",
     references=("tinyrl.envs",),
     checks=(
-        Check("observation_patch", "observation_patch", 3, patch_inputs, ref_patch,
-              description="rows ahead of the front then from the front back, lanes left to "
-                          "right, 0 off the road",
-              mistakes=(Mistake("patch_off_by_one", "your patch is one cell off along the "
-                                "road: patches ahead are the rows above the front (row 50), "
-                                "patches behind start at the front itself", _patch_off_by_one),
-                        Mistake("lanes_mirrored", "your patch has the lanes mirrored: the "
-                                "first column is the leftmost lane, lane - lanes_side",
-                                _patch_mirrored))),
-        Check("network_input", "network_input", 2, window_inputs, ref_window,
-              description="the patches oldest first, then the one-hot actions oldest first",
-              mistakes=(Mistake("window_oldest_last", "your window is ordered oldest last: put "
-                                "the oldest patch (and action) first and the current patch "
-                                "last", _window_oldest_last),)),
-        Check("lane_change_allowed", "lane_change_allowed", 3, lane_inputs, lane_change_allowed,
-              description="the target lane on the road, its cells from 2 ahead of the front "
-                          "to 2 behind the tail all empty", call=check_many,
-              mistakes=(Mistake("into_a_tail", "your check lets the car change lanes into the "
-                                "tail of a car just ahead in the other lane: the cells the "
-                                "car needs start SIDE_MARGIN = 2 rows ahead of its front",
-                                _into_a_tail),)),
-        Check("deeptraffic_score", "deeptraffic_score", 2, score_inputs, protocol_score,
-              description="each run's average speed, and their median",
-              mistakes=(Mistake("mean_of_runs", "your score averages the runs; the lecture "
-                                "takes the median of the runs' average speeds", _score_mean),
-                        Mistake("median_of_steps", "your score is the median over every step; "
-                                "average each run first, then take the median of the runs",
-                                _score_of_all_steps))),
+        Check(
+            "observation_patch",
+            "observation_patch",
+            3,
+            patch_inputs,
+            ref_patch,
+            description="rows ahead of the front then from the front back, lanes left to "
+            "right, 0 off the road",
+            mistakes=(
+                Mistake(
+                    "patch_off_by_one",
+                    "your patch is one cell off along the "
+                    "road: patches ahead are the rows above the front (row 50), "
+                    "patches behind start at the front itself",
+                    _patch_off_by_one,
+                ),
+                Mistake(
+                    "lanes_mirrored",
+                    "your patch has the lanes mirrored: the "
+                    "first column is the leftmost lane, lane - lanes_side",
+                    _patch_mirrored,
+                ),
+            ),
+        ),
+        Check(
+            "network_input",
+            "network_input",
+            2,
+            window_inputs,
+            ref_window,
+            description="the patches oldest first, then the one-hot actions oldest first",
+            mistakes=(
+                Mistake(
+                    "window_oldest_last",
+                    "your window is ordered oldest last: put "
+                    "the oldest patch (and action) first and the current patch "
+                    "last",
+                    _window_oldest_last,
+                ),
+            ),
+        ),
+        Check(
+            "lane_change_allowed",
+            "lane_change_allowed",
+            3,
+            lane_inputs,
+            lane_change_allowed,
+            description="the target lane on the road, its cells from 2 ahead of the front "
+            "to 2 behind the tail all empty",
+            call=check_many,
+            mistakes=(
+                Mistake(
+                    "into_a_tail",
+                    "your check lets the car change lanes into the "
+                    "tail of a car just ahead in the other lane: the cells the "
+                    "car needs start SIDE_MARGIN = 2 rows ahead of its front",
+                    _into_a_tail,
+                ),
+            ),
+        ),
+        Check(
+            "deeptraffic_score",
+            "deeptraffic_score",
+            2,
+            score_inputs,
+            protocol_score,
+            description="each run's average speed, and their median",
+            mistakes=(
+                Mistake(
+                    "mean_of_runs",
+                    "your score averages the runs; the lecture "
+                    "takes the median of the runs' average speeds",
+                    _score_mean,
+                ),
+                Mistake(
+                    "median_of_steps",
+                    "your score is the median over every step; "
+                    "average each run first, then take the median of the runs",
+                    _score_of_all_steps,
+                ),
+            ),
+        ),
     ),
 )

@@ -11,6 +11,7 @@ The inputs are chosen so that every named mistake shows: rollouts of two copies 
 kinds of episode end and gamma far from lambda; ratios on both sides of the clip range for
 both signs of A; advantages with a mean far from 0 and a spread far from 1.
 """
+
 import numpy as np
 
 from tinyrl.agents.ppo import (
@@ -30,8 +31,15 @@ def gae_inputs(rng):
     truncated = (rng.random((T, N)) < 0.15) & ~terminated
     terminated[2, 0], truncated[5, 1] = True, True
     truncated[2, 0], terminated[5, 1] = False, False
-    return (rewards, values, next_values, terminated, truncated,
-            float(rng.uniform(0.9, 0.99)), float(rng.uniform(0.5, 0.8)))
+    return (
+        rewards,
+        values,
+        next_values,
+        terminated,
+        truncated,
+        float(rng.uniform(0.9, 0.99)),
+        float(rng.uniform(0.5, 0.8)),
+    )
 
 
 def _gae_bootstraps_terminated(r, v, v_next, terminated, truncated, gamma, lam):
@@ -44,15 +52,28 @@ def _gae_swapped(r, v, v_next, terminated, truncated, gamma, lam):
 
 def _gae_trace_through_ends(r, v, v_next, terminated, truncated, gamma, lam):
     delta = r + gamma * ~terminated * v_next - v
-    return gae(delta, np.zeros_like(v), np.zeros_like(v), np.zeros_like(terminated),
-               np.zeros_like(truncated), gamma, lam)
+    return gae(
+        delta,
+        np.zeros_like(v),
+        np.zeros_like(v),
+        np.zeros_like(terminated),
+        np.zeros_like(truncated),
+        gamma,
+        lam,
+    )
 
 
 # -- the clipped surrogate -----------------------------------------------------------------
 def surrogate_inputs(rng):
     n = 24
-    ratio = np.concatenate([rng.uniform(0.3, 0.75, 6), rng.uniform(0.85, 1.15, 6),
-                            rng.uniform(1.25, 2.0, 6), rng.uniform(0.3, 2.0, 6)])
+    ratio = np.concatenate(
+        [
+            rng.uniform(0.3, 0.75, 6),
+            rng.uniform(0.85, 1.15, 6),
+            rng.uniform(1.25, 2.0, 6),
+            rng.uniform(0.3, 2.0, 6),
+        ]
+    )
     A = np.where(np.arange(n) % 2 == 0, 1.0, -1.0) * rng.uniform(0.5, 3.0, n)  # both signs
     return ratio, A, float(rng.uniform(0.15, 0.25))
 
@@ -88,8 +109,10 @@ def ref_policy_loss(logp, old_logp, A, epsilon):
 
 def _not_normalised(logp, old_logp, A, epsilon):
     ratio = np.exp(logp - old_logp)
-    return (-float(clipped_surrogate(ratio, A, epsilon).mean()),
-            -clipped_surrogate_gradient(ratio, A, epsilon) * ratio / len(A))
+    return (
+        -float(clipped_surrogate(ratio, A, epsilon).mean()),
+        -clipped_surrogate_gradient(ratio, A, epsilon) * ratio / len(A),
+    )
 
 
 EXERCISE = Exercise(
@@ -97,44 +120,93 @@ EXERCISE = Exercise(
     title="PPO: GAE, the clipped surrogate objective and its gradient",
     references=("tinyrl.agents",),
     checks=(
-        Check("gae", "gae", 3, gae_inputs, gae,
-              description="GAE(gamma, lambda) over a vector rollout, terminated vs truncated",
-              mistakes=(
-                  Mistake("gae_bootstraps_terminated", "your GAE bootstraps through "
-                          "`terminated`: when s' is terminal, delta_t = r_t - V(s_t) (s' is "
-                          "worth 0); only a truncated step bootstraps from V(s')",
-                          _gae_bootstraps_terminated),
-                  Mistake("lambda_gamma_swapped", "lambda and gamma are swapped: delta_t "
-                          "discounts V(s_{t+1}) by gamma; lambda only weighs the trace "
-                          "(A_t = delta_t + gamma lambda A_{t+1})", _gae_swapped),
-                  Mistake("trace_through_episode_ends", "your trace runs on across episode "
-                          "ends: A_{t+1} belongs to the next episode when step t was "
-                          "terminated or truncated, so it must not be added", _gae_trace_through_ends),
-              )),
-        Check("clipped_surrogate", "clipped_surrogate", 2, surrogate_inputs, clipped_surrogate,
-              description="L^CLIP = min(r A, clip(r, 1 - eps, 1 + eps) A), equation (23)",
-              mistakes=(
-                  Mistake("clip_advantage", "you clipped the advantage instead of the ratio: "
-                          "the clip is clip(r, 1 - eps, 1 + eps), then times A", _clip_advantage),
-                  Mistake("min_max_confused", "min and max are confused: L^CLIP takes the "
-                          "min of the two terms (a pessimistic bound), so the objective "
-                          "never rewards moving the ratio past 1 +- eps", _max_instead_of_min),
-              )),
-        Check("clipped_surrogate_gradient", "clipped_surrogate_gradient", 2, surrogate_inputs,
-              clipped_surrogate_gradient,
-              description="dL/dr = A, or 0 where r is clipped in the direction of A",
-              mistakes=(
-                  Mistake("gradient_zero_outside_range", "your gradient is 0 whenever r is "
-                          "outside [1 - eps, 1 + eps]; it is 0 only on the side the advantage "
-                          "pushes towards (r > 1 + eps for A > 0, r < 1 - eps for A < 0)",
-                          _gradient_any_clip),
-              )),
-        Check("ppo_policy_loss", "ppo_policy_loss", 2, loss_inputs, ref_policy_loss,
-              description="-mean L^CLIP of standardised advantages, and d loss / d log pi",
-              mistakes=(
-                  Mistake("advantage_not_normalised", "the advantages are not normalised: "
-                          "standardise them over the minibatch, (A - mean) / (std + 1e-8), "
-                          "before the surrogate", _not_normalised),
-              )),
+        Check(
+            "gae",
+            "gae",
+            3,
+            gae_inputs,
+            gae,
+            description="GAE(gamma, lambda) over a vector rollout, terminated vs truncated",
+            mistakes=(
+                Mistake(
+                    "gae_bootstraps_terminated",
+                    "your GAE bootstraps through "
+                    "`terminated`: when s' is terminal, delta_t = r_t - V(s_t) (s' is "
+                    "worth 0); only a truncated step bootstraps from V(s')",
+                    _gae_bootstraps_terminated,
+                ),
+                Mistake(
+                    "lambda_gamma_swapped",
+                    "lambda and gamma are swapped: delta_t "
+                    "discounts V(s_{t+1}) by gamma; lambda only weighs the trace "
+                    "(A_t = delta_t + gamma lambda A_{t+1})",
+                    _gae_swapped,
+                ),
+                Mistake(
+                    "trace_through_episode_ends",
+                    "your trace runs on across episode "
+                    "ends: A_{t+1} belongs to the next episode when step t was "
+                    "terminated or truncated, so it must not be added",
+                    _gae_trace_through_ends,
+                ),
+            ),
+        ),
+        Check(
+            "clipped_surrogate",
+            "clipped_surrogate",
+            2,
+            surrogate_inputs,
+            clipped_surrogate,
+            description="L^CLIP = min(r A, clip(r, 1 - eps, 1 + eps) A), equation (23)",
+            mistakes=(
+                Mistake(
+                    "clip_advantage",
+                    "you clipped the advantage instead of the ratio: "
+                    "the clip is clip(r, 1 - eps, 1 + eps), then times A",
+                    _clip_advantage,
+                ),
+                Mistake(
+                    "min_max_confused",
+                    "min and max are confused: L^CLIP takes the "
+                    "min of the two terms (a pessimistic bound), so the objective "
+                    "never rewards moving the ratio past 1 +- eps",
+                    _max_instead_of_min,
+                ),
+            ),
+        ),
+        Check(
+            "clipped_surrogate_gradient",
+            "clipped_surrogate_gradient",
+            2,
+            surrogate_inputs,
+            clipped_surrogate_gradient,
+            description="dL/dr = A, or 0 where r is clipped in the direction of A",
+            mistakes=(
+                Mistake(
+                    "gradient_zero_outside_range",
+                    "your gradient is 0 whenever r is "
+                    "outside [1 - eps, 1 + eps]; it is 0 only on the side the advantage "
+                    "pushes towards (r > 1 + eps for A > 0, r < 1 - eps for A < 0)",
+                    _gradient_any_clip,
+                ),
+            ),
+        ),
+        Check(
+            "ppo_policy_loss",
+            "ppo_policy_loss",
+            2,
+            loss_inputs,
+            ref_policy_loss,
+            description="-mean L^CLIP of standardised advantages, and d loss / d log pi",
+            mistakes=(
+                Mistake(
+                    "advantage_not_normalised",
+                    "the advantages are not normalised: "
+                    "standardise them over the minibatch, (A - mean) / (std + 1e-8), "
+                    "before the surrogate",
+                    _not_normalised,
+                ),
+            ),
+        ),
     ),
 )
