@@ -240,14 +240,15 @@ plt.show()
 print({name: round(s.median, 2) for name, s in scores.items()})
 
 # %% [markdown]
-# Each dot is one run, each bar the score. The trained car of the full run scored about 73 mph
-# (its runs from 66 to 75), above the students' 65 mph target and far above the demo's
-# 56.56 and every baseline. Three other seeds scored 63 to 66 mph after 50,000 steps, 68 to
-# 71 after 100,000 and 64, 69 and 70 after 150,000: most of the gain over always speed up
-# comes in the first third of the training, and DQN's greedy policy does not improve
-# monotonically (one seed lost 6 mph between 100,000 and 150,000 steps): it pays to score
-# checkpoints and keep the best, as `tinyrl train` stops CartPole once an evaluation
-# confirms it is solved.
+# Each dot is one run, each bar the score. The trained car of the full run (seed 0) scored
+# 70.1 mph, its ten runs between about 69 and 72: above the students' 65 mph target, the
+# demo's 56.56 and every baseline (always speed up 56.7, always stay 17.6, random 15.4). It is
+# not a lucky seed: `tinyrl train dqn Highway-v0 --seed S`, the same training and
+# checkpoint rule, scored 72.0, 71.8 and 70.2 mph on seeds 21, 22 and 23 (7.6 minutes of
+# CPU each), seeds that played no part in choosing the settings. Without the checkpoint
+# rule the same network settings had scored 63.5, 69.4 and 70.2 on three other seeds after
+# 150,000 steps: the kept checkpoint is what makes "above 70" hold on every seed tried, by
+# a small margin.
 #
 # ## Where it still slows down
 #

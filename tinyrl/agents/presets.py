@@ -5,8 +5,10 @@ here. ``Highway-v0`` (DeepTraffic) does: its network sees a taller patch than th
 example (30 cells ahead, 3 from the front back, one lane to each side, one past input), its
 inputs divided by the speed limit (``normalize``: inputs near 1, not 80), and its result is
 the lecture's score (:func:`~tinyrl.envs.highway_score.evaluate_highway`, median of 10 runs
-of 30 simulated minutes) rather than a mean return. What it scores (69-70 mph on two of
-three fresh seeds after 150,000 steps, 64 on the third): ``notebooks/08_deeptraffic.py``.
+of 30 simulated minutes) rather than a mean return. The model kept is the best of the
+checkpoints taken every 10,000 steps from 30,000 on, scored on validation roads
+(``select_*``). What it scores after 200,000 steps (7.6 CPU minutes): 72.0, 71.8 and 70.2 mph
+on fresh seeds 21-23, 70.1 on seed 0 (``notebooks/08_deeptraffic.py``).
 
 >>> PRESETS["Highway-v0"].env_kwargs["normalize"]
 True
