@@ -149,7 +149,7 @@ def test_bad_actions_are_refused(actions, match):
 def test_bad_arguments_name_the_argument():
     with pytest.raises(ValueError, match="num_envs: expected an int >= 1"):
         VectorRaceTrack(0)
-    with pytest.raises(ValueError, match="rays_see: expected a tuple of kinds"):
+    with pytest.raises(ValueError, match="rays_see: expected a tuple of one or more kinds"):
         VectorRaceTrack(2, rays_see=("walls", "trees"))
 
 

@@ -148,7 +148,7 @@ class Check:
         sizes and seeds); by default ``arguments`` with ``args``.
     template : str or None
         The code after the assignments of the failing case, using their names, e.g.
-        ``"layer = InvertedDropout(p, seed)\nlayer.forward(X)"``; by default
+        ``"layer = InvertedDropout(p, seed)\\nlayer.forward(X)"``; by default
         ``function(name, ...)`` with the names of ``present`` (or ``arguments``).
     """
 
