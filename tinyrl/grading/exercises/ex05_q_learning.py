@@ -265,8 +265,9 @@ def loop_inputs(rng):
     )
 
 
-def ref_q_learning(env, *, episodes, alpha, gamma, epsilon, seed):
-    agent = QLearning(
+def _trained_q(agent_class, env, episodes, alpha, gamma, epsilon, seed):
+    """The Q table of ``agent_class`` (QLearning or Sarsa) after ``train``'s episodes."""
+    agent = agent_class(
         env.observation_space,
         env.action_space,
         alpha=alpha,
@@ -277,22 +278,16 @@ def ref_q_learning(env, *, episodes, alpha, gamma, epsilon, seed):
     )
     train(env, agent, episodes=episodes, seed=seed, verbose=0)
     return agent.Q
+
+
+def ref_q_learning(env, *, episodes, alpha, gamma, epsilon, seed):
+    return _trained_q(QLearning, env, episodes, alpha, gamma, epsilon, seed)
 
 
 def _sarsa_loop(env, *, episodes, alpha, gamma, epsilon, seed):
     from tinyrl.agents import Sarsa
 
-    agent = Sarsa(
-        env.observation_space,
-        env.action_space,
-        alpha=alpha,
-        gamma=gamma,
-        epsilon=epsilon,
-        initial_q=0.0,
-        seed=seed,
-    )
-    train(env, agent, episodes=episodes, seed=seed, verbose=0)
-    return agent.Q
+    return _trained_q(Sarsa, env, episodes, alpha, gamma, epsilon, seed)
 
 
 def _undiscounted_loop(env, *, episodes, alpha, gamma, epsilon, seed):
