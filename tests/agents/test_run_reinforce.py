@@ -3,6 +3,7 @@
 import json
 
 import numpy as np
+import pytest
 
 from tinyrl.agents import REINFORCE
 from tinyrl.agents.run_reinforce import play_games, points_per_game
@@ -27,17 +28,31 @@ def test_the_command(tmp_path, capsys):
     assert np.all(np.maximum(won, lost) == 3)
 
 
-def test_the_stop_rule_needs_fresh_games_to_confirm_the_training_window():
+@pytest.mark.parametrize("confirm_fraction", [0.55, 0.75])
+def test_the_stop_rule_needs_fresh_games_to_confirm_the_training_window(confirm_fraction):
     from tinyrl.agents.run_reinforce import train_reinforce
 
     easy = {"points_to_win": 1, "opponent_speed": 0.0}  # one-point games, a still opponent
     kwargs = dict(steps=6_000, num_envs=8, frame_shape=(20, 20), window=4, verbose=0)
-    run = train_reinforce(seed=0, confirm_games=4, pong_kwargs=easy, hidden=(8,), **kwargs)
+    run = train_reinforce(
+        seed=0, confirm_games=4, confirm_fraction=confirm_fraction, pong_kwargs=easy,
+        hidden=(8,), **kwargs,
+    )  # fmt: skip
     assert run.confirmations, "the window was never won: the test's env is not easy enough"
     games_between = np.diff([m for m, _ in run.confirmations])
     assert np.all(games_between > 0)
-    if run.beaten_at is not None:  # it stopped on a confirmation that won more than half
-        assert run.beaten_at[0] == run.confirmations[-1][0] and run.confirmations[-1][1] > 0.5
-    assert all(f <= 0.5 for _, f in run.confirmations[:-1])  # failed ones did not stop it
+    if run.beaten_at is not None:  # it stopped on a confirmation that won enough
+        last = run.confirmations[-1]
+        assert run.beaten_at[0] == last[0] and last[1] >= confirm_fraction
+    # failed ones did not stop it, even those that won more than half
+    assert all(f < confirm_fraction for _, f in run.confirmations[:-1])
     alone = train_reinforce(seed=0, confirm_games=0, pong_kwargs=easy, hidden=(8,), **kwargs)
     assert alone.confirmations == [] and alone.beaten_at is not None  # the window alone
+
+
+@pytest.mark.parametrize("bad", [0.4, 1.5, float("nan"), "high"])
+def test_a_confirm_fraction_outside_half_to_one_names_itself(bad):
+    from tinyrl.agents.run_reinforce import train_reinforce
+
+    with pytest.raises((ValueError, TypeError), match="confirm_fraction"):
+        train_reinforce(steps=10, confirm_fraction=bad, verbose=0)

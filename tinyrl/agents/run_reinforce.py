@@ -4,9 +4,13 @@
 (frame differences, 40x40 by default), trains a :class:`~tinyrl.agents.REINFORCE` with the
 shared :func:`~tinyrl.agents.train_vector` loop, and stops once the opponent is beaten or the
 step budget is spent. Beaten means twice: the agent has won more than half of the points of
-its last ``window`` training games, *and* then of ``confirm_games`` fresh games played with
-its sampled moves (a lucky window of training games alone stopped runs whose fresh games
-won 43-47 % of the points). A failed confirmation is retried after ``window`` more games.
+its last ``window`` training games, *and* then at least ``confirm_fraction`` (55 %) of the
+points of ``confirm_games`` fresh games played with its sampled moves. A failed confirmation
+is retried after ``window`` more games. Both rules were learnt from runs that stopped too
+early: a lucky window of training games alone stopped runs whose fresh games won 43-47 % of
+the points, and a confirmation needing only more than half stopped seed 31 at 50.8 % on its
+13th try, after which 10 other fresh games won 47.3 %: ten games hold about 370 points, so
+a fraction has a standard error of about 2.6 points, and retrying picks the lucky draw.
 It then plays ``eval_games`` other fresh games with the sampled policy and saves the model,
 the per-game points and the learning curve.
 """
@@ -21,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from tinyrl._checks import check_int
+from tinyrl._checks import check_int, check_number
 from tinyrl.agents.history import History
 from tinyrl.agents.reinforce import REINFORCE
 from tinyrl.agents.vector_training import train_vector
@@ -76,8 +80,8 @@ class REINFORCERun:
     won, lost : ndarray of shape (games,)
         Points of each training game.
     beaten_at : (moves, seconds) or None
-        When the opponent was beaten: the last ``window`` games and then ``confirm_games``
-        fresh games had more points won than lost.
+        When the opponent was beaten: the last ``window`` games had more points won than
+        lost, and then ``confirm_games`` fresh games at least ``confirm_fraction`` of them.
     confirmations : list of (moves, fraction)
         Every confirmation played: when, and the fraction of its points won.
     eval_won, eval_lost : ndarray of shape (eval_games,)
@@ -122,6 +126,7 @@ def train_reinforce(
     frame_shape=(40, 40),
     window: int = 10,
     confirm_games: int = 10,
+    confirm_fraction: float = 0.55,
     eval_games: int = 10,
     stop_when_beaten: bool = True,
     max_seconds: float | None = None,
@@ -137,7 +142,8 @@ def train_reinforce(
     ``max_seconds`` stops training after that much wall-clock time; ``hyperparameters``
     override :data:`JOB_DEFAULTS` and the fields of :class:`~tinyrl.agents.REINFORCEConfig`.
     Confirmation games are seeded ``seed + 30_000 + 100 k`` (the k-th), the evaluation games
-    ``seed + 10_000``; ``confirm_games=0`` stops on the training window alone.
+    ``seed + 10_000``; ``confirm_games=0`` stops on the training window alone, and
+    ``confirm_fraction`` is the share of the confirmation games' points that must be won.
     ``pong_kwargs`` (e.g. ``points_to_win``, ``opponent_speed``) go to every game: training,
     confirmation and evaluation.
     """
@@ -145,6 +151,7 @@ def train_reinforce(
     steps = check_int("steps", steps, low=1)
     window = check_int("window", window, low=1)
     confirm_games = check_int("confirm_games", confirm_games, low=0)
+    confirm_fraction = check_number("confirm_fraction", confirm_fraction, low=0.5, high=1)
     envs = VectorPong(num_envs, frame_shape=frame_shape, frame_difference=True, **pong_kwargs)
     points_to_win = pong_kwargs.get("points_to_win", 21)
     agent = REINFORCE(
@@ -162,8 +169,9 @@ def train_reinforce(
             return True
         seed_k = seed + 30_000 + 100 * len(confirmations)
         won, lost = play_games(agent, confirm_games, seed=seed_k, **pong_kwargs)
-        confirmations.append((moves, float(won.sum() / max(won.sum() + lost.sum(), 1))))
-        return won.sum() > lost.sum()
+        fraction = float(won.sum() / max(won.sum() + lost.sum(), 1))
+        confirmations.append((moves, fraction))
+        return fraction >= confirm_fraction and won.sum() > lost.sum()
 
     def beaten_yet(event) -> bool:
         won, lost = points_per_game(event.history.returns[-window:], points_to_win)
