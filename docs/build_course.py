@@ -19,17 +19,39 @@ def lecture_notebooks() -> list[pathlib.Path]:
     return sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 
 
+def exercises_of(stem: str) -> list[str]:
+    """The exercise notebooks of lecture ``stem`` (``"04_mdps"``), as stems, in id order.
+
+    ``exercises/NN_topic.ipynb`` is lecture NN's; an id that is no lecture's number and
+    starts with a lecture's digit is that lecture's further exercise ("41": lecture 4,
+    analysis 1; the convention of ``tinyrl/grading/exercises/ex41_policy_regimes.py``).
+    """
+    lectures = {p.stem[:2] for p in lecture_notebooks()}
+    number = stem[:2]
+    found = []
+    for path in sorted((ROOT / "exercises").glob("[0-9][0-9]_*.ipynb")):
+        eid = path.stem[:2]
+        if eid == number or (eid not in lectures and number[0] == "0" and eid[0] == number[1]):
+            found.append(path.stem)
+    return found
+
+
 def exercise_cell(stem: str) -> dict:
-    """The markdown cell put first in a lecture's page: its exercise and how to grade it."""
-    exercise = ROOT / "exercises" / f"{stem}.ipynb"
-    if exercise.exists():
+    """The markdown cell put first in a lecture's page: its exercises and how to grade them."""
+    found = exercises_of(stem)
+    if found:
+        links = " and ".join(
+            f"{{download}}`exercises/{e}.ipynb <../../exercises/{e}.ipynb>`" for e in found
+        )
+        grade = "\n".join(f"    tinyrl grade exercises/{e}.ipynb" for e in found)
+        title = ", ".join(e[:2] for e in found)
+        each, its = ("each", "Their") if len(found) > 1 else ("it", "Its")
         text = (
-            f"```{{admonition}} Exercise {stem[:2]}\n:class: tip\n"
-            f"After this lecture, do the graded exercise "
-            f"{{download}}`exercises/{stem}.ipynb <../../exercises/{stem}.ipynb>` "
-            f"(open it in Jupyter and fill in the marked cells). Its check cells tell you "
+            f"```{{admonition}} Exercise {title}\n:class: tip\n"
+            f"After this lecture, do the graded exercise{'s' * (len(found) > 1)} {links} "
+            f"(open {each} in Jupyter and fill in the marked cells). {its} check cells tell you "
             f"early whether you are on track; the grade and the feedback that names your "
-            f"mistake come from\n\n    tinyrl grade exercises/{stem}.ipynb\n\n"
+            f"mistake come from\n\n{grade}\n\n"
             f"run from a clone of the repository.\n```"
         )
     else:

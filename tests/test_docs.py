@@ -188,6 +188,15 @@ def test_the_build_copies_every_lecture_with_its_exercise(site):
     assert any(site.joinpath("_downloads").rglob(f"{EXECUTED}.ipynb"))
 
 
+def test_every_exercise_is_a_download_of_its_lecture(site):
+    # exercise 41 (lecture 4's analysis exercise) once had no link: only NN_ matched NN_
+    downloads = {p.name for p in site.joinpath("_downloads").rglob("*.ipynb")}
+    exercises = {p.name for p in (ROOT / "exercises").glob("[0-9][0-9]_*.ipynb")}
+    assert exercises <= downloads, sorted(exercises - downloads)
+    page = (site / "course" / "04_mdps.html").read_text(encoding="utf-8")
+    assert "tinyrl grade exercises/41_policy_regimes.ipynb" in page
+
+
 @needs_chromium
 def test_pages_load_offline_with_figures_math_and_the_animation(site):
     pages = {

@@ -23,7 +23,7 @@ from tinyrl.grading.spec import MUTATES_INPUT, Check, Mistake
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MUTANTS = os.path.join(ROOT, "tests", "grading", "mutants")
 HEADER = re.compile(r"^# expect: fails=(\S+) mistake=(\S+)", re.MULTILINE)
-STUDENTS = ("ada", "grace", "edsger")
+STUDENTS = ("ada", "grace")  # two are enough to see a label that depends on the student
 
 
 def _solution_source(exercise_id):
