@@ -1,7 +1,7 @@
 """A notebook's check cells against the grader's mutants: a student whose function the
 grader catches must already see a failing check cell (red), not green and then points lost.
 
-For every mutant ``tests/grading/mutants/NN_*.py`` of exercises 01-06, the functions of
+For every mutant ``tests/grading/mutants/NN_*.py`` of exercises 01-06 and 10, the functions of
 the checks its header says it fails (``# expect: fails=<checks>``) are looked up in the
 exercise; each of their check cells (``def check_<function>()`` in the solution notebook)
 runs after the solution's code with the mutant appended, exactly as the student's kernel
@@ -25,7 +25,7 @@ from tinyrl.grading.exercises import get
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MUTANTS = os.path.join(ROOT, "tests", "grading", "mutants")
 HEADER = re.compile(r"^# expect: fails=(\S+) mistake=(\S+)", re.MULTILINE)
-EXERCISE_IDS = ("01", "02", "03", "04", "05", "06")
+EXERCISE_IDS = ("01", "02", "03", "04", "05", "06", "10")
 SECONDS = 20  # a check cell that runs longer on a mutant is no quick red light either
 
 

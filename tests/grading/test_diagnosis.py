@@ -1,4 +1,4 @@
-"""Exercises 04-06 in the grader process, without a sandbox: every form of every known
+"""Exercises 04-06 and 10 in the grader process, without a sandbox: every form of every known
 mistake is the mistake :func:`~tinyrl.grading.feedback.diagnose` names on its own outputs,
 whatever the student id (the label must not depend on the seed), and every check whose
 function takes a discount has a case with gamma < 1 (gamma = 1 hides a forgotten one).
@@ -13,7 +13,7 @@ import pytest
 from tinyrl.grading.exercises import get
 from tinyrl.grading.feedback import CaseFailure, diagnose
 
-EXERCISE_IDS = ("04", "05", "06")
+EXERCISE_IDS = ("04", "05", "06", "10")
 SEEDS = (0, 1)  # student seeds, as derive_seed would give them
 CHECKS = [(e, c.name) for e in EXERCISE_IDS for c in get(e).checks]
 

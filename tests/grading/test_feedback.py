@@ -50,7 +50,7 @@ def _in_process(namespace, check, seed, index):
         return score_check(check, outcomes, cases, expected, sub, allowed)
 
 
-def _mutants(prefixes=("01", "02", "03")):
+def _mutants(prefixes=("01", "02", "03", "10")):
     paths = []
     for prefix in prefixes:
         paths += sorted(glob.glob(os.path.join(MUTANTS, f"{prefix}_*.py")))

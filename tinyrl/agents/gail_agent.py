@@ -198,3 +198,19 @@ class GAIL:
             "gail_expert_estimate": sums["expert_estimate"] / count,
             "gail_policy_estimate": sums["policy_estimate"] / count,
         }
+
+    # -- files ----------------------------------------------------------------------------
+    def save(self, path) -> None:
+        """Write the policy, critic, discriminator, expert pairs, optimiser and generator
+        states and configs to ``path`` (``.npz``, no pickle; :mod:`tinyrl.agents.gail_files`)."""
+        from tinyrl.agents import gail_files
+
+        gail_files.save(self, path)
+
+    @classmethod
+    def load(cls, path) -> GAIL:
+        """A GAIL saved by :meth:`save`, ready to act or to go on training; any other file
+        (a PPO's, a clone's, not an ``.npz``) is a ``ValueError`` naming ``path``."""
+        from tinyrl.agents import gail_files
+
+        return gail_files.load(cls, path)

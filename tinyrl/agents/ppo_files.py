@@ -18,13 +18,20 @@ from tinyrl._checks import check_int
 from tinyrl.agents.ppo_config import PPOConfig
 from tinyrl.nn.serialization import load_npz, save_npz
 
-__all__ = ["save", "load"]
+__all__ = ["save", "load", "contents", "from_contents", "NONFINITE"]
 
 _STATS = ("obs_rms",)
+NONFINITE = ("obs_low", "obs_high", "act_low", "act_high")  # a Box's bounds may be infinite
 
 
 def save(agent, path) -> None:
     """Write ``agent`` (a PPO) to ``path`` (see the module docstring)."""
+    arrays, meta = contents(agent)
+    save_npz(path, arrays, meta, key="__ppo__")
+
+
+def contents(agent) -> tuple[dict, dict]:
+    """The arrays and the JSON metadata :func:`save` writes (GAIL's file holds them too)."""
     spec, space = agent.spec, agent.observation_space
     meta = {
         "config": dataclasses.asdict(agent.config),
@@ -42,15 +49,19 @@ def save(agent, path) -> None:
     for name in _STATS:
         for key, value in getattr(agent, name).state().items():
             arrays[f"{name}/{key}"] = value
-    save_npz(path, arrays, meta, key="__ppo__")
+    return arrays, meta
 
 
 def load(cls, path):
     """The ``cls`` (PPO) agent saved in ``path``; a ``ValueError`` naming it if it is not one."""
+    data, meta = load_npz(path, key="__ppo__", allow_nonfinite=NONFINITE)
+    return from_contents(cls, data, meta, path)
+
+
+def from_contents(cls, data, meta, path):
+    """The agent of :func:`contents`' ``data`` and ``meta`` read from ``path`` (for errors)."""
     from tinyrl.envs.spaces import Box, Discrete
 
-    nonfinite = ("obs_low", "obs_high", "act_low", "act_high")
-    data, meta = load_npz(path, key="__ppo__", allow_nonfinite=nonfinite)
     try:
         config = PPOConfig(**{**meta["config"], "hidden": tuple(meta["config"]["hidden"])})
         size = check_int("size", meta["size"], low=1)

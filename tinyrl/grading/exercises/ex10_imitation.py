@@ -276,7 +276,7 @@ def _one_episode_late(measures, thresholds, min_len):
 EXERCISE = Exercise(
     id="10",
     title="Imitation and curriculum: cloning, GAIL's reward and the lesson switch",
-    references=("tinyrl.agents",),
+    references=("tinyrl.agents", "tinyrl.nn"),  # NumPy only: tinyrl.nn.minibatches shuffles
     checks=(
         Check(
             "bc_loss",
