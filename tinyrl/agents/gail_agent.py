@@ -62,6 +62,9 @@ class GAIL:
         expert's throttle varies by 0.06, so a policy's throttle of 0 would sit 17 standard
         deviations out, and a ReLU discriminator learnt nothing from such pairs in a
         trial (its policy estimate stayed above its expert estimate).
+
+    ``save(path)`` / ``GAIL.load(path)`` keep a run in one ``.npz`` (no pickle) from which it
+    resumes bit for bit (:mod:`tinyrl.agents.gail_files`).
     """
 
     def __init__(
