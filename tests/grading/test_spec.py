@@ -46,6 +46,9 @@ def test_allclose_explains_without_revealing_the_answer():
     assert compare(np.zeros(3), expected) == "the output has shape (3,); expected shape (2,)"
     assert compare(np.zeros(2), expected) == "the output has the right shape but wrong values"
     assert compare("0.25", expected) == "the output should be numeric (got str)"
+    assert compare(None, expected) == (
+        "the output should be numeric (got None: does the function return it?)"
+    )
     assert compare(np.array([np.nan, 0.5]), expected) == "the output contains NaN or inf"
     assert compare((1.0,), (1.0, 2.0)) == "the output should be a tuple of 2 values (got 1)"
     assert (

@@ -88,6 +88,8 @@ def allclose(rtol: float = 1e-6, atol: float = 1e-8):
             return f"{where} is not an array of numbers (ragged or mixed nesting?)"
         exp = np.asarray(expected)
         numeric = out is not None and (np.issubdtype(out.dtype, np.number) or out.dtype == bool)
+        if output is None:  # the commonest cause: a function without a return
+            return f"{where} should be numeric (got None: does the function return it?)"
         if not numeric:
             return f"{where} should be numeric (got {type(output).__name__})"
         if out.shape != exp.shape:
