@@ -15,7 +15,7 @@ import pytest
 
 from tinyrl.agents.curriculum import Curriculum
 from tinyrl.grading import grade
-from tinyrl.grading.exercises import ex10_imitation as ex10, get
+from tinyrl.grading.exercises import ex10_imitation_curriculum as ex10, get
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXERCISE = get("10")
@@ -178,7 +178,7 @@ def reports(tmp_path_factory):
     from tinyrl.grading import source
 
     folder = tmp_path_factory.mktemp("ex10")
-    solution = source.load(os.path.join(ROOT, "solutions", "10_imitation.ipynb")).source
+    solution = source.load(os.path.join(ROOT, "solutions", "10_imitation_curriculum.ipynb")).source
     paths = []
     for name, code in (("careless", CARELESS), ("hostile", HOSTILE), ("fair", FAIR)):
         path = folder / f"{name}.py"
