@@ -35,6 +35,7 @@ def test_the_lesson_reference_is_what_the_curriculum_callback_does(seed):
     for measures, thresholds, min_len in _cases("lesson_schedule", seed):
         steps = np.round(measures * total).astype(int)  # measure "progress": steps / total
         curriculum = Curriculum(
+            tuple(range(len(thresholds) + 1)),
             thresholds=thresholds,
             min_lesson_length=min_len,
             total_steps=total,
@@ -44,7 +45,7 @@ def test_the_lesson_reference_is_what_the_curriculum_callback_does(seed):
             curriculum.step(int(s), 0.0)
         expected = ex10.ref_lesson_schedule(steps / total, thresholds, min_len)
         assert curriculum.lesson_log == expected.tolist()
-        assert len(set(expected)) == 3  # every case goes through all three lessons
+        assert len(set(expected)) == 4  # every case goes through all four lessons
 
 
 @pytest.mark.parametrize("seed", SEEDS)

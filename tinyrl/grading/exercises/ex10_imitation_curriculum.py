@@ -23,7 +23,7 @@ expert's, N pairs):
 The inputs make each named mistake show on every case: two action dimensions (so a mean
 over elements is not the mean over pairs), strengths far from 1, different numbers of expert
 and policy pairs, an epoch whose last minibatch is short, and a measure that touches a
-threshold unsmoothed before it jumps over both.
+threshold unsmoothed, rests between two, then jumps over the last.
 """
 
 import numpy as np
@@ -215,18 +215,22 @@ def _discriminator_ascent(z_expert, z_policy):
 
 # -- the curriculum ------------------------------------------------------------------------
 def lesson_inputs(rng):
-    """A measure that rises slowly, touches the first threshold once unsmoothed (the
-    smoothed value stays below it), then jumps above both thresholds."""
-    t1 = float(rng.uniform(0.25, 0.4))
-    t2 = float(t1 + rng.uniform(0.15, 0.3))
+    """Four lessons (three thresholds) and a measure that rises slowly, touches the first
+    threshold once unsmoothed (smoothed it stays below), stays between the first two
+    thresholds for a while, then jumps above the last one (where min_lesson_length binds)."""
+    t1 = float(rng.uniform(0.2, 0.3))
+    t2 = t1 + float(rng.uniform(0.2, 0.25))
+    t3 = t2 + float(rng.uniform(0.1, 0.2))
     min_len = int(rng.integers(3, 7))
-    n_low, n_high = int(rng.integers(10, 16)), int(rng.integers(3 * min_len, 4 * min_len))
+    n_low, n_mid = int(rng.integers(10, 16)), int(rng.integers(min_len + 3, 2 * min_len + 3))
+    n_high = int(rng.integers(3 * min_len, 4 * min_len))
     low = np.linspace(0.0, t1 - 0.12, n_low) + rng.uniform(-0.02, 0.02, n_low)
     touch = t1 + float(rng.uniform(0.003, 0.012))  # raw above t1, smoothed below
     back = t1 - float(rng.uniform(0.1, 0.15))
-    high = t2 + rng.uniform(0.15, 0.3, n_high)
-    measures = np.concatenate([low, [back, touch, back], high])
-    return measures, (t1, t2), min_len
+    mid = rng.uniform(t1 + 0.06, t2 - 0.06, n_mid)  # lesson 1 until the jump
+    high = t3 + rng.uniform(0.15, 0.3, n_high)
+    measures = np.concatenate([low, [back, touch, back], mid, high])
+    return measures, (t1, t2, t3), min_len
 
 
 def ref_lesson_schedule(measures, thresholds, min_lesson_length):
@@ -242,13 +246,17 @@ def ref_lesson_schedule(measures, thresholds, min_lesson_length):
     return np.array(out)
 
 
-def _schedule(measures, thresholds, min_len, *, smoothing=True, reset=True, skip=False, late=0):
+def _schedule(
+    measures, thresholds, min_len, *, smoothing=True, reset=True, skip=False, late=0, pick=None
+):
     lesson, smoothed, episodes, out = 0, 0.0, 0, []
     for m in measures:
         smoothed = 0.25 * smoothed + 0.75 * m if smoothing else m
         episodes += 1
         if lesson < len(thresholds) and episodes >= min_len + late:
-            while lesson < len(thresholds) and smoothed > thresholds[lesson]:
+            while (
+                lesson < len(thresholds) and smoothed > thresholds[lesson if pick is None else pick]
+            ):
                 lesson += 1
                 episodes = 0 if reset else episodes
                 if not skip:
@@ -271,6 +279,14 @@ def _skips_lessons(measures, thresholds, min_len):
 
 def _one_episode_late(measures, thresholds, min_len):
     return _schedule(measures, thresholds, min_len, late=1)
+
+
+def _first_threshold(measures, thresholds, min_len):
+    return _schedule(measures, thresholds, min_len, pick=0)
+
+
+def _last_threshold(measures, thresholds, min_len):
+    return _schedule(measures, thresholds, min_len, pick=-1)
 
 
 EXERCISE = Exercise(
@@ -489,6 +505,14 @@ EXERCISE = Exercise(
                     "end that completes its min_lesson_length-th episode (count the episode, "
                     "then compare)",
                     _one_episode_late,
+                ),
+                Mistake(
+                    "wrong_threshold",
+                    "your lessons are compared with the wrong threshold: lesson L ends "
+                    "when the smoothed measure passes thresholds[L], its own (the first "
+                    "threshold ends lesson 0, the second lesson 1, ...)",
+                    _first_threshold,
+                    also=(_last_threshold,),
                 ),
             ),
         ),

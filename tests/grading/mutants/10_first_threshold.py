@@ -1,0 +1,11 @@
+# expect: fails=lesson_schedule mistake=wrong_threshold
+# Every lesson is compared with thresholds[0]: lesson 1 ends as soon as min_lesson_length allows.
+def lesson_schedule(measures, thresholds, min_lesson_length):
+    lesson, smoothed, episodes, lessons = 0, 0.0, 0, []
+    for m in measures:
+        smoothed = 0.25 * smoothed + 0.75 * m
+        episodes += 1
+        if lesson < len(thresholds) and episodes >= min_lesson_length and smoothed > thresholds[0]:
+            lesson, episodes = lesson + 1, 0
+        lessons.append(lesson)
+    return np.array(lessons)
