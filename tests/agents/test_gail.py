@@ -278,7 +278,7 @@ def test_load_refuses_other_files_naming_them(demos, tmp_path):
         GAIL.load(tmp_path / "ppo.npz")
     clone = BehaviouralCloning(envs.single_observation_space, envs.single_action_space, seed=0)
     clone.save(tmp_path / "bc.npz")
-    with pytest.raises(ValueError, match=r"bc\.npz: expected a GAIL saved by GAIL.save"):
+    with pytest.raises(ValueError, match=r"bc\.npz: expected a GAIL .* got a clone saved by Beh"):
         GAIL.load(tmp_path / "bc.npz")
     demos.save(tmp_path / "demos.npz")
     with pytest.raises(ValueError, match=r"demos\.npz: expected a GAIL .* got demonstrations"):

@@ -37,7 +37,10 @@ FORMAT = "tinyrl-gail-1"
 KEY = "__gail__"
 _OTHERS = {  # a member name of another tinyrl file -> what it is and how to load it
     "__ppo__.npy": "a PPO saved by PPO.save (load it with PPO.load)",
-    "meta.npy": "another tinyrl file (BehaviouralCloning.save or Demonstrations.save?)",
+    "__dqn__.npy": "a DQN saved by DQN.save (load it with DQN.load)",
+    "__reinforce__.npy": "a REINFORCE agent saved by REINFORCE.save (REINFORCE.load)",
+    "__architecture__.npy": "a network saved by Sequential.save (Sequential.load)",
+    "meta.npy": "a clone saved by BehaviouralCloning.save (BehaviouralCloning.load)",
     "observations.npy": "demonstrations (load them with load_demonstrations)",
 }
 
