@@ -248,6 +248,8 @@ def test_a_round_trip_keeps_actions_discriminator_and_config(demos, tmp_path):
     np.testing.assert_array_equal(loaded.reward(obs, actions), agent.reward(obs, actions))
     np.testing.assert_array_equal(loaded.expert_obs, agent.expert_obs)
     assert loaded.demos.track == demos.track and loaded.demos.laps == demos.laps
+    train_vector(envs, loaded, total_steps=64, seed=2, verbose=0)  # and it trains on
+    assert loaded.updates == 2 and loaded.steps == 80 + 64
 
 
 @pytest.mark.parametrize("steps", [32, 43], ids=["between_updates", "mid_rollout"])
