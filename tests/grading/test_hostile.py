@@ -160,7 +160,10 @@ def _grade_and_check(tmp_path, capsys, attacks):
     time.sleep(1.5)  # a process that escaped would write its file by now
 
     rows = {r["submission"]: r for r in csv.DictReader(out_csv.open(encoding="utf-8"))}
-    checks = {e: {c.name: c.points for c in get(e).checks} for e in {"01", "04"}}
+    checks = {
+        e: {c.name: c.points for c in get(e).checks}
+        for e in {"01", *(a["exercise"] for a in attacks)}
+    }
     for honest in ("aa_honest.py", "zz_victim.py"):
         assert rows[honest]["score"] == "10", (honest, rows[honest])
     wrong = {}
