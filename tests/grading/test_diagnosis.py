@@ -51,12 +51,13 @@ def _cases(exercise_id, check, seed):
     return [tuple(check.inputs(rng)) for _ in range(check.cases)]
 
 
-@pytest.mark.parametrize(("exercise_id", "name"), CHECKS)
+DISCOUNTED = [(e, n) for e, n in CHECKS if "gamma" in _check(e, n).argument_names()]
+
+
+@pytest.mark.parametrize(("exercise_id", "name"), DISCOUNTED)  # only checks that take a gamma
 def test_a_check_with_a_discount_has_a_case_with_gamma_below_one(exercise_id, name):
     check = _check(exercise_id, name)
     names = check.argument_names()
-    if "gamma" not in names:
-        pytest.skip(f"{name} takes no gamma")
     for seed in (*SEEDS, 2, 3, 4):
         gammas = [case[names.index("gamma")] for case in _cases(exercise_id, check, seed)]
         assert min(gammas) < 1, f"{name}: every case has gamma = 1 for seed {seed}: {gammas}"
