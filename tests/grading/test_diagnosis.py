@@ -1,4 +1,4 @@
-"""Exercises 04-06 in the grader process, without a sandbox: every form of every known
+"""Exercises 04-06 and 10 in the grader process, without a sandbox: every form of every known
 mistake is the mistake :func:`~tinyrl.grading.feedback.diagnose` names on its own outputs,
 whatever the student id (the label must not depend on the seed), and every check whose
 function takes a discount has a case with gamma < 1 (gamma = 1 hides a forgotten one).
@@ -13,7 +13,7 @@ import pytest
 from tinyrl.grading.exercises import get
 from tinyrl.grading.feedback import CaseFailure, diagnose
 
-EXERCISE_IDS = ("04", "05", "06")
+EXERCISE_IDS = ("04", "05", "06", "10")
 SEEDS = (0, 1)  # student seeds, as derive_seed would give them
 CHECKS = [(e, c.name) for e in EXERCISE_IDS for c in get(e).checks]
 
@@ -51,12 +51,13 @@ def _cases(exercise_id, check, seed):
     return [tuple(check.inputs(rng)) for _ in range(check.cases)]
 
 
-@pytest.mark.parametrize(("exercise_id", "name"), CHECKS)
+DISCOUNTED = [(e, n) for e, n in CHECKS if "gamma" in _check(e, n).argument_names()]
+
+
+@pytest.mark.parametrize(("exercise_id", "name"), DISCOUNTED)  # only checks that take a gamma
 def test_a_check_with_a_discount_has_a_case_with_gamma_below_one(exercise_id, name):
     check = _check(exercise_id, name)
     names = check.argument_names()
-    if "gamma" not in names:
-        pytest.skip(f"{name} takes no gamma")
     for seed in (*SEEDS, 2, 3, 4):
         gammas = [case[names.index("gamma")] for case in _cases(exercise_id, check, seed)]
         assert min(gammas) < 1, f"{name}: every case has gamma = 1 for seed {seed}: {gammas}"
