@@ -19,19 +19,18 @@ def lecture_notebooks() -> list[pathlib.Path]:
     return sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 
 
-def exercises_of(stem: str) -> list[str]:
-    """The exercise notebooks of lecture ``stem`` (``"04_mdps"``), as stems, in id order.
+# Exercises that belong to a lecture of another number (the id "41": lecture 4, analysis 1;
+# see tinyrl/grading/exercises/ex41_policy_regimes.py). Every other exercise NN_topic is
+# lecture NN's. tests/test_docs.py checks that every exercise is linked from some lecture.
+FURTHER_EXERCISES = {"41": "04"}
 
-    ``exercises/NN_topic.ipynb`` is lecture NN's; an id that is no lecture's number and
-    starts with a lecture's digit is that lecture's further exercise ("41": lecture 4,
-    analysis 1; the convention of ``tinyrl/grading/exercises/ex41_policy_regimes.py``).
-    """
-    lectures = {p.stem[:2] for p in lecture_notebooks()}
-    number = stem[:2]
+
+def exercises_of(stem: str) -> list[str]:
+    """The exercise notebooks of lecture ``stem`` (``"04_mdps"``), as stems, in id order."""
     found = []
     for path in sorted((ROOT / "exercises").glob("[0-9][0-9]_*.ipynb")):
         eid = path.stem[:2]
-        if eid == number or (eid not in lectures and number[0] == "0" and eid[0] == number[1]):
+        if FURTHER_EXERCISES.get(eid, eid) == stem[:2]:
             found.append(path.stem)
     return found
 
