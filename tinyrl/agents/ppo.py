@@ -41,6 +41,14 @@ from tinyrl._checks import (
     config_from,
     fail,
 )
+from tinyrl.agents.gsde import (
+    sample_exploration_matrices,
+    sde_entropy,
+    sde_entropy_gradient,
+    sde_log_prob,
+    sde_log_prob_gradient,
+    sde_noise,
+)
 from tinyrl.agents.ppo_config import PPOConfig
 from tinyrl.agents.ppo_parts import RunningMeanStd, check_spaces, flat_parameters, make_network
 from tinyrl.agents.ppo_rollout import Rollout
@@ -245,8 +253,9 @@ class PPO:
     ----------
     policy, value : tinyrl.nn.MLP
         mu(s) (or the logits) of shape (batch, act_dim or n), and V(s) of shape (batch, 1).
-    log_std : ndarray of shape (act_dim,)
-        log sigma of the Gaussian policy (Box actions only).
+    log_std : ndarray of shape (act_dim,), or (features, act_dim) with gSDE
+        log sigma of the Gaussian policy (Box actions only); with ``sde_sample_freq`` set,
+        the sigma of the exploration matrices (:mod:`tinyrl.agents.gsde`).
     steps, updates : int
         Environment steps observed (all copies) and updates (rollouts learned from).
 
@@ -270,7 +279,13 @@ class PPO:
             [d, *c.hidden, self.spec.size], c.activation, 0.01, net_rng, dtype
         )
         self.value = make_network([d, *c.hidden, 1], c.activation, 1.0, net_rng, dtype)
-        log_std = np.full(0 if self.spec.discrete else self.spec.size, c.log_std_init)
+        if c.sde_sample_freq is not None and self.spec.discrete:
+            fail("sde_sample_freq", "None for Discrete actions", c.sde_sample_freq)
+        # log sigma: (act_dim,), or (features, act_dim) with gSDE (features: last hidden layer)
+        shape = (c.hidden[-1] if c.hidden else d, self.spec.size)
+        if c.sde_sample_freq is None:
+            shape = shape[1:] if not self.spec.discrete else (0,)
+        log_std = np.full(shape, c.log_std_init)
         # one vector of all weights and log sigma, one of their gradients (ppo_parts)
         self.theta, self.grad, self.log_std, self._dlog_std = flat_parameters(
             [self.policy, self.value], log_std
@@ -280,6 +295,7 @@ class PPO:
         self.steps = self.updates = 0
         self.num_envs = self.rollout = None  # set by the first observe_batch
         self._last_raw = None  # the unclipped Gaussian sample of the last act_batch
+        self._sde_matrices, self._sde_age = None, 0  # gSDE: E per copy, steps since drawn
 
     def __repr__(self):
         kind = "Discrete" if self.spec.discrete else "Box"
@@ -323,9 +339,27 @@ class PPO:
             cdf = np.cumsum(p / p.sum(axis=1, keepdims=True), axis=1)  # (N, n)
             a = (self.rng.random((len(out), 1)) > cdf).sum(axis=1)  # inverse-CDF sample
             return np.minimum(a, spec.size - 1) + spec.start
-        raw = out + np.exp(self.log_std) * self.rng.standard_normal(out.shape) if explore else out
+        if not explore:
+            raw = out
+        elif self.config.sde_sample_freq is None:
+            raw = out + np.exp(self.log_std) * self.rng.standard_normal(out.shape)
+        else:
+            raw = out + self._state_dependent_noise(len(out))
         self._last_raw = raw
         return np.clip(raw, spec.low, spec.high).astype(spec.dtype)
+
+    def _features(self):
+        """phi(s): the input of the policy's output (Dense) layer at its last forward, (B, F)."""
+        return next(layer for layer in reversed(self.policy.layers) if hasattr(layer, "W"))._x
+
+    def _state_dependent_noise(self, n):
+        """phi(s) E for n copies; each copy's E is redrawn every ``sde_sample_freq`` steps."""
+        E = self._sde_matrices
+        if E is None or len(E) != n or self._sde_age >= self.config.sde_sample_freq:
+            E = self._sde_matrices = sample_exploration_matrices(self.rng, self.log_std, n)
+            self._sde_age = 0
+        self._sde_age += 1
+        return sde_noise(self._features(), E)
 
     def act(self, obs, explore: bool = True):
         """One action for one observation (n_features,): an int, or an (act_dim,) array."""
@@ -417,6 +451,9 @@ class PPO:
         """(log pi(a|s) of shape (batch,), mean entropy) from the policy output ``out``."""
         if self.spec.discrete:
             return categorical_log_prob(out, actions), float(categorical_entropy(out).mean())
+        if self.config.sde_sample_freq is not None:  # phi of the forward that gave ``out``
+            phi = self._features()
+            return sde_log_prob(actions, out, phi, self.log_std), sde_entropy(phi, self.log_std)
         return gaussian_log_prob(actions, out, self.log_std), gaussian_entropy(self.log_std)
 
     def _policy_output_gradient(self, out, actions, dloss_dlogp):
@@ -425,6 +462,12 @@ class PPO:
         if self.spec.discrete:
             grad = dloss_dlogp[:, None] * categorical_log_prob_gradient(out, actions)
             return grad - beta / B * categorical_entropy_gradient(out), None
+        if self.config.sde_sample_freq is not None:
+            phi = self._features()
+            dmu, dlog_std = sde_log_prob_gradient(actions, out, phi, self.log_std, dloss_dlogp)
+            return dloss_dlogp[:, None] * dmu, dlog_std - beta * sde_entropy_gradient(
+                phi, self.log_std
+            )
         dmu, dlog_std = gaussian_log_prob_gradient(actions, out, self.log_std)  # (B, act_dim)
         return dloss_dlogp[:, None] * dmu, dloss_dlogp @ dlog_std - beta  # dH/dlog_std = 1
 
@@ -460,6 +503,7 @@ class PPO:
                 count += 1
         if c.normalize_obs:  # the statistics move only between rollouts
             self.obs_rms.update(ro.raw_obs.reshape(B, -1))
+        self._sde_matrices = None  # gSDE: each rollout starts with new matrices
         self.updates += 1
         return {**{k: v / count for k, v in sums.items()}, "lr": self.optimizer.lr}
 

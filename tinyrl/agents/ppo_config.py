@@ -67,6 +67,7 @@ class PPOConfig:
     normalize_rewards: bool = False  # rewards divided by the running std of the return
     max_grad_norm: float | None = 0.5  # clip the global gradient norm (None: no clipping)
     log_std_init: float = 0.0  # initial log sigma of the Gaussian policy
+    sde_sample_freq: int | None = None  # gSDE: noise phi(s) E, E redrawn every k steps (gsde.py)
     dtype: str = "float64"  # "float64" or "float32"
 
     @classmethod
@@ -164,4 +165,8 @@ class PPOConfig:
             ),
         )
         set_("log_std_init", check_number("log_std_init", self.log_std_init, low=-20, high=5))
+        set_(
+            "sde_sample_freq",
+            check_int("sde_sample_freq", self.sde_sample_freq, low=1, allow_none=True),
+        )
         check_choice("dtype", self.dtype, ("float32", "float64"))
