@@ -116,17 +116,21 @@ ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
 plt.show()
 
 # %% [markdown]
-# **What you should see:** the 72-state table climbs first and fastest; the 2,592-state
-# table climbs too, more slowly; the 41,472-state table stays at a random policy's returns,
-# and the printout shows that it has not even visited most of its states: every state must
-# be learned on its own. In a check of seed 0 alone (the author's; the 5-seed cell above
-# has not yet been run in full mode), the mean return per 100 episodes was 64, 436, 493,
-# 474, 499, 500 for 72 states (94% visited), 22, 35, 88, 184, 244, 274 for 2,592 (44%
-# visited) and 21-25 throughout for 41,472 (6.5% visited). A network does better because
-# nearby states get nearby Q values for free: it *generalises*. (With notebook 5's
-# per-episode decay for every size instead, the earlier version of this cell, the finer
-# tables stayed near a random policy's returns, 45 and 16: that showed that a schedule
-# tuned for 72 states stops exploring too early for 41,472, not how fast each table learns.)
+# **What you should see** (median of 5 seeds, the band holds the middle three): the 72-state
+# table climbs first, to about 150 by episode 100, stays between 110 and 150 until about
+# episode 400 and then jumps to about 480; the means of its last 100 episodes per seed are
+# 500, 489, 478, 413 and 471, and a 25-episode mean first reached 475 at episodes 143, 419,
+# 432, 532 and 569. The 2,592-state table starts climbing only around episode 200, but
+# steadily (between episodes 280 and 400 its median is mostly above the 72-state plateau)
+# and ends at 266-448 (median 355), still climbing: one of its 5 seeds reached a 25-episode
+# mean of 475. The 41,472-state table stays at a random policy's returns (20-25 in every 100
+# episodes of every seed), and the printout shows that it has visited only 5.7% of its
+# states (2,592: 34.8%, 72: 97.8%): every state must be learned on its own, so the finer the
+# table, the more experience it needs. A network does better because nearby states get
+# nearby Q values for free: it *generalises*. (With notebook 5's per-episode decay for every
+# size instead, the earlier version of this cell, the finer tables stayed near a random
+# policy's returns, 45 and 16: that showed that a schedule tuned for 72 states stops
+# exploring too early for 41,472, not how fast each table learns.)
 
 # %% [markdown]
 # ## The Q-network
@@ -348,15 +352,19 @@ plt.show()
 
 # %% [markdown]
 # **What you should see:** on the left, the median greedy return over the 5 seeds (the
-# band holds the middle three) wanders between 100 and 300 for the first 30,000 steps, then
-# climbs to the 500-step limit (above the dashed 475). In the last full run of this
-# notebook with seeds 0-2 every seed got there between 32,500 and 42,500 steps. Learning is
+# band holds the middle three) wanders between about 120 and 250 for the first 30,000
+# steps, then climbs to the 500-step limit (above the dashed 475): the first evaluation of
+# 475 or more came at 32,500 steps for seeds 0 and 3, 37,500 for seed 2, 42,500 for seed 1
+# and 45,000 for seed 4, and the median held 500 from 37,500 to 47,500 steps. Learning is
 # not monotone: seed 0 scored 500 at 32,500 steps, fell to 128, held 500 from 37,500 to
-# 47,500 and fell again to about 120 in the last evaluation, one of DQN's known
-# instabilities (the printout above shows each seed's final 100-episode mean). That is why
-# `tinyrl train dqn` stops as soon as an evaluation solves the task and keeps that network.
-# On the right, the training episodes lag behind the greedy ones (they still take random
-# actions with $\epsilon = 0.04$) and swing with the same instabilities.
+# 47,500 and fell to 118 in the last evaluation; seed 4 scored 500 once, at 45,000, and
+# ended at 127. Only 2 of the 5 seeds (1 and 2) kept all of their last three evaluations
+# above 475, and the final greedy means over 100 episodes (the printout) were 119, 500,
+# 500, 458 and 130: one of DQN's known instabilities. That is why `tinyrl train dqn` stops
+# as soon as an evaluation solves the task and keeps that network. On the right, the
+# training episodes (they still take random actions with $\epsilon = 0.04$) climb to about
+# 200-250 by 10,000 steps, sink back to about 150 and rise again only after 35,000 steps,
+# with the same swings.
 
 # %% [markdown]
 # ## Ablation: without replay, without a target network
@@ -408,6 +416,7 @@ plot_evaluations(
     axes[0],
     "Ablation on CartPole-v1: the target network",
 )
+axes[0].set(xlabel="")  # the axes share the bottom one's step axis
 plot_evaluations(
     {name: runs for name, runs in ablation_runs.items() if "replay" in name},
     axes[1],
@@ -417,20 +426,26 @@ plt.tight_layout()
 plt.show()
 
 # %% [markdown]
-# **What to look at:** one good evaluation proves little; compare whether the median
-# *stays* above 475, and the printed fraction of seeds whose last three evaluations all
+# **What you should see:** one good evaluation proves little; look at whether the median
+# *stays* above 475, and at the printed fraction of seeds whose last three evaluations all
 # solved the task. Top: without a target network the Q values chase their own moving
-# targets; in the last (2-seed) full run of this notebook both seeds touched 500 and then
-# collapsed (to below 70 and near 100). Bottom: the two replay variants differ only in the
-# memory the batches are drawn from, with the same gradient steps and the same average
-# reuse of every transition, so the gap between them, whichever way it goes, is the effect
-# of replay alone. Do not expect a landslide on CartPole: in the author's check of seed 0
-# alone (the 5-seed cell above has not yet been run in full mode by the author), the
-# replay variant scored 500 at 22,500 steps, collapsed to 11-46 between 27,500 and 32,500,
-# and ended at 500; the no-replay variant climbed more slowly but steadily and held 500 in
-# its last four evaluations. On CartPole, whose states are few and similar, a batch of the
-# last 64 moves may do less harm than on Atari (the DQN paper's case, not measured here);
-# one seed decides nothing, which is why the cell runs five.
+# targets. 4 of the 5 seeds touched 500 (the fifth peaked at 387) but none held it: their
+# last evaluations were 37, 100, 133, 127 and 151, the median stays between about 120 and
+# 175 after 27,500 steps, and no seed ends solved, against 2 of 5 (40%) with the target
+# network. Bottom: this run contradicts the textbook's expectation. With the same gradient
+# steps and the same average reuse of every transition, the variant *without* replay did
+# better: its median climbed slowly but steadily and was 500 in the last three evaluations,
+# every seed reached 499 or 500, the last evaluations were 500, 332, 500, 317 and 500, and 2
+# of 5 seeds ended solved. With replay, 4 of 5 seeds reached 475 early (at 12,500 to 25,000
+# steps), then collapsed (seed 0 recovered to 500 in its last two evaluations): the median
+# stays at or below 200 after 27,500 steps, the last evaluations were 500, 14, 9, 30 and
+# 115, and no seed ends solved. One thing both variants share may matter: with 2 gradient
+# steps every 4 environment steps, the target network, copied every 10 environment steps, is
+# at most 5 gradient steps old (the default holds it through a burst of 128), so both learn
+# with an almost moving target, the top panel's failure mode. Why old transitions hurt in
+# that setting was not measured here. On CartPole, whose states are few and similar, a batch
+# of the last 64 moves is not the handicap it is on Atari (the DQN paper's case, not
+# measured here): five seeds of one setting show what happens here, not a law.
 
 # %% [markdown]
 # ## Watch the learned policy
