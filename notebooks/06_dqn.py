@@ -442,10 +442,13 @@ plt.show()
 # 115, and no seed ends solved. One thing both variants share may matter: with 2 gradient
 # steps every 4 environment steps, the target network, copied every 10 environment steps, is
 # at most 5 gradient steps old (the default holds it through a burst of 128), so both learn
-# with an almost moving target, the top panel's failure mode. Why old transitions hurt in
-# that setting was not measured here. On CartPole, whose states are few and similar, a batch
-# of the last 64 moves is not the handicap it is on Atari (the DQN paper's case, not
-# measured here): five seeds of one setting show what happens here, not a law.
+# with an almost moving target, the top panel's failure mode. With the target held for 128
+# gradient steps instead (add `target_update_interval=256` to `evenly`: the same 5 seeds,
+# measured by the author outside this run), the order flipped: replay ended solved on 2 of 5
+# seeds (seeds 3 and 4 held 500 from 37,500 and 35,000 steps on) and no replay on none (its
+# last evaluations 500, 204, 143, 179 and 436). In these runs replay helped only together
+# with a target that stays put; five seeds of two settings show what happens on CartPole,
+# not a law.
 
 # %% [markdown]
 # ## Watch the learned policy
