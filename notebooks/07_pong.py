@@ -180,9 +180,10 @@ print(
 #
 # The talk plays until 20,000 moves are collected, then takes one RMSprop step. tinyrl plays
 # 50 games at once (`VectorPong`, one NumPy batch), collects 5,000 moves per update, and
-# stops once the agent has won more than half of the points of its last 10 games. This cell
-# is exactly `tinyrl train reinforce Pong-v0 --seed 11` (FULL mode; FAST mode trains for a
-# few seconds).
+# stops once the agent has won more than half of the points of its last 10 games *and* at
+# least 55% of the points of 10 fresh games (a confirmation, retried every 10 games). This
+# cell is `tinyrl train reinforce Pong-v0 --seed 11` with a budget of 5 million moves (FULL
+# mode; FAST mode trains for a few seconds).
 
 # %%
 start = time.perf_counter()
@@ -198,50 +199,69 @@ if len(run.won):
 # %% [markdown]
 # ## Three fresh seeds
 #
-# The same job on seeds 11, 12 and 13 (none of them used while choosing the settings: those
+# The same job on seeds 32, 33 and 34 (none of them used while choosing the settings: those
 # were tuned on seed 0), saved by `tinyrl train reinforce Pong-v0 --seed S` and shipped in
-# `tinyrl/data/pong_reinforce_seeds.json`:
+# `tinyrl/data/pong_reinforce_seeds.json`. "10 fresh games" are the job's own evaluation,
+# games no confirmation played:
 
 # %%
 results = json.loads((resources.files("tinyrl.data") / "pong_reinforce_seeds.json").read_text())
 for r in results["runs"]:
     beaten = (
-        f"beat the opponent after {r['beaten_at_moves'] / 1e6:.2f} M moves, "
-        f"{r['beaten_at_seconds'] / 60:.1f} min"
+        f"stopped after {r['beaten_at_moves'] / 1e6:.2f} M moves "
+        f"({len(r['confirmations'])} confirmations played)"
         if r["beaten_at_moves"]
-        else f"did not beat it in {r['moves'] / 1e6:.2f} M moves ({r['train_time'] / 60:.1f} min)"
+        else f"did not stop in {r['moves'] / 1e6:.2f} M moves ({r['train_time'] / 60:.1f} min)"
     )
-    evaluation = "not evaluated" if r["eval_fraction"] is None else f"{r['eval_fraction']:.0%}"
+    evaluation = "not evaluated" if r["eval_fraction"] is None else f"{r['eval_fraction']:.1%}"
     print(f"seed {r['seed']}: {beaten}; 10 fresh games: {evaluation} of the points won")
 plot_points_per_game(
     [np.array(r["won"]) for r in results["runs"]],
     [np.array(r["lengths"]) for r in results["runs"]],
     labels=[f"seed {r['seed']}" for r in results["runs"]],
-    title="REINFORCE on Pong-v0 (40x40 frame differences), 3 seeds",
+    title="REINFORCE on Pong-v0 (40x40 frame differences), 3 fresh seeds",
 )
+plt.show()
+
+# %%
+confirmations = [np.array([f for _, f in r["confirmations"]]) for r in results["runs"]]
+fig, ax = plt.subplots(figsize=(7, 3))
+for r, f in zip(results["runs"], confirmations):
+    ax.plot(np.arange(1, len(f) + 1), 100 * f, marker=".", label=f"seed {r['seed']}")
+ax.axhline(55, color="0.4", ls="--", label="55%: stop")
+ax.axhline(50, color="0.7", ls=":", label="50%: even")
+ax.set(xlabel="confirmation (10 fresh games each)", ylabel="points won (%)")
+ax.set_title("Every confirmation played before the run stopped")
+ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
 plt.show()
 
 # %% [markdown]
 # **What you should see:** all three seeds climb from about 3 points per game (the random
-# start) to half the points, the mean of the three crossing 10.5 points per game after about
-# 1.5 million moves, and each run stops when its last 10 games hold more points won than
-# lost: seed 11 after 3.04 M moves (32 min), seed 12 after 2.35 M (27 min), seed 13 after
-# 2.70 M (30 min). Those minutes are wall-clock time with the three seeds running at once on
-# a shared, busy 2-core machine (about 1,400 moves/s each); alone they would take less.
+# start) to 17-20 and flatten there. A game ends when one side has 21, so an agent that
+# plays even scores about 19-21 a game, whether it wins or loses it; the curves approach
+# that line but do not sit on it. The stop rule fired after 5.33 M
+# moves (seed 32), 1.98 M (seed 33) and 4.55 M (seed 34): 691, 267 and 595 s of CPU, that
+# is 4 to 12 minutes on one idle core (the wall-clock times in the file are longer: other
+# jobs shared the machine).
 #
-# Be careful with "beaten": a 10-game window is a noisy test, and the run stops on its first
-# lucky streak. Ten *fresh* games per agent (`play_games(agent, 10, seed=20_000)`) say:
+# The second plot says what the stop rule measured. Confirmations hover around 50% (seed
+# 32 played 37 of them, from 45% to 55%), and the run stops on the first one that reaches
+# 55%. Ten games hold about 370 points, so one fraction has a standard error of about 2.6
+# points; retrying a test until it passes picks a lucky draw. The evaluation games, played
+# after the stop, say where the agents really are:
 #
-# | seed | sampled moves (as trained) | most likely move (argmax) |
-# | --- | --- | --- |
-# | 11 | 155 won, 208 lost: 42.7% | 171 won, 186 lost: 47.9% |
-# | 12 | 163 won, 183 lost: 47.1% | 192 won, 162 lost: 54.2% (7 games of 10 won) |
-# | 13 | 165 won, 197 lost: 45.6% | 210 won, 159 lost: 56.9% (10 games of 10 won) |
+# | seed | job's 10 fresh games (sampled) | 10 more games, sampled (`play_games(agent, 10, seed=20_000)`) | the same, most likely move (argmax) |
+# | --- | --- | --- | --- |
+# | 32 | 175 won, 190 lost: 47.9% | 178-185: 49.0%, 4 games of 10 won | 177-179: 49.7%, 5 of 10 |
+# | 33 | 187-190: 49.6% | 194-168: 53.6%, 7 of 10 | 200-161: 55.4%, 7 of 10 |
+# | 34 | 193-192: 50.1% | 198-159: 55.5%, 8 of 10 | 208-163: 56.1%, 9 of 10 |
 #
-# So after 27 to 32 minutes the agents play the opponent about even: the sampling policy
-# wins 43-47% of the points, and its argmax beats the opponent on two seeds of three. The
-# curves are still rising when they stop; a longer run (`stop_when_beaten=False`) keeps
-# improving.
+# So the agents play the tracking opponent about even: over 20 fresh games each, seed 32
+# wins 48.5% of the points, seed 33 51.6%, seed 34 52.7%. REINFORCE learns the game in
+# minutes, but at these settings it does not reliably *beat* this opponent; seed 32's
+# curve shows the plateau (it played 2.8 million moves more than seed 33 for no gain). An
+# earlier stop rule (confirmation needing only more than half) stopped seed 31 at 50.8% on
+# its 13th try; its evaluation then won 47.3%.
 
 # %% [markdown]
 # ## Why this takes minutes and Karpathy's took days

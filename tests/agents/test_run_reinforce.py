@@ -19,7 +19,8 @@ def test_the_command(tmp_path, capsys):
     assert main(["train", "reinforce", "Pong-v0", "--steps", "3000", "--quiet",
                  "--out", str(tmp_path)]) == 0  # fmt: skip
     out = capsys.readouterr().out
-    assert "REINFORCE on Pong-v0: did not beat the opponent in 3,000 moves" in out
+    assert "REINFORCE on Pong-v0: the stop rule did not fire in 3,000 moves" in out
+    assert "the opponent is not beaten" in out
     assert (tmp_path / "model.npz").exists()
     result = json.loads((tmp_path / "result.json").read_text())
     assert result["finished"] and result["moves"] > 0 and 0 <= result["eval_fraction"] < 0.5
@@ -56,3 +57,17 @@ def test_a_confirm_fraction_outside_half_to_one_names_itself(bad):
 
     with pytest.raises((ValueError, TypeError), match="confirm_fraction"):
         train_reinforce(steps=10, confirm_fraction=bad, verbose=0)
+
+
+def test_the_summary_takes_its_verdict_from_the_evaluation_not_the_stop_rule():
+    from tinyrl.agents.history import History
+    from tinyrl.agents.run_reinforce import REINFORCERun
+
+    def run(eval_won, eval_lost):
+        return REINFORCERun(None, History(), np.zeros(0), np.zeros(0), (5000, 9.0),
+                            np.array(eval_won), np.array(eval_lost), 9.0)  # fmt: skip
+
+    stopped_but_even = run([21, 17], [19, 21]).summary()  # 38-40: the stop rule was lucky
+    assert "stop rule fired after 5,000 moves" in stopped_but_even
+    assert stopped_but_even.endswith("(48.7%): the opponent is not beaten")
+    assert run([21, 21], [19, 18]).summary().endswith("(53.2%): the opponent is beaten")

@@ -33,7 +33,7 @@ from tinyrl.envs import VectorPong
 
 __all__ = ["REINFORCERun", "train_reinforce", "points_per_game", "play_games", "DEFAULT_STEPS"]
 
-DEFAULT_STEPS = 8_000_000  # moves; the 3 fresh seeds of notebook 07 beat the opponent sooner
+DEFAULT_STEPS = 8_000_000  # moves; the 3 fresh seeds of notebook 07 stopped after 2-5.3 M
 # The job's REINFORCE settings (notebook 07). The dense first layer (sparse_input=False) is
 # 1.27x faster here than the sparse one on 40x40 frame differences (60,000 moves: 7.5 s
 # against 9.5 s of CPU); the two compute the same thing (tests/agents/test_reinforce_sparse.py).
@@ -105,16 +105,21 @@ class REINFORCERun:
         return float(self.eval_won.sum() / max(self.eval_won.sum() + self.eval_lost.sum(), 1))
 
     def summary(self) -> str:
+        """One line: when the stop rule fired (if it did), and the evaluation's verdict.
+
+        The verdict is the evaluation's alone: the stop rule retries its confirmation, so
+        the confirmation that stopped the run is a lucky draw more often than not."""
         moves = self.history.total_steps
         when = (
-            f"beat the opponent after {self.beaten_at[0]:,} moves ({self.beaten_at[1]:.0f} s)"
+            f"the stop rule fired after {self.beaten_at[0]:,} moves ({self.beaten_at[1]:.0f} s)"
             if self.beaten_at
-            else f"did not beat the opponent in {moves:,} moves ({self.train_time:.0f} s)"
+            else f"the stop rule did not fire in {moves:,} moves ({self.train_time:.0f} s)"
         )
+        won, lost = self.eval_won.sum(), self.eval_lost.sum()
+        verdict = "the opponent is beaten" if won > lost else "the opponent is not beaten"
         return (
             f"REINFORCE on Pong-v0: {when}; {len(self.eval_won)} evaluation games: "
-            f"{self.eval_won.sum():.0f} points won, {self.eval_lost.sum():.0f} lost "
-            f"({self.eval_fraction:.1%})"
+            f"{won:.0f} points won, {lost:.0f} lost ({self.eval_fraction:.1%}): {verdict}"
         )
 
 

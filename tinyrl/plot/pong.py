@@ -64,11 +64,12 @@ def plot_points_per_game(runs, lengths=None, *, window: int = 10, labels=None, a
         on_grid = np.stack([np.interp(grid, x, c) for x, c in zip(xs, curves)])  # (seeds, 200)
         ax.fill_between(grid, on_grid.min(0), on_grid.max(0), alpha=0.2, label="min-max of seeds")
         ax.plot(grid, on_grid.mean(0), color="k", lw=2, label=f"mean of {len(runs)} seeds")
-    ax.axhline(21, color="tab:green", ls=":", lw=1)
-    ax.axhline(10.5, color="tab:red", ls="--", lw=1, label="half the points of a 21-point game")
+    # A game ends at 21: the winner has 21, so an agent that plays even scores about 19-21
+    # a game, won or lost (10.5 would be a game lost 10-21, not half of its points).
+    ax.axhline(21, color="tab:green", ls=":", lw=1, label="21: the game won")
     ax.set_ylabel(f"points won per game\n(moving average of {window} games)")
     ax.set_ylim(0, 22)
-    ax.legend(fontsize=8, loc="upper left")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1))
     if title:
         ax.set_title(title, fontsize=10)
     return ax
