@@ -10,7 +10,8 @@ the same hyper-parameters, read from that preset: 4 copies of Pendulum-v1 in Gym
 ``SyncVectorEnv`` / SB3's ``DummyVecEnv``, the preset's steps per update, minibatch size,
 epochs, gamma, lambda, clip range, entropy and value weights, gradient-norm clip,
 learning rate decaying linearly to 0, the same 64-64 tanh networks for policy and value
-(separate, orthogonally initialised, log sigma starting at 0, Adam with eps 1e-5);
+(separate, orthogonally initialised, log sigma starting at 0, Adam with eps 1e-5), and the
+preset's state-dependent exploration (gSDE, ``use_sde=True, sde_sample_freq=4``);
 observations and rewards normalised by running statistics (SB3: ``VecNormalize`` with the
 preset's gamma). Both train for ``--steps`` environment steps, one after the other in the
 same process (one BLAS / torch thread each), and are then evaluated greedily on 20 episodes
@@ -27,6 +28,7 @@ tinyrl 16.3 s (16.8 s CPU, with its final evaluation) vs SB3 72.7 s (55.8 s CPU)
 steps: tinyrl -1061.6 / -942.1, SB3 -809.5 / -658.2: at this budget SB3 had learned more on
 both seeds (one difference: SB3 normalises observations with statistics updated at every
 step, tinyrl from the second rollout on). The 200k-step, 5-seed comparison was not run.
+(Those numbers are from before the preset used gSDE; they were not measured again.)
 
 **Throughput** (``--throughput``): environment steps per second of collecting experience with
 tinyrl's PPO (``act_batch`` on a batch of observations, then a vector step), on Pendulum-v1 in
@@ -93,6 +95,8 @@ def run_sb3(seed, steps, c: PPOConfig):
         vf_coef=c.vf_coef,
         max_grad_norm=c.max_grad_norm,
         learning_rate=lambda remaining: c.lr * remaining,  # linear to 0, as tinyrl's
+        use_sde=c.sde_sample_freq is not None,  # gSDE, features detached in both
+        sde_sample_freq=c.sde_sample_freq or -1,
         policy_kwargs=dict(
             net_arch=dict(pi=list(c.hidden), vf=list(c.hidden)),
             activation_fn=torch.nn.Tanh,

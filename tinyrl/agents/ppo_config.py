@@ -110,15 +110,16 @@ class PPOConfig:
     def pendulum(cls, **overrides) -> PPOConfig:
         """A configuration for gymnasium's Pendulum-v1, with 4 copies (``num_envs=4``).
 
-        rl-baselines3-zoo's Pendulum-v1 PPO entry without its state-dependent exploration
-        (gSDE): 1024 steps per copy per update, minibatches of 64, 10 epochs, gamma 0.9,
-        lambda 0.95, lr 1e-3 decaying linearly, no entropy bonus; observations normalised.
-        Chosen on seeds 0 and 1 at 100k steps: with rewards also scaled
-        by the running std of the return, seed 1 stalled near -650; without, it reached
-        -211 (8 copies of 256 steps instead: -228; lr 3e-4: -235). On fresh seeds 11-15,
-        with a 200k-step budget, 3 of 5 reached a 20-episode greedy mean of -200 (seeds 13,
-        14, 12 after 80k, 90k, 150k steps); seeds 11 and 15 stayed on a plateau near -570
-        and -590 from 50k steps on.
+        rl-baselines3-zoo's Pendulum-v1 PPO entry: 1024 steps per copy per update,
+        minibatches of 64, 10 epochs, gamma 0.9, lambda 0.95, lr 1e-3 decaying linearly, no
+        entropy bonus, and its state-dependent exploration (gSDE, matrices redrawn every 4
+        steps: :mod:`tinyrl.agents.gsde`); observations normalised (zoo: not).
+        Without gSDE, on fresh seeds 11-15 with a 200k-step budget, 3 of 5 reached a
+        20-episode greedy mean of -200; the others stayed on a plateau near -570 and -590
+        from 50k steps on, and so did tuning seed 4 whatever else changed (log_std_init
+        -0.5, ReLU, 16 copies of 100 steps, an entropy bonus, scaled rewards). With gSDE,
+        tuning seeds 0-2 reach -200 after 30-40k steps and seed 4 leaves its plateau
+        (-217 after 200k).
         """
         pendulum = dict(
             buffer_size=4096,
@@ -128,6 +129,7 @@ class PPOConfig:
             lam=0.95,
             lr=1e-3,
             beta=0.0,
+            sde_sample_freq=4,
         )
         return cls(**{**pendulum, **overrides})
 
