@@ -154,7 +154,7 @@ def test_training_run_shows_the_evaluations_at_the_episode_they_followed(evaluat
     history = evaluated_run
     ax = plot_training_run(history, window=5, eval_episodes=3, title="Q on 4x3")
     assert [t.get_text() for t in ax.get_legend().get_texts()] == [
-        "training episodes (epsilon-greedy)",
+        "training episodes (exploring)",
         "greedy evaluation (3 episodes)",
     ]
     smoothed, raw, evaluations = ax.get_lines()

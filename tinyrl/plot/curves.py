@@ -189,8 +189,9 @@ def plot_training_run(
 ):
     """One run's training returns beside its greedy evaluations (the figure of ``tinyrl train``).
 
-    The moving average of the training episodes' returns (epsilon-greedy, so below what the
-    policy can do), and each periodic greedy evaluation as a point at the episode it followed.
+    The moving average of the training episodes' returns (exploring: epsilon-greedy or sampled
+    actions, so below what the policy can do), and each periodic greedy evaluation as a
+    point at the episode it followed.
 
     Parameters
     ----------
@@ -211,7 +212,7 @@ def plot_training_run(
     window = check_int("window", window, low=1)
     eval_episodes = check_int("eval_episodes", eval_episodes, low=1)
     ax = plot_learning_curves(
-        {"training episodes (epsilon-greedy)": history}, window=window, title=title, ax=ax
+        {"training episodes (exploring)": history}, window=window, title=title, ax=ax
     )
     # the episode after which each evaluation ran: the first whose end reaches its step
     if len(history.eval_steps):  # no evaluations: no empty legend entry
