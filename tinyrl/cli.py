@@ -265,6 +265,32 @@ def _run_train(args) -> int:
     return 0
 
 
+# -- tinyrl race (issue 17) ---------------------------------------------------------------
+def _race_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        default=os.path.join("runs", "race"),
+        help="output folder (default runs/race)",
+    )
+    p.add_argument("--seeds", help="car seeds, e.g. 100-104 or 100,101 (default 100-104)")
+    p.add_argument("--steps", type=_positive_int, help="training steps per car (default 150000)")
+    p.add_argument("--laps", type=_positive_int, help="laps per race (default 7)")
+    p.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")
+    p.add_argument("--fast", action="store_true", help="a tiny run (also TINYRL_FAST=1)")
+    p.add_argument("--load", metavar="DIR", help="remake table and figures from DIR/laps.csv")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+
+
+def _run_race(args) -> int:
+    from tinyrl.agents.run_race import run_command
+
+    options = vars(args).copy()
+    for name in ("command", "func"):
+        options.pop(name, None)
+    return run_command(**options)
+
+
 @dataclass(frozen=True)
 class Subcommand:
     """One row of the table: ``tinyrl NAME ...``."""
@@ -315,6 +341,16 @@ SUBCOMMANDS = (
         "REINFORCE on Pong-v0 from 50 games at once, until it wins more points than it loses.",
         _train_arguments,
         _run_train,
+    ),
+    Subcommand(
+        "race",
+        "the racing thesis's RL / IL / CL comparison: table (CSV) and figures",
+        "Train 5 cars each of PPO (RL), GAIL (IL) and PPO through the curriculum (CL) on "
+        "RaceTrack-v0's seen tracks, race them and the scripted driver 7 laps of 3 seen and "
+        "3 unseen tracks, and write DIR/table.csv, DIR/laps.csv and the figures "
+        "(tinyrl.agents.race_study). About 25 min of CPU; --fast is a check that it runs.",
+        _race_arguments,
+        _run_race,
     ),
 )
 

@@ -38,7 +38,14 @@ from tinyrl.agents.run_ppo import PRESETS
 from tinyrl.agents.vector_training import train_vector
 from tinyrl.envs import VectorRaceTrack
 
-__all__ = ["ALGORITHMS", "ImitationRun", "train_imitation", "check_env_id", "run_command"]
+__all__ = [
+    "ALGORITHMS",
+    "ImitationRun",
+    "train_imitation",
+    "train_driver",
+    "check_env_id",
+    "run_command",
+]
 
 ALGORITHMS = ("bc", "gail", "curriculum")
 ENV_ID = "RaceTrack-v0"
@@ -105,43 +112,11 @@ def train_imitation(
     check_choice("algorithm", algorithm, ALGORITHMS)
     check_env_id(env_id)
     seed = check_int("seed", seed, low=0)
-    preset, default_envs, default_steps, train_kwargs, _ = PRESETS[ENV_ID]
-    extras, history = {}, None
     out = None if out is None else pathlib.Path(out)
     start = time.perf_counter()
-    if algorithm == "bc":
-        if steps is not None:
-            fail("steps", "None for bc (it learns from the recording, not from env steps)", steps)
-        demos = record_demonstrations(noise=BC_NOISE, seed=seed)
-        env = VectorRaceTrack(1)
-        driver = BehaviouralCloning(
-            env.single_observation_space, env.single_action_space, seed=seed
-        )
-        fit = driver.fit(demos, verbose=verbose)
-        extras.update(pairs=len(demos), best_epoch=fit.best_epoch, val_loss=min(fit.val_loss))
-    else:
-        steps = check_int("steps", default_steps if steps is None else steps, low=1)
-        num_envs = check_int("num_envs", default_envs if num_envs is None else num_envs, low=1)
-        envs = VectorRaceTrack(num_envs, **train_kwargs)
-        spaces = envs.single_observation_space, envs.single_action_space
-        config = preset(total_steps=steps)
-        callbacks = ()
-        if algorithm == "gail":
-            demos = record_demonstrations(seed=seed)
-            driver = GAIL(*spaces, demos, config=config, seed=seed)
-            agent = driver
-        else:
-            demos = None
-            curriculum = Curriculum(total_steps=steps)
-            curriculum.apply(envs)
-            callbacks = (curriculum,)
-            driver = agent = PPO(*spaces, config=config, seed=seed)
-        history = train_vector(
-            envs, agent, total_steps=steps, seed=seed, callbacks=callbacks, verbose=verbose
-        )
-        if algorithm == "curriculum":
-            extras["switches"] = [list(s) for s in curriculum.switches]
-        extras["steps"] = history.total_steps
+    driver, history, demos, extras = train_driver(
+        algorithm, steps=steps, seed=seed, num_envs=num_envs, verbose=verbose
+    )
     train_time = time.perf_counter() - start
     races = race_table(
         driver, list(RACE_TRACKS), laps=race_laps, seed=seed, max_lap_steps=max_lap_steps
@@ -161,6 +136,50 @@ def train_imitation(
         }
         (out / "result.json").write_text(json.dumps(result, indent=1, default=float))
     return ImitationRun(algorithm, driver, races, history, train_time, out, extras)
+
+
+def train_driver(algorithm, *, steps=None, seed=0, num_envs=None, verbose=0):
+    """Record and train one driver of ``algorithm`` (one of :data:`ALGORITHMS`, or "ppo":
+    PPO alone on the same preset): ``(driver, History or None, Demonstrations or None,
+    extras)``. :func:`train_imitation` and the comparison study
+    (:mod:`tinyrl.agents.race_study`) train their cars through it."""
+    check_choice("algorithm", algorithm, ALGORITHMS + ("ppo",))
+    seed = check_int("seed", seed, low=0)
+    preset, default_envs, default_steps, train_kwargs, _ = PRESETS[ENV_ID]
+    extras, history, demos = {}, None, None
+    if algorithm == "bc":
+        if steps is not None:
+            fail("steps", "None for bc (it learns from the recording, not from env steps)", steps)
+        demos = record_demonstrations(noise=BC_NOISE, seed=seed)
+        env = VectorRaceTrack(1)
+        driver = BehaviouralCloning(
+            env.single_observation_space, env.single_action_space, seed=seed
+        )
+        fit = driver.fit(demos, verbose=verbose)
+        extras.update(pairs=len(demos), best_epoch=fit.best_epoch, val_loss=min(fit.val_loss))
+        return driver, history, demos, extras
+    steps = check_int("steps", default_steps if steps is None else steps, low=1)
+    num_envs = check_int("num_envs", default_envs if num_envs is None else num_envs, low=1)
+    envs = VectorRaceTrack(num_envs, **train_kwargs)
+    spaces = envs.single_observation_space, envs.single_action_space
+    config = preset(total_steps=steps)
+    callbacks = ()
+    if algorithm == "gail":
+        demos = record_demonstrations(seed=seed)
+        driver = GAIL(*spaces, demos, config=config, seed=seed)
+    else:
+        driver = PPO(*spaces, config=config, seed=seed)
+        if algorithm == "curriculum":
+            curriculum = Curriculum(total_steps=steps)
+            curriculum.apply(envs)
+            callbacks = (curriculum,)
+    history = train_vector(
+        envs, driver, total_steps=steps, seed=seed, callbacks=callbacks, verbose=verbose
+    )
+    if algorithm == "curriculum":
+        extras["switches"] = [list(s) for s in curriculum.switches]
+    extras["steps"] = history.total_steps
+    return driver, history, demos, extras
 
 
 def run_command(algorithm, env_id, *, steps, seed, out, quiet) -> int:
