@@ -141,12 +141,22 @@ def study_table(records, *, laps=7) -> list:
 
 
 def _race_car(task):
-    """Train one car and race it: (its lap records, CPU seconds). Runs in a worker."""
+    """Train one car and race it: (its lap records, its training summary). In a worker."""
     kind, car, steps, scenarios, laps, max_lap_steps = task
     start = time.process_time()
-    driver, *_ = train_driver(KINDS[kind], steps=steps, seed=car, verbose=0)
+    driver, history, _, extras = train_driver(KINDS[kind], steps=steps, seed=car, verbose=0)
+    train_cpu = time.process_time() - start
     records = race_records(kind, car, driver, scenarios, laps=laps, max_lap_steps=max_lap_steps)
-    return records, time.process_time() - start
+    returns = history.returns
+    summary = dict(kind=kind, car=car, steps=history.total_steps, episodes=len(returns))
+    summary["last100_return"] = float(returns[-100:].mean()) if len(returns) else np.nan
+    for name in ("gail_expert_estimate", "gail_policy_estimate"):  # at the last 5 updates
+        values = history.metrics.get(name, np.array([np.nan]))
+        values = values[np.isfinite(values)][-5:]
+        summary[name] = float(values.mean()) if len(values) else np.nan
+    summary["switches"] = " ".join(f"{s}:{lesson}" for s, _, lesson in extras.get("switches", []))
+    summary.update(train_cpu=train_cpu, race_cpu=time.process_time() - start - train_cpu)
+    return records, summary
 
 
 def run_study(
@@ -160,11 +170,14 @@ def run_study(
     max_lap_steps=1000,
     progress=None,
 ):
-    """Train and race every car; ``(lap records, CPU seconds per car)``.
+    """Train and race every car; ``(lap records, one training summary per car)``.
 
     Each car is one task, trained from its own seed, so the records do not depend on
-    ``workers`` (processes; 1: in this process). ``progress(done, total, kind, car,
-    seconds)`` is called after each car. The scripted driver races in this process.
+    ``workers`` (processes; 1: in this process). A car's summary: steps, episodes, mean
+    return of its last 100 training episodes, GAIL's discriminator estimates, the
+    curriculum's switches ("step:lesson"), CPU seconds of training and racing.
+    ``progress(done, total, summary)`` is called after each car. The scripted driver races
+    in this process.
     """
     seeds = [check_int("seeds", s, low=0) for s in seeds]
     if not seeds or len(set(seeds)) != len(seeds):
@@ -179,22 +192,22 @@ def run_study(
     records = race_records(
         "scripted", 0, CentreLineDriver(), scenarios, laps=laps, max_lap_steps=max_lap_steps
     )
-    cpu = {}
+    cars = []
     if workers == 1:
         results = map(_race_car, tasks)
     else:  # children inherit the single-threaded BLAS settings of the environment
         pool = multiprocessing.get_context("fork").Pool(min(workers, len(tasks)))
         results = pool.imap(_race_car, tasks)
     try:
-        for done, (task, (rows, seconds)) in enumerate(zip(tasks, results), start=1):
+        for done, (rows, summary) in enumerate(results, start=1):
             records += rows
-            cpu[task[:2]] = seconds
+            cars.append(summary)
             if progress is not None:
-                progress(done, len(tasks), task[0], task[1], seconds)
+                progress(done, len(tasks), summary)
     finally:
         if workers > 1:
             pool.terminate()
-    return records, cpu
+    return records, cars
 
 
 def write_csv(rows, path, fields=None) -> str:

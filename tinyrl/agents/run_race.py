@@ -3,8 +3,9 @@ its table as CSV, its figures, and the table printed.
 
 It writes ``DIR/laps.csv`` (one row per lap raced: the raw data), ``DIR/table.csv`` (one row
 per kind and seen / unseen tracks, :data:`~tinyrl.agents.race_study.COLUMNS`),
-``DIR/cpu.csv`` (CPU seconds per car) and the PNGs of :mod:`tinyrl.plot.race`. ``--load DIR``
-remakes the table and the figures from an earlier run's ``laps.csv`` without training.
+``DIR/cars.csv`` (per car: its training's summary and CPU seconds) and the PNGs of
+:mod:`tinyrl.plot.race`. ``--load DIR`` remakes the table and the figures from an earlier
+run's ``laps.csv`` without training.
 FAST (``--fast`` or ``TINYRL_FAST=1``): one car per kind, 2,048 steps, one scenario, 2 laps
 of at most 50 s: a check that everything runs, not a result.
 """
@@ -53,7 +54,7 @@ def parse_seeds(text) -> tuple:
 
 def race(out, *, fast=None, seeds=None, steps=None, laps=None, workers=2, verbose=1):
     """Run the study (FULL settings unless ``fast``, default ``$TINYRL_FAST``), write its
-    files into ``out``; ``(table rows, lap records, CPU seconds per car, wall seconds)``."""
+    files into ``out``; ``(table rows, lap records, car summaries, wall seconds)``."""
     if fast is None:
         fast = os.environ.get("TINYRL_FAST", "") not in ("", "0")
     settings = dict(FAST if fast else FULL)
@@ -61,23 +62,24 @@ def race(out, *, fast=None, seeds=None, steps=None, laps=None, workers=2, verbos
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
 
-    def progress(done, total, kind, car, seconds):
+    def progress(done, total, car):
         if verbose:
-            print(f"  car {done}/{total}: {kind} seed {car} trained and raced, {seconds:.0f} s CPU")
+            print(
+                f"  car {done}/{total}: {car['kind']} seed {car['car']}: last-100 return "
+                f"{car['last100_return']:.2f}, {car['train_cpu'] + car['race_cpu']:.0f} s CPU",
+                flush=True,
+            )
 
     start = time.perf_counter()
-    records, cpu = run_study(
+    records, cars = run_study(
         **settings, workers=check_int("workers", workers, low=1), progress=progress
     )
     wall = time.perf_counter() - start
     table = study_table(records, laps=settings["laps"])
     write_csv(records, out / "laps.csv", LAP_FIELDS)
     write_csv(table, out / "table.csv", COLUMNS)
-    cpu_rows = [dict(kind=k, car=c, cpu_seconds=s) for (k, c), s in cpu.items()]
-    cpu_rows.append(dict(kind="all", car=-1, cpu_seconds=sum(cpu.values())))
-    cpu_rows.append(dict(kind="wall", car=-1, cpu_seconds=wall))
-    write_csv(cpu_rows, out / "cpu.csv")
-    return table, records, cpu, wall
+    write_csv(cars, out / "cars.csv")
+    return table, records, cars, wall
 
 
 def _cell(value, digits):
@@ -111,7 +113,7 @@ def run_command(*, out, fast, seeds, steps, laps, workers, load, quiet) -> int:
     try:
         seeds = None if seeds is None else parse_seeds(seeds)
         if os.path.exists(out) and not os.path.isdir(out):
-            fail("--out", "a folder", f"the file {out}")
+            raise ValueError(f"--out: expected a folder, got the file {out}")
         if load is not None:
             path = pathlib.Path(load) / "laps.csv"
             if not path.is_file():
@@ -123,7 +125,7 @@ def run_command(*, out, fast, seeds, steps, laps, workers, load, quiet) -> int:
             pathlib.Path(out).mkdir(parents=True, exist_ok=True)
             write_csv(table, pathlib.Path(out) / "table.csv", COLUMNS)
         else:
-            table, records, cpu, wall = race(
+            table, records, cars, wall = race(
                 out,
                 fast=fast or None,
                 seeds=seeds,
@@ -133,7 +135,8 @@ def run_command(*, out, fast, seeds, steps, laps, workers, load, quiet) -> int:
                 verbose=not quiet,
             )
             if not quiet:
-                print(f"{len(cpu)} cars in {wall:.0f} s wall, {sum(cpu.values()):.0f} s CPU")
+                cpu = sum(c["train_cpu"] + c["race_cpu"] for c in cars)
+                print(f"{len(cars)} cars in {wall:.0f} s wall, {cpu:.0f} s CPU in the workers")
     except (TypeError, ValueError, OSError) as error:  # a user error: one line, exit 2
         print(f"tinyrl race: error: {error}", file=sys.stderr)
         return 2
