@@ -16,7 +16,7 @@ def test_every_subcommand_of_the_table_is_in_the_help_in_its_order(capsys):
     help_text = capsys.readouterr().out
     positions = [re.search(rf"^ +{c.name}\b", help_text, re.MULTILINE).start() for c in SUBCOMMANDS]
     assert positions == sorted(positions)
-    assert [c.name for c in SUBCOMMANDS] == ["digits", "grade", "exercises", "train"]
+    assert [c.name for c in SUBCOMMANDS] == ["digits", "grade", "exercises", "train", "race"]
     for command in SUBCOMMANDS:
         assert command.help in " ".join(help_text.split())
         parser = build_parser()
@@ -34,6 +34,7 @@ def test_each_subcommand_runs_its_own_function():
             ["grade", "x.py"],
             ["exercises", "check"],
             ["train", "dqn", "CartPole-v1"],
+            ["race"],
         )
     ] == [c.run for c in SUBCOMMANDS]
 

@@ -141,3 +141,12 @@ def test_race_out_that_is_a_file_is_refused(tmp_path, capsys):
     target.write_text("x")
     assert main(["race", "--fast", "--out", str(target)]) == 2
     assert "--out: expected a folder, got the file" in capsys.readouterr().err
+
+
+def test_module_doctest():
+    import doctest
+
+    import tinyrl.agents.race_study as module
+
+    result = doctest.testmod(module)
+    assert result.attempted > 0 and result.failed == 0

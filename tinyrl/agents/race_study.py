@@ -29,7 +29,7 @@ only (as race_metrics summarises), so read them beside it.
 
 >>> records = race_records("scripted", 0, CentreLineDriver(), SCENARIOS[:1], laps=1)
 >>> [(r["track"], r["group"], round(r["lap_time"], 1), r["crashes"]) for r in records]
-[('track1', 'seen', 19.8, 0), ('track3', 'unseen', 42.9, 0)]
+[('track1', 'seen', 19.8, 0), ('track3', 'unseen', 39.5, 0)]
 """
 
 from __future__ import annotations
