@@ -184,7 +184,8 @@ ax.legend(fontsize=8)
 plt.tight_layout()
 plt.show()
 
-gail_car, gail_history, _, _ = train_driver("gail", steps=STEPS, seed=0)
+demo_laps = 1 if FAST else 7
+gail_car, gail_history, _, _ = train_driver("gail", steps=STEPS, seed=0, demo_laps=demo_laps)
 metrics = gail_history.metrics
 steps_at = np.cumsum(gail_history.lengths)  # steps of all 16 cars at each episode's end
 fig, ax = plt.subplots(figsize=(6.5, 3))
@@ -270,7 +271,7 @@ print("switches (step, lesson):", cl_extras["switches"])
 saved = pathlib.Path(tinyrl.__file__).parents[1] / "notebooks/data/race_study/laps.csv"
 if FAST or not saved.exists():
     records, cars = run_study(seeds=(100,), steps=512, scenarios=SCENARIOS[:1], laps=1,
-                              workers=1, max_lap_steps=250)  # fmt: skip
+                              workers=1, max_lap_steps=250, demo_laps=1)  # fmt: skip
     table = study_table(records, laps=1)
 else:
     records = read_csv(saved)

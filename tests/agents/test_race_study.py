@@ -111,7 +111,7 @@ def test_tinyrl_race_on_a_tiny_budget_writes_its_table_and_figures(tmp_path, cap
         ("scripted", "seen"), ("RL", "seen"), ("IL", "seen"), ("CL", "seen")
     ]  # fmt: skip
     assert table[0]["finished"] == 1.0 and table[0]["lap_time"] == pytest.approx(19.8)
-    for name in ("lap_times", "crashes", "throttle_seen", "throttle_unseen"):
+    for name in ("lap_times", "crashes", "throttle"):
         assert (out / f"{name}.png").stat().st_size > 0
     again = tmp_path / "again"  # --load remakes the table from laps.csv, without training
     assert main(["race", "--load", str(out), "--out", str(again), "--quiet"]) == 0

@@ -142,9 +142,11 @@ def study_table(records, *, laps=7) -> list:
 
 def _race_car(task):
     """Train one car and race it: (its lap records, its training summary). In a worker."""
-    kind, car, steps, scenarios, laps, max_lap_steps = task
+    kind, car, steps, scenarios, laps, max_lap_steps, demo_laps = task
     start = time.process_time()
-    driver, history, _, extras = train_driver(KINDS[kind], steps=steps, seed=car, verbose=0)
+    driver, history, _, extras = train_driver(
+        KINDS[kind], steps=steps, seed=car, verbose=0, demo_laps=demo_laps
+    )
     train_cpu = time.process_time() - start
     records = race_records(kind, car, driver, scenarios, laps=laps, max_lap_steps=max_lap_steps)
     returns = history.returns
@@ -168,12 +170,14 @@ def run_study(
     kinds=tuple(KINDS),
     workers=2,
     max_lap_steps=1000,
+    demo_laps=7,
     progress=None,
 ):
     """Train and race every car; ``(lap records, one training summary per car)``.
 
     Each car is one task, trained from its own seed, so the records do not depend on
-    ``workers`` (processes; 1: in this process). A car's summary: steps, episodes, mean
+    ``workers`` (processes; 1: in this process). The IL cars learn from ``demo_laps`` laps
+    of the scripted driver on random1 (the thesis's 7). A car's summary: steps, episodes, mean
     return of its last 100 training episodes, GAIL's discriminator estimates, the
     curriculum's switches ("step:lesson"), CPU seconds of training and racing.
     ``progress(done, total, summary)`` is called after each car. The scripted driver races
@@ -188,7 +192,12 @@ def run_study(
     for kind in kinds:
         if kind not in KINDS:
             fail("kinds", f"a list of {', '.join(KINDS)}", kinds)
-    tasks = [(k, s, steps, tuple(scenarios), laps, max_lap_steps) for k in kinds for s in seeds]
+    demo_laps = check_int("demo_laps", demo_laps, low=1)
+    tasks = [
+        (k, s, steps, tuple(scenarios), laps, max_lap_steps, demo_laps)
+        for k in kinds
+        for s in seeds
+    ]
     records = race_records(
         "scripted", 0, CentreLineDriver(), scenarios, laps=laps, max_lap_steps=max_lap_steps
     )

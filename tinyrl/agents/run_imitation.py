@@ -138,11 +138,11 @@ def train_imitation(
     return ImitationRun(algorithm, driver, races, history, train_time, out, extras)
 
 
-def train_driver(algorithm, *, steps=None, seed=0, num_envs=None, verbose=0):
+def train_driver(algorithm, *, steps=None, seed=0, num_envs=None, verbose=0, demo_laps=7):
     """Record and train one driver of ``algorithm`` (one of :data:`ALGORITHMS`, or "ppo":
     PPO alone on the same preset): ``(driver, History or None, Demonstrations or None,
-    extras)``. :func:`train_imitation` and the comparison study
-    (:mod:`tinyrl.agents.race_study`) train their cars through it."""
+    extras)``; bc and gail record ``demo_laps`` laps (the thesis's 7). :func:`train_imitation`
+    and the comparison study (:mod:`tinyrl.agents.race_study`) train their cars through it."""
     check_choice("algorithm", algorithm, ALGORITHMS + ("ppo",))
     seed = check_int("seed", seed, low=0)
     preset, default_envs, default_steps, train_kwargs, _ = PRESETS[ENV_ID]
@@ -150,7 +150,7 @@ def train_driver(algorithm, *, steps=None, seed=0, num_envs=None, verbose=0):
     if algorithm == "bc":
         if steps is not None:
             fail("steps", "None for bc (it learns from the recording, not from env steps)", steps)
-        demos = record_demonstrations(noise=BC_NOISE, seed=seed)
+        demos = record_demonstrations(noise=BC_NOISE, seed=seed, laps=demo_laps)
         env = VectorRaceTrack(1)
         driver = BehaviouralCloning(
             env.single_observation_space, env.single_action_space, seed=seed
@@ -165,7 +165,7 @@ def train_driver(algorithm, *, steps=None, seed=0, num_envs=None, verbose=0):
     config = preset(total_steps=steps)
     callbacks = ()
     if algorithm == "gail":
-        demos = record_demonstrations(seed=seed)
+        demos = record_demonstrations(seed=seed, laps=demo_laps)
         driver = GAIL(*spaces, demos, config=config, seed=seed)
     else:
         driver = PPO(*spaces, config=config, seed=seed)

@@ -7,7 +7,7 @@ per kind and seen / unseen tracks, :data:`~tinyrl.agents.race_study.COLUMNS`),
 :mod:`tinyrl.plot.race`. ``--load DIR`` remakes the table and the figures from an earlier
 run's ``laps.csv`` without training.
 FAST (``--fast`` or ``TINYRL_FAST=1``): one car per kind, 2,048 steps, one scenario, 2 laps
-of at most 25 s: a check that everything runs, not a result.
+of at most 25 s, GAIL from 1 recorded lap: a check that everything runs, not a result.
 """
 
 from __future__ import annotations
@@ -34,6 +34,7 @@ from tinyrl.agents.race_study import (
 __all__ = ["FAST", "parse_seeds", "race", "format_table", "run_command"]
 
 FAST = dict(seeds=(100,), steps=2048, scenarios=SCENARIOS[:1], laps=2, max_lap_steps=250)
+FAST.update(demo_laps=1)
 FULL = dict(seeds=SEEDS, steps=STEPS, scenarios=SCENARIOS, laps=7, max_lap_steps=1000)
 
 

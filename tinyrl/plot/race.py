@@ -104,12 +104,14 @@ def plot_throttle_per_lap(records, group="seen", axes=None):
 
 
 def save_study_figures(table, records, folder) -> list:
-    """Write lap_times.png, throttle_seen.png, throttle_unseen.png and crashes.png."""
+    """Write lap_times.png, crashes.png and throttle.png (seen tracks above, unseen below)."""
     paths = [
         save_figure(plot_lap_times(table), f"{folder}/lap_times.png"),
         save_figure(plot_crashes(table), f"{folder}/crashes.png"),
     ]
-    for group in GROUPS:
-        axes = plot_throttle_per_lap(records, group)
-        paths.append(save_figure(np.atleast_1d(axes)[0], f"{folder}/throttle_{group}.png"))
+    kinds = len(dict.fromkeys(r["kind"] for r in records))
+    _, axes = plt.subplots(2, kinds, figsize=(2.6 * kinds, 6), sharey=True, squeeze=False)
+    for row, group in zip(axes, GROUPS):
+        plot_throttle_per_lap(records, group, row)
+    paths.append(save_figure(axes[0, 0], f"{folder}/throttle.png"))
     return paths
