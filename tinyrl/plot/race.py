@@ -42,7 +42,7 @@ def _bars(table, metric, ax, ylabel, title):
                 textcoords="offset points",
             )
     ax.set_xticks(x, kinds)
-    ax.set(ylabel=ylabel, title=title)
+    ax.set(ylabel=ylabel, title=title, xlim=(-0.6, len(kinds) - 0.4))
     ax.legend(title="tracks")
     return ax
 
@@ -98,6 +98,7 @@ def plot_throttle_per_lap(records, group="seen", axes=None):
             )
             bottom += np.nan_to_num(share)
         ax.set(title=f"{kind} ({group} tracks)", xlabel="lap", ylim=(0, 1.05))
+        ax.set_xticks(range(1, laps + 1))
     np.atleast_1d(axes)[0].set_ylabel("share of the lap")
     np.atleast_1d(axes)[-1].legend(fontsize=7, loc="lower right")
     return axes
@@ -113,5 +114,6 @@ def save_study_figures(table, records, folder) -> list:
     _, axes = plt.subplots(2, kinds, figsize=(2.6 * kinds, 6), sharey=True, squeeze=False)
     for row, group in zip(axes, GROUPS):
         plot_throttle_per_lap(records, group, row)
+    axes[0, 0].figure.tight_layout()
     paths.append(save_figure(axes[0, 0], f"{folder}/throttle.png"))
     return paths
