@@ -288,7 +288,29 @@ for group in ("seen", "unseen"):
     plt.show()
 
 # %% [markdown]
-# **What you should see:** (the text of the full study is written after its run)
+# **What you should see** (the full study, `tinyrl race`, 150,000 steps per car, seeds 100-104):
+#
+# | kind | tracks | finished | lap time s (SD) | full throttle | crashes / lap (SD) |
+# | --- | --- | --- | --- | --- | --- |
+# | scripted | seen / unseen | 100 % / 100 % | 26.9 / 34.9 | 93 % / 79 % | 0 / 0 |
+# | RL | seen / unseen | 20 % / 27 % | 27.8 (2.9) / 30.2 (0.4) | 94 % / 97 % | 0.25 (0.35) / 0 |
+# | IL | seen / unseen | 40 % / 53 % | 29.2 (2.8) / 33.2 (1.3) | 98 % / 95 % | 0.28 (0.25) / 0 |
+# | CL | seen / unseen | 0 % / 0 % | - | - | - |
+#
+# The curriculum cars finished **none** of their 210 laps: in their races they stood almost
+# still (82 % of the steps at throttle $\le 0.1$) until the 100-second limit. Two of the 5 RL
+# cars lap (seeds 102 on 3 tracks, 104 on 4), the other three stall or crash in a loop at one
+# place (768 crashes in the RL races that did not finish); three of the 5 GAIL cars lap
+# (seed 103 on all six tracks). The laps that are driven are at 94-98 % full throttle and
+# nearly crash-free; track by track they are about as fast as the scripted driver's or faster
+# (random8: RL 30.2 s, IL 31.2 s, scripted 32.6 s; track3, lapped only by IL: 40.2 s against
+# 39.5 s). So here "curriculum is best" does not hold: at 150,000 steps a car (the
+# thesis trained 1.5 million) the curriculum is the worst, imitation the most reliable, and
+# reinforcement learning alone the fastest where it finishes. The lap-time means are over the
+# laps each kind finished, different tracks for different kinds: compare them only with the
+# "finished" column beside them. The figures: bars with one SD over the cars (the CL bars are
+# empty), and the throttle shares of each lap, the same from lap 1 to lap 7 (a greedy driver
+# on a fixed track repeats its lap).
 #
 # **Try it:** `tinyrl race --steps 300000` (twice the budget: does the curriculum reach lesson
 # 2, and do the GAIL cars start to lap?); `GAILConfig.thesis(strength=0.02)` (a GAIL reward

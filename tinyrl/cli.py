@@ -348,7 +348,7 @@ SUBCOMMANDS = (
         "Train 5 cars each of PPO (RL), GAIL (IL) and PPO through the curriculum (CL) on "
         "RaceTrack-v0's seen tracks, race them and the scripted driver 7 laps of 3 seen and "
         "3 unseen tracks, and write DIR/table.csv, DIR/laps.csv and the figures "
-        "(tinyrl.agents.race_study). About 25 min of CPU; --fast is a check that it runs.",
+        "(tinyrl.agents.race_study). About 21 min of CPU; --fast is a check that it runs.",
         _race_arguments,
         _run_race,
     ),

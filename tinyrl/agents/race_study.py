@@ -63,7 +63,7 @@ __all__ = [
 KINDS = {"RL": "ppo", "IL": "gail", "CL": "curriculum"}  # kind -> train_driver's algorithm
 SCENARIOS = (("track1", "track3"), ("track2", "random8"), ("random1", "random9"))
 SEEDS = (100, 101, 102, 103, 104)  # fresh: seeds 0-6 were used while building (note-17)
-STEPS = 150_000  # run_ppo's RaceTrack budget; 5 cars x 3 kinds is ~25 min of CPU
+STEPS = 150_000  # run_ppo's RaceTrack budget; 15 cars: 1,270 s of CPU (note-17a)
 METRICS = ("lap_time", "full_throttle", "medium_throttle", "low_throttle", "crashes_per_lap")
 COLUMNS = ("kind", "tracks", "cars", "finished") + tuple(
     f"{m}{suffix}" for m in METRICS for suffix in ("", "_sd", "_cv")
