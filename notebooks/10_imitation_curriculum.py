@@ -104,9 +104,9 @@ print(f"random driver: {np.mean(nonzero):.0%} of its steps earn a dense reward; 
 # %% [markdown]
 # **What you should see:** the dense return climbs in steps of 0.1 at each of the 11
 # checkpoints, with a slope from the throttle term between them, and jumps by 1 at the end of
-# the lap; the sparse return is flat at 0 for 19.7 s and then jumps to 1. The random driver
-# earns a dense reward on about 56 % of its steps (whenever its throttle is positive) and
-# finishes no lap in 200 episodes: under the sparse reward it would learn nothing.
+# the lap, to 3.1; the sparse return is flat at 0 for 19.8 s and then jumps to 1. The random
+# driver earns a dense reward on 50 % of its steps (whenever its throttle is positive) and
+# finishes no lap in 200 episodes: under the sparse reward it would get no signal at all.
 #
 # ## Demonstrations and behavioural cloning
 #
@@ -154,9 +154,9 @@ plt.show()
 
 # %% [markdown]
 # **What you should see:** on random1, the very track it was shown, a clone of the plain
-# recording finishes its 3 laps for only some seeds (2 of 5 in the run these notes come from:
-# seeds 2 and 6, at 45-55 s a lap against the expert's 32 s); the others crash out or stall off
-# the line. The noisy recording's clones finish all 3 laps on both tracks for all 5 seeds.
+# recording finishes its 3 laps for only 2 of the 5 seeds (4 and 6); the others crash out or
+# stall off the line, and on the unseen track3 none of the 5 finishes. The noisy recording's
+# clones finish all 3 laps on both tracks for all 5 seeds.
 # The validation loss is about 0.001 in both cases: the regression is fine, the states are
 # the problem. The thesis's "it copies the trajectories of track X and drives badly
 # elsewhere" is worse here: without noise it does not reliably drive track X either.
@@ -201,9 +201,12 @@ plt.show()
 # **What you should see:** the two reward curves cross zero in opposite directions. At $D = 1/2$
 # (the discriminator cannot tell) the GAIL reward is $0.2 \log 2 = 0.14$ per step, ten times the
 # dense reward the expert itself earns per step (0.0136, the dotted line): the "minor weight"
-# of the thesis is not minor per step. In training, both estimates start at 0.5; the expert
-# estimate rises to about 0.88 and the policy estimate falls to about 0.14 by 150,000 steps:
-# the discriminator wins, the policy does not learn to look like the expert in this budget.
+# of the thesis is not minor per step (the dotted line is barely above 0 at this scale). In
+# training, both estimates start at 0.49; within 30,000 steps the expert estimate rises to
+# about 0.8 and the policy estimate falls to about 0.25, and they stay there (0.75 and 0.23 at
+# 150,000 steps): the discriminator wins, the policy does not come to look like the expert in
+# this budget. (The thesis's graphs show the GAIL reward per episode increasing; here the
+# discriminator's estimates are the clearer signal.)
 #
 # ## Curriculum: three lessons
 #
@@ -225,7 +228,7 @@ for progress in np.linspace(0.0025, 1.0, 400):  # 400 episode ends
     trace.append(lesson)
 print(
     "lesson changes at progress",
-    [round(0.0025 * (i + 1), 3) for i in np.flatnonzero(np.diff(trace))],
+    [float(0.0025 * (i + 2)) for i in np.flatnonzero(np.diff(trace))],
 )
 
 cl_car, cl_history, _, cl_extras = train_driver("curriculum", steps=STEPS, seed=0)
@@ -244,13 +247,15 @@ plt.show()
 print("switches (step, lesson):", cl_extras["switches"])
 
 # %% [markdown]
-# **What you should see:** the rule switches at progress 0.34 and 0.67: at the thresholds, a
-# little late because of the smoothing, since 100 episodes passed long before. In the real
-# run the return climbs as the car learns, but the dashed switch lines come later than the
-# red thresholds: lesson 1 begins only after 100 finished episodes (at about 39,000 steps with
-# 16 cars), and once the car drives whole 1000-step episodes the next 100 episodes take about
-# 100,000 steps. The thesis's "a change of lesson every 500k" needs a budget long enough for
-# 100 episodes per third; in 150,000 steps `min_lesson_length` sets the pace, not progress.
+# **What you should see:** the rule switches at progress 0.3325 and 0.6625, the first episode
+# ends at which the smoothed measure (lagging a little) is above 0.33 and 0.66; 100 episodes
+# had passed long before each. In the real run
+# (seed 0) the return (mean of the last 100 episodes) climbs from -0.4 to about 3.5, with a
+# dip at 72,000 steps, and the dashed switch lines sit just after the dotted thresholds:
+# lesson 1 at 50,848 steps (episode 121), lesson 2 at 99,296, the thesis's schedule. It is
+# not guaranteed: lesson 2 needs 100 finished episodes in lesson 1, and in the study below
+# three of the five curriculum cars reached it only at 125,000-135,000 steps and one never
+# did. At 100,000 steps (note-17) lesson 1 came at 38,880 steps, bound by the 100 episodes.
 #
 # ## The comparison
 #
