@@ -51,7 +51,7 @@ from tinyrl.envs.race_driver import CentreLineDriver
 from tinyrl.plot import moving_average
 from tinyrl.plot.race import plot_crashes, plot_lap_times, plot_throttle_per_lap
 
-STEPS = 2_048 if FAST else 150_000  # PPO steps of a GAIL or curriculum car (the study's)
+STEPS = 4_096 if FAST else 150_000  # PPO steps of a GAIL or curriculum car (the study's)
 
 # %% [markdown]
 # ## Sparse and dense rewards
