@@ -320,5 +320,5 @@ for group in ("seen", "unseen"):
 # **Try it:** `tinyrl race --steps 300000` (twice the budget: does the curriculum reach lesson
 # 2, and do the GAIL cars start to lap?); `GAILConfig.thesis(strength=0.02)` (a GAIL reward
 # that really is minor per step); a curriculum with `min_lesson_length=10`.
-# The exercise (`exercises/10_imitation.ipynb`) has you write the cloning loss
+# The exercise (`exercises/10_imitation_curriculum.ipynb`) has you write the cloning loss
 # step, the GAIL reward and the lesson switch.
