@@ -150,3 +150,11 @@ def test_module_doctest():
 
     result = doctest.testmod(module)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_load_refuses_a_csv_that_is_not_a_laps_csv(tmp_path, capsys):
+    (tmp_path / "laps.csv").write_text("kind,car\nRL,1\n")
+    assert main(["race", "--load", str(tmp_path), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "--load: expected a laps.csv with the columns kind, car, scenario" in err
+    assert "Traceback" not in err
