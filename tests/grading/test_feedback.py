@@ -23,7 +23,7 @@ from tinyrl.grading.spec import MUTATES_INPUT, Check, Mistake
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MUTANTS = os.path.join(ROOT, "tests", "grading", "mutants")
 HEADER = re.compile(r"^# expect: fails=(\S+) mistake=(\S+)", re.MULTILINE)
-STUDENTS = ("ada", "grace", "edsger")
+STUDENTS = ("ada", "grace")  # two are enough to see a label that depends on the student
 
 
 def _solution_source(exercise_id):
@@ -50,7 +50,7 @@ def _in_process(namespace, check, seed, index):
         return score_check(check, outcomes, cases, expected, sub, allowed)
 
 
-def _mutants(prefixes=("01", "02", "03")):
+def _mutants(prefixes=("01", "02", "03", "10")):
     paths = []
     for prefix in prefixes:
         paths += sorted(glob.glob(os.path.join(MUTANTS, f"{prefix}_*.py")))
