@@ -279,6 +279,7 @@ def _race_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")
     p.add_argument("--fast", action="store_true", help="a tiny run (also TINYRL_FAST=1)")
     p.add_argument("--load", metavar="DIR", help="remake table and figures from DIR/laps.csv")
+    p.add_argument("--sample", action="store_true", help="cars drive sampled actions, not means")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
 
 

@@ -158,3 +158,15 @@ def test_load_refuses_a_csv_that_is_not_a_laps_csv(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "--load: expected a laps.csv with the columns kind, car, scenario" in err
     assert "Traceback" not in err
+
+
+def test_sample_races_draws_of_the_policy_not_its_mean():
+    kwargs = dict(kinds=["RL"], seeds=[1], steps=64, scenarios=SCENARIOS[:1], laps=1)
+    kwargs.update(workers=1, max_lap_steps=40, demo_laps=1)
+    greedy, _ = run_study(**kwargs)
+    sampled, _ = run_study(**kwargs, sample=True)
+    mine = [(g, s) for g, s in zip(greedy, sampled) if g["kind"] == "RL"]
+    assert len(mine) == 2  # one unfinished lap on each track
+    # an untrained mean is a throttle near 0 in every step; a draw of N(mu, 1) is not
+    assert all(g["other"] == 1.0 for g, _ in mine)
+    assert all(s["other"] < 0.8 for _, s in mine)

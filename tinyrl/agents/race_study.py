@@ -142,12 +142,15 @@ def study_table(records, *, laps=7) -> list:
 
 def _race_car(task):
     """Train one car and race it: (its lap records, its training summary). In a worker."""
-    kind, car, steps, scenarios, laps, max_lap_steps, demo_laps = task
+    kind, car, steps, scenarios, laps, max_lap_steps, demo_laps, sample = task
     start = time.process_time()
     driver, history, _, extras = train_driver(
         KINDS[kind], steps=steps, seed=car, verbose=0, demo_laps=demo_laps
     )
     train_cpu = time.process_time() - start
+    if sample:  # a draw from pi(.|s) each step (GAIL's policy is its PPO's), seeded by car
+        policy = getattr(driver, "ppo", driver)
+        driver = lambda obs: policy.act(obs, explore=True)  # noqa: E731
     records = race_records(kind, car, driver, scenarios, laps=laps, max_lap_steps=max_lap_steps)
     returns = history.returns
     summary = dict(kind=kind, car=car, steps=history.total_steps, episodes=len(returns))
@@ -171,13 +174,16 @@ def run_study(
     workers=2,
     max_lap_steps=1000,
     demo_laps=7,
+    sample=False,
     progress=None,
 ):
     """Train and race every car; ``(lap records, one training summary per car)``.
 
     Each car is one task, trained from its own seed, so the records do not depend on
     ``workers`` (processes; 1: in this process). The IL cars learn from ``demo_laps`` laps
-    of the scripted driver on random1 (the thesis's 7). A car's summary: steps, episodes, mean
+    of the scripted driver on random1 (the thesis's 7). The learned cars race their greedy
+    action (the policy's mean, as race_metrics and notebook 09), or with ``sample`` a draw
+    from the policy each step. A car's summary: steps, episodes, mean
     return of its last 100 training episodes, GAIL's discriminator estimates, the
     curriculum's switches ("step:lesson"), CPU seconds of training and racing.
     ``progress(done, total, summary)`` is called after each car. The scripted driver races
@@ -194,7 +200,7 @@ def run_study(
             fail("kinds", f"a list of {', '.join(KINDS)}", kinds)
     demo_laps = check_int("demo_laps", demo_laps, low=1)
     tasks = [
-        (k, s, steps, tuple(scenarios), laps, max_lap_steps, demo_laps)
+        (k, s, steps, tuple(scenarios), laps, max_lap_steps, demo_laps, bool(sample))
         for k in kinds
         for s in seeds
     ]

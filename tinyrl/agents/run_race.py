@@ -5,7 +5,8 @@ It writes ``DIR/laps.csv`` (one row per lap raced: the raw data), ``DIR/table.cs
 per kind and seen / unseen tracks, :data:`~tinyrl.agents.race_study.COLUMNS`),
 ``DIR/cars.csv`` (per car: its training's summary and CPU seconds) and the PNGs of
 :mod:`tinyrl.plot.race`. ``--load DIR`` remakes the table and the figures from an earlier
-run's ``laps.csv`` without training.
+run's ``laps.csv`` without training; ``--sample`` races the learned cars' sampled actions
+instead of their means (the default, as ``race_metrics`` and notebook 09 race them).
 FAST (``--fast`` or ``TINYRL_FAST=1``): one car per kind, 2,048 steps, one scenario, 2 laps
 of at most 25 s, GAIL from 1 recorded lap: a check that everything runs, not a result.
 """
@@ -53,7 +54,7 @@ def parse_seeds(text) -> tuple:
     return seeds
 
 
-def race(out, *, fast=None, seeds=None, steps=None, laps=None, workers=2, verbose=1):
+def race(out, *, fast=None, seeds=None, steps=None, laps=None, workers=2, sample=False, verbose=1):
     """Run the study (FULL settings unless ``fast``, default ``$TINYRL_FAST``), write its
     files into ``out``; ``(table rows, lap records, car summaries, wall seconds)``."""
     if fast is None:
@@ -73,7 +74,7 @@ def race(out, *, fast=None, seeds=None, steps=None, laps=None, workers=2, verbos
 
     start = time.perf_counter()
     records, cars = run_study(
-        **settings, workers=check_int("workers", workers, low=1), progress=progress
+        sample=sample, **settings, workers=check_int("workers", workers, low=1), progress=progress
     )
     wall = time.perf_counter() - start
     table = study_table(records, laps=settings["laps"])
@@ -107,7 +108,7 @@ def format_table(table) -> str:
     return "\n".join(lines)
 
 
-def run_command(*, out, fast, seeds, steps, laps, workers, load, quiet) -> int:
+def run_command(*, out, fast, seeds, steps, laps, workers, load, quiet, sample=False) -> int:
     """``tinyrl race``: the study (or ``load``'s laps.csv), its files, the table; exit code."""
     from tinyrl.plot.race import save_study_figures
 
@@ -133,6 +134,7 @@ def run_command(*, out, fast, seeds, steps, laps, workers, load, quiet) -> int:
                 steps=steps,
                 laps=laps,
                 workers=workers,
+                sample=sample,
                 verbose=not quiet,
             )
             if not quiet:
