@@ -303,7 +303,11 @@ for group in ("seen", "unseen"):
 # | CL | seen / unseen | 0 % / 0 % | - | - | - |
 #
 # The curriculum cars finished **none** of their 210 laps: in their races they stood almost
-# still (82 % of the steps at throttle $\le 0.1$) until the 100-second limit. Two of the 5 RL
+# still (82 % of the steps at throttle $\le 0.1$) until the 100-second limit. The race drives
+# each learned car's *mean* action; the curriculum car of seed 100 has a mean throttle of -1
+# (full reverse) on an open road, and moves in training only through the sampling noise.
+# Drawing its actions from its policy instead, it laps 4 of the 6 tracks (40-55 s a lap,
+# 2-9 crashes in 7 laps): `tinyrl race --sample` races every car that way. Two of the 5 RL
 # cars lap (seeds 102 on 3 tracks, 104 on 4), the other three stall or crash in a loop at one
 # place (768 crashes in the RL races that did not finish); three of the 5 GAIL cars lap
 # (seed 103 on all six tracks). The laps that are driven are at 94-98 % full throttle and
