@@ -1,6 +1,6 @@
 """The racing thesis's comparison (chapter 4): RL, IL and CL cars against the scripted driver.
 
-Each kind trains ``cars`` cars (fresh seeds :data:`SEEDS`) on the seen tracks
+Each kind trains one car per seed (default 5, the fresh :data:`SEEDS`) on the seen tracks
 (:func:`tinyrl.agents.run_imitation.train_driver`, run_ppo's RaceTrack preset: 16 copies,
 ``steps`` environment steps):
 
@@ -23,7 +23,7 @@ a scenario is a pair (a seen track, an unseen track), :data:`SCENARIOS`: the han
 track1 / track3, track2 / random8, and random1 (the demonstrations' track) / random9. The
 thesis races several agents at once; here each car races alone (no car collisions in the
 race), and a lap not finished in ``max_lap_steps`` (default 100 s; the scripted driver's
-slowest lap is 43 s) ends that car's race. The ``finished`` column is the share of the laps
+slowest, track3, takes 39.5 s) ends that car's race. The ``finished`` column is the share of the laps
 offered that a kind finished: the lap-time, throttle and crash means are over finished laps
 only (as race_metrics summarises), so read them beside it.
 
