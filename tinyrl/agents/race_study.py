@@ -23,9 +23,9 @@ a scenario is a pair (a seen track, an unseen track), :data:`SCENARIOS`: the han
 track1 / track3, track2 / random8, and random1 (the demonstrations' track) / random9. The
 thesis races several agents at once; here each car races alone (no car collisions in the
 race), and a lap not finished in ``max_lap_steps`` (default 100 s; the scripted driver's
-slowest, track3, takes 39.5 s) ends that car's race. The ``finished`` column is the share of the laps
-offered that a kind finished: the lap-time, throttle and crash means are over finished laps
-only (as race_metrics summarises), so read them beside it.
+slowest, track3, takes 39.5 s) ends that car's race. The ``finished`` column is the share
+of the laps offered that a kind finished: the lap-time, throttle and crash means are over
+finished laps only (as race_metrics summarises), so read them beside it.
 
 >>> records = race_records("scripted", 0, CentreLineDriver(), SCENARIOS[:1], laps=1)
 >>> [(r["track"], r["group"], round(r["lap_time"], 1), r["crashes"]) for r in records]
