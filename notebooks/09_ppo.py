@@ -28,8 +28,10 @@
 # (the car).
 
 # %%
+import json
 import os
 import time
+from importlib import resources
 
 import tinyrl
 
@@ -201,11 +203,51 @@ plt.show()
 
 # %% [markdown]
 # **What you should see:** the returns start near $-1200$ (the pendulum hangs and spins at
-# random) and climb as the policy learns to swing up. Not every seed gets there: of five fresh
-# seeds (11-15, 200,000 steps each, `note-16a.md`), seed 13 passed $-200$ after 80,000 steps
-# (greedy mean $-182$ over 20 episodes), while seed 11, the one run here, climbs to about $-500$
-# by 50,000 steps and then stays near $-570$ to the end: a local optimum that PPO's small,
-# clipped steps do not leave. The dashed line is $-200$.
+# random) and climb as the policy learns to swing up. In the run written up here (seed 11,
+# FULL mode) they rose to about $-300$ by 100,000 steps and then fell back: the 20 greedy
+# episodes average $-639 \pm 287$. The returns form bands (near $-100$, $-350$, $-650$,
+# $-800$): from some starting angles the policy swings the pendulum up, from others it does
+# not. The dashed line is $-200$.
+#
+# ## Exploration that follows the state
+#
+# The preset explores with gSDE (`sde_sample_freq=4`, rl-baselines3-zoo's Pendulum entry,
+# `tinyrl/agents/gsde.py`): instead of fresh noise at every step, the noise is
+# $\phi(s) E$, the policy's last hidden layer times a random matrix $E$ that is redrawn every
+# 4 steps, so neighbouring states get neighbouring pushes and a swing can build up. The same
+# job on five fresh seeds (31-35, never used while choosing the settings), with and without
+# it, shipped in `tinyrl/data/pendulum_ppo_seeds.json`:
+
+# %%
+pendulum_runs = json.loads((resources.files("tinyrl.data") / "pendulum_ppo_seeds.json").read_text())
+fig, ax = plt.subplots(figsize=(7, 3))
+for kind, colour in (("gSDE", "tab:blue"), ("plain Gaussian", "tab:orange")):
+    runs = [r for r in pendulum_runs["runs"] if r["kind"] == kind]
+    curves = np.array([moving_average(np.array(r["returns"]), 40) for r in runs])
+    steps = 200 * (np.arange(curves.shape[1]) + 1)  # every episode is 200 steps
+    low, mid, high = np.percentile(curves, [25, 50, 75], axis=0)
+    ax.plot(steps, mid, color=colour, label=f"{kind}: median of {len(runs)} seeds")
+    ax.fill_between(steps, low, high, color=colour, alpha=0.25, lw=0)
+    finals = ", ".join(f"{r['final']:.0f}" for r in runs)
+    print(f"{kind:15s} greedy mean of 20 episodes after 200k steps, seeds 31-35: {finals}")
+ax.axhline(-200, color="k", lw=0.8, ls="--")
+ax.set(xlabel="environment steps (all copies)", ylabel="episode return (40-episode mean)")
+ax.set_title("PPO on Pendulum-v1: median and interquartile band, 5 fresh seeds")
+ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
+plt.show()
+
+# %% [markdown]
+# **What you should see:** with gSDE the median climbs past $-400$ by about 60,000 steps
+# and then creeps towards $-200$, the five seeds close together (a narrow band); with the
+# plain Gaussian the median stalls near $-550$ from 60,000 to 150,000 steps, ends near
+# $-350$, and the band is wide:
+# two of its five seeds (33 and 35) stay on the plateau, greedy means $-684$ and $-621$
+# after 200,000 steps. State-dependent noise took every seed off that plateau: its greedy
+# means are $-158$ to $-258$. But only one of five (seed 33) ends better than $-200$, against
+# none without it, so "PPO solves Pendulum on 4 seeds of 5 in 200k steps" does not hold for
+# either: the last failed swings from some starting angles keep the means above $-200$
+# (standard deviations of 80-140 over the 20 episodes). Seed 11 above, not one of these five,
+# shows that gSDE can still lose what it learned.
 #
 # ## Parallel actors: copies in processes
 #
