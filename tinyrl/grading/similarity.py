@@ -20,6 +20,8 @@ import itertools
 import os
 from dataclasses import dataclass
 
+from tinyrl.grading.parsing import parse
+
 K = 8  # nodes per gram
 MIN_NODES = 40  # smaller functions are not compared
 THRESHOLD = 0.9  # flag at this Jaccard index or above
@@ -85,7 +87,7 @@ def definitions(source, names=None) -> dict:
     """``{name: node}`` of the top-level functions and classes of ``source`` (the last
     definition of a name wins, as when the module runs); only ``names`` if given."""
     try:
-        tree = ast.parse(source)
+        tree = parse(source)
     except (SyntaxError, ValueError, RecursionError):
         return {}
     found = {}

@@ -18,6 +18,8 @@ import os
 import re
 from dataclasses import dataclass
 
+from tinyrl.grading.parsing import parse
+
 BEGIN, END = "BEGIN SOLUTION", "END SOLUTION"
 STUB = ("# YOUR CODE HERE", "raise NotImplementedError()")
 _CHECK_NAME = re.compile(r"^(check|test)_\w+$")
@@ -93,7 +95,7 @@ def is_check_cell(cell) -> bool:
     if "check" in tags:
         return True
     try:
-        body = ast.parse("\n".join(python_lines(cell_source(cell)))).body
+        body = parse("\n".join(python_lines(cell_source(cell)))).body
     except (SyntaxError, ValueError, RecursionError, MemoryError):
         return False  # graded: the student sees the syntax error
     return bool(body) and all(

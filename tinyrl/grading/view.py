@@ -20,6 +20,8 @@ import shutil
 import tempfile
 import threading
 
+from tinyrl.grading.parsing import parse
+
 VIEW = "/opt/tinyrl-view"  # sys.path entry holding the allowed part of tinyrl
 _NEVER = ("tinyrl.grading", "tinyrl.cli", "tinyrl.gym")  # never mounted
 _LOCK = threading.Lock()
@@ -47,7 +49,7 @@ def _top_level_imports(path, name):
     """The ``tinyrl`` modules that running the file of module ``name`` imports at once
     (import statements outside functions and classes; relative imports resolved)."""
     with open(path, encoding="utf-8") as f:
-        tree = ast.parse(f.read())
+        tree = parse(f.read())  # thread-safe (grading.parsing)
     package = name if path.endswith("__init__.py") else name.rpartition(".")[0]
     found, todo = set(), list(tree.body)
     while todo:
