@@ -49,3 +49,31 @@ def test_bad_env_for_the_algorithm_is_one_line_and_exit_code_2(argv, message, ca
     assert info.value.code == 2
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
+
+
+def test_pendulum_keeps_the_checkpoint_best_on_validation_starts(monkeypatch):
+    pytest.importorskip("gymnasium")
+    from tinyrl.agents import evaluate, run_ppo
+
+    monkeypatch.setitem(run_ppo.SELECTION, "Pendulum-v1", (800, 0, 2))  # a small version
+    runs = {}
+    for keep_best in (True, False):
+        runs[keep_best] = run_ppo.train_ppo(
+            "Pendulum-v1",
+            steps=4_000,
+            seed=0,
+            verbose=0,
+            final_episodes=2,
+            keep_best=keep_best,
+            buffer_size=512,
+        )
+    kept, last = runs[True], runs[False]
+    assert last.checkpoints is None and "kept" not in last.summary("Pendulum-v1")
+    np.testing.assert_array_equal(kept.history.returns, last.history.returns)  # scoring is inert
+    keep = kept.checkpoints
+    assert len(keep.scores) == 5 and keep.best_score == max(s for _, s in keep.scores)
+    assert f"checkpoint of {keep.best_steps:,} steps, best of 5" in kept.summary("Pendulum-v1")
+    again = evaluate(run_ppo.make_env("Pendulum-v1"), kept.agent, n_episodes=2, seed=0 + 3000)
+    assert again.mean == keep.best_score  # weights, log sigma and obs statistics all came back
+    assert keep.best_steps == 2_400 < keep.scores[-1][0]  # an earlier network than the last
+    assert kept.evaluation.mean != last.evaluation.mean

@@ -5,7 +5,7 @@ import doctest
 import numpy as np
 import pytest
 
-from tinyrl.agents import DQN, checkpoints, make_vector_env, train, train_vector
+from tinyrl.agents import DQN, PPO, checkpoints, make_vector_env, train, train_vector
 from tinyrl.agents.checkpoints import KeepBest
 from tinyrl.envs import make
 
@@ -79,6 +79,28 @@ def test_works_with_train_vector():
     keep = KeepBest(lambda a: float(len(keep.scores)), every=100)  # later is better
     train_vector(envs, Batch(), total_steps=600, seed=0, verbose=0, callbacks=keep)
     assert len(keep.scores) >= 3 and keep.best_steps == keep.scores[-1][0]
+
+
+def test_ppo_gets_back_its_weights_log_std_and_observation_statistics():
+    envs = make_vector_env("Pendulum-v1", 2, backend="sync")
+    agent = PPO(envs.single_observation_space, envs.single_action_space, seed=0,
+                buffer_size=128, batch_size=32, epochs=2, sde_sample_freq=4)  # fmt: skip
+    probe = np.random.default_rng(0).normal(size=(8, 3))
+    seen = []
+
+    def score(a):  # the second checkpoint is the best
+        seen.append((a.act_batch(probe, explore=False), a.log_std.copy(), a.obs_rms.mean.copy()))
+        return [1.0, 5.0, 2.0, 3.0][len(seen) % 4 - 1]
+
+    keep = KeepBest(score, every=256, networks=("theta", "obs_rms"))
+    train_vector(envs, agent, total_steps=2_400, seed=0, verbose=0, callbacks=keep)
+    actions, log_std, obs_mean = seen[1]
+    assert len(seen) >= 4 and not np.allclose(agent.obs_rms.mean, obs_mean)
+    keep.restore(agent)
+    np.testing.assert_array_equal(agent.act_batch(probe, explore=False), actions)
+    np.testing.assert_array_equal(agent.log_std, log_std)  # a view into theta, still
+    np.testing.assert_array_equal(agent.obs_rms.mean, obs_mean)
+    assert np.shares_memory(agent.log_std, agent.theta)
 
 
 @pytest.mark.parametrize(

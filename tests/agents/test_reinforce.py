@@ -122,3 +122,38 @@ def test_train_and_train_vector_drive_it_and_save_load_keeps_the_policy(tmp_path
     (tmp_path / "bad.npz").write_bytes(b"no")
     with pytest.raises(ValueError, match="bad.npz"):
         REINFORCE.load(tmp_path / "bad.npz")
+
+
+def test_the_learning_rate_decays_linearly_then_stays_and_resumes_after_load(tmp_path):
+    envs = VectorPong(4, frame_shape=(16, 16), points_to_win=2, frame_difference=True)
+    space = envs.single_observation_space, envs.single_action_space
+    agent = REINFORCE(*space, hidden=(8,), batch_moves=200, lr=1e-2, lr_end=1e-3,
+                      lr_decay_moves=2_000, seed=0)  # fmt: skip
+    assert agent.learning_rate() == 1e-2
+    agent.moves = 1_000
+    assert agent.learning_rate() == pytest.approx(5.5e-3)
+    agent.moves = 0
+    train_vector(envs, agent, total_steps=1_200, seed=0, verbose=0)
+    assert agent.updates >= 1 and 1e-2 > agent.optimizer.lr >= agent.learning_rate() > 1e-3
+    agent.save(tmp_path / "a.npz")
+    again = REINFORCE.load(tmp_path / "a.npz")
+    assert again.moves == agent.moves and again.learning_rate() == agent.learning_rate()
+    train_vector(envs, agent, total_steps=4_000, seed=0, verbose=0)
+    assert agent.moves > 2_000 and agent.learning_rate() == 1e-3  # the end value stays
+    constant = REINFORCE(*space, lr=2e-3)
+    constant.moves = 10**9
+    assert constant.learning_rate() == 2e-3
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(lr_end=1e-4), "lr_decay_moves: expected set together with lr_end"),
+        (dict(lr_decay_moves=100), "lr_decay_moves: expected set together with lr_end"),
+        (dict(lr_end=0.0, lr_decay_moves=100), "lr_end: expected"),
+        (dict(lr_end=1e-4, lr_decay_moves=0), "lr_decay_moves: expected"),
+    ],
+)
+def test_a_half_set_or_bad_decay_names_its_argument(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        REINFORCE(Box(0, 1, shape=(4,)), Discrete(3), **kwargs)

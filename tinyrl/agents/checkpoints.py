@@ -4,8 +4,9 @@ DQN's greedy policy does not improve monotonically: on ``Highway-v0`` one seed s
 after 100,000 steps and 63.5 after 150,000. :class:`KeepBest` is a callback of
 :func:`~tinyrl.agents.train` (and :func:`~tinyrl.agents.train_vector`): every ``every``
 environment steps from ``start`` on, it scores the agent with ``score(agent)`` and keeps a copy
-of its network(s) when the score is the best so far; :meth:`KeepBest.restore` puts that copy
-back after training. The score must use starts that the final evaluation does not (validation
+of what it acts with (its network(s); for PPO also its log sigma and observation statistics)
+when the score is the best so far; :meth:`KeepBest.restore` puts that copy back after
+training. The score must use starts that the final evaluation does not (validation
 roads, not test roads), or the reported result is selected on the data it is measured on.
 
 >>> from tinyrl.envs import make
@@ -20,6 +21,10 @@ roads, not test roads), or the reported result is selected on the data it is mea
 """
 
 from __future__ import annotations
+
+import copy
+
+import numpy as np
 
 from tinyrl._checks import ArgumentTypeError, check_int, fail
 
@@ -39,7 +44,10 @@ class KeepBest:
     start : int >= 0
         No checkpoint before this many steps (the first is at ``max(start, every)``).
     networks : tuple of str
-        The agent's attributes holding the networks that act (``("q_network",)`` for DQN).
+        The agent's attributes that act (``("q_network",)`` for DQN; ``("theta", "obs_rms")``
+        for PPO: all its weights and log sigma as one vector, and its observation
+        statistics). A network is restored with ``load_parameters_from``, an array in place
+        (views into it stay valid), anything else as a deep copy.
 
     Attributes
     ----------
@@ -74,18 +82,29 @@ class KeepBest:
         self.scores.append((event.total_steps, value))
         if self.best_score is None or value > self.best_score:
             self.best_score, self.best_steps = value, event.total_steps
-            self._best = {name: getattr(event.agent, name).copy() for name in self.networks}
+            self._best = {name: _snapshot(getattr(event.agent, name)) for name in self.networks}
         return False
 
     def restore(self, agent) -> None:
         """Load the best checkpoint's weights into ``agent`` (nothing if none was taken)."""
         if self._best is None:
             return
-        for name, network in self._best.items():
-            getattr(agent, name).load_parameters_from(network)
+        for name, saved in self._best.items():
+            current = getattr(agent, name)
+            if hasattr(current, "load_parameters_from"):
+                current.load_parameters_from(saved)
+            elif isinstance(current, np.ndarray):
+                current[...] = saved
+            else:
+                setattr(agent, name, copy.deepcopy(saved))
 
     def __repr__(self):
         return (
             f"KeepBest(every={self.every}, start={self.start}, checkpoints={len(self.scores)}, "
             f"best_score={self.best_score}, best_steps={self.best_steps})"
         )
+
+
+def _snapshot(value):
+    """A copy of ``value`` that shares no array with it."""
+    return value.copy() if hasattr(value, "load_parameters_from") else copy.deepcopy(value)

@@ -297,6 +297,15 @@ class REINFORCE:
         self._batch_moves += len(xs)
         self._pending[i] = ([], [], [])
 
+    def learning_rate(self) -> float:
+        """The learning rate of the next update: ``lr``, or its linear decay at ``self.moves``."""
+        c = self.config
+        if c.lr_decay_moves is None:
+            return c.lr
+        if self.moves >= c.lr_decay_moves:
+            return c.lr_end
+        return c.lr + (c.lr_end - c.lr) * self.moves / c.lr_decay_moves
+
     def update(self) -> dict:
         """One RMSprop step on every finished move: normalise G, loss gradient, backprop."""
         c = self.config
@@ -322,6 +331,7 @@ class REINFORCE:
             pi = softmax(logits)
             loss += chunk_loss
             entropy -= float(np.sum(pi * np.log(np.maximum(pi, 1e-12))))
+        self.optimizer.lr = self.learning_rate()
         self.optimizer.step(self.policy.parameters(), total)
         self.updates += 1
         B = len(A)
@@ -338,6 +348,7 @@ class REINFORCE:
             "obs_shape": list(self.obs_shape),
             "n_actions": self.n_actions,
             "updates": self.updates,
+            "moves": self.moves,  # where a decaying learning rate resumes
         }
         save_npz(path, self.policy.parameters(), meta, key="__reinforce__")
 
@@ -363,6 +374,7 @@ class REINFORCE:
             )
             agent.policy.set_parameters(data)
             agent.updates = check_int("updates", meta["updates"], low=0)
+            agent.moves = check_int("moves", meta.get("moves", 0), low=0)  # older files: 0
         except (KeyError, TypeError, ValueError) as error:
             raise ValueError(
                 f"{path}: expected a REINFORCE agent saved by REINFORCE.save, got "

@@ -32,7 +32,12 @@ class REINFORCEConfig:
     batch_moves: int = 20_000
     """Moves (with known returns) per update; a point or episode must fit in it."""
     lr: float = 1e-3
-    """Learning rate."""
+    """Learning rate (at move 0, when it decays)."""
+    lr_end: float | None = None
+    """With ``lr_decay_moves``: the learning rate falls linearly from ``lr`` to ``lr_end``
+    over that many moves, then stays; None: constant ``lr``."""
+    lr_decay_moves: int | None = None
+    """Moves over which the learning rate decays (set both or neither)."""
     optimizer: str = "rmsprop"
     """"rmsprop" (the talk's) or "adam"."""
     rho: float = 0.99
@@ -56,6 +61,14 @@ class REINFORCEConfig:
         check_bool("baseline", self.baseline)
         check_int("batch_moves", self.batch_moves, low=1)
         check_number("lr", self.lr, low=0, low_open=True)
+        check_number("lr_end", self.lr_end, low=0, low_open=True, allow_none=True)
+        check_int("lr_decay_moves", self.lr_decay_moves, low=1, allow_none=True)
+        if (self.lr_end is None) != (self.lr_decay_moves is None):
+            fail(
+                "lr_decay_moves",
+                f"set together with lr_end (lr_end={self.lr_end})",
+                self.lr_decay_moves,
+            )
         check_choice("optimizer", self.optimizer, ("rmsprop", "adam"))
         check_number("rho", self.rho, low=0, high=1, high_open=True)
         check_int("chunk", self.chunk, low=1)

@@ -5,10 +5,12 @@ envs in tinyrl's vector env; any other id is Gymnasium's, in its ``SyncVectorEnv
 ``AsyncVectorEnv`` with ``backend="async"``: one process per copy), trains a
 :class:`~tinyrl.agents.ppo.PPO` on it with :func:`~tinyrl.agents.vector_training.train_vector`
 (progress bar, an evaluation every ``eval_every`` steps), evaluates the final greedy policy
-on unseen starts and saves the model. The preset follows the env id (:data:`PRESETS`): the
-Pendulum configuration for ``Pendulum-v1``, the defaults otherwise (:data:`PRESETS` says why
-not the thesis's for ``RaceTrack-v0``). The command line only parses its arguments and
-draws the curve.
+on unseen starts and saves the model. Where :data:`SELECTION` has an entry (Pendulum-v1),
+the model kept is not the last one but the best of the checkpoints scored on validation
+starts (:class:`~tinyrl.agents.checkpoints.KeepBest`), which the final evaluation never sees.
+The preset follows the env id (:data:`PRESETS`): the Pendulum configuration for
+``Pendulum-v1``, the defaults otherwise (:data:`PRESETS` says why not the thesis's for
+``RaceTrack-v0``). The command line only parses its arguments and draws the curve.
 """
 
 from __future__ import annotations
@@ -17,11 +19,12 @@ import pathlib
 import time
 from dataclasses import dataclass
 
+from tinyrl.agents.checkpoints import KeepBest
 from tinyrl.agents.ppo import PPO, PPOConfig
 from tinyrl.agents.training import Evaluation, History, evaluate
 from tinyrl.agents.vector_training import make_vector_env, train_vector
 
-__all__ = ["PPORun", "train_ppo", "make_env", "PRESETS"]
+__all__ = ["PPORun", "train_ppo", "make_env", "PRESETS", "SELECTION"]
 
 # env id -> (preset, copies, default budget, training env kwargs, evaluation env kwargs)
 PRESETS = {
@@ -39,6 +42,15 @@ PRESETS = {
         {"track": "unseen"},
     ),  # fmt: skip
 }
+
+
+# env id -> (every, start, episodes): a checkpoint every `every` steps from `start` on, scored
+# by the greedy mean return of `episodes` validation episodes seeded seed + 3000.. (the final
+# evaluation's are seed + 1000..). Pendulum-v1's greedy policy wanders after it is good: on
+# tuning seeds 0-4 the last network's mean over 20 test episodes was -164, -166, -196, -216,
+# -218; the checkpoint best on validation scored -164, -166, -185, -168, -206 on the same
+# test episodes.
+SELECTION = {"Pendulum-v1": (10_000, 60_000, 20)}
 
 
 def _native_vector_env(env_id, num_envs, kwargs):
@@ -80,7 +92,8 @@ def make_env(env_id: str, **kwargs):
 class PPORun:
     """What :func:`train_ppo` returns: the agent, its ``History``, the final greedy
     ``Evaluation`` (``final_episodes`` episodes from seed + 1000), seconds of training, the
-    model's path (or None) and seconds of the final evaluation."""
+    model's path (or None), seconds of the final evaluation and the checkpoint selection
+    (a :class:`~tinyrl.agents.checkpoints.KeepBest`, or None: the last network was kept)."""
 
     agent: PPO
     history: History
@@ -88,6 +101,7 @@ class PPORun:
     train_time: float
     model_path: pathlib.Path | None
     eval_time: float = 0.0
+    checkpoints: KeepBest | None = None
 
     def summary(self, env_id: str) -> str:
         """The one-line result the command prints."""
@@ -97,7 +111,16 @@ class PPORun:
             f"episodes after {self.history.total_steps:,} steps "
             f"({self.history.total_steps // a.num_envs:,} steps of {a.num_envs} copies, "
             f"{a.updates} updates, {self.train_time:.0f} s; the evaluation "
-            f"{self.eval_time:.0f} s)"
+            f"{self.eval_time:.0f} s){self._kept()}"
+        )
+
+    def _kept(self) -> str:
+        keep = self.checkpoints
+        if keep is None or keep.best_steps is None:
+            return ""
+        return (
+            f"; the network kept is the checkpoint of {keep.best_steps:,} steps, best of "
+            f"{len(keep.scores)} on validation starts (mean {keep.best_score:.1f})"
         )
 
 
@@ -115,6 +138,7 @@ def train_ppo(
     final_episodes: int = 20,
     env_kwargs=None,
     config: PPOConfig | None = None,
+    keep_best: bool = True,
     **hyperparameters,
 ) -> PPORun:
     """Train PPO on ``env_id`` from ``num_envs`` parallel copies, evaluate it and save it.
@@ -148,6 +172,9 @@ def train_ppo(
         (RaceTrack-v0: training on the seen tracks, the final evaluation on the unseen).
     config : PPOConfig, optional
         Instead of the preset; ``hyperparameters`` override its fields.
+    keep_best : bool
+        For an env in :data:`SELECTION`: keep the checkpoint with the best validation score
+        (True) or the last network (False). Other envs always keep the last one.
 
     Returns
     -------
@@ -180,6 +207,15 @@ def train_ppo(
         seed=seed,
         **hyperparameters,
     )
+    keep = None
+    every_start_episodes = SELECTION.get(env_id.removeprefix("tinyrl/"))
+    if keep_best and every_start_episodes:
+        every, start_at, episodes = every_start_episodes
+
+        def validation_score(agent) -> float:  # starts seed + 3000..: neither training nor test
+            return evaluate(eval_env, agent, n_episodes=episodes, seed=seed + 3000).mean
+
+        keep = KeepBest(validation_score, every, start=start_at, networks=("theta", "obs_rms"))
     start = time.perf_counter()
     try:
         history = train_vector(
@@ -191,10 +227,13 @@ def train_ppo(
             eval_env=eval_env if eval_every else None,
             eval_every=eval_every,
             eval_episodes=eval_episodes,
+            callbacks=() if keep is None else (keep,),
         )
     finally:
         envs.close()
     train_time = time.perf_counter() - start
+    if keep is not None:
+        keep.restore(agent)
     evaluation = evaluate(eval_env, agent, n_episodes=final_episodes, seed=seed + 1000)
     eval_time = time.perf_counter() - start - train_time
     model_path = None
@@ -202,4 +241,4 @@ def train_ppo(
         model_path = pathlib.Path(out) / "model.npz"
         model_path.parent.mkdir(parents=True, exist_ok=True)
         agent.save(model_path)
-    return PPORun(agent, history, evaluation, train_time, model_path, eval_time)
+    return PPORun(agent, history, evaluation, train_time, model_path, eval_time, keep)
