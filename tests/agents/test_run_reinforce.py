@@ -19,7 +19,7 @@ def test_the_command(tmp_path, capsys):
     assert main(["train", "reinforce", "Pong-v0", "--steps", "3000", "--quiet",
                  "--out", str(tmp_path)]) == 0  # fmt: skip
     out = capsys.readouterr().out
-    assert "REINFORCE on Pong-v0: the stop rule did not fire in 3,000 moves" in out
+    assert "REINFORCE on Pong-v0: trained 3,000 moves (" in out
     assert "the opponent is not beaten" in out
     assert (tmp_path / "model.npz").exists()
     result = json.loads((tmp_path / "result.json").read_text())
@@ -63,11 +63,19 @@ def test_the_summary_takes_its_verdict_from_the_evaluation_not_the_stop_rule():
     from tinyrl.agents.history import History
     from tinyrl.agents.run_reinforce import REINFORCERun
 
-    def run(eval_won, eval_lost):
-        return REINFORCERun(None, History(), np.zeros(0), np.zeros(0), (5000, 9.0),
-                            np.array(eval_won), np.array(eval_lost), 9.0)  # fmt: skip
+    def run(eval_won, eval_lost, stopped=True, beaten_at=(5000, 9.0)):
+        won, lost = np.array(eval_won), np.array(eval_lost)
+        empty = np.zeros(0)
+        return REINFORCERun(
+            None, History(), empty, empty, beaten_at, won, lost, 9.0, stopped=stopped
+        )
 
     stopped_but_even = run([21, 17], [19, 21]).summary()  # 38-40: the stop rule was lucky
-    assert "stop rule fired after 5,000 moves" in stopped_but_even
+    assert "stop rule fired after 5,000 moves (9 s)" in stopped_but_even
+    assert (
+        "trained 0 moves (9 s; the stop rule first passed after 5,000 moves)"
+        in run([21], [3], stopped=False).summary()
+    )
+    assert "(9 s; the stop rule never passed)" in run([21], [3], False, None).summary()
     assert stopped_but_even.endswith("(48.7%): the opponent is not beaten")
     assert run([21, 21], [19, 18]).summary().endswith("(53.2%): the opponent is beaten")

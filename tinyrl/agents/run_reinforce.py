@@ -1,18 +1,21 @@
 """A complete REINFORCE job, as ``tinyrl train reinforce Pong-v0`` runs it: train, evaluate, save.
 
 :func:`train_reinforce` plays ``num_envs`` games of :class:`~tinyrl.envs.VectorPong` at once
-(frame differences, 40x40 by default), trains a :class:`~tinyrl.agents.REINFORCE` with the
-shared :func:`~tinyrl.agents.train_vector` loop, and stops once the opponent is beaten or the
-step budget is spent. Beaten means twice: the agent has won more than half of the points of
-its last ``window`` training games, *and* then at least ``confirm_fraction`` (55 %) of the
-points of ``confirm_games`` fresh games played with its sampled moves. A failed confirmation
-is retried after ``window`` more games. Both rules were learnt from runs that stopped too
-early: a lucky window of training games alone stopped runs whose fresh games won 43-47 % of
-the points, and a confirmation needing only more than half stopped seed 31 at 50.8 % on its
-13th try, after which 10 other fresh games won 47.3 %: ten games hold about 370 points, so
-a fraction has a standard error of about 2.6 points, and retrying picks the lucky draw.
-It then plays ``eval_games`` other fresh games with the sampled policy and saves the model,
-the per-game points and the learning curve.
+(frame differences, 40x40 by default) and trains a :class:`~tinyrl.agents.REINFORCE` with the
+shared :func:`~tinyrl.agents.train_vector` loop for the whole budget, its learning rate
+falling linearly from 3e-3 to 3e-4 over it (:data:`JOB_DEFAULTS`). Without the decay the
+agents stalled at parity: seeds 32-34 at a constant 3e-3 won 48-53 % of the points of fresh
+games; resumed at 1e-3, seed 34 went from 51 % to 55-58 % in 1.5 M moves.
+
+While it trains, a stop rule watches: the agent has won more than half of the points of its
+last ``window`` training games, *and* then at least ``confirm_fraction`` (55 %) of the points
+of ``confirm_games`` fresh games played with its sampled moves; a failed confirmation is
+retried after ``window`` more games. When it first passes is recorded (``beaten_at``); it
+ends training only with ``stop_when_beaten=True``, because a test retried until it passes
+picks a lucky draw: ten games hold about 370 points, so a fraction has a standard error of
+about 2.6 points, and seed 32 stopped on its 37th confirmation (55.5 %) and then won 47.9 %
+of 10 other fresh games. The verdict is the evaluation's: ``eval_games`` other fresh games
+with the sampled policy. It saves the model, the per-game points and the learning curve.
 """
 
 from __future__ import annotations
@@ -33,11 +36,12 @@ from tinyrl.envs import VectorPong
 
 __all__ = ["REINFORCERun", "train_reinforce", "points_per_game", "play_games", "DEFAULT_STEPS"]
 
-DEFAULT_STEPS = 8_000_000  # moves; the 3 fresh seeds of notebook 07 stopped after 2-5.3 M
-# The job's REINFORCE settings (notebook 07). The dense first layer (sparse_input=False) is
-# 1.27x faster here than the sparse one on 40x40 frame differences (60,000 moves: 7.5 s
-# against 9.5 s of CPU); the two compute the same thing (tests/agents/test_reinforce_sparse.py).
-JOB_DEFAULTS = {"batch_moves": 5000, "lr": 3e-3, "sparse_input": False}
+DEFAULT_STEPS = 8_000_000  # moves: tuning seed 5 won 59 % of 30 fresh games' points after them
+# The job's REINFORCE settings (notebook 07); lr_decay_moves is the budget. The dense first
+# layer (sparse_input=False) is 1.27x faster here than the sparse one on 40x40 frame
+# differences (60,000 moves: 7.5 s against 9.5 s of CPU); the two compute the same thing
+# (tests/agents/test_reinforce_sparse.py).
+JOB_DEFAULTS = {"batch_moves": 5000, "lr": 3e-3, "lr_end": 3e-4, "sparse_input": False}
 
 
 def points_per_game(returns, points_to_win: int = 21):
@@ -80,8 +84,9 @@ class REINFORCERun:
     won, lost : ndarray of shape (games,)
         Points of each training game.
     beaten_at : (moves, seconds) or None
-        When the opponent was beaten: the last ``window`` games had more points won than
-        lost, and then ``confirm_games`` fresh games at least ``confirm_fraction`` of them.
+        When the stop rule first passed: the last ``window`` games had more points won
+        than lost, and then ``confirm_games`` fresh games at least ``confirm_fraction`` of
+        them.
     confirmations : list of (moves, fraction)
         Every confirmation played: when, and the fraction of its points won.
     eval_won, eval_lost : ndarray of shape (eval_games,)
@@ -98,6 +103,7 @@ class REINFORCERun:
     eval_lost: np.ndarray
     train_time: float
     confirmations: list = field(default_factory=list)
+    stopped: bool = False  # the stop rule ended training (stop_when_beaten=True)
 
     @property
     def eval_fraction(self) -> float:
@@ -110,11 +116,17 @@ class REINFORCERun:
         The verdict is the evaluation's alone: the stop rule retries its confirmation, so
         the confirmation that stopped the run is a lucky draw more often than not."""
         moves = self.history.total_steps
-        when = (
-            f"the stop rule fired after {self.beaten_at[0]:,} moves ({self.beaten_at[1]:.0f} s)"
-            if self.beaten_at
-            else f"the stop rule did not fire in {moves:,} moves ({self.train_time:.0f} s)"
-        )
+        if self.stopped:
+            when = (
+                f"the stop rule fired after {self.beaten_at[0]:,} moves ({self.beaten_at[1]:.0f} s)"
+            )
+        else:
+            rule = (
+                f"the stop rule first passed after {self.beaten_at[0]:,} moves"
+                if self.beaten_at
+                else "the stop rule never passed"
+            )
+            when = f"trained {moves:,} moves ({self.train_time:.0f} s; {rule})"
         won, lost = self.eval_won.sum(), self.eval_lost.sum()
         verdict = "the opponent is beaten" if won > lost else "the opponent is not beaten"
         return (
@@ -133,7 +145,7 @@ def train_reinforce(
     confirm_games: int = 10,
     confirm_fraction: float = 0.55,
     eval_games: int = 10,
-    stop_when_beaten: bool = True,
+    stop_when_beaten: bool = False,
     max_seconds: float | None = None,
     pong_kwargs: dict | None = None,
     out=None,
@@ -144,8 +156,11 @@ def train_reinforce(
 
     ``out``: a folder for ``model.npz``, ``games.npz`` (points per game) and
     ``result.json`` (also written every 25 games while training runs);
-    ``max_seconds`` stops training after that much wall-clock time; ``hyperparameters``
-    override :data:`JOB_DEFAULTS` and the fields of :class:`~tinyrl.agents.REINFORCEConfig`.
+    ``max_seconds`` stops training after that much wall-clock time; ``stop_when_beaten``
+    stops it when the stop rule first passes; ``hyperparameters`` override
+    :data:`JOB_DEFAULTS` and the fields of :class:`~tinyrl.agents.REINFORCEConfig` (the
+    learning rate decays over ``steps`` unless ``lr_decay_moves`` says otherwise;
+    ``lr_end=None`` keeps it constant).
     Confirmation games are seeded ``seed + 30_000 + 100 k`` (the k-th), the evaluation games
     ``seed + 10_000``; ``confirm_games=0`` stops on the training window alone, and
     ``confirm_fraction`` is the share of the confirmation games' points that must be won.
@@ -159,11 +174,11 @@ def train_reinforce(
     confirm_fraction = check_number("confirm_fraction", confirm_fraction, low=0.5, high=1)
     envs = VectorPong(num_envs, frame_shape=frame_shape, frame_difference=True, **pong_kwargs)
     points_to_win = pong_kwargs.get("points_to_win", 21)
+    settings = {**JOB_DEFAULTS, **hyperparameters}
+    if settings.get("lr_end") is not None:
+        settings.setdefault("lr_decay_moves", steps)
     agent = REINFORCE(
-        envs.single_observation_space,
-        envs.single_action_space,
-        seed=seed,
-        **{**JOB_DEFAULTS, **hyperparameters},
+        envs.single_observation_space, envs.single_action_space, seed=seed, **settings
     )
     beaten, confirmations = [], []
     start = time.perf_counter()
@@ -208,6 +223,7 @@ def train_reinforce(
         eval_lost,
         train_time,
         confirmations,
+        stopped=bool(beaten) and stop_when_beaten,
     )
     if out is not None:
         _save(out, seed, history, beaten, train_time, agent, confirmations, points_to_win,
