@@ -193,11 +193,18 @@ print(run.summary("Pendulum-v1"))
 history = run.history
 fig, ax = plt.subplots(figsize=(6, 3))
 ax.plot(np.cumsum(history.lengths), history.returns, ".", ms=2, alpha=0.3)
-ax.plot(np.cumsum(history.lengths), moving_average(history.returns, 40), lw=2)
+ax.plot(np.cumsum(history.lengths), moving_average(history.returns, 40), lw=2,
+        label="training episodes (40-episode mean)")  # fmt: skip
+if run.checkpoints is not None and run.checkpoints.scores:  # FAST mode takes none
+    steps_at, scores = np.array(run.checkpoints.scores).T
+    ax.plot(steps_at, scores, "o", ms=4, color="tab:green", label="checkpoint: validation mean")
+    ax.plot(run.checkpoints.best_steps, run.checkpoints.best_score, "*", ms=14,
+            color="tab:red", label="the one kept")  # fmt: skip
 ax.axhline(-200, color="k", lw=0.8, ls="--")
 ax.set_xlabel("environment steps (all copies)")
 ax.set_ylabel("episode return")
 ax.set_title("PPO on Pendulum-v1 (seed 11)")
+ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
 plt.tight_layout()
 plt.show()
 

@@ -75,5 +75,5 @@ def test_pendulum_keeps_the_checkpoint_best_on_validation_starts(monkeypatch):
     assert f"checkpoint of {keep.best_steps:,} steps, best of 5" in kept.summary("Pendulum-v1")
     again = evaluate(run_ppo.make_env("Pendulum-v1"), kept.agent, n_episodes=2, seed=0 + 3000)
     assert again.mean == keep.best_score  # weights, log sigma and obs statistics all came back
-    assert keep.best_steps == 2_400 < keep.scores[-1][0]  # an earlier network than the last
+    assert keep.best_steps < keep.scores[-1][0]  # at this seed an earlier network than the last
     assert kept.evaluation.mean != last.evaluation.mean

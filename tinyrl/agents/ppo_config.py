@@ -111,21 +111,22 @@ class PPOConfig:
         """A configuration for gymnasium's Pendulum-v1, with 4 copies (``num_envs=4``).
 
         rl-baselines3-zoo's Pendulum-v1 PPO entry: 1024 steps per copy per update,
-        minibatches of 64, 10 epochs, gamma 0.9, lambda 0.95, lr 1e-3 decaying linearly, no
-        entropy bonus, and its state-dependent exploration (gSDE, matrices redrawn every 4
-        steps: :mod:`tinyrl.agents.gsde`); observations normalised (zoo: not).
-        Without gSDE, on fresh seeds 11-15 with a 200k-step budget, 3 of 5 reached a
-        20-episode greedy mean of -200; the others stayed on a plateau near -570 and -590
-        from 50k steps on, and so did tuning seed 4 whatever else changed (log_std_init
-        -0.5, ReLU, 16 copies of 100 steps, an entropy bonus, scaled rewards). With gSDE,
-        tuning seeds 0-2 reach -200 after 30-40k steps and seed 4 leaves its plateau
-        (-217 after 200k).
+        minibatches of 64, 10 epochs, lambda 0.95, lr 1e-3 decaying linearly, no entropy
+        bonus, and its state-dependent exploration (gSDE, matrices redrawn every 4 steps:
+        :mod:`tinyrl.agents.gsde`); observations normalised (zoo: not); gamma 0.98, not the
+        zoo's 0.9. Without gSDE, on fresh seeds 11-15 with a 200k-step budget, 3 of 5
+        reached a 20-episode greedy mean of -200; the others stayed on a plateau near -570
+        and -590 from 50k steps on. With gSDE at gamma 0.9, fresh seeds 31-35 all left the
+        plateau but ended at -158 to -258 (1 of 5 at -200). Gamma, on tuning seeds 0-4
+        (final greedy means over 20 episodes): 0.9 gave -164, -166, -196, -216, -218; 0.95
+        -150, -166, -172, -135, -205; 0.98 -143, -151, -175, -135, -201. (Also tried at 0.9:
+        hidden (128, 128), no observation normalisation; neither helped.)
         """
         pendulum = dict(
             buffer_size=4096,
             batch_size=64,
             epochs=10,
-            gamma=0.9,
+            gamma=0.98,
             lam=0.95,
             lr=1e-3,
             beta=0.0,
