@@ -111,8 +111,56 @@ def test_ppo_gets_back_its_weights_log_std_and_observation_statistics():
         (dict(score=len, every=10, start=-1), "start: expected"),
         (dict(score=len, every=10, networks="q_network"), "networks: expected"),
         (dict(score=len, every=10, networks=()), "networks: expected"),
+        (dict(score=len, every=10, networks=("theta", 3)), "networks: expected"),
     ],
 )
 def test_bad_arguments_name_themselves(kwargs, match):
     with pytest.raises((TypeError, ValueError), match=match):
         KeepBest(**kwargs)
+
+
+class _Event:  # what KeepBest reads from an EpisodeEnd
+    def __init__(self, agent, total_steps):
+        self.agent, self.total_steps = agent, total_steps
+
+
+def test_any_attribute_comes_back_scalars_none_tuples_and_views_of_an_array():
+    from types import SimpleNamespace
+
+    base = np.arange(6.0)
+    agent = SimpleNamespace(n=3, none=None, pair=(np.zeros(2), 1), view=base[2:4])
+    keep = KeepBest(lambda a: 1.0, 1, networks=("n", "none", "pair", "view"))
+    keep(_Event(agent, 1))
+    agent.n, agent.none, agent.view[:] = 9, "changed", -1.0
+    agent.pair[0][:] = 7.0  # the snapshot shares no array with the agent
+    keep.restore(agent)
+    assert agent.n == 3 and agent.none is None and agent.pair[1] == 1
+    np.testing.assert_array_equal(agent.pair[0], [0.0, 0.0])
+    np.testing.assert_array_equal(base, np.arange(6.0))  # written back through the view
+
+
+def test_an_array_of_another_shape_is_refused_not_broadcast_into():
+    from types import SimpleNamespace
+
+    agent = SimpleNamespace(w=np.array([4.0]))
+    keep = KeepBest(lambda a: 1.0, 1, networks=("w",))
+    keep(_Event(agent, 1))
+    agent.w = np.zeros(5)  # replaced, e.g. a bigger network's weights
+    with pytest.raises(ValueError, match=r"w: expected an array of shape \(1,\)"):
+        keep.restore(agent)
+    np.testing.assert_array_equal(agent.w, np.zeros(5))  # not [4, 4, 4, 4, 4]
+
+
+def test_a_nan_score_is_recorded_but_does_not_block_later_checkpoints():
+    from types import SimpleNamespace
+
+    agent = SimpleNamespace(w=np.zeros(1))
+    values = iter([float("nan"), 1.0, 3.0, float("nan"), 2.0])
+    keep = KeepBest(lambda a: next(values), 1, networks=("w",))
+    for t in range(1, 6):
+        agent.w[:] = t
+        keep(_Event(agent, t))
+    assert len(keep.scores) == 5 and np.isnan(keep.scores[0][1])
+    assert keep.best_score == 3.0 and keep.best_steps == 3
+    keep.restore(agent)
+    assert agent.w[0] == 3.0

@@ -38,7 +38,8 @@ class KeepBest:
     ----------
     score : callable
         ``score(agent) -> float``, higher is better (e.g. a protocol score on validation
-        starts). Called at the first episode end at or after each checkpoint.
+        starts). Called at the first episode end at or after each checkpoint; a NaN
+        score is recorded in ``scores`` but never kept as the best.
     every : int >= 1
         Environment steps between checkpoints.
     start : int >= 0
@@ -64,7 +65,11 @@ class KeepBest:
         self.score = score
         self.every = check_int("every", every, low=1)
         self.start = check_int("start", start, low=0)
-        if isinstance(networks, str) or not networks:
+        if (
+            isinstance(networks, str)
+            or not networks
+            or not all(isinstance(n, str) for n in networks)
+        ):
             fail("networks", "a non-empty tuple of attribute names", networks)
         self.networks = tuple(networks)
         self.scores: list = []
@@ -80,7 +85,7 @@ class KeepBest:
             self._next += self.every
         value = float(self.score(event.agent))
         self.scores.append((event.total_steps, value))
-        if self.best_score is None or value > self.best_score:
+        if value == value and (self.best_score is None or value > self.best_score):  # NaN: never
             self.best_score, self.best_steps = value, event.total_steps
             self._best = {name: _snapshot(getattr(event.agent, name)) for name in self.networks}
         return False
@@ -94,6 +99,8 @@ class KeepBest:
             if hasattr(current, "load_parameters_from"):
                 current.load_parameters_from(saved)
             elif isinstance(current, np.ndarray):
+                if current.shape != saved.shape:  # [...] = would broadcast (1,) into anything
+                    fail(name, f"an array of shape {saved.shape}, as checkpointed", current.shape)
                 current[...] = saved
             else:
                 setattr(agent, name, copy.deepcopy(saved))
