@@ -77,3 +77,19 @@ def test_pendulum_keeps_the_checkpoint_best_on_validation_starts(monkeypatch):
     assert again.mean == keep.best_score  # weights, log sigma and obs statistics all came back
     assert keep.best_steps < keep.scores[-1][0]  # at this seed an earlier network than the last
     assert kept.evaluation.mean != last.evaluation.mean
+
+
+def test_keep_best_is_a_flag_and_without_a_checkpoint_the_last_network_stays():
+    pytest.importorskip("gymnasium")
+    from tinyrl._checks import ArgumentTypeError
+    from tinyrl.agents import run_ppo
+
+    with pytest.raises(ArgumentTypeError, match="keep_best: expected"):
+        run_ppo.train_ppo("Pendulum-v1", steps=800, verbose=0, keep_best="no")  # truthy
+    short = dict(steps=800, seed=0, verbose=0, final_episodes=1)  # below SELECTION's start
+    kept, last = (run_ppo.train_ppo("Pendulum-v1", keep_best=k, **short) for k in (True, False))
+    assert kept.checkpoints.scores == [] and kept.checkpoints.best_steps is None
+    np.testing.assert_array_equal(kept.agent.theta, last.agent.theta)
+    assert kept.summary("Pendulum-v1").endswith("s)")  # no "the network kept is ..."
+    other = run_ppo.train_ppo("CartPole-v1", steps=400, verbose=0, final_episodes=1)
+    assert other.checkpoints is None  # not in SELECTION: keep_best=True changes nothing

@@ -157,3 +157,17 @@ def test_the_learning_rate_decays_linearly_then_stays_and_resumes_after_load(tmp
 def test_a_half_set_or_bad_decay_names_its_argument(kwargs, match):
     with pytest.raises(ValueError, match=match):
         REINFORCE(Box(0, 1, shape=(4,)), Discrete(3), **kwargs)
+
+
+def test_a_file_saved_before_moves_were_saved_loads_with_moves_0(tmp_path):
+    import json
+
+    agent = REINFORCE(Box(0, 1, shape=(4,)), Discrete(3), hidden=(4,), seed=0)
+    agent.moves = 60
+    agent.save(tmp_path / "new.npz")
+    arrays = dict(np.load(tmp_path / "new.npz"))
+    meta = json.loads(str(arrays["__reinforce__"]))
+    del meta["moves"]  # what REINFORCE.save wrote before the learning-rate decay
+    np.savez(tmp_path / "old.npz", **{**arrays, "__reinforce__": np.array(json.dumps(meta))})
+    old = REINFORCE.load(tmp_path / "old.npz")
+    assert old.moves == 0 and old.learning_rate() == agent.learning_rate() == 1e-3

@@ -79,3 +79,36 @@ def test_the_summary_takes_its_verdict_from_the_evaluation_not_the_stop_rule():
     assert "(9 s; the stop rule never passed)" in run([21], [3], False, None).summary()
     assert stopped_but_even.endswith("(48.7%): the opponent is not beaten")
     assert run([21, 21], [19, 18]).summary().endswith("(53.2%): the opponent is beaten")
+
+
+def test_the_learning_rate_decays_over_the_budget_unless_lr_end_is_none():
+    from tinyrl._checks import ArgumentTypeError
+    from tinyrl.agents.run_reinforce import train_reinforce
+
+    small = dict(steps=1_000, num_envs=4, frame_shape=(16, 16), eval_games=1, verbose=0,
+                 pong_kwargs=dict(points_to_win=1), hidden=(8,), batch_moves=200)  # fmt: skip
+    decaying = train_reinforce(**small).agent
+    assert (decaying.config.lr_end, decaying.config.lr_decay_moves) == (3e-4, 1_000)
+    assert 3e-3 > decaying.optimizer.lr > 3e-4
+    constant = train_reinforce(lr_end=None, **small).agent
+    assert constant.config.lr_decay_moves is None and constant.optimizer.lr == 3e-3
+    with pytest.raises(ArgumentTypeError, match="stop_when_beaten: expected"):
+        train_reinforce(stop_when_beaten="no", **small)  # a truthy string is not a flag
+
+
+def test_stopped_says_whether_the_stop_rule_ended_training():
+    from tinyrl.agents.run_reinforce import train_reinforce
+
+    easy = dict(steps=3_000, seed=3, num_envs=4, frame_shape=(16, 16), eval_games=1, window=1,
+                confirm_games=0, verbose=0, pong_kwargs=dict(points_to_win=1), hidden=(8,),
+                batch_moves=200)  # fmt: skip  # seed 3 wins a 1-point game early
+    stopped = train_reinforce(stop_when_beaten=True, **easy)
+    went_on = train_reinforce(**easy)
+    assert stopped.stopped and not went_on.stopped
+    assert stopped.beaten_at[0] == went_on.beaten_at[0] == stopped.history.total_steps < 3_000
+    assert went_on.history.total_steps == 3_000
+    assert f"the stop rule fired after {stopped.beaten_at[0]:,} moves" in stopped.summary()
+    assert (
+        f"trained 3,000 moves ({went_on.train_time:.0f} s; the stop rule first passed after "
+        f"{went_on.beaten_at[0]:,} moves)" in went_on.summary()
+    )

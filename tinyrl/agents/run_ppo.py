@@ -19,6 +19,7 @@ import pathlib
 import time
 from dataclasses import dataclass
 
+from tinyrl._checks import check_bool
 from tinyrl.agents.checkpoints import KeepBest
 from tinyrl.agents.ppo import PPO, PPOConfig
 from tinyrl.agents.training import Evaluation, History, evaluate
@@ -93,7 +94,8 @@ class PPORun:
     """What :func:`train_ppo` returns: the agent, its ``History``, the final greedy
     ``Evaluation`` (``final_episodes`` episodes from seed + 1000), seconds of training, the
     model's path (or None), seconds of the final evaluation and the checkpoint selection
-    (a :class:`~tinyrl.agents.checkpoints.KeepBest`, or None: the last network was kept)."""
+    (a :class:`~tinyrl.agents.checkpoints.KeepBest`, or None without selection; the last
+    network was kept if it is None or took no checkpoint, ``best_steps`` None)."""
 
     agent: PPO
     history: History
@@ -180,6 +182,7 @@ def train_ppo(
     -------
     PPORun
     """
+    keep_best = check_bool("keep_best", keep_best)  # before any env (async: processes) exists
     preset, default_envs, default_steps, train_kwargs, eval_kwargs = PRESETS.get(
         env_id.removeprefix("tinyrl/"), (PPOConfig, 4, 100_000, {}, {})
     )

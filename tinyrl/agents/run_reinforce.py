@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from tinyrl._checks import check_int, check_number
+from tinyrl._checks import check_bool, check_int, check_number
 from tinyrl.agents.history import History
 from tinyrl.agents.reinforce import REINFORCE
 from tinyrl.agents.vector_training import train_vector
@@ -172,6 +172,7 @@ def train_reinforce(
     window = check_int("window", window, low=1)
     confirm_games = check_int("confirm_games", confirm_games, low=0)
     confirm_fraction = check_number("confirm_fraction", confirm_fraction, low=0.5, high=1)
+    stop_when_beaten = check_bool("stop_when_beaten", stop_when_beaten)
     envs = VectorPong(num_envs, frame_shape=frame_shape, frame_difference=True, **pong_kwargs)
     points_to_win = pong_kwargs.get("points_to_win", 21)
     settings = {**JOB_DEFAULTS, **hyperparameters}
