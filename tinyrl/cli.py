@@ -338,9 +338,10 @@ SUBCOMMANDS = (
         "with a progress bar, stop once an evaluation reaches the environment's reward threshold, "
         "evaluate 100 greedy episodes, and write DIR/model.npz and "
         "DIR/learning_curve.png. ppo: PPO (tinyrl.agents.PPO) from parallel copies with "
-        "the env's preset (Pendulum-v1, RaceTrack-v0), 20 greedy episodes. reinforce: "
-        "REINFORCE on Pong-v0 from 50 games at once, until it wins more points than it loses "
-        "(10 training games, then 55% of 10 fresh ones), then 10 evaluation games.",
+        "the env's preset (Pendulum-v1, RaceTrack-v0), 20 greedy episodes (Pendulum-v1: of "
+        "the checkpoint best on validation starts). reinforce: "
+        "REINFORCE on Pong-v0 from 50 games at once for the whole budget, the learning rate "
+        "falling linearly from 3e-3 to 3e-4, then 10 evaluation games.",
         _train_arguments,
         _run_train,
     ),
