@@ -51,7 +51,7 @@ def test_bad_env_for_the_algorithm_is_one_line_and_exit_code_2(argv, message, ca
     assert message in err and "Traceback" not in err
 
 
-def test_pendulum_keeps_the_checkpoint_best_on_validation_starts(monkeypatch):
+def test_pendulum_keeps_the_checkpoint_best_on_validation_starts(monkeypatch, tmp_path):
     pytest.importorskip("gymnasium")
     from tinyrl.agents import evaluate, run_ppo
 
@@ -66,6 +66,7 @@ def test_pendulum_keeps_the_checkpoint_best_on_validation_starts(monkeypatch):
             final_episodes=2,
             keep_best=keep_best,
             buffer_size=512,
+            out=tmp_path / str(keep_best),
         )
     kept, last = runs[True], runs[False]
     assert last.checkpoints is None and "kept" not in last.summary("Pendulum-v1")
@@ -75,6 +76,8 @@ def test_pendulum_keeps_the_checkpoint_best_on_validation_starts(monkeypatch):
     assert f"checkpoint of {keep.best_steps:,} steps, best of 5" in kept.summary("Pendulum-v1")
     again = evaluate(run_ppo.make_env("Pendulum-v1"), kept.agent, n_episodes=2, seed=0 + 3000)
     assert again.mean == keep.best_score  # weights, log sigma and obs statistics all came back
+    saved = PPO.load(kept.model_path)  # the file holds the kept network, not the last
+    assert evaluate(run_ppo.make_env("Pendulum-v1"), saved, 2, seed=3000).mean == keep.best_score
     assert keep.best_steps < keep.scores[-1][0]  # at this seed an earlier network than the last
     assert kept.evaluation.mean != last.evaluation.mean
 

@@ -164,3 +164,35 @@ def test_a_nan_score_is_recorded_but_does_not_block_later_checkpoints():
     assert keep.best_score == 3.0 and keep.best_steps == 3
     keep.restore(agent)
     assert agent.w[0] == 3.0
+
+
+def test_ppo_validation_is_inert_and_training_goes_on_after_restore(tmp_path):
+    from tinyrl.agents import evaluate
+    from tinyrl.agents.run_ppo import make_env
+
+    envs = make_vector_env("Pendulum-v1", 2, backend="sync")
+    agent = PPO(envs.single_observation_space, envs.single_action_space, seed=0,
+                buffer_size=128, batch_size=32, epochs=2, sde_sample_freq=4)  # fmt: skip
+    train_vector(envs, agent, total_steps=600, seed=0, verbose=0)  # mid-rollout, gSDE drawn
+    before = (agent.rng.bit_generator.state, agent.batch_rng.bit_generator.state,
+              agent.obs_rms.mean.copy(), agent._sde_matrices.copy(), agent._sde_age,
+              agent.theta.copy(), agent.rollout.t)  # fmt: skip
+    evaluate(make_env("Pendulum-v1"), agent, n_episodes=1, seed=3000)
+    after = (agent.rng.bit_generator.state, agent.batch_rng.bit_generator.state,
+             agent.obs_rms.mean, agent._sde_matrices, agent._sde_age, agent.theta,
+             agent.rollout.t)  # fmt: skip
+    for b, a in zip(before, after):  # greedy acting draws nothing and learns nothing
+        assert np.array_equal(b, a) if isinstance(b, np.ndarray) else b == a
+    keep = KeepBest(lambda a: -a.steps, 256, networks=("theta", "obs_rms"))  # the first is best
+    train_vector(envs, agent, total_steps=1_200, seed=1, verbose=0, callbacks=keep)
+    keep.restore(agent)
+    probe = np.random.default_rng(0).normal(size=(5, 3))
+    best = agent.act_batch(probe, explore=False)
+    updates = agent.updates
+    train_vector(envs, agent, total_steps=1_200, seed=2, verbose=0)  # Adam and gSDE go on
+    assert agent.updates > updates and np.isfinite(agent.theta).all()
+    assert np.shares_memory(agent.log_std, agent.theta)
+    agent.save(tmp_path / "m.npz")
+    loaded = PPO.load(tmp_path / "m.npz")
+    keep.restore(loaded)  # into another agent of the same shape
+    np.testing.assert_array_equal(loaded.act_batch(probe, explore=False), best)
