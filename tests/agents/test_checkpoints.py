@@ -149,6 +149,12 @@ def test_an_array_of_another_shape_is_refused_not_broadcast_into():
     with pytest.raises(ValueError, match=r"w: expected an array of shape \(1,\)"):
         keep.restore(agent)
     np.testing.assert_array_equal(agent.w, np.zeros(5))  # not [4, 4, 4, 4, 4]
+    agent.later = None  # e.g. PPO's gSDE matrices right after an update
+    keep = KeepBest(lambda a: 1.0, 1, networks=("later",))
+    keep(_Event(agent, 1))
+    agent.later = np.ones(3)
+    keep.restore(agent)
+    assert agent.later is None  # not an array of NaN (None written into it in place)
 
 
 def test_a_nan_score_is_recorded_but_does_not_block_later_checkpoints():

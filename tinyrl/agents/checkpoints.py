@@ -48,7 +48,8 @@ class KeepBest:
         The agent's attributes that act (``("q_network",)`` for DQN; ``("theta", "obs_rms")``
         for PPO: all its weights and log sigma as one vector, and its observation
         statistics). A network is restored with ``load_parameters_from``, an array in place
-        (views into it stay valid), anything else as a deep copy.
+        (views into it stay valid; a changed shape is a ``ValueError``), anything else (and
+        a value that was None at the checkpoint) as a deep copy.
 
     Attributes
     ----------
@@ -96,9 +97,9 @@ class KeepBest:
             return
         for name, saved in self._best.items():
             current = getattr(agent, name)
-            if hasattr(current, "load_parameters_from"):
+            if hasattr(current, "load_parameters_from") and hasattr(saved, "load_parameters_from"):
                 current.load_parameters_from(saved)
-            elif isinstance(current, np.ndarray):
+            elif isinstance(current, np.ndarray) and isinstance(saved, np.ndarray):
                 if current.shape != saved.shape:  # [...] = would broadcast (1,) into anything
                     fail(name, f"an array of shape {saved.shape}, as checkpointed", current.shape)
                 current[...] = saved
