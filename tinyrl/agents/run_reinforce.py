@@ -92,6 +92,9 @@ class REINFORCERun:
     eval_won, eval_lost : ndarray of shape (eval_games,)
         Points of the fresh evaluation games (sampled moves, as in training).
     train_time : float
+    stopped : bool
+        The stop rule ended training (only with ``stop_when_beaten=True``); else it ran
+        the whole budget (or ``max_seconds``), whatever ``beaten_at`` says.
     """
 
     agent: REINFORCE
