@@ -191,7 +191,7 @@ run = train_ppo(
 )
 print(run.summary("Pendulum-v1"))
 history = run.history
-fig, ax = plt.subplots(figsize=(6, 3))
+fig, ax = plt.subplots(figsize=(7, 3.2))
 ax.plot(np.cumsum(history.lengths), history.returns, ".", ms=2, alpha=0.3)
 ax.plot(np.cumsum(history.lengths), moving_average(history.returns, 40), lw=2,
         label="training episodes (40-episode mean)")  # fmt: skip
@@ -204,17 +204,22 @@ ax.axhline(-200, color="k", lw=0.8, ls="--")
 ax.set_xlabel("environment steps (all copies)")
 ax.set_ylabel("episode return")
 ax.set_title("PPO on Pendulum-v1 (seed 11)")
-ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
+ax.legend(loc="lower right", fontsize=8)
 plt.tight_layout()
 plt.show()
 
 # %% [markdown]
 # **What you should see:** the returns start near $-1200$ (the pendulum hangs and spins at
 # random) and climb as the policy learns to swing up. In the run written up here (seed 11,
-# FULL mode) they rose to about $-300$ by 100,000 steps and then fell back: the 20 greedy
-# episodes average $-639 \pm 287$. The returns form bands (near $-100$, $-350$, $-650$,
-# $-800$): from some starting angles the policy swings the pendulum up, from others it does
-# not. The dashed line is $-200$.
+# FULL mode, 99 s) the 40-episode mean passes $-1000$ at about 45,000 steps and $-250$ at
+# about 70,000, then stays between about $-150$ and $-200$. The episodes form bands (near
+# $-130$, $-250$ and lower): from most starting angles the policy swings the pendulum up
+# at once, from some it needs an extra swing. The green dots are the job's checkpoints:
+# every 10,000 steps from 60,000 on, the greedy policy's mean over 20 *validation*
+# episodes (starts seeded `seed + 3000`, which neither training nor the final test uses);
+# all 15 lie between $-157$ and $-151$, and the job keeps the best (the star, 150,400
+# steps) instead of the last network. Its 20 test episodes average $-170 \pm 119$. The
+# dashed line is $-200$.
 #
 # ## Exploration that follows the state
 #
@@ -222,8 +227,9 @@ plt.show()
 # `tinyrl/agents/gsde.py`): instead of fresh noise at every step, the noise is
 # $\phi(s) E$, the policy's last hidden layer times a random matrix $E$ that is redrawn every
 # 4 steps, so neighbouring states get neighbouring pushes and a swing can build up. The same
-# job on five fresh seeds (31-35, never used while choosing the settings), with and without
-# it, shipped in `tinyrl/data/pendulum_ppo_seeds.json`:
+# job on five fresh seeds (41-45, never used while choosing the settings: gamma and the
+# checkpoints were chosen on seeds 0-4), with and without it, shipped in
+# `tinyrl/data/pendulum_ppo_seeds.json`:
 
 # %%
 pendulum_runs = json.loads((resources.files("tinyrl.data") / "pendulum_ppo_seeds.json").read_text())
@@ -235,8 +241,11 @@ for kind, colour in (("gSDE", "tab:blue"), ("plain Gaussian", "tab:orange")):
     low, mid, high = np.percentile(curves, [25, 50, 75], axis=0)
     ax.plot(steps, mid, color=colour, label=f"{kind}: median of {len(runs)} seeds")
     ax.fill_between(steps, low, high, color=colour, alpha=0.25, lw=0)
-    finals = ", ".join(f"{r['final']:.0f}" for r in runs)
-    print(f"{kind:15s} greedy mean of 20 episodes after 200k steps, seeds 31-35: {finals}")
+    kept = ", ".join(f"{r['final']:.0f}" for r in runs)
+    last = ", ".join(f"{r['last']:.0f}" for r in runs)
+    seeds = f"{runs[0]['seed']}-{runs[-1]['seed']}"
+    print(f"{kind}, seeds {seeds}, greedy mean of 20 test episodes:")
+    print(f"    the checkpoint kept: {kept}\n    the last network:    {last}")
 ax.axhline(-200, color="k", lw=0.8, ls="--")
 ax.set(xlabel="environment steps (all copies)", ylabel="episode return (40-episode mean)")
 ax.set_title("PPO on Pendulum-v1: median and interquartile band, 5 fresh seeds")
@@ -244,17 +253,20 @@ ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
 plt.show()
 
 # %% [markdown]
-# **What you should see:** with gSDE the median climbs past $-400$ by about 60,000 steps
-# and then creeps towards $-200$, the five seeds close together (a narrow band); with the
-# plain Gaussian the median stalls near $-550$ from 60,000 to 150,000 steps, ends near
-# $-350$, and the band is wide:
-# two of its five seeds (33 and 35) stay on the plateau, greedy means $-684$ and $-621$
-# after 200,000 steps. State-dependent noise took every seed off that plateau: its greedy
-# means are $-158$ to $-258$. But only one of five (seed 33) ends better than $-200$, against
-# none without it, so "PPO solves Pendulum on 4 seeds of 5 in 200k steps" does not hold for
-# either: the last failed swings from some starting angles keep the means above $-200$
-# (standard deviations of 80-140 over the 20 episodes). Seed 11 above, not one of these five,
-# shows that gSDE can still lose what it learned.
+# **What you should see:** with gSDE the median passes $-400$ at about 60,000 steps, with
+# the plain Gaussian at about 85,000: the state-dependent noise finds the swing sooner.
+# Both medians reach about $-200$ by 110,000 steps and end near $-170$, the bands narrow.
+# The band hides one seed: with the plain Gaussian seed 44 stays on a plateau (its kept
+# checkpoint $-487$, its last network $-641$). With gSDE all five seeds end better than
+# $-200$ (kept checkpoints $-127$ to $-177$), so on these fresh seeds PPO meets "$-200$ or
+# better on 4 of 5 seeds within 200k steps"; the plain Gaussian meets it on exactly 4.
+# The checkpoint kept moved gSDE's test means by at most 6 points against the last
+# network: here it is a guard against a late collapse, not where the result comes from.
+# What changed the result is gamma: with the zoo's $\gamma = 0.9$ the same job on seeds
+# 31-35 ended at $-158$ to $-258$ (1 of 5 at $-200$), and seed 11 rose to $-300$ and fell
+# back to $-639$. One reading, not tested here: with a horizon of about 50 steps
+# ($\gamma = 0.98$) instead of 10, the value of a state at the bottom of a swing includes
+# the reward of holding the pendulum up.
 #
 # ## Parallel actors: copies in processes
 #
