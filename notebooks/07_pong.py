@@ -50,7 +50,7 @@ from tinyrl.agents.reinforce import (
     sample_actions,
     softmax,
 )
-from tinyrl.agents.run_reinforce import train_reinforce
+from tinyrl.agents.run_reinforce import DEFAULT_STEPS, train_reinforce
 from tinyrl.envs import FrameDifference, Pong
 from tinyrl.plot import (
     plot_points_per_game,
@@ -180,15 +180,18 @@ print(
 #
 # The talk plays until 20,000 moves are collected, then takes one RMSprop step. tinyrl plays
 # 50 games at once (`VectorPong`, one NumPy batch), collects 5,000 moves per update, and
-# stops once the agent has won more than half of the points of its last 10 games *and* at
-# least 55% of the points of 10 fresh games (a confirmation, retried every 10 games). This
-# cell is `tinyrl train reinforce Pong-v0 --seed 11` with a budget of 5 million moves (FULL
-# mode; FAST mode trains for a few seconds).
+# trains for 8 million moves while its learning rate falls linearly from 0.003 to 0.0003:
+# big steps while the agent learns to return the ball, small ones once it plays even, so
+# that the last few points' worth of skill are not lost in the noise of a step. On the way
+# it records when a stop rule first passed: more than half of the points of its last 10
+# games *and* at least 55% of the points of 10 fresh games (a confirmation, retried every
+# 10 games). This cell is `tinyrl train reinforce Pong-v0 --seed 11` (FULL mode, about a
+# quarter of an hour on one core; FAST mode trains for a few seconds).
 
 # %%
 start = time.perf_counter()
 run = train_reinforce(
-    steps=10_000 if FAST else 5_000_000, seed=11, eval_games=2 if FAST else 10, verbose=0
+    steps=10_000 if FAST else DEFAULT_STEPS, seed=11, eval_games=2 if FAST else 10, verbose=0
 )
 print(run.summary())
 print(f"{len(run.won)} games, {run.agent.updates} updates, {time.perf_counter() - start:.0f} s")
@@ -199,22 +202,24 @@ if len(run.won):
 # %% [markdown]
 # ## Three fresh seeds
 #
-# The same job on seeds 32, 33 and 34 (none of them used while choosing the settings: those
-# were tuned on seed 0), saved by `tinyrl train reinforce Pong-v0 --seed S` and shipped in
+# The same job on seeds 41, 42 and 43 (none of them used while choosing the settings: the
+# learning-rate decay was tried on seed 5 and on a saved agent of seed 34), saved by
+# `tinyrl train reinforce Pong-v0 --seed S` and shipped in
 # `tinyrl/data/pong_reinforce_seeds.json`. "10 fresh games" are the job's own evaluation,
 # games no confirmation played:
 
 # %%
 results = json.loads((resources.files("tinyrl.data") / "pong_reinforce_seeds.json").read_text())
 for r in results["runs"]:
-    beaten = (
-        f"stopped after {r['beaten_at_moves'] / 1e6:.2f} M moves "
+    rule = (
+        f"the stop rule first passed after {r['beaten_at_moves'] / 1e6:.2f} M moves "
         f"({len(r['confirmations'])} confirmations played)"
         if r["beaten_at_moves"]
-        else f"did not stop in {r['moves'] / 1e6:.2f} M moves ({r['train_time'] / 60:.1f} min)"
+        else "the stop rule never passed"
     )
     evaluation = "not evaluated" if r["eval_fraction"] is None else f"{r['eval_fraction']:.1%}"
-    print(f"seed {r['seed']}: {beaten}; 10 fresh games: {evaluation} of the points won")
+    print(f"seed {r['seed']}: trained {r['moves'] / 1e6:.2f} M moves ({r['cpu_seconds']} s CPU);")
+    print(f"    {rule}; 10 fresh games: {evaluation} of the points won")
 plot_points_per_game(
     [np.array(r["won"]) for r in results["runs"]],
     [np.array(r["lengths"]) for r in results["runs"]],
@@ -228,40 +233,40 @@ confirmations = [np.array([f for _, f in r["confirmations"]]) for r in results["
 fig, ax = plt.subplots(figsize=(7, 3))
 for r, f in zip(results["runs"], confirmations):
     ax.plot(np.arange(1, len(f) + 1), 100 * f, marker=".", label=f"seed {r['seed']}")
-ax.axhline(55, color="0.4", ls="--", label="55%: stop")
+ax.axhline(55, color="0.4", ls="--", label="55%: the rule passes")
 ax.axhline(50, color="0.7", ls=":", label="50%: even")
 ax.set(xlabel="confirmation (10 fresh games each)", ylabel="points won (%)")
-ax.set_title("Every confirmation played before the run stopped")
+ax.set_title("Every confirmation played until the stop rule first passed")
 ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
 plt.show()
 
 # %% [markdown]
 # **What you should see:** all three seeds climb from about 3 points per game (the random
-# start) to 17-20 and flatten there. A game ends when one side has 21, so an agent that
-# plays even scores about 19-21 a game, whether it wins or loses it; the curves approach
-# that line but do not sit on it. The stop rule fired after 5.33 M
-# moves (seed 32), 1.98 M (seed 33) and 4.55 M (seed 34): 691, 267 and 595 s of CPU, that
-# is 4 to 12 minutes on one idle core (the wall-clock times in the file are longer: other
-# jobs shared the machine).
+# start) to about 15 by 3 million moves and 19-20 by 6 million, seed 43 first and seed 42
+# last. A game ends when one side has 21, so an agent that plays even scores about 19-21
+# a game whether it wins or loses it: the last part of the climb, from even to winning, is
+# a point or two per game on this plot. The runs took 804, 699 and 838 s of CPU for their
+# 8 million moves, 12 to 14 minutes on one core (the wall-clock times in the file are a
+# little longer: other jobs shared the machine).
 #
-# The second plot says what the stop rule measured. Confirmations hover around 50% (seed
-# 32 played 37 of them, from 45% to 55%), and the run stops on the first one that reaches
-# 55%. Ten games hold about 370 points, so one fraction has a standard error of about 2.6
-# points; retrying a test until it passes picks a lucky draw. The evaluation games, played
-# after the stop, say where the agents really are:
+# The second plot says what the stop rule measured while the learning rate was still
+# high. Confirmations hover below 50% for a long time (seed 41 played 40 of them, from 40%
+# to 55%), and the rule first passed after 4.54 M (seed 41), 4.29 M (42) and 2.74 M (43)
+# moves. Ten games hold about 370 points, so one fraction has a standard error of about 2.6
+# points, and retrying a test until it passes picks a lucky draw: that is why the job does
+# not stop there but trains on. The games played after the 8 million moves say where the
+# agents are:
 #
-# | seed | job's 10 fresh games (sampled) | 10 more games, sampled (`play_games(agent, 10, seed=20_000)`) | the same, most likely move (argmax) |
+# | seed | job's 10 fresh games (sampled) | 30 more games, sampled (`play_games(agent, 30, seed=20_000)`) | the same, most likely move (argmax) |
 # | --- | --- | --- | --- |
-# | 32 | 175 won, 190 lost: 47.9% | 178-185: 49.0%, 4 games of 10 won | 177-179: 49.7%, 5 of 10 |
-# | 33 | 187-190: 49.6% | 194-168: 53.6%, 7 of 10 | 200-161: 55.4%, 7 of 10 |
-# | 34 | 193-192: 50.1% | 198-159: 55.5%, 8 of 10 | 208-163: 56.1%, 9 of 10 |
+# | 41 | 181 won, 168 lost: 51.9% | 596-529: 53.0%, 19 games of 30 won | 606-473: 56.2%, 22 of 30 |
+# | 42 | 208-157: 57.0% | 616-446: 58.0%, 26 of 30 | 616-406: 60.3%, 26 of 30 |
+# | 43 | 210-109: 65.8% | 628-368: 63.1%, 28 of 30 | 630-313: 66.8%, 30 of 30 |
 #
-# So the agents play the tracking opponent about even: over 20 fresh games each, seed 32
-# wins 48.5% of the points, seed 33 51.6%, seed 34 52.7%. REINFORCE learns the game in
-# minutes, but at these settings it does not reliably *beat* this opponent; seed 32's
-# curve shows the plateau (it played 2.8 million moves more than seed 33 for no gain). An
-# earlier stop rule (confirmation needing only more than half) stopped seed 31 at 50.8% on
-# its 13th try; its evaluation then won 47.3%.
+# All three beat the tracking opponent, seed 41 narrowly. The decay is what made the
+# difference: at a constant learning rate of 0.003, stopped by the rule, seeds 32-34 played
+# it even (48.5%, 51.6% and 52.7% of the points of 20 fresh games each), and seed 34's saved
+# agent, trained on at 0.001, went from 51% to 55-58% within 1.5 million moves.
 
 # %% [markdown]
 # ## Why this takes minutes and Karpathy's took days
