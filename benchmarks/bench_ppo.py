@@ -22,13 +22,14 @@ What differs, and cannot be made equal: SB3 updates its observation statistics a
 (tinyrl after each rollout, so that a rollout is scored by the policy that collected it) and
 samples in PyTorch; so the two runs of a seed are different runs of the same algorithm.
 
-Measured (``--seeds 2 --steps 40960``, the 2-core machine at load ~2-5, one run): seed 0
-tinyrl 16.3 s (16.8 s CPU, with its final evaluation) vs SB3 72.7 s (55.8 s CPU); seed 1 30.2 s
-(14.7 s) vs 78.7 s (63.2 s): median **3.53x wall clock, 3.81x CPU time**. Returns after 40,960
-steps: tinyrl -1061.6 / -942.1, SB3 -809.5 / -658.2: at this budget SB3 had learned more on
-both seeds (one difference: SB3 normalises observations with statistics updated at every
-step, tinyrl from the second rollout on). The 200k-step, 5-seed comparison was not run.
-(Those numbers are from before the preset used gSDE; they were not measured again.)
+Measured (``--seeds 3 --steps 200000``, the preset with gSDE and gamma 0.98, one run on the
+2-core machine while a Pong job held the other core): wall clock (CPU) per seed, tinyrl vs
+SB3: seed 0 145.6 s (109.3 s) vs 372.4 s (361.1 s), seed 1 147.9 s (92.0 s) vs 446.1 s
+(381.7 s), seed 2 123.0 s (111.4 s) vs 352.5 s (341.4 s): median **2.87x wall clock, 3.30x
+CPU time** (SB3 / tinyrl). Greedy means over 20 episodes after 200,000 steps: tinyrl
+-143.6 / -150.6 / -169.0 (3 of 3 at -200 or better), SB3 -457.1 / -148.8 / -162.7 (2 of 3).
+The wall-clock ratio is below the CPU ratio because tinyrl's runs got a smaller share of
+their core on the shared machine (CPU / wall 0.62-0.91, SB3's 0.86-0.97).
 
 **Throughput** (``--throughput``): environment steps per second of collecting experience with
 tinyrl's PPO (``act_batch`` on a batch of observations, then a vector step), on Pendulum-v1 in

@@ -200,6 +200,13 @@ if len(run.won):
     plt.show()
 
 # %% [markdown]
+# **What you should see:** points per game climb from about 3 (the random start) to about
+# 17 by 3 million moves and 20 by 6 million. In the run written up here (seed 11, FULL
+# mode) the stop rule first passed after 4.45 M moves, training went on to 8 M (1,012 s
+# of wall clock while another job shared the machine), and the 10 evaluation games won 210
+# points and lost 147: 58.8%, the opponent is beaten.
+
+# %% [markdown]
 # ## Three fresh seeds
 #
 # The same job on seeds 41, 42 and 43 (none of them used while choosing the settings: the
@@ -301,14 +308,16 @@ pong_weight_images(run.agent, n=32)
 plt.show()
 
 # %% [markdown]
-# **What you should see** (from seed 11's agent after its 3 M moves): speckle, without the
-# clean ball traces of the talk's pictures. The weights have grown to about four times
-# their initial size (mean |w| 0.086 against 0.020 at the start) nearly everywhere the ball and the paddles
-# go, but no unit has become a clear template at this training length: each weight learns
-# only from the moves in which its pixel changed. One thing is plain in the mean |w| per
-# pixel: the bottom row never changes (nothing is drawn there), so its weights never get a
-# gradient and keep their initial size (0.023). The talk's clearer images came from far longer
-# training.
+# **What you should see** (from seed 11's agent after its 8 M moves): speckle, without the
+# clean ball traces of the talk's pictures; in several tiles the strongest weights gather
+# in the right half of the frame, where the ball comes to the agent's paddle. The weights
+# have grown to about four times their initial size nearly everywhere the ball and the
+# paddles go (in the three fresh seeds' saved agents, mean |w| 0.084-0.085 against 0.020 at
+# the start, a little more in the right half than in the left), but no unit has become a
+# clear template at this training length: each weight learns only from the moves in which
+# its pixel changed. The bottom row never changes (nothing is drawn there), so its weights
+# never get a gradient and keep their initial size (mean |w| 0.022). The talk's clearer
+# images came from far longer training.
 
 # %% [markdown]
 # ## A rally, and the probability of "up"
@@ -331,10 +340,10 @@ plot_rally(np.stack(seen), np.array(p_up), title="P(up) along one rally")
 plt.show()
 
 # %% [markdown]
-# **What you should see:** with seed 11's agent the rally is long (the agent returns the
-# ball again and again), and P(up) flips between nearly 0 and nearly 1 from one step to
-# the next: the trained policy is almost deterministic in most frames (its entropy fell
-# from 1.10 to about 0.4) and jitters up and down, as the talk says of its own agent.
+# **What you should see:** with seed 11's agent the rally lasts over 100 steps (the agent
+# returns the ball again and again), and P(up) jumps between nearly 0 and nearly 1 from one
+# step to the next, with only a few steps in between: the trained policy is almost
+# deterministic in most frames and jitters up and down, as the talk says of its own agent.
 
 # %% [markdown]
 # ## The same agent on the real Atari Pong
