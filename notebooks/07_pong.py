@@ -270,10 +270,12 @@ plt.show()
 # | 42 | 208-157: 57.0% | 616-446: 58.0%, 26 of 30 | 616-406: 60.3%, 26 of 30 |
 # | 43 | 210-109: 65.8% | 628-368: 63.1%, 28 of 30 | 630-313: 66.8%, 30 of 30 |
 #
-# All three beat the tracking opponent, seed 41 narrowly. The decay is what made the
-# difference: at a constant learning rate of 0.003, stopped by the rule, seeds 32-34 played
-# it even (48.5%, 51.6% and 52.7% of the points of 20 fresh games each), and seed 34's saved
-# agent, trained on at 0.001, went from 51% to 55-58% within 1.5 million moves.
+# All three beat the tracking opponent, seed 41 narrowly. The decaying step and the longer
+# training did it together: at a constant learning rate of 0.003, stopped by the rule after
+# 2 to 5.3 million moves, seeds 32-34 played it even (48.5%, 51.6% and 52.7% of the points of
+# 20 fresh games each; seed 32's confirmations were still at 47-55% after 5 million moves),
+# and seed 34's saved agent, trained on at 0.001, went from 51% to 54-58% (20 fresh games a
+# probe) after 1.5 million more moves.
 
 # %% [markdown]
 # ## Why this takes minutes and Karpathy's took days

@@ -3,9 +3,10 @@
 :func:`train_reinforce` plays ``num_envs`` games of :class:`~tinyrl.envs.VectorPong` at once
 (frame differences, 40x40 by default) and trains a :class:`~tinyrl.agents.REINFORCE` with the
 shared :func:`~tinyrl.agents.train_vector` loop for the whole budget, its learning rate
-falling linearly from 3e-3 to 3e-4 over it (:data:`JOB_DEFAULTS`). Without the decay the
-agents stalled at parity: seeds 32-34 at a constant 3e-3 won 48-53 % of the points of fresh
-games; resumed at 1e-3, seed 34 went from 51 % to 55-58 % in 1.5 M moves.
+falling linearly from 3e-3 to 3e-4 over it (:data:`JOB_DEFAULTS`). At a constant 3e-3,
+stopped by the rule after 2-5.3 M moves, seeds 32-34 played even (48-53 % of the points of
+fresh games; seed 32's confirmations were still at 47-55 % after 5 M moves); resumed at
+1e-3, seed 34 went from 51 % to 54-58 % (20 fresh games a probe) after 1.5 M more moves.
 
 While it trains, a stop rule watches: the agent has won more than half of the points of its
 last ``window`` training games, *and* then at least ``confirm_fraction`` (55 %) of the points
