@@ -102,18 +102,37 @@ def _ppid(pid: str) -> str | None:
         return None
 
 
+def _xdist_worker_of(pid: str) -> str | None:
+    """The PYTEST_XDIST_WORKER in a process's environment (None: unset or unreadable). A
+    grader's bwrap inherits its worker's environment; the sandboxed child's is cleared."""
+    try:
+        with open(f"/proc/{pid}/environ", "rb") as f:
+            for entry in f.read().split(b"\0"):
+                if entry.startswith(b"PYTEST_XDIST_WORKER="):
+                    return entry.split(b"=", 1)[1].decode()
+    except OSError:
+        pass
+    return None
+
+
 def _graded_by_another_worker(pid: str) -> bool:
     """True for a live child of another pytest-xdist worker's grader (a test running beside
-    this one), which is not ours to count: its ancestors reach a sibling worker (a process
-    with our controller as parent) before us. An escaped process is re-parented away from
-    every worker, so it is still counted."""
-    if "PYTEST_XDIST_WORKER" not in os.environ:
+    this one), which is not ours to count: the nearest process up its ancestry (itself
+    first) that names a worker in its environment names another one, or its ancestors reach
+    a sibling worker (a process with our controller as parent) before us. The environment
+    also catches a child whose parent has already exited (the ancestry then ends at init).
+    An escaped process has a cleared environment and is re-parented away from every worker,
+    so it is still counted."""
+    ours = os.environ.get("PYTEST_XDIST_WORKER")
+    if ours is None:
         return False  # one process: every child is ours
     me, controller = str(os.getpid()), str(os.getppid())
-    pid = _ppid(pid)
     while pid not in (None, "0", "1"):
         if pid == me:
             return False
+        worker = _xdist_worker_of(pid)
+        if worker is not None:
+            return worker != ours
         parent = _ppid(pid)
         if parent == controller:
             return True  # pid is another worker
