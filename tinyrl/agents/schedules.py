@@ -80,7 +80,8 @@ class Linear(Schedule):
         )
 
     def _value(self, t):
-        return self.start + (self.end - self.start) * np.minimum(t / self.duration, 1.0)
+        line = self.start + (self.end - self.start) * np.minimum(t / self.duration, 1.0)
+        return np.where(t >= self.duration, self.end, line)  # exactly `end` once there
 
     def bounds(self):
         return min(self.start, self.end), max(self.start, self.end)
