@@ -31,7 +31,6 @@ from tinyrl._checks import (
 )
 from tinyrl.agents.reinforce_config import REINFORCEConfig
 from tinyrl.agents.reinforce_sparse import is_sparse, sparse_backward, sparse_forward
-from tinyrl.agents.schedules import Linear
 from tinyrl.nn import MLP
 from tinyrl.nn.optim import Adam, RMSprop
 from tinyrl.nn.serialization import load_npz, save_npz
@@ -303,7 +302,9 @@ class REINFORCE:
         c = self.config
         if c.lr_decay_moves is None:
             return c.lr
-        return Linear(start=c.lr, end=c.lr_end, duration=c.lr_decay_moves)(self.moves)
+        if self.moves >= c.lr_decay_moves:
+            return c.lr_end
+        return c.lr + (c.lr_end - c.lr) * self.moves / c.lr_decay_moves
 
     def update(self) -> dict:
         """One RMSprop step on every finished move: normalise G, loss gradient, backprop."""

@@ -80,8 +80,7 @@ class Linear(Schedule):
         )
 
     def _value(self, t):
-        line = self.start + (self.end - self.start) * np.minimum(t / self.duration, 1.0)
-        return np.where(t >= self.duration, self.end, line)  # exactly `end` once there
+        return self.start + (self.end - self.start) * np.minimum(t / self.duration, 1.0)
 
     def bounds(self):
         return min(self.start, self.end), max(self.start, self.end)
