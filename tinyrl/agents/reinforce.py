@@ -298,7 +298,11 @@ class REINFORCE:
         self._pending[i] = ([], [], [])
 
     def learning_rate(self) -> float:
-        """The learning rate of the next update: ``lr``, or its linear decay at ``self.moves``."""
+        """The learning rate of the next update: ``lr``, or its linear decay at ``self.moves``.
+
+        Written out rather than through :class:`~tinyrl.agents.schedules.Linear`, whose
+        rounding differs in the last bit: the shipped Pong runs were made with this order of
+        operations, and a bit in the step size changes 8 M moves of training."""
         c = self.config
         if c.lr_decay_moves is None:
             return c.lr

@@ -47,10 +47,10 @@ PRESETS = {
 
 # env id -> (every, start, episodes): a checkpoint every `every` steps from `start` on, scored
 # by the greedy mean return of `episodes` validation episodes seeded seed + 3000.. (the final
-# evaluation's are seed + 1000..). Pendulum-v1's greedy policy wanders after it is good: on
-# tuning seeds 0-4 the last network's mean over 20 test episodes was -164, -166, -196, -216,
-# -218; the checkpoint best on validation scored -164, -166, -185, -168, -206 on the same
-# test episodes.
+# evaluation's are seed + 1000..). A guard against a late collapse: at gamma 0.9 (tuning
+# seeds 0-4) the last network's test means were -164, -166, -196, -216, -218 and the kept
+# checkpoints' -164, -166, -185, -168, -206; at the preset's 0.98 (fresh seeds 41-45) the
+# kept checkpoint moved them by at most 6 points.
 SELECTION = {"Pendulum-v1": (10_000, 60_000, 20)}
 
 
